@@ -1,0 +1,27 @@
+#pragma once
+// Subcommands of the vdock tool register themselves: each cmd_*.cc defines a static
+// CommandRegistration whose setup function adds a CLI11 subcommand and sets its
+// callback. main.cc never needs editing to add a job.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace vdock::app {
+
+using CommandSetup = std::function<void(CLI::App& root)>;
+
+struct CommandRegistration {
+  CommandRegistration(std::string name, CommandSetup setup);
+};
+
+struct RegisteredCommand {
+  std::string name;
+  CommandSetup setup;
+};
+
+std::vector<RegisteredCommand>& commandRegistry();
+
+}  // namespace vdock::app

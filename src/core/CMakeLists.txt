@@ -1,0 +1,1 @@
+vdock_add_library(vdock_core SOURCES json_file.cc DEPS Eigen3::Eigen nlohmann_json::nlohmann_json)
