@@ -1,0 +1,204 @@
+// `vdock estimate`: stereo pose of the marker from image pairs, sequences, videos or
+// cameras, with the RM-GA or the blob-triangulation baseline. One JSON object for a
+// single pair; one JSON line per frame for a sequence.
+
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "apps/vdock/command.h"
+#include "camera/stereo_rig.h"
+#include "core/error.h"
+#include "core/json_file.h"
+#include "estimate/blob_estimator.h"
+#include "estimate/rmga/rmga_estimator.h"
+#include "io/image_source.h"
+#include "io/marker_overlay.h"
+#include "target/marker_model.h"
+
+namespace vdock::app {
+namespace {
+
+struct EstimateArgs {
+  std::string calib, marker, left, right, method = "rmga", config, overlay_dir;
+  int generations = 9;
+  double budget_ms = 0;
+  int population = 60;
+  uint64_t seed = 1;
+  std::vector<double> search_box;
+  double threshold = 0.4;
+  std::string refine = "on", white_balance = "on", smart_start = "on";
+};
+
+bool onOff(const std::string& v, const std::string& option) {
+  if (v == "on") return true;
+  if (v == "off") return false;
+  throw InputError(option, "", "expected on or off, got '" + v + "'");
+}
+
+// Optional JSON config: {"search_box": {"min_mm": [..], "max_mm": [..]}, "population": N,
+// "generations": N, "threshold": F, "elites": N, "mutation_per_bit": p}.
+void applyConfig(const std::string& path, RmgaOptions* o) {
+  const nlohmann::json j = readJsonFile(path);
+  for (const auto& [key, value] : j.items()) {
+    (void)value;
+    if (key != "search_box" && key != "population" && key != "generations" &&
+        key != "threshold" && key != "elites" && key != "mutation_per_bit" &&
+        key != "crossover_probability")
+      throw InputError(path, key, "unknown field");
+  }
+  if (j.contains("search_box")) {
+    o->search_box.min_mm = requireVector3(j["search_box"], "min_mm", path + ": search_box");
+    o->search_box.max_mm = requireVector3(j["search_box"], "max_mm", path + ": search_box");
+  }
+  if (j.contains("population")) o->ga.population = static_cast<int>(requireNumber(j, "population", path));
+  if (j.contains("generations")) o->generations = static_cast<int>(requireNumber(j, "generations", path));
+  if (j.contains("threshold")) o->threshold = requireNumber(j, "threshold", path);
+  if (j.contains("elites")) o->ga.elites = static_cast<int>(requireNumber(j, "elites", path));
+  if (j.contains("mutation_per_bit")) o->ga.mutation_per_bit = requireNumber(j, "mutation_per_bit", path);
+  if (j.contains("crossover_probability"))
+    o->ga.crossover_probability = requireNumber(j, "crossover_probability", path);
+}
+
+nlohmann::json toJson(const PoseEstimate& e, const std::string& method) {
+  const Eigen::Vector3d t = e.T_left_marker.translation();
+  Eigen::Quaterniond q(Eigen::Matrix3d(e.T_left_marker.linear()));
+  if (q.w() < 0) q.coeffs() = -q.coeffs();
+  nlohmann::json j = {{"detected", e.detected},
+                      {"fitness", e.fitness},
+                      {"fitness_hue", e.fitness_hue},
+                      {"fitness_brightness", e.fitness_brightness},
+                      {"position_mm", {t.x(), t.y(), t.z()}},
+                      {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}},
+                      {"generations", e.generations},
+                      {"evaluations", e.evaluations},
+                      {"time_ms", e.time_ms},
+                      {"method", method}};
+  if (method == "rmga") {
+    j["refined"] = e.refined;
+    j["fitness_before_refine"] = e.fitness_before_refine;
+  }
+  if (e.covariance) {
+    const auto& C = *e.covariance;
+    j["position_sigma_mm"] = {std::sqrt(C(0, 0)), std::sqrt(C(1, 1)), std::sqrt(C(2, 2))};
+  }
+  return j;
+}
+
+void checkSize(const cv::Mat& img, const PinholeCamera& cam, const std::string& name,
+               const std::string& calib, const std::string& which) {
+  if (img.cols != cam.width() || img.rows != cam.height())
+    throw InputError(name, "", "image is " + std::to_string(img.cols) + "x" +
+                                   std::to_string(img.rows) + " but the calibration " + calib +
+                                   " gives " + std::to_string(cam.width()) + "x" +
+                                   std::to_string(cam.height()) + " for the " + which + " camera");
+}
+
+void run(const EstimateArgs& a) {
+  const StereoRig rig = readStereoRig(a.calib);
+  const MarkerModel model = readMarkerModel(a.marker);
+
+  RmgaOptions opt;
+  if (!a.config.empty()) applyConfig(a.config, &opt);
+  if (!a.search_box.empty()) {
+    opt.search_box.min_mm = {a.search_box[0], a.search_box[2], a.search_box[4]};
+    opt.search_box.max_mm = {a.search_box[1], a.search_box[3], a.search_box[5]};
+  }
+  if (!opt.search_box.isValid())
+    throw InputError("--search-box", "", "empty or non-finite search box (need min < max on x, y, z)");
+  opt.ga.population = a.population;
+  opt.generations = a.generations;
+  opt.budget_ms = a.budget_ms;
+  opt.seed = a.seed;
+  opt.threshold = a.threshold;
+  opt.refine = onOff(a.refine, "--refine");
+  opt.smart_start = onOff(a.smart_start, "--smart-start");
+  opt.labels.white_balance = onOff(a.white_balance, "--white-balance");
+  if (opt.ga.population < 4) throw InputError("--population", "", "must be at least 4");
+  if (opt.ga.elites >= opt.ga.population) opt.ga.elites = std::max(1, opt.ga.population / 10);
+  if (opt.generations < 1 && opt.budget_ms <= 0)
+    throw InputError("--generations", "", "must be at least 1");
+
+  std::unique_ptr<MarkerPoseEstimator> estimator;
+  if (a.method == "rmga") estimator = std::make_unique<RmgaEstimator>(rig, model, opt);
+  else estimator = std::make_unique<BlobEstimator>(rig, model, opt.threshold, opt.labels);
+
+  auto left = openImageSource(a.left, "--left");
+  auto right = openImageSource(a.right, "--right");
+  const bool stream = left->frameCount() != 1 || right->frameCount() != 1;
+  if (!a.overlay_dir.empty()) std::filesystem::create_directories(a.overlay_dir);
+
+  SourceFrame fl, fr;
+  int frame = 0;
+  while (true) {
+    const bool has_l = left->next(&fl);
+    const bool has_r = right->next(&fr);
+    if (!has_l || !has_r) break;
+    PoseEstimate e;
+    const bool missing = fl.missing || fr.missing;
+    if (missing) {
+      e = estimator->missingFrame();
+    } else {
+      checkSize(fl.bgr, rig.left, fl.name, a.calib, "left");
+      checkSize(fr.bgr, rig.right, fr.name, a.calib, "right");
+      e = estimator->estimate(fl.bgr, fr.bgr);
+    }
+    nlohmann::json j = toJson(e, a.method);
+    if (stream) {
+      j["frame"] = frame;
+      j["missing"] = missing;
+    }
+    std::cout << j.dump() << std::endl;
+    if (!a.overlay_dir.empty() && !missing) {
+      cv::Mat l = fl.bgr.clone(), r = fr.bgr.clone();
+      drawMarkerOverlay(rig.left, e.T_left_marker, model, e.detected, &l);
+      drawMarkerOverlay(rig.right, rig.T_right_left * e.T_left_marker, model, e.detected, &r);
+      char name[64];
+      std::snprintf(name, sizeof name, "overlay_%04d.png", frame);
+      char caption[160];
+      std::snprintf(caption, sizeof caption, "%s F=%.3f %s  x=%.1f y=%.1f z=%.1f mm",
+                    a.method.c_str(), e.fitness, e.detected ? "detected" : "not detected",
+                    e.T_left_marker.translation().x(), e.T_left_marker.translation().y(),
+                    e.T_left_marker.translation().z());
+      cv::imwrite((std::filesystem::path(a.overlay_dir) / name).string(),
+                  sideBySide(l, r, caption));
+    }
+    ++frame;
+  }
+  if (frame == 0) throw InputError("--left", "", "the sources gave no frame");
+}
+
+const CommandRegistration kEstimate("estimate", [](CLI::App& root) {
+  auto a = std::make_shared<EstimateArgs>();
+  auto* cmd = root.add_subcommand(
+      "estimate", "Estimate the marker pose T_left_marker from stereo images, sequences or video");
+  cmd->add_option("--calib", a->calib, "stereo calibration (OpenCV YAML/JSON)")->required();
+  cmd->add_option("--marker", a->marker, "marker model (JSON)")->required();
+  cmd->add_option("--left", a->left,
+                  "left image, sequence pattern (L_%04d.png), video file or camera:N")
+      ->required();
+  cmd->add_option("--right", a->right, "right image, sequence, video or camera:N")->required();
+  cmd->add_option("--method", a->method, "rmga or blobs")
+      ->check(CLI::IsMember({"rmga", "blobs"}));
+  cmd->add_option("--generations", a->generations, "GA generations per frame")->capture_default_str();
+  cmd->add_option("--budget-ms", a->budget_ms,
+                  "wall-time budget per frame (ms); overrides --generations");
+  cmd->add_option("--population", a->population, "GA population")->capture_default_str();
+  cmd->add_option("--seed", a->seed, "random seed")->capture_default_str();
+  cmd->add_option("--search-box", a->search_box,
+                  "xmin xmax ymin ymax zmin zmax (mm, left camera frame)")
+      ->expected(6);
+  cmd->add_option("--config", a->config, "JSON file of estimator settings");
+  cmd->add_option("--threshold", a->threshold, "detection threshold on F")->capture_default_str();
+  cmd->add_option("--refine", a->refine, "local refinement on soft label maps: on|off");
+  cmd->add_option("--white-balance", a->white_balance, "grey-world white balance: on|off");
+  cmd->add_option("--smart-start", a->smart_start, "blob-based seeding when lost: on|off");
+  cmd->add_option("--overlay", a->overlay_dir, "write overlay_NNNN.png images to this folder");
+  cmd->callback([a] { run(*a); });
+});
+
+}  // namespace
+}  // namespace vdock::app

@@ -1,0 +1,135 @@
+#include "estimate/rmga/rmga_estimator.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace vdock {
+
+namespace {
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+RmgaEstimator::RmgaEstimator(const StereoRig& rig, const MarkerModel& model,
+                             const RmgaOptions& options)
+    : rig_(rig),
+      model_(model),
+      options_(options),
+      coding_(options.search_box),
+      classifier_(model.colors),
+      fitness_(rig, model),
+      refiner_(rig, model, options.refinement),
+      centroid_refiner_(rig, model),
+      blobs_(rig, model, options.blobs),
+      ga_(options.ga, options.seed) {}
+
+void RmgaEstimator::reset() {
+  ga_ = GeneticSearch(options_.ga, options_.seed);
+  frames_lost_ = 0;
+  cold_ = true;
+}
+
+double RmgaEstimator::geneFitness(const Gene& g) const {
+  Eigen::Isometry3d T;
+  if (!coding_.decode(g, &T)) return -1.0;
+  return fitness_.evaluate(T).total;
+}
+
+void RmgaEstimator::smartSeed(const LabelMap& left, const LabelMap& right) {
+  const auto candidates = blobs_.candidates(left, right, 6);
+  std::vector<Gene> genes;
+  for (const auto& c : candidates) genes.push_back(coding_.encode(c.T_left_marker));
+  ga_.inject(genes);
+}
+
+void RmgaEstimator::predictCameraMotion(const Eigen::Isometry3d& T_new_old) {
+  ga_.transform([&](const Gene& g) {
+    Eigen::Isometry3d T;
+    if (!coding_.decode(g, &T)) return g;
+    return coding_.encode(T_new_old * T);
+  });
+}
+
+PoseEstimate RmgaEstimator::missingFrame() {
+  PoseEstimate e;
+  const auto& best = ga_.best();
+  coding_.decode(best.gene, &e.T_left_marker);
+  ++frames_lost_;
+  return e;
+}
+
+PoseEstimate RmgaEstimator::estimate(const cv::Mat& left_bgr, const cv::Mat& right_bgr) {
+  const auto t0 = std::chrono::steady_clock::now();
+  computeLabelMap(left_bgr, classifier_, options_.labels, &left_labels_);
+  computeLabelMap(right_bgr, classifier_, options_.labels, &right_labels_);
+  const double label_ms = msSince(t0);
+  PoseEstimate e = estimateFromLabels(left_labels_, right_labels_);
+  e.time_ms += label_ms;
+  return e;
+}
+
+PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const LabelMap& right) {
+  const auto t0 = std::chrono::steady_clock::now();
+  fitness_.setFrame(&left, &right);
+  const bool lost = cold_ || frames_lost_ > 0;
+  if (frames_lost_ >= options_.restart_after_lost_frames) {
+    ga_.randomize();
+    frames_lost_ = 0;
+  }
+  if (options_.smart_start && lost) smartSeed(left, right);
+  cold_ = false;
+
+  const auto fit = [this](const Gene& g) { return geneFitness(g); };
+  PoseEstimate e;
+  e.evaluations = ga_.evaluateAll(fit);
+  const int immigrants = static_cast<int>(std::lround(
+      (lost ? options_.immigrants_lost : options_.immigrants_tracking) * options_.ga.population));
+  for (;;) {
+    if (options_.budget_ms > 0) {
+      if (e.generations > 0 && msSince(t0) >= options_.budget_ms) break;
+    } else if (e.generations >= options_.generations) {
+      break;
+    }
+    e.evaluations += ga_.step(fit, immigrants);
+    ++e.generations;
+  }
+
+  Eigen::Isometry3d T;
+  coding_.decode(ga_.best().gene, &T);
+  FitnessValue f = fitness_.evaluate(T);
+  e.fitness_before_refine = f.total;
+  if (options_.refine && f.total > 0.05) {
+    RefineResult r;
+    if (options_.refinement_method == RmgaOptions::Refinement::kCentroid)
+      r = centroid_refiner_.refine(left, right, T);
+    // The silhouette refiner also serves when too few clean centroids could be measured
+    // (a sphere touching clutter of its colour, or leaving the image).
+    if (r.iterations == 0) {
+      std::vector<double> hue, bright;
+      fitness_.sphereScores(T, &hue, &bright);
+      r = refiner_.refine(left, right, T, hue, bright);
+    }
+    const FitnessValue fr = fitness_.evaluate(r.T_left_marker);
+    // The refined pose is kept unless the (nearest-pixel) fitness says it is clearly
+    // worse, which happens only when the refinement slid off onto clutter.
+    if (r.iterations > 0 && fr.total >= f.total - 0.05 &&
+        (r.T_left_marker.translation() - T.translation()).norm() < 50.0) {
+      T = r.T_left_marker;
+      f = fr;
+      e.refined = true;
+      e.covariance = r.covariance;
+      ga_.inject({coding_.encode(T)});
+    }
+  }
+  e.T_left_marker = T;
+  e.fitness = f.total;
+  e.fitness_hue = f.hue;
+  e.fitness_brightness = f.brightness;
+  e.detected = f.total >= options_.threshold;
+  frames_lost_ = e.detected ? 0 : frames_lost_ + 1;
+  e.time_ms = msSince(t0);
+  return e;
+}
+
+}  // namespace vdock

@@ -1,0 +1,95 @@
+#pragma once
+// The Real-time Multi-step GA estimator (seeds 000/002) with vdock's additions.
+//
+// Per frame: label maps of both images; the carried population is re-evaluated on
+// them; `generations` GA generations run (or as many as fit in budget_ms); the best
+// pose is polished by the PoseRefiner (optional) and written back into the
+// population (so the next frame starts from it). The fitness reported is F at the
+// final pose; detected means F >= threshold.
+//
+// Beyond the seeds:
+// - smart start: on a cold start, and on every frame while the target is lost, blob
+//   triangulation proposes poses that are injected into the population (the seeds
+//   start from random genes and need many frames to lock on);
+// - random immigrants each generation (5 % while tracking, 30 % while lost) and a
+//   full restart after `restart_after_lost_frames` frames without detection;
+// - predictCameraMotion(): moves the whole population by the camera's own motion
+//   (e.g. from the vehicle's velocity) before the next frame.
+
+#include <chrono>
+#include <memory>
+
+#include "estimate/blob_triangulation.h"
+#include "estimate/marker_pose_estimator.h"
+#include "estimate/rmga/centroid_refiner.h"
+#include "estimate/rmga/genetic_search.h"
+#include "estimate/rmga/marker_fitness.h"
+#include "estimate/rmga/pose_refiner.h"
+#include "geometry/chromosome.h"
+#include "vision/label_map.h"
+
+namespace vdock {
+
+struct RmgaOptions {
+  GaOptions ga;
+  SearchBox search_box;
+  int generations = 9;           // per frame, used when budget_ms <= 0
+  double budget_ms = 0.0;        // wall-time budget per frame (overrides generations)
+  double threshold = 0.4;        // detected when F >= threshold
+  bool refine = true;
+  // centroid: windowed-centroid reprojection (CentroidRefiner, default);
+  // silhouette: Levenberg-Marquardt on bilinear label samples (PoseRefiner), which is
+  // also the fallback when the centroid refiner has too few clean views.
+  enum class Refinement { kCentroid, kSilhouette } refinement_method = Refinement::kCentroid;
+  bool smart_start = true;
+  double immigrants_tracking = 0.05;
+  double immigrants_lost = 0.3;
+  int restart_after_lost_frames = 3;
+  uint64_t seed = 1;
+  LabelMapOptions labels;
+  RefineOptions refinement;
+  BlobTriangulationOptions blobs;
+};
+
+class RmgaEstimator : public MarkerPoseEstimator {
+ public:
+  RmgaEstimator(const StereoRig& rig, const MarkerModel& model, const RmgaOptions& options);
+
+  PoseEstimate estimate(const cv::Mat& left_bgr, const cv::Mat& right_bgr) override;
+  PoseEstimate missingFrame() override;
+  void reset() override;
+  std::string name() const override { return "rmga"; }
+
+  // GA + refinement on label maps already computed (benchmarks, experiments).
+  PoseEstimate estimateFromLabels(const LabelMap& left, const LabelMap& right);
+
+  // Moves the population by the camera's motion since the last frame:
+  // T_new_old maps points of the old left camera frame into the new one.
+  void predictCameraMotion(const Eigen::Isometry3d& T_new_old);
+
+  const MarkerFitness& fitness() const { return fitness_; }
+  const GeneticSearch& population() const { return ga_; }
+  const ColorClassifier& classifier() const { return classifier_; }
+  const LabelMap& leftLabels() const { return left_labels_; }
+  const LabelMap& rightLabels() const { return right_labels_; }
+
+ private:
+  double geneFitness(const Gene& g) const;
+  void smartSeed(const LabelMap& left, const LabelMap& right);
+
+  StereoRig rig_;
+  MarkerModel model_;
+  RmgaOptions options_;
+  GeneCoding coding_;
+  ColorClassifier classifier_;
+  MarkerFitness fitness_;
+  PoseRefiner refiner_;
+  CentroidRefiner centroid_refiner_;
+  BlobTriangulation blobs_;
+  GeneticSearch ga_;
+  LabelMap left_labels_, right_labels_;
+  int frames_lost_ = 0;
+  bool cold_ = true;
+};
+
+}  // namespace vdock

@@ -1,0 +1,173 @@
+#include "vision/label_map.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+namespace vdock {
+
+namespace {
+
+constexpr int kLevels = 64;
+
+double levelValue(int idx) {
+  const double t = static_cast<double>(idx) / (kLevels - 1);
+  return 255.0 * t * t;
+}
+
+double ramp(double x, double lo, double hi) {
+  if (x <= lo) return 0.0;
+  if (x >= hi) return 1.0;
+  return (x - lo) / (hi - lo);
+}
+
+// Median of a 256-bin histogram holding n samples.
+int histogramQuantile(const std::array<int, 256>& h, int n, double q) {
+  const int target = static_cast<int>(q * n);
+  int acc = 0;
+  for (int i = 0; i < 256; ++i) {
+    acc += h[i];
+    if (acc > target) return i;
+  }
+  return 255;
+}
+
+}  // namespace
+
+int ColorClassifier::quantise(double v) {
+  const double t = std::sqrt(std::clamp(v, 0.0, 255.0) / 255.0);
+  return static_cast<int>(std::lround(t * (kLevels - 1)));
+}
+
+double ColorClassifier::membership(const ColorClass& cls, double r, double g, double b) {
+  const double mx = std::max({r, g, b});
+  const double mn = std::min({r, g, b});
+  if (mx <= 0.0) return 0.0;
+  const double v = mx / 255.0;
+  const double s = (mx - mn) / mx;
+  const double w_val = ramp(v, cls.min_value, 2.0 * cls.min_value + 0.02);
+  const double w_sat = ramp(s, cls.min_saturation, cls.min_saturation + 0.15);
+  if (w_val == 0.0 || w_sat == 0.0) return 0.0;
+  const double c = mx - mn;
+  double hue;
+  if (mx == r) hue = 60.0 * std::fmod((g - b) / c + 6.0, 6.0);
+  else if (mx == g) hue = 60.0 * ((b - r) / c + 2.0);
+  else hue = 60.0 * ((r - g) / c + 4.0);
+  double d = std::abs(hue - cls.hue_deg);
+  d = std::min(d, 360.0 - d);
+  const double w_hue = 1.0 - ramp(d, 0.5 * cls.half_width_deg, cls.half_width_deg);
+  return w_hue * w_sat * w_val;
+}
+
+ColorClassifier::ColorClassifier(const std::vector<ColorClass>& classes)
+    : num_classes_(static_cast<int>(classes.size())) {
+  if (classes.empty() || classes.size() > 7)
+    throw std::invalid_argument("ColorClassifier: need 1 to 7 colour classes");
+  stride_ = num_classes_ <= 3 ? 4 : 8;
+  table_.assign(static_cast<size_t>(kLevels) * kLevels * kLevels * stride_, 0);
+  for (int ir = 0; ir < kLevels; ++ir)
+    for (int ig = 0; ig < kLevels; ++ig)
+      for (int ib = 0; ib < kLevels; ++ib) {
+        uint8_t* e = &table_[((static_cast<size_t>(ir) << 12) | (ig << 6) | ib) * stride_];
+        for (int c = 0; c < num_classes_; ++c)
+          e[c] = static_cast<uint8_t>(std::lround(
+              255.0 * membership(classes[c], levelValue(ir), levelValue(ig), levelValue(ib))));
+      }
+}
+
+float LabelMap::sample(double u, double v, int channel) const {
+  float du, dv;
+  return sample(u, v, channel, &du, &dv);
+}
+
+float LabelMap::sample(double u, double v, int channel, float* du, float* dv) const {
+  *du = *dv = 0.f;
+  if (!(u >= 0.0 && v >= 0.0 && u <= width - 1.0 && v <= height - 1.0)) return 0.f;
+  int x0 = static_cast<int>(u), y0 = static_cast<int>(v);
+  x0 = std::min(x0, width - 2);
+  y0 = std::min(y0, height - 2);
+  const float fx = static_cast<float>(u - x0), fy = static_cast<float>(v - y0);
+  const size_t i00 = (static_cast<size_t>(y0) * width + x0) * stride + channel;
+  const size_t row = static_cast<size_t>(width) * stride;
+  const float a = data[i00], b = data[i00 + stride], c = data[i00 + row],
+              d = data[i00 + row + stride];
+  constexpr float kScale = 1.f / 255.f;
+  *du = ((b - a) * (1.f - fy) + (d - c) * fy) * kScale;
+  *dv = ((c - a) * (1.f - fx) + (d - b) * fx) * kScale;
+  return ((a * (1.f - fx) + b * fx) * (1.f - fy) + (c * (1.f - fx) + d * fx) * fy) * kScale;
+}
+
+cv::Mat LabelMap::channelImage(int channel) const {
+  cv::Mat out(height, width, CV_8U);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) out.at<uint8_t>(y, x) = at(x, y, channel);
+  return out;
+}
+
+void computeLabelMap(const cv::Mat& bgr, const ColorClassifier& classifier,
+                     const LabelMapOptions& options, LabelMap* out) {
+  if (bgr.type() != CV_8UC3) throw std::invalid_argument("computeLabelMap: expected 8-bit BGR");
+  const int w = bgr.cols, h = bgr.rows;
+  out->width = w;
+  out->height = h;
+  out->stride = classifier.stride();
+  out->brightness_channel = classifier.stride() - 1;
+  out->data.resize(static_cast<size_t>(w) * h * out->stride);
+
+  // Frame statistics on a 1-in-4 subsample: channel medians and luma quantiles.
+  std::array<std::array<int, 256>, 3> ch{};
+  std::array<int, 256> luma{};
+  int n = 0;
+  for (int y = 1; y < h; y += 2) {
+    const uint8_t* p = bgr.ptr<uint8_t>(y);
+    for (int x = 1; x < w; x += 2) {
+      const uint8_t* q = p + 3 * x;
+      ++ch[0][q[0]];
+      ++ch[1][q[1]];
+      ++ch[2][q[2]];
+      ++luma[(29 * q[0] + 150 * q[1] + 77 * q[2]) >> 8];
+      ++n;
+    }
+  }
+  out->gain_bgr[0] = out->gain_bgr[1] = out->gain_bgr[2] = 1.0;
+  if (options.white_balance && n > 0) {
+    double med[3];
+    for (int c = 0; c < 3; ++c) med[c] = std::max(1, histogramQuantile(ch[c], n, 0.5));
+    // A frame too dark to show its water colour (night, LEDs only) is left alone.
+    if (std::max({med[0], med[1], med[2]}) >= 10.0) {
+      const double grey = (med[0] + med[1] + med[2]) / 3.0;
+      const double g = options.max_white_balance_gain;
+      for (int c = 0; c < 3; ++c) out->gain_bgr[c] = std::clamp(grey / med[c], 1.0 / g, g);
+    }
+  }
+  const double bg = n > 0 ? histogramQuantile(luma, n, 0.5) : 0;
+  const double pk = n > 0 ? histogramQuantile(luma, n, 0.997) : 0;
+  out->background_luma = bg;
+  out->peak_luma = pk;
+
+  std::array<uint8_t, 256> qb, qg, qr, bright;
+  for (int v = 0; v < 256; ++v) {
+    qb[v] = static_cast<uint8_t>(ColorClassifier::quantise(v * out->gain_bgr[0]));
+    qg[v] = static_cast<uint8_t>(ColorClassifier::quantise(v * out->gain_bgr[1]));
+    qr[v] = static_cast<uint8_t>(ColorClassifier::quantise(v * out->gain_bgr[2]));
+    double m = 0.0;
+    if (pk - bg >= 16.0) m = ramp(v, bg + std::max(8.0, 0.25 * (pk - bg)), bg + 0.6 * (pk - bg));
+    bright[v] = static_cast<uint8_t>(std::lround(255.0 * m));
+  }
+
+  const int stride = out->stride;
+  const int bc = out->brightness_channel;
+  for (int y = 0; y < h; ++y) {
+    const uint8_t* p = bgr.ptr<uint8_t>(y);
+    uint8_t* o = &out->data[static_cast<size_t>(y) * w * stride];
+    for (int x = 0; x < w; ++x, p += 3, o += stride) {
+      const uint8_t* e = classifier.entry(qr[p[2]], qg[p[1]], qb[p[0]]);
+      std::memcpy(o, e, stride);
+      o[bc] = bright[(29 * p[0] + 150 * p[1] + 77 * p[2]) >> 8];
+    }
+  }
+}
+
+}  // namespace vdock

@@ -1,0 +1,117 @@
+#include "vision/label_map.h"
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "vision/color_blobs.h"
+
+namespace vdock {
+namespace {
+
+const ColorClass kRed = *defaultColorClass("red");
+const ColorClass kGreen = *defaultColorClass("green");
+const ColorClass kBlue = *defaultColorClass("blue");
+
+TEST(ColorClassifier, SaturatedPrimariesBelongToTheirClassOnly) {
+  EXPECT_NEAR(ColorClassifier::membership(kRed, 220, 20, 20), 1.0, 1e-9);
+  EXPECT_NEAR(ColorClassifier::membership(kRed, 20, 220, 20), 0.0, 1e-9);
+  EXPECT_NEAR(ColorClassifier::membership(kGreen, 20, 220, 20), 1.0, 1e-9);
+  EXPECT_NEAR(ColorClassifier::membership(kBlue, 20, 60, 220), 1.0, 1e-9);
+  EXPECT_NEAR(ColorClassifier::membership(kBlue, 220, 20, 20), 0.0, 1e-9);
+}
+
+TEST(ColorClassifier, GreyDarkAndWashedOutPixelsHaveNoColour) {
+  for (const auto& c : {kRed, kGreen, kBlue}) {
+    EXPECT_EQ(ColorClassifier::membership(c, 128, 128, 128), 0.0);
+    EXPECT_EQ(ColorClassifier::membership(c, 5, 2, 2), 0.0);          // below min_value
+    EXPECT_EQ(ColorClassifier::membership(c, 250, 240, 240), 0.0);    // saturated to white
+  }
+}
+
+TEST(ColorClassifier, HueWindowFallsOffLinearlyAtTheEdge) {
+  // Hue 26 deg lies between half (17.5) and full (35) half-width of red's window.
+  const double m = ColorClassifier::membership(kRed, 255, 255 * 26.0 / 60.0, 0);
+  EXPECT_NEAR(m, 1.0 - (26.0 - 17.5) / 17.5, 1e-2);
+}
+
+TEST(ColorClassifier, TableAgreesWithExactMembership) {
+  const ColorClassifier table({kRed, kGreen, kBlue});
+  for (int r = 0; r < 256; r += 17)
+    for (int g = 0; g < 256; g += 17)
+      for (int b = 0; b < 256; b += 17) {
+        const uint8_t* e = table.entry(ColorClassifier::quantise(r), ColorClassifier::quantise(g),
+                                       ColorClassifier::quantise(b));
+        // The table is quantised; it must agree on confident labels.
+        const double exact = ColorClassifier::membership(kRed, r, g, b);
+        if (exact > 0.95) {
+          EXPECT_GT(e[0], 150) << r << "," << g << "," << b;
+        }
+        if (exact == 0.0 && r < 100) {
+          EXPECT_LT(e[0], 120) << r << "," << g << "," << b;
+        }
+      }
+}
+
+cv::Mat scene(cv::Scalar background, cv::Scalar disk, int radius) {
+  cv::Mat img(120, 160, CV_8UC3, background);
+  cv::circle(img, {80, 60}, radius, disk, cv::FILLED, cv::LINE_AA);
+  return img;
+}
+
+TEST(LabelMap, RedDiskIsLabelledAndBackgroundIsNot) {
+  const ColorClassifier cls({kRed, kGreen, kBlue});
+  LabelMap map;
+  computeLabelMap(scene({60, 70, 60}, {30, 30, 220}, 15), cls, {}, &map);
+  EXPECT_GT(map.at(80, 60, 0), 240);
+  EXPECT_EQ(map.at(10, 10, 0), 0);
+  EXPECT_EQ(map.at(80, 60, 1), 0);
+  const auto blobs = findColorBlobs(map, 0);
+  ASSERT_EQ(blobs.size(), 1u);
+  EXPECT_NEAR(blobs[0].center_px.x(), 80.0, 0.1);
+  EXPECT_NEAR(blobs[0].center_px.y(), 60.0, 0.1);
+  EXPECT_NEAR(blobs[0].radius_px, 15.0, 1.5);
+}
+
+TEST(LabelMap, WhiteBalanceRemovesAWaterCast) {
+  // A blue-green cast (strong G and B background) turns a dim red sphere brownish;
+  // grey-world balancing restores it.
+  const ColorClassifier cls({kRed, kGreen, kBlue});
+  const cv::Mat img = scene({150, 140, 50}, {90, 85, 100}, 15);
+  LabelMap balanced, raw;
+  computeLabelMap(img, cls, {}, &balanced);
+  LabelMapOptions off;
+  off.white_balance = false;
+  computeLabelMap(img, cls, off, &raw);
+  EXPECT_GT(balanced.at(80, 60, 0), 200);
+  EXPECT_LT(raw.at(80, 60, 0), balanced.at(80, 60, 0));
+  EXPECT_GT(balanced.gain_bgr[2], 1.5);
+}
+
+TEST(LabelMap, BrightnessMarksGlowOverDarkBackgroundOnly) {
+  const ColorClassifier cls({kRed, kGreen, kBlue});
+  LabelMap map;
+  computeLabelMap(scene({10, 12, 10}, {200, 200, 255}, 15), cls, {}, &map);
+  EXPECT_EQ(map.at(80, 60, map.brightness_channel), 255);
+  EXPECT_EQ(map.at(5, 5, map.brightness_channel), 0);
+  // Nothing brighter than the background: the brightness map is empty.
+  computeLabelMap(cv::Mat(120, 160, CV_8UC3, cv::Scalar(90, 90, 90)), cls, {}, &map);
+  EXPECT_EQ(map.at(80, 60, map.brightness_channel), 0);
+}
+
+TEST(LabelMap, BilinearSampleInterpolatesAndHasGradient) {
+  const ColorClassifier cls({kRed});
+  cv::Mat img(10, 10, CV_8UC3, cv::Scalar(0, 0, 0));
+  img.colRange(5, 10).setTo(cv::Scalar(0, 0, 255));
+  LabelMap map;
+  LabelMapOptions o;
+  o.white_balance = false;
+  computeLabelMap(img, cls, o, &map);
+  float du, dv;
+  EXPECT_NEAR(map.sample(4.5, 5.0, 0, &du, &dv), 0.5, 1e-3);
+  EXPECT_NEAR(du, 1.0, 1e-3);
+  EXPECT_NEAR(dv, 0.0, 1e-6);
+  EXPECT_EQ(map.sample(-3, 5, 0), 0.f);
+}
+
+}  // namespace
+}  // namespace vdock

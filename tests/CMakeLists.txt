@@ -1,0 +1,15 @@
+# Cross-layer tests and the fixtures they share. Unit tests live beside their code.
+add_library(vdock_test_support STATIC support/synthetic_stereo.cc)
+target_include_directories(vdock_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(vdock_test_support PUBLIC vdock_camera vdock_target opencv_imgproc)
+
+vdock_add_test(marker_estimation_test SOURCES marker_estimation_test.cc
+  DEPS vdock_estimate vdock_test_support)
+
+add_executable(make_example_pair support/make_example_pair.cc)
+target_link_libraries(make_example_pair PRIVATE vdock_test_support vdock_core opencv_imgcodecs)
+
+vdock_add_test(cli_test SOURCES cli_test.cc DEPS vdock_core)
+target_compile_definitions(cli_test PRIVATE VDOCK_BINARY="$<TARGET_FILE:vdock>"
+  VDOCK_MAKE_EXAMPLE="$<TARGET_FILE:make_example_pair>")
+add_dependencies(cli_test vdock make_example_pair)

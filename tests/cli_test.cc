@@ -1,0 +1,142 @@
+// The vdock tool end to end: a good run prints the pose; every kind of bad input ends
+// with one line on stderr naming the culprit and a non-zero exit, never a crash.
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "core/testing.h"
+
+namespace {
+
+struct CliRun {
+  int exit_code;
+  std::string out, err;
+};
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+CliRun vdock(const std::string& args, const std::filesystem::path& dir) {
+  const std::string cmd = std::string(VDOCK_BINARY) + " " + args + " > " + (dir / "out.txt").string() +
+                          " 2> " + (dir / "err.txt").string();
+  const int status = std::system(cmd.c_str());
+  return {WEXITSTATUS(status), slurp(dir / "out.txt"), slurp(dir / "err.txt")};
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = vdock::testing::scratchDir();
+    ASSERT_EQ(std::system((std::string(VDOCK_MAKE_EXAMPLE) + " " + dir_.string()).c_str()), 0);
+  }
+  std::string pair(const std::string& calib = "stereo.yaml", const std::string& marker = "marker.json",
+                   const std::string& left = "L.png") {
+    return "estimate --calib " + (dir_ / calib).string() + " --marker " + (dir_ / marker).string() +
+           " --left " + (dir_ / left).string() + " --right " + (dir_ / "R.png").string();
+  }
+  void expectOneLineError(const CliRun& r, const std::string& mentions) {
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_LT(r.exit_code, 128) << "crashed";
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(mentions), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+  void write(const std::string& name, const std::string& text) { std::ofstream(dir_ / name) << text; }
+  std::filesystem::path dir_;
+};
+
+TEST_F(Cli, EstimateFindsTheExampleMarker) {
+  const CliRun r = vdock(pair(), dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto truth = nlohmann::json::parse(slurp(dir_ / "truth.json"));
+  EXPECT_TRUE(j["detected"].get<bool>());
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR(j["position_mm"][i].get<double>(),
+                truth["T_left_marker"]["position_mm"][i].get<double>(), 3.0);
+  for (const char* key : {"fitness", "fitness_hue", "fitness_brightness", "quaternion_wxyz",
+                          "generations", "time_ms"})
+    EXPECT_TRUE(j.contains(key)) << key;
+}
+
+TEST_F(Cli, BlobsMethodAlsoFindsIt) {
+  const CliRun r = vdock(pair() + " --method blobs", dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(nlohmann::json::parse(r.out)["detected"].get<bool>());
+}
+
+TEST_F(Cli, MissingImageIsNamed) { expectOneLineError(vdock(pair("stereo.yaml", "marker.json", "nope.png"), dir_), "nope.png"); }
+
+TEST_F(Cli, CorruptImageIsNamed) {
+  write("bad.png", "garbage");
+  expectOneLineError(vdock(pair("stereo.yaml", "marker.json", "bad.png"), dir_), "bad.png");
+}
+
+TEST_F(Cli, ImageSizeDifferentFromCalibrationIsRefused) {
+  std::string calib = slurp(dir_ / "stereo.yaml");
+  calib.replace(calib.find("image_width: 640"), 16, "image_width: 660");
+  write("small.yaml", calib);
+  expectOneLineError(vdock(pair("small.yaml"), dir_), "L.png");
+}
+
+TEST_F(Cli, NonFiniteCalibrationIsRefused) {
+  std::string calib = slurp(dir_ / "stereo.yaml");
+  calib.replace(calib.find("data: [ 700."), 12, "data: [ .nan");
+  write("nan.yaml", calib);
+  expectOneLineError(vdock(pair("nan.yaml"), dir_), "K1");
+}
+
+TEST_F(Cli, MarkerWithTwoSpheresIsRefused) {
+  write("two.json", R"({"spheres": [{"color": "red", "center": [0,0,0], "radius": 20},
+                                     {"color": "blue", "center": [100,0,0], "radius": 20}]})");
+  expectOneLineError(vdock(pair("stereo.yaml", "two.json"), dir_), "three spheres");
+}
+
+TEST_F(Cli, UnknownColourIsRefused) {
+  write("odd.json", R"({"spheres": [{"color": "red", "center": [0,0,0], "radius": 20},
+                                     {"color": "blue", "center": [100,0,0], "radius": 20},
+                                     {"color": "chartreuse", "center": [0,100,0], "radius": 20}]})");
+  expectOneLineError(vdock(pair("stereo.yaml", "odd.json"), dir_), "chartreuse");
+}
+
+TEST_F(Cli, EmptySearchBoxIsRefused) {
+  expectOneLineError(vdock(pair() + " --search-box 0 0 -100 100 300 900", dir_), "search box");
+}
+
+TEST_F(Cli, SequenceWithAGapPrintsAMissingLine) {
+  std::filesystem::create_directories(dir_ / "seq");
+  for (int i : {0, 1, 3}) {
+    char l[32], r[32];
+    std::snprintf(l, sizeof l, "L_%04d.png", i);
+    std::snprintf(r, sizeof r, "R_%04d.png", i);
+    std::filesystem::copy_file(dir_ / "L.png", dir_ / "seq" / l);
+    std::filesystem::copy_file(dir_ / "R.png", dir_ / "seq" / r);
+  }
+  const CliRun r = vdock("estimate --calib " + (dir_ / "stereo.yaml").string() + " --marker " +
+                          (dir_ / "marker.json").string() + " --left " +
+                          (dir_ / "seq/L_%04d.png").string() + " --right " +
+                          (dir_ / "seq/R_%04d.png").string(),
+                      dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::istringstream lines(r.out);
+  std::string line;
+  std::vector<bool> missing, detected;
+  while (std::getline(lines, line)) {
+    const auto j = nlohmann::json::parse(line);
+    missing.push_back(j["missing"].get<bool>());
+    detected.push_back(j["detected"].get<bool>());
+  }
+  EXPECT_EQ(missing, (std::vector<bool>{false, false, true, false}));
+  EXPECT_EQ(detected, (std::vector<bool>{true, true, false, true}));
+}
+
+}  // namespace
