@@ -107,14 +107,29 @@ cv::Mat LabelMap::channelImage(int channel) const {
 }
 
 void computeLabelMap(const cv::Mat& bgr, const ColorClassifier& classifier,
-                     const LabelMapOptions& options, LabelMap* out) {
+                     const LabelMapOptions& options, LabelMap* out, const cv::Rect* roi) {
   if (bgr.type() != CV_8UC3) throw std::invalid_argument("computeLabelMap: expected 8-bit BGR");
   const int w = bgr.cols, h = bgr.rows;
+  const bool resized = out->width != w || out->height != h || out->stride != classifier.stride();
   out->width = w;
   out->height = h;
   out->stride = classifier.stride();
   out->brightness_channel = classifier.stride() - 1;
-  out->data.resize(static_cast<size_t>(w) * h * out->stride);
+  const size_t row_bytes = static_cast<size_t>(w) * out->stride;
+  if (resized) {
+    out->data.assign(row_bytes * h, 0);
+    out->valid = cv::Rect(0, 0, w, h);
+  }
+  const cv::Rect full(0, 0, w, h);
+  const cv::Rect region = roi ? (*roi & full) : full;
+  // Clear what the previous frame labelled outside the new region.
+  if (region != full) {
+    const cv::Rect old = out->valid & full;
+    for (int y = old.y; y < old.y + old.height; ++y)
+      std::memset(&out->data[y * row_bytes + static_cast<size_t>(old.x) * out->stride], 0,
+                  static_cast<size_t>(old.width) * out->stride);
+  }
+  out->valid = region;
 
   // Frame statistics on a 1-in-4 subsample: channel medians and luma quantiles.
   std::array<std::array<int, 256>, 3> ch{};
@@ -159,10 +174,10 @@ void computeLabelMap(const cv::Mat& bgr, const ColorClassifier& classifier,
 
   const int stride = out->stride;
   const int bc = out->brightness_channel;
-  for (int y = 0; y < h; ++y) {
-    const uint8_t* p = bgr.ptr<uint8_t>(y);
-    uint8_t* o = &out->data[static_cast<size_t>(y) * w * stride];
-    for (int x = 0; x < w; ++x, p += 3, o += stride) {
+  for (int y = region.y; y < region.y + region.height; ++y) {
+    const uint8_t* p = bgr.ptr<uint8_t>(y) + 3 * region.x;
+    uint8_t* o = &out->data[y * row_bytes + static_cast<size_t>(region.x) * stride];
+    for (int x = 0; x < region.width; ++x, p += 3, o += stride) {
       const uint8_t* e = classifier.entry(qr[p[2]], qg[p[1]], qb[p[0]]);
       std::memcpy(o, e, stride);
       o[bc] = bright[(29 * p[0] + 150 * p[1] + 77 * p[2]) >> 8];

@@ -69,6 +69,9 @@ struct LabelMap {
   int brightness_channel = 3;
   std::vector<uint8_t> data;  // row-major, data[(y * width + x) * stride + channel]
 
+  // The region that may hold non-zero labels; everything outside it reads 0.
+  cv::Rect valid;
+
   // White-balance gains (B, G, R) and the brightness statistics the frame gave.
   double gain_bgr[3] = {1, 1, 1};
   double background_luma = 0;
@@ -87,8 +90,11 @@ struct LabelMap {
 };
 
 // Computes the label map of an 8-bit BGR image. `out` is reused between frames
-// without reallocation when the size does not change.
+// without reallocation when the size does not change. With `roi`, labels are computed
+// only inside it (a tracker's region of interest) and are 0 elsewhere; the frame
+// statistics (white balance, brightness levels) still come from the whole image, so
+// labels do not change with the region's size.
 void computeLabelMap(const cv::Mat& bgr, const ColorClassifier& classifier,
-                     const LabelMapOptions& options, LabelMap* out);
+                     const LabelMapOptions& options, LabelMap* out, const cv::Rect* roi = nullptr);
 
 }  // namespace vdock

@@ -88,6 +88,27 @@ MarkerFitness::MarkerFitness(const StereoRig& rig, const MarkerModel& model)
     outer_x_.push_back(static_cast<float>(kOuterRadius * std::cos(a)));
     outer_y_.push_back(static_cast<float>(kOuterRadius * std::sin(a)));
   }
+  buildOffsets(&cam_left_);
+  buildOffsets(&cam_right_);
+}
+
+void MarkerFitness::buildOffsets(ViewCamera* c) const {
+  const int n = static_cast<int>(inner_x_.size() + outer_x_.size());
+  const int steps = kMaxPatternRadiusPx * kRadiusStepsPerPixel + 1;
+  c->offsets.resize(static_cast<size_t>(steps) * n);
+  const double aspect = c->fy / c->fx;
+  for (int step = 0; step < steps; ++step) {
+    const double r = static_cast<double>(step) / kRadiusStepsPerPixel;
+    for (int i = 0; i < n; ++i) {
+      const bool inner = i < static_cast<int>(inner_x_.size());
+      const int k = inner ? i : i - static_cast<int>(inner_x_.size());
+      const double ox = inner ? inner_x_[k] : outer_x_[k];
+      const double oy = inner ? inner_y_[k] : outer_y_[k];
+      const int dx = static_cast<int>(std::lround(r * ox));
+      const int dy = static_cast<int>(std::lround(r * aspect * oy));
+      c->offsets[static_cast<size_t>(step) * n + i] = dy * c->width + dx;
+    }
+  }
 }
 
 void MarkerFitness::setFrame(const LabelMap* left, const LabelMap* right) {
@@ -108,14 +129,41 @@ void MarkerFitness::scoreSphere(const ViewCamera& c, const LabelMap& map, const 
   // A sphere far outside the image cannot score; skip its samples.
   if (u + 1.4 * ru < 0 || v + 1.4 * rv < 0 || u - 1.4 * ru > c.width || v - 1.4 * rv > c.height)
     return;
-  const float uf = static_cast<float>(u) + 0.5f, vf = static_cast<float>(v) + 0.5f;
   const int n_in = static_cast<int>(inner_x_.size()), n_out = static_cast<int>(outer_x_.size());
-  const double in_h = sumPattern(map, channel, uf, vf, ru, rv, inner_x_.data(), inner_y_.data(), n_in);
-  const double out_h =
-      sumPattern(map, channel, uf, vf, ru, rv, outer_x_.data(), outer_y_.data(), n_out);
   const int bc = map.brightness_channel;
-  const double in_b = sumPattern(map, bc, uf, vf, ru, rv, inner_x_.data(), inner_y_.data(), n_in);
-  const double out_b = sumPattern(map, bc, uf, vf, ru, rv, outer_x_.data(), outer_y_.data(), n_out);
+  double in_h, out_h, in_b, out_b;
+  const double rpx = c.fx * rho;
+  const double reach = kOuterRadius * std::max(rpx, c.fy * rho) + 1.0;
+  if (rpx < kMaxPatternRadiusPx && u - reach >= 0 && v - reach >= 0 && u + reach <= c.width - 1 &&
+      v + reach <= c.height - 1) {
+    // Fast path: the whole pattern is in the image; one add and two loads a sample.
+    const int step = static_cast<int>(rpx * kRadiusStepsPerPixel + 0.5);
+    const int32_t* off = &c.offsets[static_cast<size_t>(step) * (n_in + n_out)];
+    const int centre = static_cast<int>(v + 0.5) * map.width + static_cast<int>(u + 0.5);
+    const uint8_t* d = map.data.data();
+    const int stride = map.stride;
+    int ih = 0, ib = 0, oh = 0, ob = 0;
+    for (int i = 0; i < n_in; ++i) {
+      const uint8_t* px = d + static_cast<size_t>(centre + off[i]) * stride;
+      ih += px[channel];
+      ib += px[bc];
+    }
+    for (int i = n_in; i < n_in + n_out; ++i) {
+      const uint8_t* px = d + static_cast<size_t>(centre + off[i]) * stride;
+      oh += px[channel];
+      ob += px[bc];
+    }
+    in_h = ih;
+    in_b = ib;
+    out_h = oh;
+    out_b = ob;
+  } else {
+    const float uf = static_cast<float>(u) + 0.5f, vf = static_cast<float>(v) + 0.5f;
+    in_h = sumPattern(map, channel, uf, vf, ru, rv, inner_x_.data(), inner_y_.data(), n_in);
+    out_h = sumPattern(map, channel, uf, vf, ru, rv, outer_x_.data(), outer_y_.data(), n_out);
+    in_b = sumPattern(map, bc, uf, vf, ru, rv, inner_x_.data(), inner_y_.data(), n_in);
+    out_b = sumPattern(map, bc, uf, vf, ru, rv, outer_x_.data(), outer_y_.data(), n_out);
+  }
   const double k_in = 1.0 / (255.0 * n_in), k_out = 1.0 / (255.0 * n_out);
   *hue = std::max(0.0, in_h * k_in - out_h * k_out);
   *bright = std::max(0.0, in_b * k_in - out_b * k_out);

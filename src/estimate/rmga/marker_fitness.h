@@ -15,8 +15,12 @@
 // [0, 1], and F = F_hue + F_Bd - F_hue F_Bd (seed 002, eq. 1): 1 is a perfect match.
 //
 // Samples read the nearest pixel: this is the GA's hot loop (no allocation, a few
-// hundred byte loads per pose). Sub-pixel accuracy is the refiner's job.
+// hundred byte loads per pose). The pattern is precomputed per camera as pixel-index
+// offsets for projected radii in steps of 1/4 px up to 160 px, so a sample is one add
+// and one load; the centre is rounded to the nearest pixel. Sub-pixel accuracy is the
+// refiners' job.
 
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -64,9 +68,15 @@ class MarkerFitness {
     double k[8];
     bool distorted;
     int width, height;
+    // offsets[(step * kPatternPoints) + i]: pixel-index offset of sample i at radius
+    // step / 4 px; inner points first.
+    std::vector<int32_t> offsets;
   };
+  static constexpr int kRadiusStepsPerPixel = 4;
+  static constexpr int kMaxPatternRadiusPx = 160;
   void scoreSphere(const ViewCamera& cam, const LabelMap& map, const Eigen::Vector3d& p, int channel,
                    double radius, double* hue, double* bright) const;
+  void buildOffsets(ViewCamera* cam) const;
 
   StereoRig rig_;
   MarkerModel model_;

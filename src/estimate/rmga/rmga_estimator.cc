@@ -28,6 +28,25 @@ void RmgaEstimator::reset() {
   ga_ = GeneticSearch(options_.ga, options_.seed);
   frames_lost_ = 0;
   cold_ = true;
+  have_last_ = false;
+}
+
+cv::Rect RmgaEstimator::regionOfInterest(const PinholeCamera& cam,
+                                         const Eigen::Isometry3d& T) const {
+  double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
+  for (const auto& s : model_.spheres) {
+    const Eigen::Vector3d c = T * s.center_mm;
+    if (c.z() <= 2.0 * s.radius_mm) return {0, 0, cam.width(), cam.height()};
+    const Eigen::Vector2d uv = cam.project(c);
+    const double r = 1.6 * cam.fx() * s.radius_mm / c.z() + options_.roi_margin_px;
+    x0 = std::min(x0, uv.x() - r);
+    y0 = std::min(y0, uv.y() - r);
+    x1 = std::max(x1, uv.x() + r);
+    y1 = std::max(y1, uv.y() + r);
+  }
+  const cv::Rect box(static_cast<int>(std::floor(x0)), static_cast<int>(std::floor(y0)),
+                     static_cast<int>(std::ceil(x1 - x0)) + 1, static_cast<int>(std::ceil(y1 - y0)) + 1);
+  return box & cv::Rect(0, 0, cam.width(), cam.height());
 }
 
 double RmgaEstimator::geneFitness(const Gene& g) const {
@@ -56,13 +75,21 @@ PoseEstimate RmgaEstimator::missingFrame() {
   const auto& best = ga_.best();
   coding_.decode(best.gene, &e.T_left_marker);
   ++frames_lost_;
+  have_last_ = false;
   return e;
 }
 
 PoseEstimate RmgaEstimator::estimate(const cv::Mat& left_bgr, const cv::Mat& right_bgr) {
   const auto t0 = std::chrono::steady_clock::now();
-  computeLabelMap(left_bgr, classifier_, options_.labels, &left_labels_);
-  computeLabelMap(right_bgr, classifier_, options_.labels, &right_labels_);
+  if (options_.roi_tracking && have_last_) {
+    const cv::Rect roi_left = regionOfInterest(rig_.left, last_T_);
+    const cv::Rect roi_right = regionOfInterest(rig_.right, rig_.T_right_left * last_T_);
+    computeLabelMap(left_bgr, classifier_, options_.labels, &left_labels_, &roi_left);
+    computeLabelMap(right_bgr, classifier_, options_.labels, &right_labels_, &roi_right);
+  } else {
+    computeLabelMap(left_bgr, classifier_, options_.labels, &left_labels_);
+    computeLabelMap(right_bgr, classifier_, options_.labels, &right_labels_);
+  }
   const double label_ms = msSince(t0);
   PoseEstimate e = estimateFromLabels(left_labels_, right_labels_);
   e.time_ms += label_ms;
@@ -128,6 +155,8 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
   e.fitness_brightness = f.brightness;
   e.detected = f.total >= options_.threshold;
   frames_lost_ = e.detected ? 0 : frames_lost_ + 1;
+  have_last_ = e.detected;
+  last_T_ = T;
   e.time_ms = msSince(t0);
   return e;
 }

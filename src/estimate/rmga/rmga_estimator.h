@@ -46,6 +46,10 @@ struct RmgaOptions {
   double immigrants_lost = 0.3;
   int restart_after_lost_frames = 3;
   uint64_t seed = 1;
+  // While tracking, label only a region of interest around the last pose: the disks of
+  // the spheres grown by roi_margin_px (the marker's motion between frames) in each image.
+  bool roi_tracking = true;
+  double roi_margin_px = 48.0;
   LabelMapOptions labels;
   RefineOptions refinement;
   BlobTriangulationOptions blobs;
@@ -76,6 +80,7 @@ class RmgaEstimator : public MarkerPoseEstimator {
  private:
   double geneFitness(const Gene& g) const;
   void smartSeed(const LabelMap& left, const LabelMap& right);
+  cv::Rect regionOfInterest(const PinholeCamera& cam, const Eigen::Isometry3d& T_cam_marker) const;
 
   StereoRig rig_;
   MarkerModel model_;
@@ -90,6 +95,8 @@ class RmgaEstimator : public MarkerPoseEstimator {
   LabelMap left_labels_, right_labels_;
   int frames_lost_ = 0;
   bool cold_ = true;
+  bool have_last_ = false;  // last frame detected: track in a region of interest
+  Eigen::Isometry3d last_T_ = Eigen::Isometry3d::Identity();
 };
 
 }  // namespace vdock

@@ -1,0 +1,2 @@
+vdock_add_benchmark(estimator_benchmark SOURCES estimator_benchmark.cc
+  DEPS vdock_estimate vdock_test_support)
