@@ -1,0 +1,135 @@
+#include "control/docking_state_machine.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "geometry/se3.h"
+
+namespace vdock {
+
+namespace {
+// Control clocks are sums of periods; compare elapsed times with this slack so that
+// 30 periods of 1/30 s count as one second.
+constexpr double kTimeSlack_s = 1e-9;
+}  // namespace
+
+const char* dockingStateName(DockingState state) {
+  switch (state) {
+    case DockingState::kSearch:
+      return "Search";
+    case DockingState::kVisualServoing:
+      return "VisualServoing";
+    case DockingState::kDockingApproach:
+      return "DockingApproach";
+    case DockingState::kDocked:
+      return "Docked";
+    case DockingState::kLostTarget:
+      return "LostTarget";
+    case DockingState::kAborted:
+      return "Aborted";
+  }
+  return "?";
+}
+
+DockingStateMachine::DockingStateMachine(const DockingThresholds& thresholds,
+                                         const SeedPControllerConfig& controller,
+                                         const RelativePoseAxes& axes)
+    : thresholds_(thresholds), controller_(controller), axes_(axes) {}
+
+ThrusterVoltages DockingStateMachine::neutral() const {
+  return neutralVoltages(controller_.neutral_v);
+}
+
+bool DockingStateMachine::aligned(const RelativePose& p, const ServoSetpoint& s) const {
+  return std::abs(p.y - s.y) <= thresholds_.align_tolerance_y_mm &&
+         std::abs(p.z - s.z) <= thresholds_.align_tolerance_z_mm &&
+         std::abs(std::remainder(p.yaw - s.yaw, 2 * M_PI)) <= thresholds_.align_tolerance_yaw;
+}
+
+void DockingStateMachine::enter(DockingState next, double time_s) {
+  state_ = next;
+  state_entered_s_ = time_s;
+  aligned_count_ = 0;
+  missed_count_ = 0;
+}
+
+DockingCommand DockingStateMachine::update(const MarkerObservation& observation) {
+  const double t = observation.time_s;
+  if (!started_) {
+    started_ = true;
+    start_time_s_ = t;
+    state_entered_s_ = t;
+  }
+  DockingCommand command;
+  command.setpoint = thresholds_.servo_setpoint;
+  command.voltages_v = neutral();
+
+  const bool usable = observation.detected && observation.fitness >= thresholds_.detect_fitness &&
+                      isValidPose(observation.T_left_marker, 1e-4);
+  if (usable) {
+    command.has_measurement = true;
+    command.measured = relativePoseFromMarker(observation.T_left_marker, axes_);
+  }
+
+  if (!finished() && t - start_time_s_ >= thresholds_.timeout_s - kTimeSlack_s)
+    enter(DockingState::kAborted, t);
+
+  switch (state_) {
+    case DockingState::kDocked:
+    case DockingState::kAborted:
+      break;
+
+    case DockingState::kSearch:
+    case DockingState::kLostTarget:
+      if (usable) {
+        enter(DockingState::kVisualServoing, t);
+        command.voltages_v = seedPControl(command.measured, command.setpoint, controller_);
+        if (aligned(command.measured, command.setpoint)) aligned_count_ = 1;
+      } else if (state_ == DockingState::kLostTarget &&
+                 t - state_entered_s_ >= thresholds_.lost_hold_s - kTimeSlack_s) {
+        enter(DockingState::kSearch, t);
+      }
+      if (state_ == DockingState::kSearch)
+        command.voltages_v[kYawChannel] =
+            std::clamp(controller_.neutral_v + thresholds_.search_yaw_offset_v, controller_.min_v,
+                       controller_.max_v);
+      break;
+
+    case DockingState::kVisualServoing:
+    case DockingState::kDockingApproach: {
+      if (!usable) {
+        aligned_count_ = 0;
+        if (++missed_count_ >= thresholds_.missed_periods_to_lose)
+          enter(DockingState::kLostTarget, t);
+        break;
+      }
+      missed_count_ = 0;
+      if (state_ == DockingState::kDockingApproach) {
+        const double ramp = thresholds_.approach_start_x_mm -
+                            thresholds_.approach_speed_mm_s * (t - state_entered_s_);
+        command.setpoint.x = std::max(thresholds_.approach_end_x_mm, ramp);
+      }
+      command.voltages_v = seedPControl(command.measured, command.setpoint, controller_);
+      const bool is_aligned = aligned(command.measured, command.setpoint);
+      if (state_ == DockingState::kVisualServoing) {
+        aligned_count_ = is_aligned ? aligned_count_ + 1 : 0;
+        if (aligned_count_ >= thresholds_.align_periods) enter(DockingState::kDockingApproach, t);
+      } else {
+        const bool at_end =
+            command.setpoint.x <= thresholds_.approach_end_x_mm &&
+            command.measured.x <= thresholds_.approach_end_x_mm + thresholds_.docked_tolerance_x_mm;
+        aligned_count_ = (is_aligned && at_end) ? aligned_count_ + 1 : 0;
+        if (aligned_count_ >= thresholds_.docked_periods) {
+          enter(DockingState::kDocked, t);
+          docked_time_s_ = t;
+          command.voltages_v = neutral();
+        }
+      }
+      break;
+    }
+  }
+  command.state = state_;
+  return command;
+}
+
+}  // namespace vdock

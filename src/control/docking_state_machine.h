@@ -1,0 +1,103 @@
+#pragma once
+// The seed's docking strategy (seed 000, §3.2) as a state machine driven once per
+// control period by the estimator's MarkerObservation. It never sees ground truth.
+//
+//   Search          no marker: neutral thrust (plus an optional slow search turn).
+//                   -> VisualServoing when detected and fitness >= detect_fitness.
+//   VisualServoing  P control (seed_p_controller.h) toward servo_setpoint
+//                   (x 600, y 15, z -20 mm, yaw 0). Counts consecutive periods with
+//                   |y - y_d|, |z - z_d| <= align tolerance and |yaw - yaw_d| <= yaw tolerance;
+//                   -> DockingApproach after align_periods of them (5 periods = 165 ms).
+//   DockingApproach x_d steps to approach_start_x (550 mm) and ramps at approach_speed down
+//                   to approach_end_x (350 mm), y, z, yaw as in servoing;
+//                   -> Docked when x_d has reached the end and x <= end + docked_tolerance_x
+//                   with y, z, yaw within the align tolerances for docked_periods periods.
+//   Docked          terminal; neutral thrust.
+//   LostTarget      entered from servoing or approach after missed_periods_to_lose periods
+//                   without a usable detection; neutral thrust (hold).
+//                   -> VisualServoing on re-acquisition, -> Search after lost_hold_s.
+//   Aborted         terminal, from any non-terminal state once timeout_s has passed since
+//                   the first update; neutral thrust.
+// A missed period that does not (yet) lose the target gives neutral thrust and breaks any
+// run of aligned periods. The seed states no behaviour for losing the target; this is ours.
+
+#include <string>
+
+#include "control/marker_observation.h"
+#include "control/relative_pose.h"
+#include "control/seed_p_controller.h"
+#include "vehicle/rov_dynamics.h"
+
+namespace vdock {
+
+enum class DockingState {
+  kSearch,
+  kVisualServoing,
+  kDockingApproach,
+  kDocked,
+  kLostTarget,
+  kAborted
+};
+
+// "Search", "VisualServoing", "DockingApproach", "Docked", "LostTarget", "Aborted".
+const char* dockingStateName(DockingState state);
+
+struct DockingThresholds {
+  double detect_fitness = 0.4;
+  ServoSetpoint servo_setpoint{600, 15, -20, 0};
+  double align_tolerance_y_mm = 40;
+  double align_tolerance_z_mm = 40;
+  double align_tolerance_yaw = 7.0 * M_PI / 180.0;  // rad
+  int align_periods = 5;
+  double approach_start_x_mm = 550;
+  double approach_end_x_mm = 350;
+  double approach_speed_mm_s = 20;  // ours: the seed took ~13 s from 550 to 350 mm
+  double docked_tolerance_x_mm = 30;
+  int docked_periods = 5;
+  int missed_periods_to_lose = 3;
+  double lost_hold_s = 2.0;
+  double timeout_s = 60.0;
+  double search_yaw_offset_v = 0.0;  // added to neutral on the yaw channel while searching
+};
+
+struct DockingCommand {
+  ThrusterVoltages voltages_v{2.5, 2.5, 2.5, 2.5};
+  DockingState state = DockingState::kSearch;
+  bool has_measurement = false;  // a usable detection this period
+  RelativePose measured;         // valid when has_measurement
+  ServoSetpoint setpoint;        // the setpoint in force (servoing / approach)
+};
+
+class DockingStateMachine {
+ public:
+  DockingStateMachine(const DockingThresholds& thresholds, const SeedPControllerConfig& controller,
+                      const RelativePoseAxes& axes = RelativePoseAxes{});
+
+  // One control period. Observations must come in non-decreasing time.
+  DockingCommand update(const MarkerObservation& observation);
+
+  DockingState state() const { return state_; }
+  bool finished() const {
+    return state_ == DockingState::kDocked || state_ == DockingState::kAborted;
+  }
+  // Time of the observation that entered Docked (valid when state() == kDocked).
+  double dockedTime() const { return docked_time_s_; }
+
+ private:
+  bool aligned(const RelativePose& p, const ServoSetpoint& s) const;
+  void enter(DockingState next, double time_s);
+  ThrusterVoltages neutral() const;
+
+  DockingThresholds thresholds_;
+  SeedPControllerConfig controller_;
+  RelativePoseAxes axes_;
+  DockingState state_ = DockingState::kSearch;
+  bool started_ = false;
+  double start_time_s_ = 0;
+  double state_entered_s_ = 0;
+  double docked_time_s_ = 0;
+  int aligned_count_ = 0;
+  int missed_count_ = 0;
+};
+
+}  // namespace vdock

@@ -1,0 +1,194 @@
+#include "control/docking_state_machine.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+namespace vdock {
+namespace {
+
+constexpr double kPeriod = 1.0 / 30.0;
+
+// An observation of the marker at relative pose (x, y, z mm, yaw rad) in vehicle axes,
+// with the default camera mounting.
+MarkerObservation seen(double t, double x, double y, double z, double yaw = 0,
+                       double fitness = 0.9) {
+  const RelativePoseAxes axes;
+  MarkerObservation o;
+  o.detected = true;
+  o.fitness = fitness;
+  o.time_s = t;
+  o.T_left_marker.linear() = axes.R_vehicle_left.transpose() *
+                             Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+                             axes.R_marker_dock.transpose();
+  o.T_left_marker.translation() = axes.R_vehicle_left.transpose() * Eigen::Vector3d(x, y, z);
+  return o;
+}
+
+MarkerObservation unseen(double t) {
+  MarkerObservation o;
+  o.time_s = t;
+  return o;
+}
+
+class DockingStateMachineTest : public ::testing::Test {
+ protected:
+  DockingThresholds thresholds;
+  SeedPControllerConfig controller;
+  double t = 0;
+  // Feeds one observation at the current time and advances the clock by a period.
+  DockingCommand feed(DockingStateMachine& m, const MarkerObservation& o) {
+    const DockingCommand c = m.update(o);
+    t += kPeriod;
+    return c;
+  }
+};
+
+TEST_F(DockingStateMachineTest, SearchesWithNeutralThrustUntilFitnessReachesThreshold) {
+  DockingStateMachine m(thresholds, controller);
+  DockingCommand c = feed(m, unseen(t));
+  EXPECT_EQ(c.state, DockingState::kSearch);
+  for (double v : c.voltages_v) EXPECT_DOUBLE_EQ(v, 2.5);
+  c = feed(m, seen(t, 700, 100, 0, 0, 0.39));  // detected but below F = 0.4
+  EXPECT_EQ(c.state, DockingState::kSearch);
+  c = feed(m, seen(t, 700, 100, 0, 0, 0.4));
+  EXPECT_EQ(c.state, DockingState::kVisualServoing);
+  EXPECT_TRUE(c.has_measurement);
+  EXPECT_NEAR(c.voltages_v[kSurgeChannel], -0.004 * (600 - 700) + 2.5, 1e-9);
+  EXPECT_NEAR(c.voltages_v[kSwayChannel], -0.01 * (15 - 100) + 2.5, 1e-9);
+}
+
+TEST_F(DockingStateMachineTest, StartsApproachAfterFiveAlignedPeriodsOnly) {
+  DockingStateMachine m(thresholds, controller);
+  // Aligned in y, z, yaw (x need not be at 600: the seed starts at about 500 mm).
+  EXPECT_EQ(feed(m, seen(t, 500, 15 + 39, -20 - 39, 6.9 * M_PI / 180)).state,
+            DockingState::kVisualServoing);  // aligned period 1
+  for (int i = 2; i <= 4; ++i)
+    EXPECT_EQ(feed(m, seen(t, 500, 15, -20)).state, DockingState::kVisualServoing) << i;
+  // A period out of tolerance (yaw 7.1 deg) restarts the count.
+  EXPECT_EQ(feed(m, seen(t, 500, 15, -20, 7.1 * M_PI / 180)).state, DockingState::kVisualServoing);
+  for (int i = 1; i <= 4; ++i)
+    EXPECT_EQ(feed(m, seen(t, 500, 15, -20)).state, DockingState::kVisualServoing) << i;
+  EXPECT_EQ(feed(m, seen(t, 500, 15, -20)).state, DockingState::kDockingApproach);
+}
+
+TEST_F(DockingStateMachineTest, OutOfToleranceInYOrZKeepsServoing) {
+  DockingStateMachine m(thresholds, controller);
+  for (int i = 0; i < 20; ++i)
+    EXPECT_EQ(feed(m, seen(t, 600, 15 + 41, -20)).state, DockingState::kVisualServoing);
+  for (int i = 0; i < 20; ++i)
+    EXPECT_EQ(feed(m, seen(t, 600, 15, -20 - 41)).state, DockingState::kVisualServoing);
+}
+
+TEST_F(DockingStateMachineTest, ApproachRampsFrom550To350AndDocks) {
+  DockingStateMachine m(thresholds, controller);
+  for (int i = 0; i < 5; ++i) feed(m, seen(t, 600, 15, -20));
+  ASSERT_EQ(m.state(), DockingState::kDockingApproach);
+  const double approach_start = t - kPeriod;
+  DockingCommand c = feed(m, seen(t, 600, 15, -20));
+  EXPECT_NEAR(c.setpoint.x, 550 - 20 * (t - kPeriod - approach_start), 1e-9);
+  EXPECT_NEAR(c.voltages_v[kSurgeChannel], -0.004 * (c.setpoint.x - 600) + 2.5, 1e-9);
+  // Ramp lasts 200 mm / 20 mm/s = 10 s; the vehicle (here) stays at 500: no docking.
+  while (t - approach_start < 12) {
+    c = feed(m, seen(t, 500, 15, -20));
+    ASSERT_EQ(c.state, DockingState::kDockingApproach);
+  }
+  EXPECT_DOUBLE_EQ(c.setpoint.x, 350);
+  // Within end + 30 mm and aligned for five periods: docked.
+  for (int i = 1; i <= 4; ++i)
+    EXPECT_EQ(feed(m, seen(t, 379, 15, -20)).state, DockingState::kDockingApproach);
+  const double dock_time = t;
+  c = feed(m, seen(t, 379, 15, -20));
+  EXPECT_EQ(c.state, DockingState::kDocked);
+  EXPECT_DOUBLE_EQ(m.dockedTime(), dock_time);
+  for (double v : c.voltages_v) EXPECT_DOUBLE_EQ(v, 2.5);
+  // Docked is terminal.
+  EXPECT_EQ(feed(m, unseen(t)).state, DockingState::kDocked);
+  EXPECT_EQ(feed(m, seen(t, 600, 500, 500)).state, DockingState::kDocked);
+}
+
+TEST_F(DockingStateMachineTest, LosesTargetAfterMissedPeriodsHoldsNeutralAndReacquires) {
+  DockingStateMachine m(thresholds, controller);
+  feed(m, seen(t, 700, 100, 0));
+  ASSERT_EQ(m.state(), DockingState::kVisualServoing);
+  // Two misses: still servoing, neutral thrust.
+  for (int i = 0; i < 2; ++i) {
+    const DockingCommand c = feed(m, unseen(t));
+    EXPECT_EQ(c.state, DockingState::kVisualServoing);
+    for (double v : c.voltages_v) EXPECT_DOUBLE_EQ(v, 2.5);
+  }
+  // A detection resets the miss count.
+  feed(m, seen(t, 700, 100, 0));
+  feed(m, unseen(t));
+  feed(m, unseen(t));
+  EXPECT_EQ(m.state(), DockingState::kVisualServoing);
+  DockingCommand c = feed(m, unseen(t));
+  EXPECT_EQ(c.state, DockingState::kLostTarget);
+  for (double v : c.voltages_v) EXPECT_DOUBLE_EQ(v, 2.5);
+  // Low fitness is no re-acquisition; a good detection is.
+  EXPECT_EQ(feed(m, seen(t, 700, 100, 0, 0, 0.2)).state, DockingState::kLostTarget);
+  EXPECT_EQ(feed(m, seen(t, 700, 100, 0)).state, DockingState::kVisualServoing);
+}
+
+TEST_F(DockingStateMachineTest, LostDuringApproachReturnsToServoingAt600) {
+  DockingStateMachine m(thresholds, controller);
+  for (int i = 0; i < 5; ++i) feed(m, seen(t, 600, 15, -20));
+  ASSERT_EQ(m.state(), DockingState::kDockingApproach);
+  for (int i = 0; i < 3; ++i) feed(m, unseen(t));
+  ASSERT_EQ(m.state(), DockingState::kLostTarget);
+  const DockingCommand c = feed(m, seen(t, 500, 15, -20));
+  EXPECT_EQ(c.state, DockingState::kVisualServoing);
+  EXPECT_DOUBLE_EQ(c.setpoint.x, 600);
+}
+
+TEST_F(DockingStateMachineTest, LostTargetFallsBackToSearchAfterHoldTime) {
+  DockingStateMachine m(thresholds, controller);
+  feed(m, seen(t, 700, 100, 0));
+  for (int i = 0; i < 3; ++i) feed(m, unseen(t));
+  ASSERT_EQ(m.state(), DockingState::kLostTarget);
+  const double lost_at = t - kPeriod;
+  while (t - lost_at < thresholds.lost_hold_s - 1e-6)
+    ASSERT_EQ(feed(m, unseen(t)).state, DockingState::kLostTarget) << t - lost_at;
+  EXPECT_EQ(feed(m, unseen(t)).state, DockingState::kSearch);
+  EXPECT_EQ(feed(m, seen(t, 700, 100, 0)).state, DockingState::kVisualServoing);
+}
+
+TEST_F(DockingStateMachineTest, SearchTurnOffsetIsAppliedOnlyWhileSearching) {
+  thresholds.search_yaw_offset_v = 0.3;
+  DockingStateMachine m(thresholds, controller);
+  EXPECT_DOUBLE_EQ(feed(m, unseen(t)).voltages_v[kYawChannel], 2.8);
+  feed(m, seen(t, 700, 100, 0));
+  for (int i = 0; i < 3; ++i) feed(m, unseen(t));
+  ASSERT_EQ(m.state(), DockingState::kLostTarget);
+  EXPECT_DOUBLE_EQ(feed(m, unseen(t)).voltages_v[kYawChannel], 2.5);
+}
+
+TEST_F(DockingStateMachineTest, AbortsAtTimeoutFromAnyState) {
+  thresholds.timeout_s = 1.0;
+  for (int scenario = 0; scenario < 3; ++scenario) {
+    DockingStateMachine m(thresholds, controller);
+    t = 5.0;  // the clock need not start at zero
+    while (t < 5.0 + 1.0 - 1e-6) {
+      const MarkerObservation o = scenario == 0   ? unseen(t)
+                                  : scenario == 1 ? seen(t, 900, 200, 0)
+                                                  : seen(t, 600, 15, -20);
+      ASSERT_NE(feed(m, o).state, DockingState::kAborted);
+    }
+    const DockingCommand c = feed(m, seen(t, 600, 15, -20));
+    EXPECT_EQ(c.state, DockingState::kAborted) << scenario;
+    for (double v : c.voltages_v) EXPECT_DOUBLE_EQ(v, 2.5);
+    EXPECT_TRUE(m.finished());
+  }
+}
+
+TEST(DockingStateName, NamesEveryState) {
+  EXPECT_STREQ(dockingStateName(DockingState::kSearch), "Search");
+  EXPECT_STREQ(dockingStateName(DockingState::kVisualServoing), "VisualServoing");
+  EXPECT_STREQ(dockingStateName(DockingState::kDockingApproach), "DockingApproach");
+  EXPECT_STREQ(dockingStateName(DockingState::kDocked), "Docked");
+  EXPECT_STREQ(dockingStateName(DockingState::kLostTarget), "LostTarget");
+  EXPECT_STREQ(dockingStateName(DockingState::kAborted), "Aborted");
+}
+
+}  // namespace
+}  // namespace vdock
