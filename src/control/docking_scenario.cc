@@ -1,0 +1,345 @@
+#include "control/docking_scenario.h"
+
+#include <cmath>
+#include <set>
+
+#include "core/error.h"
+#include "core/json_file.h"
+
+namespace vdock {
+
+namespace {
+
+constexpr double kDegToRad = M_PI / 180.0;
+
+// Reads the fields of one JSON object, remembers which it read, and rejects the rest.
+class ObjectReader {
+ public:
+  ObjectReader(const nlohmann::json& object, std::string source, std::string prefix)
+      : object_(object), source_(std::move(source)), prefix_(std::move(prefix)) {
+    if (!object_.is_object()) throw InputError(source_, prefixName(), "expected an object");
+  }
+
+  bool has(const std::string& key) {
+    known_.insert(key);
+    return object_.contains(key);
+  }
+
+  std::string field(const std::string& key) const {
+    return prefix_.empty() ? key : prefix_ + "." + key;
+  }
+
+  double number(const std::string& key, double fallback) {
+    if (!has(key)) return fallback;
+    const auto& v = object_.at(key);
+    if (!v.is_number()) throw InputError(source_, field(key), "expected a number");
+    const double d = v.get<double>();
+    if (!std::isfinite(d)) throw InputError(source_, field(key), "expected a finite number");
+    return d;
+  }
+
+  double positive(const std::string& key, double fallback) {
+    const double d = number(key, fallback);
+    if (!(d > 0)) throw InputError(source_, field(key), "expected a positive number");
+    return d;
+  }
+
+  double nonNegative(const std::string& key, double fallback) {
+    const double d = number(key, fallback);
+    if (!(d >= 0)) throw InputError(source_, field(key), "expected a number >= 0");
+    return d;
+  }
+
+  int64_t integer(const std::string& key, int64_t fallback, int64_t min_value) {
+    if (!has(key)) return fallback;
+    const auto& v = object_.at(key);
+    if (!v.is_number_integer()) throw InputError(source_, field(key), "expected an integer");
+    const int64_t i = v.get<int64_t>();
+    if (i < min_value)
+      throw InputError(source_, field(key), "expected an integer >= " + std::to_string(min_value));
+    return i;
+  }
+
+  std::string string(const std::string& key, const std::string& fallback) {
+    if (!has(key)) return fallback;
+    const auto& v = object_.at(key);
+    if (!v.is_string()) throw InputError(source_, field(key), "expected a string");
+    return v.get<std::string>();
+  }
+
+  Eigen::Vector3d vector3(const std::string& key, const Eigen::Vector3d& fallback) {
+    if (!has(key)) return fallback;
+    const auto& v = object_.at(key);
+    if (!v.is_array() || v.size() != 3) throw InputError(source_, field(key), "expected [x, y, z]");
+    Eigen::Vector3d out;
+    for (int i = 0; i < 3; ++i) {
+      if (!v[i].is_number() || !std::isfinite(v[i].get<double>()))
+        throw InputError(source_, field(key), "expected three finite numbers");
+      out[i] = v[i].get<double>();
+    }
+    return out;
+  }
+
+  Eigen::Vector3d requiredVector3(const std::string& key) {
+    if (!has(key)) throw InputError(source_, field(key), "missing (expected [x, y, z])");
+    return vector3(key, Eigen::Vector3d::Zero());
+  }
+
+  // A rotation matrix as nine numbers, row-major; must be orthonormal with det +1.
+  Eigen::Matrix3d rotation(const std::string& key, const Eigen::Matrix3d& fallback) {
+    if (!has(key)) return fallback;
+    const auto& v = object_.at(key);
+    if (!v.is_array() || v.size() != 9)
+      throw InputError(source_, field(key), "expected a rotation as 9 numbers, row-major");
+    Eigen::Matrix3d R;
+    for (int i = 0; i < 9; ++i) {
+      if (!v[i].is_number() || !std::isfinite(v[i].get<double>()))
+        throw InputError(source_, field(key), "expected 9 finite numbers");
+      R(i / 3, i % 3) = v[i].get<double>();
+    }
+    if ((R * R.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-6 ||
+        std::abs(R.determinant() - 1) > 1e-6)
+      throw InputError(source_, field(key), "expected a rotation (orthonormal, determinant +1)");
+    return R;
+  }
+
+  ObjectReader child(const std::string& key) {
+    known_.insert(key);
+    static const nlohmann::json empty = nlohmann::json::object();
+    return ObjectReader(object_.contains(key) ? object_.at(key) : empty, source_, field(key));
+  }
+
+  ObjectReader requiredChild(const std::string& key) {
+    if (!has(key)) throw InputError(source_, field(key), "missing (expected an object)");
+    return child(key);
+  }
+
+  // Throws on the first key that no accessor asked for.
+  void rejectUnknown() const {
+    for (const auto& item : object_.items())
+      if (!known_.count(item.key())) throw InputError(source_, field(item.key()), "unknown key");
+  }
+
+ private:
+  std::string prefixName() const { return prefix_; }
+
+  const nlohmann::json& object_;
+  std::string source_;
+  std::string prefix_;
+  std::set<std::string> known_;
+};
+
+nlohmann::json rowMajor(const Eigen::Matrix3d& R) {
+  nlohmann::json a = nlohmann::json::array();
+  for (int i = 0; i < 9; ++i) a.push_back(R(i / 3, i % 3));
+  return a;
+}
+
+nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+}  // namespace
+
+RovConfig DockingScenario::rovConfig() const {
+  RovConfig config;
+  config.body.water_density_kg_m3 = water_density_kg_m3;
+  config.thruster = t200Curve(thruster_supply_v);
+  config.thruster.deadband_v = thruster_deadband_v;
+  config.allocation(3, kYawChannel) = yaw_moment_arm_m;
+  config.current_world_mps = current_world_mps;
+  config.thrust_noise_fraction = thrust_noise_fraction;
+  config.seed = seed;
+  return config;
+}
+
+RelativePoseAxes DockingScenario::axes() const {
+  RelativePoseAxes a;
+  a.R_vehicle_left = T_vehicle_left.linear();
+  a.R_marker_dock = R_marker_dock;
+  return a;
+}
+
+Eigen::Isometry3d DockingScenario::T_world_marker() const {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(marker_facing_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+               R_marker_dock.transpose();
+  T.translation() = p_world_marker;
+  return T;
+}
+
+DockingScenario parseDockingScenario(const nlohmann::json& root, const std::string& source) {
+  DockingScenario s;
+  ObjectReader top(root, source, "");
+  s.seed = static_cast<uint64_t>(top.integer("seed", 1, 0));
+
+  {
+    ObjectReader r = top.child("timing");
+    s.physics_rate_hz = r.positive("physics_rate_hz", s.physics_rate_hz);
+    if (s.physics_rate_hz < 200)
+      throw InputError(source, r.field("physics_rate_hz"), "expected at least 200 Hz");
+    s.frame_rate_hz = r.positive("frame_rate_hz", s.frame_rate_hz);
+    if (s.frame_rate_hz > s.physics_rate_hz)
+      throw InputError(source, r.field("frame_rate_hz"), "expected at most physics_rate_hz");
+    s.timeout_s = r.positive("timeout_s", s.timeout_s);
+    r.rejectUnknown();
+  }
+  {
+    ObjectReader r = top.requiredChild("vehicle");
+    {
+      ObjectReader start = r.requiredChild("start");
+      const Eigen::Vector3d p = start.requiredVector3("position_mm");
+      s.start = vehicleStateAt(p, start.number("yaw_deg", 0) * kDegToRad);
+      start.rejectUnknown();
+    }
+    s.water_density_kg_m3 = r.positive("water_density_kg_m3", s.water_density_kg_m3);
+    s.thruster_supply_v = r.positive("thruster_supply_v", s.thruster_supply_v);
+    s.thruster_deadband_v = r.nonNegative("thruster_deadband_v", s.thruster_deadband_v);
+    if (!s.rovConfig().thruster.isValid())
+      throw InputError(source, r.field("thruster_deadband_v"), "expected less than 2.5 V");
+    s.thrust_noise_fraction = r.nonNegative("thrust_noise_fraction", s.thrust_noise_fraction);
+    s.yaw_moment_arm_m = r.positive("yaw_moment_arm_m", s.yaw_moment_arm_m);
+    r.rejectUnknown();
+  }
+  {
+    ObjectReader r = top.child("camera");
+    s.T_vehicle_left.linear() =
+        r.rotation("R_vehicle_left", RelativePoseAxes::forwardCameraRotation());
+    s.T_vehicle_left.translation() = r.vector3("t_vehicle_left_mm", Eigen::Vector3d(250, 0, 0));
+    r.rejectUnknown();
+  }
+  {
+    ObjectReader r = top.requiredChild("marker");
+    s.p_world_marker = r.requiredVector3("position_mm");
+    s.marker_facing_yaw = r.number("facing_yaw_deg", 0) * kDegToRad;
+    r.rejectUnknown();
+  }
+  {
+    ObjectReader r = top.child("water");
+    s.current_world_mps = r.vector3("current_mps", s.current_world_mps);
+    if (s.current_world_mps.norm() > 5)
+      throw InputError(source, r.field("current_mps"), "expected a current below 5 m/s");
+    s.turbidity_ftu = r.nonNegative("turbidity_ftu", s.turbidity_ftu);
+    s.illuminance_lux = r.nonNegative("illuminance_lux", s.illuminance_lux);
+    r.rejectUnknown();
+  }
+  {
+    ObjectReader r = top.child("estimator");
+    s.generations_per_frame =
+        static_cast<int>(r.integer("generations_per_frame", s.generations_per_frame, 1));
+    r.rejectUnknown();
+  }
+  {
+    ObjectReader r = top.child("controller");
+    const std::string yaw = r.string("yaw_measure", "eps3");
+    if (yaw == "eps3")
+      s.controller.yaw_measure = YawMeasure::kEps3;
+    else if (yaw == "yaw")
+      s.controller.yaw_measure = YawMeasure::kYawAngle;
+    else
+      throw InputError(source, r.field("yaw_measure"), "expected \"eps3\" or \"yaw\"");
+    {
+      ObjectReader g = r.child("gains");
+      SeedPGains& k = s.controller.gains;
+      k.x_v_per_mm = g.number("x_v_per_mm", k.x_v_per_mm);
+      k.yaw_v = g.number("yaw_v", k.yaw_v);
+      k.z_v_per_mm = g.number("z_v_per_mm", k.z_v_per_mm);
+      k.y_v_per_mm = g.number("y_v_per_mm", k.y_v_per_mm);
+      g.rejectUnknown();
+    }
+    s.R_marker_dock = r.rotation("R_marker_dock", s.R_marker_dock);
+    r.rejectUnknown();
+  }
+  {
+    ObjectReader r = top.child("docking");
+    DockingThresholds& d = s.thresholds;
+    d.detect_fitness = r.nonNegative("detect_fitness", d.detect_fitness);
+    d.servo_setpoint.x = r.positive("servo_x_mm", d.servo_setpoint.x);
+    d.servo_setpoint.y = r.number("servo_y_mm", d.servo_setpoint.y);
+    d.servo_setpoint.z = r.number("servo_z_mm", d.servo_setpoint.z);
+    d.servo_setpoint.yaw = r.number("servo_yaw_deg", d.servo_setpoint.yaw / kDegToRad) * kDegToRad;
+    if (std::abs(d.servo_setpoint.yaw) >= M_PI)
+      throw InputError(source, r.field("servo_yaw_deg"), "expected within (-180, 180)");
+    d.align_tolerance_y_mm = r.positive("align_tolerance_y_mm", d.align_tolerance_y_mm);
+    d.align_tolerance_z_mm = r.positive("align_tolerance_z_mm", d.align_tolerance_z_mm);
+    d.align_tolerance_yaw =
+        r.positive("align_tolerance_yaw_deg", d.align_tolerance_yaw / kDegToRad) * kDegToRad;
+    if (d.align_tolerance_yaw >= M_PI)
+      throw InputError(source, r.field("align_tolerance_yaw_deg"), "expected below 180");
+    d.align_periods = static_cast<int>(r.integer("align_periods", d.align_periods, 1));
+    d.approach_start_x_mm = r.positive("approach_start_x_mm", d.approach_start_x_mm);
+    d.approach_end_x_mm = r.positive("approach_end_x_mm", d.approach_end_x_mm);
+    if (!(d.approach_start_x_mm > d.approach_end_x_mm))
+      throw InputError(source, r.field("approach_end_x_mm"),
+                       "expected less than approach_start_x_mm (the approach closes in)");
+    d.approach_speed_mm_s = r.positive("approach_speed_mm_s", d.approach_speed_mm_s);
+    d.docked_tolerance_x_mm = r.nonNegative("docked_tolerance_x_mm", d.docked_tolerance_x_mm);
+    d.docked_periods = static_cast<int>(r.integer("docked_periods", d.docked_periods, 1));
+    d.missed_periods_to_lose =
+        static_cast<int>(r.integer("missed_periods_to_lose", d.missed_periods_to_lose, 1));
+    d.lost_hold_s = r.nonNegative("lost_hold_s", d.lost_hold_s);
+    d.search_yaw_offset_v = r.number("search_yaw_offset_v", d.search_yaw_offset_v);
+    if (std::abs(d.search_yaw_offset_v) > 2.5)
+      throw InputError(source, r.field("search_yaw_offset_v"), "expected within +-2.5 V");
+    r.rejectUnknown();
+  }
+  top.rejectUnknown();
+  s.thresholds.timeout_s = s.timeout_s;
+  return s;
+}
+
+DockingScenario readDockingScenario(const std::filesystem::path& path) {
+  return parseDockingScenario(readJsonFile(path), path.string());
+}
+
+nlohmann::json dockingScenarioToJson(const DockingScenario& s) {
+  const DockingThresholds& d = s.thresholds;
+  const SeedPGains& k = s.controller.gains;
+  nlohmann::json j;
+  j["seed"] = s.seed;
+  j["timing"] = {{"physics_rate_hz", s.physics_rate_hz},
+                 {"frame_rate_hz", s.frame_rate_hz},
+                 {"timeout_s", s.timeout_s}};
+  j["vehicle"] = {
+      {"start",
+       {{"position_mm", vec(s.start.p_world_m * 1000.0)}, {"yaw_deg", s.start.yaw / kDegToRad}}},
+      {"water_density_kg_m3", s.water_density_kg_m3},
+      {"thruster_supply_v", s.thruster_supply_v},
+      {"thruster_deadband_v", s.thruster_deadband_v},
+      {"thrust_noise_fraction", s.thrust_noise_fraction},
+      {"yaw_moment_arm_m", s.yaw_moment_arm_m}};
+  j["camera"] = {{"R_vehicle_left", rowMajor(s.T_vehicle_left.linear())},
+                 {"t_vehicle_left_mm", vec(s.T_vehicle_left.translation())}};
+  j["marker"] = {{"position_mm", vec(s.p_world_marker)},
+                 {"facing_yaw_deg", s.marker_facing_yaw / kDegToRad}};
+  j["water"] = {{"current_mps", vec(s.current_world_mps)},
+                {"turbidity_ftu", s.turbidity_ftu},
+                {"illuminance_lux", s.illuminance_lux}};
+  j["estimator"] = {{"generations_per_frame", s.generations_per_frame}};
+  j["controller"] = {
+      {"yaw_measure", s.controller.yaw_measure == YawMeasure::kEps3 ? "eps3" : "yaw"},
+      {"gains",
+       {{"x_v_per_mm", k.x_v_per_mm},
+        {"yaw_v", k.yaw_v},
+        {"z_v_per_mm", k.z_v_per_mm},
+        {"y_v_per_mm", k.y_v_per_mm}}},
+      {"R_marker_dock", rowMajor(s.R_marker_dock)}};
+  j["docking"] = {{"detect_fitness", d.detect_fitness},
+                  {"servo_x_mm", d.servo_setpoint.x},
+                  {"servo_y_mm", d.servo_setpoint.y},
+                  {"servo_z_mm", d.servo_setpoint.z},
+                  {"servo_yaw_deg", d.servo_setpoint.yaw / kDegToRad},
+                  {"align_tolerance_y_mm", d.align_tolerance_y_mm},
+                  {"align_tolerance_z_mm", d.align_tolerance_z_mm},
+                  {"align_tolerance_yaw_deg", d.align_tolerance_yaw / kDegToRad},
+                  {"align_periods", d.align_periods},
+                  {"approach_start_x_mm", d.approach_start_x_mm},
+                  {"approach_end_x_mm", d.approach_end_x_mm},
+                  {"approach_speed_mm_s", d.approach_speed_mm_s},
+                  {"docked_tolerance_x_mm", d.docked_tolerance_x_mm},
+                  {"docked_periods", d.docked_periods},
+                  {"missed_periods_to_lose", d.missed_periods_to_lose},
+                  {"lost_hold_s", d.lost_hold_s},
+                  {"search_yaw_offset_v", d.search_yaw_offset_v}};
+  return j;
+}
+
+}  // namespace vdock

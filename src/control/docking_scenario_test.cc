@@ -1,0 +1,170 @@
+#include "control/docking_scenario.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+
+namespace vdock {
+namespace {
+
+nlohmann::json minimal() {
+  return nlohmann::json::parse(R"({
+    "vehicle": {"start": {"position_mm": [0, 0, 1000]}},
+    "marker": {"position_mm": [1200, 0, 1000]}
+  })");
+}
+
+// The field named by the InputError that parsing `j` throws ("" if none is thrown).
+std::string rejectedField(const nlohmann::json& j) {
+  try {
+    parseDockingScenario(j, "test.json");
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.source(), "test.json");
+    return e.field();
+  }
+  return "";
+}
+
+TEST(DockingScenario, MinimalScenarioTakesTheSeedDefaults) {
+  const DockingScenario s = parseDockingScenario(minimal(), "test.json");
+  EXPECT_EQ(s.physics_rate_hz, 400);
+  EXPECT_EQ(s.frame_rate_hz, 30);
+  EXPECT_EQ(s.thresholds.detect_fitness, 0.4);
+  EXPECT_EQ(s.thresholds.servo_setpoint.x, 600);
+  EXPECT_EQ(s.thresholds.servo_setpoint.y, 15);
+  EXPECT_EQ(s.thresholds.servo_setpoint.z, -20);
+  EXPECT_NEAR(s.thresholds.align_tolerance_yaw, 7 * M_PI / 180, 1e-12);
+  EXPECT_EQ(s.thresholds.align_periods, 5);
+  EXPECT_EQ(s.thresholds.approach_start_x_mm, 550);
+  EXPECT_EQ(s.thresholds.approach_end_x_mm, 350);
+  EXPECT_EQ(s.thresholds.timeout_s, 60);
+  EXPECT_EQ(s.controller.yaw_measure, YawMeasure::kEps3);
+  EXPECT_NEAR(s.start.p_world_m.z(), 1.0, 1e-12);
+}
+
+TEST(DockingScenario, ReadsEveryField) {
+  nlohmann::json j = minimal();
+  j["seed"] = 42;
+  j["timing"] = {{"physics_rate_hz", 1000}, {"frame_rate_hz", 15}, {"timeout_s", 25}};
+  j["vehicle"]["start"]["yaw_deg"] = 10;
+  j["vehicle"]["thruster_supply_v"] = 12;
+  j["vehicle"]["thrust_noise_fraction"] = 0.05;
+  j["vehicle"]["water_density_kg_m3"] = 1025;
+  j["vehicle"]["yaw_moment_arm_m"] = 0.25;
+  j["water"] = {{"current_mps", {0.1, 0, 0}}, {"turbidity_ftu", 40}, {"illuminance_lux", 80}};
+  j["estimator"] = {{"generations_per_frame", 12}};
+  j["controller"] = {{"yaw_measure", "yaw"}, {"gains", {{"x_v_per_mm", -0.003}}}};
+  j["docking"] = {
+      {"approach_speed_mm_s", 15}, {"lost_hold_s", 1.5}, {"align_tolerance_yaw_deg", 5}};
+  const DockingScenario s = parseDockingScenario(j, "test.json");
+  EXPECT_EQ(s.seed, 42u);
+  EXPECT_EQ(s.physics_rate_hz, 1000);
+  EXPECT_EQ(s.frame_rate_hz, 15);
+  EXPECT_EQ(s.thresholds.timeout_s, 25);
+  EXPECT_NEAR(s.start.yaw, 10 * M_PI / 180, 1e-12);
+  EXPECT_EQ(s.generations_per_frame, 12);
+  EXPECT_EQ(s.turbidity_ftu, 40);
+  EXPECT_EQ(s.illuminance_lux, 80);
+  EXPECT_EQ(s.controller.yaw_measure, YawMeasure::kYawAngle);
+  EXPECT_EQ(s.controller.gains.x_v_per_mm, -0.003);
+  EXPECT_EQ(s.controller.gains.y_v_per_mm, SeedPGains{}.y_v_per_mm);
+  EXPECT_EQ(s.thresholds.approach_speed_mm_s, 15);
+  EXPECT_EQ(s.thresholds.lost_hold_s, 1.5);
+  EXPECT_NEAR(s.thresholds.align_tolerance_yaw, 5 * M_PI / 180, 1e-12);
+  const RovConfig rov = s.rovConfig();
+  EXPECT_EQ(rov.current_world_mps, Eigen::Vector3d(0.1, 0, 0));
+  EXPECT_EQ(rov.thrust_noise_fraction, 0.05);
+  EXPECT_EQ(rov.seed, 42u);
+  EXPECT_NEAR(rov.thruster.max_forward_thrust_n, t200Curve(12).max_forward_thrust_n, 1e-12);
+  EXPECT_EQ(rov.allocation(3, kYawChannel), 0.25);
+  EXPECT_EQ(rov.body.water_density_kg_m3, 1025);
+}
+
+TEST(DockingScenario, RoundTripsThroughJson) {
+  nlohmann::json j = minimal();
+  j["water"] = {{"current_mps", {0.1, -0.05, 0}}, {"turbidity_ftu", 12.5}};
+  j["marker"]["facing_yaw_deg"] = 30;
+  const DockingScenario a = parseDockingScenario(j, "a");
+  const nlohmann::json written = dockingScenarioToJson(a);
+  const DockingScenario b = parseDockingScenario(written, "b");
+  EXPECT_EQ(dockingScenarioToJson(b), written);
+  EXPECT_TRUE(a.T_world_marker().isApprox(b.T_world_marker(), 1e-12));
+}
+
+TEST(DockingScenario, MarkerIsSeenSquareFromItsFacingYaw) {
+  nlohmann::json j = minimal();
+  j["marker"]["facing_yaw_deg"] = 40;
+  const DockingScenario s = parseDockingScenario(j, "test.json");
+  const VehicleState at = vehicleStateAt({0, 0, 0}, 40 * M_PI / 180);
+  const Eigen::Isometry3d T_left_marker =
+      (at.T_world_vehicle() * s.T_vehicle_left).inverse() * s.T_world_marker();
+  EXPECT_TRUE(T_left_marker.linear().isApprox(Eigen::Matrix3d::Identity(), 1e-12));
+  EXPECT_NEAR(relativePoseFromMarker(T_left_marker, s.axes()).yaw, 0.0, 1e-12);
+}
+
+TEST(DockingScenario, RejectsUnknownKeysNamingThem) {
+  nlohmann::json j = minimal();
+  j["speed"] = 3;
+  EXPECT_EQ(rejectedField(j), "speed");
+  j = minimal();
+  j["docking"] = {{"aproach_end_x_mm", 300}};
+  EXPECT_EQ(rejectedField(j), "docking.aproach_end_x_mm");
+  j = minimal();
+  j["controller"] = {{"gains", {{"kp1", 1}}}};
+  EXPECT_EQ(rejectedField(j), "controller.gains.kp1");
+}
+
+TEST(DockingScenario, RejectsBadRatesAndImpossibleThresholds) {
+  auto with = [](const std::string& section, const std::string& key, nlohmann::json value) {
+    nlohmann::json j = minimal();
+    j[section][key] = value;
+    return rejectedField(j);
+  };
+  EXPECT_EQ(with("timing", "physics_rate_hz", -400), "timing.physics_rate_hz");
+  EXPECT_EQ(with("timing", "physics_rate_hz", 100), "timing.physics_rate_hz");
+  EXPECT_EQ(with("timing", "frame_rate_hz", 0), "timing.frame_rate_hz");
+  EXPECT_EQ(with("timing", "frame_rate_hz", 1000), "timing.frame_rate_hz");
+  EXPECT_EQ(with("timing", "timeout_s", -1), "timing.timeout_s");
+  EXPECT_EQ(with("docking", "approach_end_x_mm", 600), "docking.approach_end_x_mm");
+  EXPECT_EQ(with("docking", "align_periods", 0), "docking.align_periods");
+  EXPECT_EQ(with("docking", "align_periods", 2.5), "docking.align_periods");
+  EXPECT_EQ(with("docking", "align_tolerance_y_mm", 0), "docking.align_tolerance_y_mm");
+  EXPECT_EQ(with("docking", "detect_fitness", -0.1), "docking.detect_fitness");
+  EXPECT_EQ(with("docking", "approach_speed_mm_s", 0), "docking.approach_speed_mm_s");
+  EXPECT_EQ(with("docking", "lost_hold_s", -1), "docking.lost_hold_s");
+  EXPECT_EQ(with("docking", "servo_x_mm", "600"), "docking.servo_x_mm");
+  EXPECT_EQ(with("water", "turbidity_ftu", -5), "water.turbidity_ftu");
+  EXPECT_EQ(with("water", "current_mps", nlohmann::json::array({0.1, 0})), "water.current_mps");
+  EXPECT_EQ(with("estimator", "generations_per_frame", 0), "estimator.generations_per_frame");
+  EXPECT_EQ(with("controller", "yaw_measure", "roll"), "controller.yaw_measure");
+  EXPECT_EQ(with("camera", "R_vehicle_left", nlohmann::json::array({1, 0, 0, 0, 1, 0, 0, 0, 2})),
+            "camera.R_vehicle_left");
+  nlohmann::json j = minimal();
+  j["vehicle"]["thruster_deadband_v"] = 3;
+  EXPECT_EQ(rejectedField(j), "vehicle.thruster_deadband_v");
+  j = minimal();
+  j.erase("marker");
+  EXPECT_EQ(rejectedField(j), "marker");
+  j = minimal();
+  j["vehicle"]["start"].erase("position_mm");
+  EXPECT_EQ(rejectedField(j), "vehicle.start.position_mm");
+  EXPECT_EQ(rejectedField(nlohmann::json::array()), "");  // not an object: still an InputError
+}
+
+TEST(DockingScenario, NonObjectRootIsAnInputError) {
+  EXPECT_THROW(parseDockingScenario(nlohmann::json::array(), "x.json"), InputError);
+}
+
+TEST(DockingScenario, ShippedPoolScenariosParse) {
+  for (const char* name : {"pool_40ftu_1280lx.json", "pool_40ftu_80lx.json"}) {
+    const DockingScenario s =
+        readDockingScenario(std::string(VDOCK_SOURCE_DIR) + "/data/scenarios/" + name);
+    EXPECT_EQ(s.turbidity_ftu, 40) << name;
+  }
+  EXPECT_THROW(readDockingScenario("/nonexistent/scenario.json"), InputError);
+}
+
+}  // namespace
+}  // namespace vdock
