@@ -245,6 +245,17 @@ DockingScenario parseDockingScenario(const nlohmann::json& root, const std::stri
       k.y_v_per_mm = g.number("y_v_per_mm", k.y_v_per_mm);
       g.rejectUnknown();
     }
+    {
+      ObjectReader g = r.child("derivative_gains");
+      DerivativeGains& k = s.controller.derivative_gains;
+      k.x_v_s_per_mm = g.number("x_v_s_per_mm", k.x_v_s_per_mm);
+      k.yaw_v_s = g.number("yaw_v_s", k.yaw_v_s);
+      k.z_v_s_per_mm = g.number("z_v_s_per_mm", k.z_v_s_per_mm);
+      k.y_v_s_per_mm = g.number("y_v_s_per_mm", k.y_v_s_per_mm);
+      g.rejectUnknown();
+    }
+    s.controller.rate_filter_time_s =
+        r.nonNegative("rate_filter_time_s", s.controller.rate_filter_time_s);
     s.R_marker_dock = r.rotation("R_marker_dock", s.R_marker_dock);
     r.rejectUnknown();
   }
@@ -321,6 +332,12 @@ nlohmann::json dockingScenarioToJson(const DockingScenario& s) {
         {"yaw_v", k.yaw_v},
         {"z_v_per_mm", k.z_v_per_mm},
         {"y_v_per_mm", k.y_v_per_mm}}},
+      {"derivative_gains",
+       {{"x_v_s_per_mm", s.controller.derivative_gains.x_v_s_per_mm},
+        {"yaw_v_s", s.controller.derivative_gains.yaw_v_s},
+        {"z_v_s_per_mm", s.controller.derivative_gains.z_v_s_per_mm},
+        {"y_v_s_per_mm", s.controller.derivative_gains.y_v_s_per_mm}}},
+      {"rate_filter_time_s", s.controller.rate_filter_time_s},
       {"R_marker_dock", rowMajor(s.R_marker_dock)}};
   j["docking"] = {{"detect_fitness", d.detect_fitness},
                   {"servo_x_mm", d.servo_setpoint.x},

@@ -55,7 +55,10 @@ TEST(DockingScenario, ReadsEveryField) {
   j["vehicle"]["yaw_moment_arm_m"] = 0.25;
   j["water"] = {{"current_mps", {0.1, 0, 0}}, {"turbidity_ftu", 40}, {"illuminance_lux", 80}};
   j["estimator"] = {{"generations_per_frame", 12}};
-  j["controller"] = {{"yaw_measure", "yaw"}, {"gains", {{"x_v_per_mm", -0.003}}}};
+  j["controller"] = {{"yaw_measure", "yaw"},
+                     {"gains", {{"x_v_per_mm", -0.003}}},
+                     {"derivative_gains", {{"yaw_v_s", -2}}},
+                     {"rate_filter_time_s", 0.2}};
   j["docking"] = {
       {"approach_speed_mm_s", 15}, {"lost_hold_s", 1.5}, {"align_tolerance_yaw_deg", 5}};
   const DockingScenario s = parseDockingScenario(j, "test.json");
@@ -70,6 +73,9 @@ TEST(DockingScenario, ReadsEveryField) {
   EXPECT_EQ(s.controller.yaw_measure, YawMeasure::kYawAngle);
   EXPECT_EQ(s.controller.gains.x_v_per_mm, -0.003);
   EXPECT_EQ(s.controller.gains.y_v_per_mm, SeedPGains{}.y_v_per_mm);
+  EXPECT_EQ(s.controller.derivative_gains.yaw_v_s, -2);
+  EXPECT_EQ(s.controller.derivative_gains.x_v_s_per_mm, 0);
+  EXPECT_EQ(s.controller.rate_filter_time_s, 0.2);
   EXPECT_EQ(s.thresholds.approach_speed_mm_s, 15);
   EXPECT_EQ(s.thresholds.lost_hold_s, 1.5);
   EXPECT_NEAR(s.thresholds.align_tolerance_yaw, 5 * M_PI / 180, 1e-12);

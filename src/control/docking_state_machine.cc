@@ -53,6 +53,22 @@ void DockingStateMachine::enter(DockingState next, double time_s) {
   missed_count_ = 0;
 }
 
+void DockingStateMachine::updateRate(const RelativePose& m, double time_s) {
+  const double dt = time_s - previous_time_s_;
+  if (!have_previous_ || dt <= 0) {
+    rate_ = RelativePoseRate{};
+  } else {
+    const double a = dt / (controller_.rate_filter_time_s + dt);
+    rate_.x += a * ((m.x - previous_.x) / dt - rate_.x);
+    rate_.y += a * ((m.y - previous_.y) / dt - rate_.y);
+    rate_.z += a * ((m.z - previous_.z) / dt - rate_.z);
+    rate_.yaw += a * (std::remainder(m.yaw - previous_.yaw, 2 * M_PI) / dt - rate_.yaw);
+    rate_.eps3 += a * ((m.eps3 - previous_.eps3) / dt - rate_.eps3);
+  }
+  previous_ = m;
+  previous_time_s_ = time_s;
+}
+
 DockingCommand DockingStateMachine::update(const MarkerObservation& observation) {
   const double t = observation.time_s;
   if (!started_) {
@@ -69,7 +85,10 @@ DockingCommand DockingStateMachine::update(const MarkerObservation& observation)
   if (usable) {
     command.has_measurement = true;
     command.measured = relativePoseFromMarker(observation.T_left_marker, axes_);
+    updateRate(command.measured, t);
+    command.rate = rate_;
   }
+  have_previous_ = usable;
 
   if (!finished() && t - start_time_s_ >= thresholds_.timeout_s - kTimeSlack_s)
     enter(DockingState::kAborted, t);
@@ -83,7 +102,8 @@ DockingCommand DockingStateMachine::update(const MarkerObservation& observation)
     case DockingState::kLostTarget:
       if (usable) {
         enter(DockingState::kVisualServoing, t);
-        command.voltages_v = seedPControl(command.measured, command.setpoint, controller_);
+        command.voltages_v =
+            seedPControl(command.measured, command.setpoint, controller_, &command.rate);
         if (aligned(command.measured, command.setpoint)) aligned_count_ = 1;
       } else if (state_ == DockingState::kLostTarget &&
                  t - state_entered_s_ >= thresholds_.lost_hold_s - kTimeSlack_s) {
@@ -97,6 +117,11 @@ DockingCommand DockingStateMachine::update(const MarkerObservation& observation)
 
     case DockingState::kVisualServoing:
     case DockingState::kDockingApproach: {
+      if (state_ == DockingState::kDockingApproach) {
+        const double ramp = thresholds_.approach_start_x_mm -
+                            thresholds_.approach_speed_mm_s * (t - state_entered_s_);
+        command.setpoint.x = std::max(thresholds_.approach_end_x_mm, ramp);
+      }
       if (!usable) {
         aligned_count_ = 0;
         if (++missed_count_ >= thresholds_.missed_periods_to_lose)
@@ -104,12 +129,8 @@ DockingCommand DockingStateMachine::update(const MarkerObservation& observation)
         break;
       }
       missed_count_ = 0;
-      if (state_ == DockingState::kDockingApproach) {
-        const double ramp = thresholds_.approach_start_x_mm -
-                            thresholds_.approach_speed_mm_s * (t - state_entered_s_);
-        command.setpoint.x = std::max(thresholds_.approach_end_x_mm, ramp);
-      }
-      command.voltages_v = seedPControl(command.measured, command.setpoint, controller_);
+      command.voltages_v =
+          seedPControl(command.measured, command.setpoint, controller_, &command.rate);
       const bool is_aligned = aligned(command.measured, command.setpoint);
       if (state_ == DockingState::kVisualServoing) {
         aligned_count_ = is_aligned ? aligned_count_ + 1 : 0;

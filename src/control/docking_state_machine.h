@@ -18,6 +18,8 @@
 //                   -> VisualServoing on re-acquisition, -> Search after lost_hold_s.
 //   Aborted         terminal, from any non-terminal state once timeout_s has passed since
 //                   the first update; neutral thrust.
+// The estimate's rate (for the optional derivative term) is a first-order filtered
+// difference of consecutive usable estimates; it restarts from zero after any missed period.
 // A missed period that does not (yet) lose the target gives neutral thrust and breaks any
 // run of aligned periods. The seed states no behaviour for losing the target; this is ours.
 
@@ -65,6 +67,7 @@ struct DockingCommand {
   DockingState state = DockingState::kSearch;
   bool has_measurement = false;  // a usable detection this period
   RelativePose measured;         // valid when has_measurement
+  RelativePoseRate rate;         // filtered rate of the estimate (zero on a fresh detection)
   ServoSetpoint setpoint;        // the setpoint in force (servoing / approach)
 };
 
@@ -96,6 +99,12 @@ class DockingStateMachine {
   double start_time_s_ = 0;
   double state_entered_s_ = 0;
   double docked_time_s_ = 0;
+  void updateRate(const RelativePose& measured, double time_s);
+
+  bool have_previous_ = false;  // a usable estimate in the previous period
+  RelativePose previous_;
+  double previous_time_s_ = 0;
+  RelativePoseRate rate_;
   int aligned_count_ = 0;
   int missed_count_ = 0;
 };

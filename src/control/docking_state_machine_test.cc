@@ -181,6 +181,22 @@ TEST_F(DockingStateMachineTest, AbortsAtTimeoutFromAnyState) {
   }
 }
 
+TEST_F(DockingStateMachineTest, EstimateRateIsFilteredAndRestartsAfterAMiss) {
+  controller.rate_filter_time_s = 0.0;  // raw differences
+  DockingStateMachine m(thresholds, controller);
+  EXPECT_DOUBLE_EQ(feed(m, seen(t, 700, 100, 0)).rate.x, 0.0);  // first detection
+  EXPECT_NEAR(feed(m, seen(t, 690, 100, 0)).rate.x, -10 * 30.0, 1e-6);
+  feed(m, unseen(t));
+  EXPECT_DOUBLE_EQ(feed(m, seen(t, 600, 100, 0)).rate.x, 0.0);  // no jump across the gap
+  // With a time constant the rate follows a step in velocity gradually.
+  controller.rate_filter_time_s = 0.1;
+  DockingStateMachine f(thresholds, controller);
+  feed(f, seen(t, 700, 100, 0));
+  const double first = feed(f, seen(t, 690, 100, 0)).rate.x;
+  const double a = kPeriod / (0.1 + kPeriod);
+  EXPECT_NEAR(first, a * -300.0, 1e-6);
+}
+
 TEST(DockingStateName, NamesEveryState) {
   EXPECT_STREQ(dockingStateName(DockingState::kSearch), "Search");
   EXPECT_STREQ(dockingStateName(DockingState::kVisualServoing), "VisualServoing");

@@ -79,6 +79,27 @@ TEST(SeedPController, YawAngleMeasureUsesRadiansAndDesiredYaw) {
               -2.0 * (std::sin(0.15) - 0.05) + 2.5, 1e-12);
 }
 
+TEST(SeedPController, DerivativeTermIsOffByDefaultAndOpposesTheEstimateRate) {
+  SeedPControllerConfig config;
+  RelativePose measured;
+  measured.x = 600;
+  measured.y = 15;
+  measured.z = -20;
+  RelativePoseRate rate;
+  rate.x = -50;  // closing in at 50 mm/s
+  rate.y = 20;
+  rate.eps3 = 0.1;
+  const ThrusterVoltages p_only = seedPControl(measured, ServoSetpoint{}, config, &rate);
+  for (double v : p_only) EXPECT_DOUBLE_EQ(v, 2.5);
+  config.derivative_gains = {-0.002, -1.0, -0.004, -0.003};
+  const ThrusterVoltages pd = seedPControl(measured, ServoSetpoint{}, config, &rate);
+  // v = kp e + kd de/dt + 2.5 with de/dt = -rate: closing in -> brake (v1 < 2.5).
+  EXPECT_NEAR(pd[kSurgeChannel], 2.5 + -0.002 * 50, 1e-12);
+  EXPECT_NEAR(pd[kSwayChannel], 2.5 + -0.003 * -20, 1e-12);
+  EXPECT_NEAR(pd[kYawChannel], 2.5 + -1.0 * -0.1, 1e-12);
+  EXPECT_NEAR(pd[kHeaveChannel], 2.5, 1e-12);
+}
+
 TEST(SeedPController, ClampsToZeroAndFiveVolts) {
   SeedPControllerConfig config;
   RelativePose measured;

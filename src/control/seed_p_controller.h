@@ -16,6 +16,11 @@
 // x > x_d, x_d - x < 0, forward thrust needs v1 > 2.5). The same holds for yaw: a dock turned
 // to the right (eps3 > 0) needs a right turn (v2 > 2.5). The defaults are negative.
 //
+// Beyond the seed, optional and off by default: a derivative term per axis on the same
+// error, v_i += kd_i * d/dt(desired_i - estimate_i), with the estimate's rate taken from
+// consecutive estimates by the caller (DockingStateMachine: a first-order filtered
+// difference). kd has the same sign as kp. The seed's P controller is kd = 0.
+//
 // With YawMeasure::kEps3 (the seed's choice) the yaw error is sin(yaw_d / 2) - eps3 and
 // kp2 is in volts per unit eps3; with kYawAngle it is yaw_d - yaw in radians.
 
@@ -33,8 +38,18 @@ struct SeedPGains {
   double y_v_per_mm = -0.01;   // kp4
 };
 
+// Derivative gains: V per (mm/s), V per (unit eps3 / s) or V per (rad/s).
+struct DerivativeGains {
+  double x_v_s_per_mm = 0;
+  double yaw_v_s = 0;
+  double z_v_s_per_mm = 0;
+  double y_v_s_per_mm = 0;
+};
+
 struct SeedPControllerConfig {
   SeedPGains gains;
+  DerivativeGains derivative_gains;  // all zero: the seed's pure P control
+  double rate_filter_time_s = 0.1;   // time constant of the estimate-rate filter
   YawMeasure yaw_measure = YawMeasure::kEps3;
   double neutral_v = 2.5;
   double min_v = 0.0;
@@ -49,7 +64,14 @@ struct ServoSetpoint {
   double yaw = 0;
 };
 
+// Rate of change of the relative pose estimate (mm/s, rad/s and eps3 per s).
+struct RelativePoseRate {
+  double x = 0, y = 0, z = 0, yaw = 0, eps3 = 0;
+};
+
+// `rate` may be null (no derivative term, as with zero derivative gains).
 ThrusterVoltages seedPControl(const RelativePose& measured, const ServoSetpoint& desired,
-                              const SeedPControllerConfig& config);
+                              const SeedPControllerConfig& config,
+                              const RelativePoseRate* rate = nullptr);
 
 }  // namespace vdock

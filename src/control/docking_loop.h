@@ -1,0 +1,65 @@
+#pragma once
+// The closed docking loop: ROV physics at physics_rate_hz (RK4, fixed step), perception
+// and the DockingStateMachine at frame_rate_hz, thruster voltages held between control
+// periods (zero-order hold). Runs on simulated time until the machine is Docked or
+// Aborted (its timeout), so a run always ends.
+//
+// Control period k happens at t_k = k / frame_rate_hz (t_0 = 0), on the first physics
+// step at or after t_k; the observation is taken of the state at that step and its
+// command applies from that step on (no estimation latency is modelled here).
+//
+// The loop knows the marker's world pose from the scenario for one use only: logging
+// the true relative pose beside the estimate. It never passes it to control.
+
+#include <filesystem>
+#include <functional>
+#include <vector>
+
+#include "control/docking_scenario.h"
+#include "control/docking_state_machine.h"
+#include "control/perception.h"
+
+namespace vdock {
+
+struct DockingLogRow {
+  double time_s = 0;
+  DockingState state = DockingState::kSearch;
+  Eigen::Vector3d p_world_vehicle_mm = Eigen::Vector3d::Zero();  // truth
+  double yaw_world = 0;                                          // truth, rad
+  RelativePose true_relative;  // truth, the seed's axes (what a perfect estimator would give)
+  bool detected = false;       // the observation's flag
+  double fitness = 0;
+  bool has_estimate = false;  // the machine accepted the observation
+  RelativePose estimated;     // valid when has_estimate
+  ServoSetpoint setpoint;
+  ThrusterVoltages voltages_v{2.5, 2.5, 2.5, 2.5};
+};
+
+struct DockingRunResult {
+  bool docked = false;
+  double dock_time_s = 0;  // time of the control period that entered Docked
+  DockingState final_state = DockingState::kSearch;
+  double simulated_s = 0;
+  std::vector<DockingLogRow> log;  // one row per control period
+};
+
+class DockingLoop {
+ public:
+  DockingLoop(const DockingScenario& scenario, Perception& perception);
+
+  // Runs to Docked or Aborted. `on_period` (optional) sees each log row as it is made.
+  DockingRunResult run(const std::function<void(const DockingLogRow&)>& on_period = {});
+
+ private:
+  DockingScenario scenario_;
+  Perception& perception_;
+};
+
+// The true T_left_marker for a vehicle state: (T_world_vehicle T_vehicle_left)^-1 T_world_marker.
+Eigen::Isometry3d trueLeftMarkerPose(const DockingScenario& scenario, const VehicleState& state);
+
+// log.csv: time_s, state, true world pose, true and estimated relative pose (yaw in deg;
+// estimate columns empty when there was none), fitness, desired x, the four voltages.
+void writeDockingLogCsv(const std::filesystem::path& path, const std::vector<DockingLogRow>& log);
+
+}  // namespace vdock

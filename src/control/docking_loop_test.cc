@@ -1,0 +1,138 @@
+#include "control/docking_loop.h"
+
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "control/truth_projection_perception_for_tests.h"
+#include "core/testing.h"
+
+namespace vdock {
+namespace {
+
+DockingScenario poolScenario() {
+  return readDockingScenario(std::string(VDOCK_SOURCE_DIR) +
+                             "/data/scenarios/pool_40ftu_1280lx.json");
+}
+
+TEST(DockingLoop, DocksInThePoolWithANoisyPerception) {
+  const DockingScenario scenario = poolScenario();
+  testing::TruthProjectionPerceptionForTests perception(scenario, {}, testing::seedFromTestName());
+  const DockingRunResult run = DockingLoop(scenario, perception).run();
+  ASSERT_TRUE(run.docked) << dockingStateName(run.final_state) << " at " << run.simulated_s;
+  EXPECT_LT(run.dock_time_s, 40.0);
+  // The seed's order of states: search -> servoing -> approach -> docked.
+  EXPECT_EQ(run.log.front().state, DockingState::kVisualServoing);
+  EXPECT_EQ(run.log.back().state, DockingState::kDocked);
+  // Where the vehicle truly is at the end (truth checked here, in the test only).
+  const RelativePose& end = run.log.back().true_relative;
+  EXPECT_NEAR(end.x, 350, 45);
+  EXPECT_NEAR(end.y, 15, 40);
+  EXPECT_NEAR(end.z, -20, 40);
+  EXPECT_LT(std::abs(end.yaw), 7 * M_PI / 180);
+}
+
+TEST(DockingLoop, DocksAgainstACurrentFromAnOffsetStart) {
+  DockingScenario scenario = poolScenario();
+  scenario.current_world_mps = {0.0, 0.1, 0.0};
+  scenario.thrust_noise_fraction = 0.05;
+  scenario.start = vehicleStateAt({-100, 120, 1080}, -15 * M_PI / 180);
+  testing::TruthProjectionPerceptionForTests perception(scenario, {}, testing::seedFromTestName());
+  const DockingRunResult run = DockingLoop(scenario, perception).run();
+  ASSERT_TRUE(run.docked) << dockingStateName(run.final_state) << " at " << run.simulated_s;
+  EXPECT_NEAR(run.log.back().true_relative.y, 15, 40);
+}
+
+TEST(DockingLoop, NeverSeenTargetEndsAtTimeoutUndocked) {
+  DockingScenario scenario = poolScenario();
+  scenario.thresholds.timeout_s = 5.0;
+  testing::TruthProjectionNoise blind;
+  blind.dropout_probability = 1.0;
+  testing::TruthProjectionPerceptionForTests perception(scenario, blind, 1);
+  const DockingRunResult run = DockingLoop(scenario, perception).run();
+  EXPECT_FALSE(run.docked);
+  EXPECT_EQ(run.final_state, DockingState::kAborted);
+  EXPECT_NEAR(run.simulated_s, 5.0, 1.0 / 30 + 1e-6);
+  for (const DockingLogRow& row : run.log)
+    for (double v : row.voltages_v) EXPECT_DOUBLE_EQ(v, 2.5);
+}
+
+// Largest |true y - y_d| after the first 3 s (the seed's own P controller lets the weakly
+// damped sway and yaw of the BlueROV2 model swing; the optional derivative term damps it).
+double lateralSwingAfter3s(const DockingRunResult& run) {
+  double swing = 0;
+  for (const DockingLogRow& row : run.log)
+    if (row.time_s > 3) swing = std::max(swing, std::abs(row.true_relative.y - 15));
+  return swing;
+}
+
+TEST(DockingLoop, DerivativeGainsDampTheLateralSwing) {
+  DockingScenario scenario = poolScenario();
+  scenario.start = vehicleStateAt({-100, 120, 1080}, -15 * M_PI / 180);
+  const uint64_t seed = testing::seedFromTestName();
+  testing::TruthProjectionPerceptionForTests p_perception(scenario, {}, seed);
+  const DockingRunResult p_only = DockingLoop(scenario, p_perception).run();
+  scenario.controller.derivative_gains = {-0.002, -2.0, -0.004, -0.004};
+  testing::TruthProjectionPerceptionForTests pd_perception(scenario, {}, seed);
+  const DockingRunResult pd = DockingLoop(scenario, pd_perception).run();
+  ASSERT_TRUE(p_only.docked);
+  ASSERT_TRUE(pd.docked);
+  EXPECT_LT(lateralSwingAfter3s(pd), 0.7 * lateralSwingAfter3s(p_only));
+}
+
+TEST(DockingLoop, SameSeedSameRun) {
+  const DockingScenario scenario = poolScenario();
+  auto once = [&](uint64_t seed) {
+    testing::TruthProjectionPerceptionForTests perception(scenario, {}, seed);
+    return DockingLoop(scenario, perception).run();
+  };
+  const DockingRunResult a = once(7), b = once(7);
+  ASSERT_EQ(a.log.size(), b.log.size());
+  EXPECT_EQ(a.log.back().p_world_vehicle_mm, b.log.back().p_world_vehicle_mm);
+  EXPECT_EQ(a.dock_time_s, b.dock_time_s);
+}
+
+// Perception that records what it was called with.
+class RecordingPerception : public Perception {
+ public:
+  std::vector<double> times;
+  MarkerObservation observe(double time_s, const VehicleState& truth) override {
+    times.push_back(time_s);
+    EXPECT_DOUBLE_EQ(truth.time_s, time_s);
+    MarkerObservation o;
+    o.time_s = time_s;
+    return o;
+  }
+};
+
+TEST(DockingLoop, ObservesAtTheFrameRateOnSimulatedTime) {
+  DockingScenario scenario = poolScenario();
+  scenario.thresholds.timeout_s = 2.0;
+  RecordingPerception perception;
+  const DockingRunResult run = DockingLoop(scenario, perception).run();
+  ASSERT_EQ(perception.times.size(), 61u);  // t = 0, 1/30, ..., 2 s
+  for (size_t k = 0; k < perception.times.size(); ++k)
+    EXPECT_NEAR(perception.times[k], k / 30.0, 1.0 / 400 + 1e-9);
+  EXPECT_EQ(run.log.size(), perception.times.size());
+}
+
+TEST(DockingLoop, WritesTheLogAsCsv) {
+  const DockingScenario scenario = poolScenario();
+  testing::TruthProjectionPerceptionForTests perception(scenario, {}, 3);
+  const DockingRunResult run = DockingLoop(scenario, perception).run();
+  const auto path = testing::scratchDir() / "log.csv";
+  writeDockingLogCsv(path, run.log);
+  std::ifstream in(path);
+  std::string header, first;
+  std::getline(in, header);
+  std::getline(in, first);
+  EXPECT_EQ(header.substr(0, 19), "time_s,state,true_w");
+  EXPECT_NE(header.find("v4_sway_v"), std::string::npos);
+  EXPECT_NE(first.find(",VisualServoing,"), std::string::npos) << first;
+  size_t lines = 2;
+  for (std::string line; std::getline(in, line);) ++lines;
+  EXPECT_EQ(lines, run.log.size() + 1);
+}
+
+}  // namespace
+}  // namespace vdock
