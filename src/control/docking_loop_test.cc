@@ -1,6 +1,7 @@
 #include "control/docking_loop.h"
 
 #include <fstream>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -41,6 +42,36 @@ TEST(DockingLoop, DocksAgainstACurrentFromAnOffsetStart) {
   const DockingRunResult run = DockingLoop(scenario, perception).run();
   ASSERT_TRUE(run.docked) << dockingStateName(run.final_state) << " at " << run.simulated_s;
   EXPECT_NEAR(run.log.back().true_relative.y, 15, 40);
+}
+
+TEST(DockingLoop, DocksFrom95PercentOfRandomStartsAgainstACurrent) {
+  // The robustness setting (start +-150 mm, +-20 deg, 0.1 m/s current), here with
+  // the test-only perception, 5 % dropouts and 5 % thrust noise: a guard on the controller
+  // and the state machine, not a claim about the RM-GA.
+  const DockingScenario base = poolScenario();
+  std::mt19937_64 rng(testing::seedFromTestName());
+  std::uniform_real_distribution<double> u(-1, 1);
+  const int runs = 40;
+  int docked = 0;
+  double slowest_s = 0;
+  for (int i = 0; i < runs; ++i) {
+    DockingScenario s = base;
+    s.seed = rng();
+    s.thrust_noise_fraction = 0.05;
+    const double heading = M_PI * u(rng);
+    s.current_world_mps = 0.1 * Eigen::Vector3d(std::cos(heading), std::sin(heading), 0);
+    const Eigen::Vector3d offset_mm(150 * u(rng), 150 * u(rng), 150 * u(rng));
+    s.start = vehicleStateAt(base.start.p_world_m * 1000 + offset_mm,
+                             base.start.yaw + 20 * M_PI / 180 * u(rng));
+    testing::TruthProjectionPerceptionForTests perception(s, {}, rng());
+    const DockingRunResult run = DockingLoop(s, perception).run();
+    if (run.docked) {
+      ++docked;
+      slowest_s = std::max(slowest_s, run.dock_time_s);
+    }
+  }
+  EXPECT_GE(docked, 38) << "of " << runs;
+  EXPECT_LT(slowest_s, 45.0);
 }
 
 TEST(DockingLoop, NeverSeenTargetEndsAtTimeoutUndocked) {

@@ -17,7 +17,7 @@
 //   "water":   {"current_mps": [0.1, 0, 0], "turbidity_ftu": 40, "illuminance_lux": 1280},
 //   "estimator": {"generations_per_frame": 9},
 //   "controller": {"yaw_measure": "eps3",
-//                  "gains": {"x_v_per_mm": -0.004, "yaw_v": -3, "z_v_per_mm": -0.01,
+//                  "gains": {"x_v_per_mm": -0.008, "yaw_v": -6, "z_v_per_mm": -0.01,
 //                            "y_v_per_mm": -0.01},
 //                  "derivative_gains": {"x_v_s_per_mm": 0, "yaw_v_s": 0, "z_v_s_per_mm": 0,
 //                                       "y_v_s_per_mm": 0},
@@ -28,7 +28,7 @@
 //               "align_tolerance_z_mm": 40, "align_tolerance_yaw_deg": 7, "align_periods": 5,
 //               "approach_start_x_mm": 550, "approach_end_x_mm": 350,
 //               "approach_speed_mm_s": 20, "docked_tolerance_x_mm": 30, "docked_periods": 5,
-//               "missed_periods_to_lose": 3, "lost_hold_s": 2, "search_yaw_offset_v": 0}
+//               "missed_periods_to_lose": 5, "lost_hold_s": 2, "search_yaw_offset_v": 0}
 // }
 //
 // Matrices are 9 numbers, row-major. The marker stands upright: R_world_marker =

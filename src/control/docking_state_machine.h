@@ -56,7 +56,7 @@ struct DockingThresholds {
   double approach_speed_mm_s = 20;  // ours: the seed took ~13 s from 550 to 350 mm
   double docked_tolerance_x_mm = 30;
   int docked_periods = 5;
-  int missed_periods_to_lose = 3;
+  int missed_periods_to_lose = 5;  // ours: as long as the seed's 165 ms alignment window
   double lost_hold_s = 2.0;
   double timeout_s = 60.0;
   double search_yaw_offset_v = 0.0;  // added to neutral on the yaw channel while searching

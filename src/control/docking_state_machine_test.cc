@@ -54,8 +54,8 @@ TEST_F(DockingStateMachineTest, SearchesWithNeutralThrustUntilFitnessReachesThre
   c = feed(m, seen(t, 700, 100, 0, 0, 0.4));
   EXPECT_EQ(c.state, DockingState::kVisualServoing);
   EXPECT_TRUE(c.has_measurement);
-  EXPECT_NEAR(c.voltages_v[kSurgeChannel], -0.004 * (600 - 700) + 2.5, 1e-9);
-  EXPECT_NEAR(c.voltages_v[kSwayChannel], -0.01 * (15 - 100) + 2.5, 1e-9);
+  EXPECT_NEAR(c.voltages_v[kSurgeChannel], controller.gains.x_v_per_mm * (600 - 700) + 2.5, 1e-9);
+  EXPECT_NEAR(c.voltages_v[kSwayChannel], controller.gains.y_v_per_mm * (15 - 100) + 2.5, 1e-9);
 }
 
 TEST_F(DockingStateMachineTest, StartsApproachAfterFiveAlignedPeriodsOnly) {
@@ -87,7 +87,8 @@ TEST_F(DockingStateMachineTest, ApproachRampsFrom550To350AndDocks) {
   const double approach_start = t - kPeriod;
   DockingCommand c = feed(m, seen(t, 600, 15, -20));
   EXPECT_NEAR(c.setpoint.x, 550 - 20 * (t - kPeriod - approach_start), 1e-9);
-  EXPECT_NEAR(c.voltages_v[kSurgeChannel], -0.004 * (c.setpoint.x - 600) + 2.5, 1e-9);
+  EXPECT_NEAR(c.voltages_v[kSurgeChannel], controller.gains.x_v_per_mm * (c.setpoint.x - 600) + 2.5,
+              1e-9);
   // Ramp lasts 200 mm / 20 mm/s = 10 s; the vehicle (here) stays at 500: no docking.
   while (t - approach_start < 12) {
     c = feed(m, seen(t, 500, 15, -20));
@@ -111,16 +112,17 @@ TEST_F(DockingStateMachineTest, LosesTargetAfterMissedPeriodsHoldsNeutralAndReac
   DockingStateMachine m(thresholds, controller);
   feed(m, seen(t, 700, 100, 0));
   ASSERT_EQ(m.state(), DockingState::kVisualServoing);
-  // Two misses: still servoing, neutral thrust.
-  for (int i = 0; i < 2; ++i) {
+  const int n = thresholds.missed_periods_to_lose;
+  ASSERT_GE(n, 2);
+  // n - 1 misses: still servoing, neutral thrust.
+  for (int i = 0; i < n - 1; ++i) {
     const DockingCommand c = feed(m, unseen(t));
     EXPECT_EQ(c.state, DockingState::kVisualServoing);
     for (double v : c.voltages_v) EXPECT_DOUBLE_EQ(v, 2.5);
   }
   // A detection resets the miss count.
   feed(m, seen(t, 700, 100, 0));
-  feed(m, unseen(t));
-  feed(m, unseen(t));
+  for (int i = 0; i < n - 1; ++i) feed(m, unseen(t));
   EXPECT_EQ(m.state(), DockingState::kVisualServoing);
   DockingCommand c = feed(m, unseen(t));
   EXPECT_EQ(c.state, DockingState::kLostTarget);
@@ -134,7 +136,7 @@ TEST_F(DockingStateMachineTest, LostDuringApproachReturnsToServoingAt600) {
   DockingStateMachine m(thresholds, controller);
   for (int i = 0; i < 5; ++i) feed(m, seen(t, 600, 15, -20));
   ASSERT_EQ(m.state(), DockingState::kDockingApproach);
-  for (int i = 0; i < 3; ++i) feed(m, unseen(t));
+  for (int i = 0; i < thresholds.missed_periods_to_lose; ++i) feed(m, unseen(t));
   ASSERT_EQ(m.state(), DockingState::kLostTarget);
   const DockingCommand c = feed(m, seen(t, 500, 15, -20));
   EXPECT_EQ(c.state, DockingState::kVisualServoing);
@@ -144,7 +146,7 @@ TEST_F(DockingStateMachineTest, LostDuringApproachReturnsToServoingAt600) {
 TEST_F(DockingStateMachineTest, LostTargetFallsBackToSearchAfterHoldTime) {
   DockingStateMachine m(thresholds, controller);
   feed(m, seen(t, 700, 100, 0));
-  for (int i = 0; i < 3; ++i) feed(m, unseen(t));
+  for (int i = 0; i < thresholds.missed_periods_to_lose; ++i) feed(m, unseen(t));
   ASSERT_EQ(m.state(), DockingState::kLostTarget);
   const double lost_at = t - kPeriod;
   while (t - lost_at < thresholds.lost_hold_s - 1e-6)
@@ -158,7 +160,7 @@ TEST_F(DockingStateMachineTest, SearchTurnOffsetIsAppliedOnlyWhileSearching) {
   DockingStateMachine m(thresholds, controller);
   EXPECT_DOUBLE_EQ(feed(m, unseen(t)).voltages_v[kYawChannel], 2.8);
   feed(m, seen(t, 700, 100, 0));
-  for (int i = 0; i < 3; ++i) feed(m, unseen(t));
+  for (int i = 0; i < thresholds.missed_periods_to_lose; ++i) feed(m, unseen(t));
   ASSERT_EQ(m.state(), DockingState::kLostTarget);
   EXPECT_DOUBLE_EQ(feed(m, unseen(t)).voltages_v[kYawChannel], 2.5);
 }

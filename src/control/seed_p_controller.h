@@ -31,9 +31,15 @@ namespace vdock {
 
 enum class YawMeasure { kEps3, kYawAngle };
 
+// Default gains are ours (the seed tuned its gains by experiment and does not give them),
+// chosen on the default BlueROV2 model with the test-only truth perception: at the T200
+// curve's 20.8 N/V, kp1 = -0.008 V/mm gives 167 N/m (surge natural frequency 2.9 rad/s) and a
+// steady offset of about 30 mm against a 0.1 m/s head current; kp3 = kp4 = -0.01 V/mm leave
+// a 10 mm dead zone from the 0.1 V thruster deadband; kp2 = -6 V per unit eps3 (about 3 V/rad)
+// leaves a 1.9 deg yaw dead zone. See docking_loop_test.cc for the closed-loop checks.
 struct SeedPGains {
-  double x_v_per_mm = -0.004;  // kp1
-  double yaw_v = -3.0;         // kp2, V per unit eps3 (or per rad with kYawAngle)
+  double x_v_per_mm = -0.008;  // kp1
+  double yaw_v = -6.0;         // kp2, V per unit eps3 (or per rad with kYawAngle)
   double z_v_per_mm = -0.01;   // kp3
   double y_v_per_mm = -0.01;   // kp4
 };
