@@ -16,12 +16,9 @@ DockingLoop::DockingLoop(const DockingScenario& scenario, Perception& perception
     : scenario_(scenario), perception_(perception) {}
 
 DockingRunResult DockingLoop::run(const std::function<void(const DockingLogRow&)>& on_period) {
-  RovDynamics rov(scenario_.rovConfig(), scenario_.start);
-  rov.setState([&] {
-    VehicleState s = scenario_.start;
-    s.time_s = 0;
-    return s;
-  }());
+  VehicleState start = scenario_.start;
+  start.time_s = 0;
+  RovDynamics rov(scenario_.rovConfig(), start);
   DockingStateMachine machine(scenario_.thresholds, scenario_.controller, scenario_.axes());
   const RelativePoseAxes axes = scenario_.axes();
 

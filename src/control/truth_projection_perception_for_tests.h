@@ -2,8 +2,8 @@
 // TEST HARNESS ONLY. A Perception that cheats: it projects the TRUE relative pose of the
 // marker (from the simulator's vehicle state and the scenario's marker pose) and adds
 // seeded noise and dropouts. It exists so that the docking loop can be tested before a
-// rendering + RM-GA perception exists. Include it from tests only; never from a library
-// or the app (nothing outside *_test.cc may include this header).
+// rendering + RM-GA perception exists. Include it from tests and benchmarks only; never
+// from a library or the app (nothing outside *_test.cc / *_benchmark.cc may include it).
 
 #include <cmath>
 #include <random>
