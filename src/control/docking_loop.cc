@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <string>
+#include <utility>
 
 #include "core/json_file.h"
 
@@ -30,6 +32,8 @@ DockingRunResult DockingLoop::run(const std::function<void(const DockingLogRow&)
 
   DockingRunResult result;
   ThrusterVoltages voltages = neutralVoltages(scenario_.controller.neutral_v);
+  // Commands waiting for the estimation latency to pass: (time they take effect, voltages).
+  std::deque<std::pair<double, ThrusterVoltages>> pending;
   int64_t next_period = 0;
   for (int64_t step = 0; step <= max_steps; ++step) {
     const double t = static_cast<double>(step) * dt;
@@ -39,7 +43,7 @@ DockingRunResult DockingLoop::run(const std::function<void(const DockingLogRow&)
       truth.time_s = t;
       const MarkerObservation observation = perception_.observe(t, truth);
       const DockingCommand command = machine.update(observation);
-      voltages = command.voltages_v;
+      pending.emplace_back(t + scenario_.control_latency_s, command.voltages_v);
 
       DockingLogRow row;
       row.time_s = t;
@@ -56,6 +60,10 @@ DockingRunResult DockingLoop::run(const std::function<void(const DockingLogRow&)
       result.log.push_back(row);
       if (on_period) on_period(row);
       if (machine.finished()) break;
+    }
+    while (!pending.empty() && pending.front().first <= t + 1e-9) {
+      voltages = pending.front().second;
+      pending.pop_front();
     }
     rov.step(voltages, dt);
   }

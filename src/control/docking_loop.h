@@ -6,7 +6,8 @@
 //
 // Control period k happens at t_k = k / frame_rate_hz (t_0 = 0), on the first physics
 // step at or after t_k; the observation is taken of the state at that step and its
-// command applies from that step on (no estimation latency is modelled here).
+// command reaches the thrusters control_latency_s later (the scenario's
+// timing.control_latency_s: the time to grab, estimate and send; 0 applies it at once).
 //
 // The loop knows the marker's world pose from the scenario for one use only: logging
 // the true relative pose beside the estimate. It never passes it to control.

@@ -147,6 +147,35 @@ TEST(DockingLoop, ObservesAtTheFrameRateOnSimulatedTime) {
   EXPECT_EQ(run.log.size(), perception.times.size());
 }
 
+// Sees the marker 100 mm too far, always.
+class FixedViewPerception : public Perception {
+ public:
+  MarkerObservation observe(double time_s, const VehicleState&) override {
+    MarkerObservation o;
+    o.detected = true;
+    o.fitness = 0.9;
+    o.time_s = time_s;
+    o.T_left_marker.translation() = Eigen::Vector3d(15, -20, 700);
+    return o;
+  }
+};
+
+TEST(DockingLoop, CommandsReachTheThrustersAfterTheControlLatency) {
+  DockingScenario scenario = poolScenario();
+  scenario.thresholds.timeout_s = 0.5;
+  scenario.control_latency_s = 0.1;
+  FixedViewPerception perception;
+  const DockingRunResult run = DockingLoop(scenario, perception).run();
+  const double x0 = scenario.start.p_world_m.x() * 1000;
+  ASSERT_GT(run.log.size(), 7u);
+  EXPECT_GT(run.log[0].voltages_v[kSurgeChannel], 2.9);  // commanded forward at once
+  for (int k = 0; k <= 3; ++k) EXPECT_DOUBLE_EQ(run.log[k].p_world_vehicle_mm.x(), x0) << k;
+  EXPECT_GT(run.log[5].p_world_vehicle_mm.x(), x0 + 0.1);
+  scenario.control_latency_s = 0;
+  const DockingRunResult immediate = DockingLoop(scenario, perception).run();
+  EXPECT_GT(immediate.log[1].p_world_vehicle_mm.x(), x0 + 0.01);
+}
+
 TEST(DockingLoop, WritesTheLogAsCsv) {
   const DockingScenario scenario = poolScenario();
   testing::TruthProjectionPerceptionForTests perception(scenario, {}, 3);

@@ -180,6 +180,9 @@ DockingScenario parseDockingScenario(const nlohmann::json& root, const std::stri
     if (s.frame_rate_hz > s.physics_rate_hz)
       throw InputError(source, r.field("frame_rate_hz"), "expected at most physics_rate_hz");
     s.timeout_s = r.positive("timeout_s", s.timeout_s);
+    s.control_latency_s = r.nonNegative("control_latency_s", s.control_latency_s);
+    if (s.control_latency_s > 1.0)
+      throw InputError(source, r.field("control_latency_s"), "expected at most 1 s");
     r.rejectUnknown();
   }
   {
@@ -308,7 +311,8 @@ nlohmann::json dockingScenarioToJson(const DockingScenario& s) {
   j["seed"] = s.seed;
   j["timing"] = {{"physics_rate_hz", s.physics_rate_hz},
                  {"frame_rate_hz", s.frame_rate_hz},
-                 {"timeout_s", s.timeout_s}};
+                 {"timeout_s", s.timeout_s},
+                 {"control_latency_s", s.control_latency_s}};
   j["vehicle"] = {
       {"start",
        {{"position_mm", vec(s.start.p_world_m * 1000.0)}, {"yaw_deg", s.start.yaw / kDegToRad}}},

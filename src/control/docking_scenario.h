@@ -7,7 +7,8 @@
 //
 // {
 //   "seed": 1,
-//   "timing":  {"physics_rate_hz": 400, "frame_rate_hz": 30, "timeout_s": 60},
+//   "timing":  {"physics_rate_hz": 400, "frame_rate_hz": 30, "timeout_s": 60,
+//               "control_latency_s": 0.0333},
 //   "vehicle": {"start": {"position_mm": [0, 0, 1000], "yaw_deg": 0},
 //               "water_density_kg_m3": 1000, "thruster_supply_v": 16,
 //               "thruster_deadband_v": 0.1, "thrust_noise_fraction": 0.0,
@@ -58,7 +59,8 @@ struct DockingScenario {
   double turbidity_ftu = 0;
   double illuminance_lux = 1280;
 
-  double timeout_s = 60;  // copied into thresholds.timeout_s
+  double timeout_s = 60;                // copied into thresholds.timeout_s
+  double control_latency_s = 1.0 / 30;  // image to thrust: one frame of RM-GA work
 
   VehicleState start;
   double water_density_kg_m3 = 1000;

@@ -47,7 +47,10 @@ TEST(DockingScenario, MinimalScenarioTakesTheSeedDefaults) {
 TEST(DockingScenario, ReadsEveryField) {
   nlohmann::json j = minimal();
   j["seed"] = 42;
-  j["timing"] = {{"physics_rate_hz", 1000}, {"frame_rate_hz", 15}, {"timeout_s", 25}};
+  j["timing"] = {{"physics_rate_hz", 1000},
+                 {"frame_rate_hz", 15},
+                 {"timeout_s", 25},
+                 {"control_latency_s", 0.05}};
   j["vehicle"]["start"]["yaw_deg"] = 10;
   j["vehicle"]["thruster_supply_v"] = 12;
   j["vehicle"]["thrust_noise_fraction"] = 0.05;
@@ -66,6 +69,7 @@ TEST(DockingScenario, ReadsEveryField) {
   EXPECT_EQ(s.physics_rate_hz, 1000);
   EXPECT_EQ(s.frame_rate_hz, 15);
   EXPECT_EQ(s.thresholds.timeout_s, 25);
+  EXPECT_EQ(s.control_latency_s, 0.05);
   EXPECT_NEAR(s.start.yaw, 10 * M_PI / 180, 1e-12);
   EXPECT_EQ(s.generations_per_frame, 12);
   EXPECT_EQ(s.turbidity_ftu, 40);
@@ -133,6 +137,7 @@ TEST(DockingScenario, RejectsBadRatesAndImpossibleThresholds) {
   EXPECT_EQ(with("timing", "frame_rate_hz", 0), "timing.frame_rate_hz");
   EXPECT_EQ(with("timing", "frame_rate_hz", 1000), "timing.frame_rate_hz");
   EXPECT_EQ(with("timing", "timeout_s", -1), "timing.timeout_s");
+  EXPECT_EQ(with("timing", "control_latency_s", -0.01), "timing.control_latency_s");
   EXPECT_EQ(with("docking", "approach_end_x_mm", 600), "docking.approach_end_x_mm");
   EXPECT_EQ(with("docking", "align_periods", 0), "docking.align_periods");
   EXPECT_EQ(with("docking", "align_periods", 2.5), "docking.align_periods");
