@@ -88,8 +88,9 @@ TEST(DockingLoop, NeverSeenTargetEndsAtTimeoutUndocked) {
     for (double v : row.voltages_v) EXPECT_DOUBLE_EQ(v, 2.5);
 }
 
-// Largest |true y - y_d| after the first 3 s (the seed's own P controller lets the weakly
-// damped sway and yaw of the BlueROV2 model swing; the optional derivative term damps it).
+// Largest |true y - y_d| after the first 3 s. The seed's pure P control lets the BlueROV2
+// model's yaw (no linear yaw damping) swing in a limit cycle of about +-6 deg with one frame
+// of latency, and the sway follows it; the derivative term of the shipped scenarios damps it.
 double lateralSwingAfter3s(const DockingRunResult& run) {
   double swing = 0;
   for (const DockingLogRow& row : run.log)
@@ -100,6 +101,7 @@ double lateralSwingAfter3s(const DockingRunResult& run) {
 TEST(DockingLoop, DerivativeGainsDampTheLateralSwing) {
   DockingScenario scenario = poolScenario();
   scenario.start = vehicleStateAt({-100, 120, 1080}, -15 * M_PI / 180);
+  scenario.controller.derivative_gains = DerivativeGains{};  // the seed's pure P control
   const uint64_t seed = testing::seedFromTestName();
   testing::TruthProjectionPerceptionForTests p_perception(scenario, {}, seed);
   const DockingRunResult p_only = DockingLoop(scenario, p_perception).run();
