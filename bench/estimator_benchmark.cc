@@ -94,8 +94,10 @@ BENCHMARK(BM_OneGeneration_Population60)->Unit(benchmark::kMicrosecond);
 // The seeds' work per frame: re-evaluate the carried population and run 9 generations.
 void BM_SeedWork_9Generations_Population60(benchmark::State& state) {
   const Scene& s = scene();
-  RmgaEstimator est(s.rig, s.model, gaOnly());
-  for (int i = 0; i < 5; ++i) est.estimateFromLabels(s.left_labels, s.right_labels);  // lock on
+  RmgaOptions o = gaOnly();
+  o.smart_start = true;  // lock on quickly; later frames are tracking frames (no seeding)
+  RmgaEstimator est(s.rig, s.model, o);
+  for (int i = 0; i < 5; ++i) est.estimateFromLabels(s.left_labels, s.right_labels);
   PoseEstimate e;
   for (auto _ : state) e = est.estimateFromLabels(s.left_labels, s.right_labels);
   state.counters["evaluations"] = e.evaluations;
