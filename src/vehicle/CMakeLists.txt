@@ -1,0 +1,14 @@
+# Arm (seed 003): Aubo-i10 kinematics, inverse kinematics, flange mounts.
+set(VDOCK_ARM_SOURCES
+  arm_kinematics.cc
+  aubo_i10.cc
+  aubo_i10_inverse_kinematics.cc
+  damped_least_squares_ik.cc)
+set(VDOCK_ARM_TESTS
+  arm_kinematics_test.cc
+  aubo_i10_inverse_kinematics_test.cc)
+
+vdock_add_library(vdock_vehicle SOURCES ${VDOCK_ARM_SOURCES}
+  DEPS vdock_geometry vdock_core)
+vdock_add_test(vehicle_arm_test SOURCES ${VDOCK_ARM_TESTS} DEPS vdock_vehicle)
+vdock_add_benchmark(aubo_i10_ik_benchmark SOURCES aubo_i10_ik_benchmark.cc DEPS vdock_vehicle)
