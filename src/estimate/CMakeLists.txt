@@ -5,11 +5,19 @@ set(VDOCK_PNP_SOURCES
   pnp_refine.cc
   camera_pose_from_points.cc
   circle_pose_from_ellipse.cc)
+set(VDOCK_HANDEYE_SOURCES
+  pose_json.cc
+  hand_eye_tcp_touch.cc
+  hand_eye_motions.cc
+  hand_eye_park_martin.cc
+  hand_eye_tsai.cc
+  hand_eye_pose_list.cc)
 set(VDOCK_PNP_TESTS
   pnp_test.cc
-  circle_pose_from_ellipse_test.cc)
+  circle_pose_from_ellipse_test.cc
+  hand_eye_test.cc)
 
-vdock_add_library(vdock_estimate SOURCES ${VDOCK_PNP_SOURCES}
+vdock_add_library(vdock_estimate SOURCES ${VDOCK_PNP_SOURCES} ${VDOCK_HANDEYE_SOURCES}
   DEPS vdock_camera vdock_geometry vdock_core opencv_core opencv_calib3d)
 vdock_add_test(estimate_pnp_test SOURCES ${VDOCK_PNP_TESTS} DEPS vdock_estimate opencv_imgproc)
 vdock_add_benchmark(pnp_benchmark SOURCES pnp_benchmark.cc DEPS vdock_estimate opencv_calib3d)

@@ -1,5 +1,6 @@
 #include "estimate/pnp_sqpnp.h"
 
+#include <Eigen/Core>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 

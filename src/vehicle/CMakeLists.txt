@@ -9,6 +9,6 @@ set(VDOCK_ARM_TESTS
   aubo_i10_inverse_kinematics_test.cc)
 
 vdock_add_library(vdock_vehicle SOURCES ${VDOCK_ARM_SOURCES}
-  DEPS vdock_geometry vdock_core)
+  DEPS vdock_estimate vdock_geometry vdock_core)
 vdock_add_test(vehicle_arm_test SOURCES ${VDOCK_ARM_TESTS} DEPS vdock_vehicle)
 vdock_add_benchmark(aubo_i10_ik_benchmark SOURCES aubo_i10_ik_benchmark.cc DEPS vdock_vehicle)

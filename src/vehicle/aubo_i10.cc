@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "core/json_file.h"
+#include "estimate/pose_json.h"
 #include "geometry/se3.h"
 
 namespace vdock {
@@ -12,34 +13,6 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kDegToRad = kPi / 180.0;
-
-Eigen::Isometry3d readPose(const nlohmann::json& j, const std::string& field,
-                           const std::string& source) {
-  if (!j.contains(field) || !j[field].is_object())
-    throw InputError(source, field, "expected an object with position_mm and quaternion_wxyz");
-  const auto& p = j[field];
-  const Eigen::Vector3d t = requireVector3(p, "position_mm", source + ": " + field);
-  if (!p.contains("quaternion_wxyz") || !p["quaternion_wxyz"].is_array() ||
-      p["quaternion_wxyz"].size() != 4)
-    throw InputError(source, field + ".quaternion_wxyz", "expected an array of 4 numbers");
-  double q[4];
-  for (int i = 0; i < 4; ++i) {
-    if (!p["quaternion_wxyz"][i].is_number())
-      throw InputError(source, field + ".quaternion_wxyz", "expected an array of 4 numbers");
-    q[i] = p["quaternion_wxyz"][i].get<double>();
-  }
-  const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-  if (!std::isfinite(n) || n < 1e-9)
-    throw InputError(source, field + ".quaternion_wxyz", "expected a non-zero quaternion");
-  return makePose(Eigen::Quaterniond(q[0], q[1], q[2], q[3]), t);
-}
-
-nlohmann::json poseJson(const Eigen::Isometry3d& T) {
-  const Eigen::Quaterniond q(T.linear());
-  const Eigen::Vector3d t = T.translation();
-  return {{"position_mm", {t.x(), t.y(), t.z()}},
-          {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
-}
 
 }  // namespace
 
@@ -68,8 +41,8 @@ ArmModel readArmModel(const std::filesystem::path& path) {
   const std::string model = requireString(j, "model", source);
   if (model != "aubo_i10") throw InputError(source, "model", "expected \"aubo_i10\"");
   ArmModel arm = auboI10();
-  arm.T_flange_tool = readPose(j, "T_flange_tool", source);
-  arm.T_flange_camera = readPose(j, "T_flange_camera", source);
+  arm.T_flange_tool = requirePose(j, "T_flange_tool", source);
+  arm.T_flange_camera = requirePose(j, "T_flange_camera", source);
   if (j.contains("max_speed_deg_s")) {
     const auto& s = j["max_speed_deg_s"];
     if (!s.is_array() || s.size() != 6)
@@ -87,8 +60,8 @@ void writeArmModel(const std::filesystem::path& path, const ArmModel& arm) {
   nlohmann::json speeds = nlohmann::json::array();
   for (int i = 0; i < 6; ++i) speeds.push_back(arm.max_speed[i] / kDegToRad);
   writeJsonFile(path, {{"model", "aubo_i10"},
-                       {"T_flange_tool", poseJson(arm.T_flange_tool)},
-                       {"T_flange_camera", poseJson(arm.T_flange_camera)},
+                       {"T_flange_tool", poseToJson(arm.T_flange_tool)},
+                       {"T_flange_camera", poseToJson(arm.T_flange_camera)},
                        {"max_speed_deg_s", speeds}});
 }
 
