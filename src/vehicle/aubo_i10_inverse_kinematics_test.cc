@@ -102,3 +102,32 @@ TEST(DampedLeastSquaresIk, ConvergesFromNearbyJointSet) {
 
 }  // namespace
 }  // namespace vdock
+
+namespace vdock {
+namespace {
+
+// Seed 003, Table A1: the docking poses its Aubo-i10 reached (x, y, z in m; rx, ry, rz
+// in deg, read as R = Rz(rz) Ry(ry) Rx(rx)), all with the same orientation.
+TEST(AuboI10InverseKinematics, ReachesTheSeedTableA1DockingPoses) {
+  const ArmModel arm = auboI10();
+  const double positions[10][3] = {
+      {-0.998406, -0.411761, 0.129670}, {-0.948406, -0.411761, 0.129670},
+      {-0.998406, -0.461761, 0.129670}, {-0.998406, -0.411761, 0.134670},
+      {-0.948406, -0.461761, 0.129670}, {-0.948406, -0.411761, 0.134670},
+      {-0.998406, -0.461761, 0.134670}, {-1.048406, -0.366761, 0.124670},
+      {-1.048406, -0.366761, 0.134670}, {-0.948406, -0.461761, 0.134670}};
+  const double deg = M_PI / 180.0;
+  std::vector<JointVector> solutions;
+  for (const auto& p : positions) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = (Eigen::AngleAxisd(-44.923798 * deg, Eigen::Vector3d::UnitZ()) *
+                  Eigen::AngleAxisd(36.066860 * deg, Eigen::Vector3d::UnitY()) *
+                  Eigen::AngleAxisd(151.82193 * deg, Eigen::Vector3d::UnitX()))
+                     .toRotationMatrix();
+    T.translation() = 1000.0 * Eigen::Vector3d(p[0], p[1], p[2]);
+    EXPECT_GE(solveAuboI10InverseKinematics(arm, T, &solutions), 4);
+  }
+}
+
+}  // namespace
+}  // namespace vdock
