@@ -61,6 +61,35 @@ double translationError(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) 
   return (a.translation() - b.translation()).norm();
 }
 
+// cv::calibrateHandEye on the same stations; X = T_flange_camera (OpenCV's cam2gripper).
+Eigen::Isometry3d openCvHandEye(const std::vector<Eigen::Isometry3d>& T_base_flange,
+                                const std::vector<Eigen::Isometry3d>& T_camera_target,
+                                cv::HandEyeCalibrationMethod method) {
+  std::vector<cv::Mat> R_g2b, t_g2b, R_t2c, t_t2c;
+  for (size_t i = 0; i < T_base_flange.size(); ++i) {
+    // Separate Mats: eigen2cv writes into an allocated Mat in place.
+    cv::Mat Rg, tg, Rc, tc;
+    cv::eigen2cv(Eigen::Matrix3d(T_base_flange[i].linear()), Rg);
+    cv::eigen2cv(Eigen::Vector3d(T_base_flange[i].translation()), tg);
+    cv::eigen2cv(Eigen::Matrix3d(T_camera_target[i].linear()), Rc);
+    cv::eigen2cv(Eigen::Vector3d(T_camera_target[i].translation()), tc);
+    R_g2b.push_back(Rg);
+    t_g2b.push_back(tg);
+    R_t2c.push_back(Rc);
+    t_t2c.push_back(tc);
+  }
+  cv::Mat R, t;
+  cv::calibrateHandEye(R_g2b, t_g2b, R_t2c, t_t2c, R, t, method);
+  Eigen::Matrix3d Re;
+  Eigen::Vector3d te;
+  cv::cv2eigen(R, Re);
+  cv::cv2eigen(t, te);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Re;
+  X.translation() = te;
+  return X;
+}
+
 TEST(HandEyeTcpTouch, RecoversRigidTransformUnderNoise) {
   std::mt19937_64 rng(testing::seedFromTestName());
   std::normal_distribution<double> g(0.0, 1.0);
@@ -162,11 +191,24 @@ TEST(HandEyeMotions, FilteringSmallRotationPairsKeepsAccuracy) {
       20);
   Eigen::Isometry3d X;
   ASSERT_EQ(handEyeParkMartin(filtered, &X), 1);
+  ::testing::Test::RecordProperty("park_rotation_error_deg",
+                                  std::to_string(rotationAngleBetween(X, s.X) / kDeg));
   EXPECT_LT(rotationAngleBetween(X, s.X), 0.15 * kDeg);
   EXPECT_LT(translationError(X, s.X), 2.0);
   ASSERT_EQ(handEyeTsai(filtered, &X), 1);
   EXPECT_LT(rotationAngleBetween(X, s.X), 0.15 * kDeg);
   EXPECT_LT(translationError(X, s.X), 2.0);
+  // For the record: OpenCV 4.6 on the same stations (consecutive pairs, unfiltered).
+  for (auto method : {cv::CALIB_HAND_EYE_TSAI, cv::CALIB_HAND_EYE_PARK}) {
+    const Eigen::Isometry3d X_cv =
+        openCvHandEye(clustered.T_base_flange, clustered.T_camera_target, method);
+    ::testing::Test::RecordProperty(
+        "opencv_method_" + std::to_string(method) + "_rotation_error_deg",
+        std::to_string(rotationAngleBetween(X_cv, s.X) / kDeg));
+    ::testing::Test::RecordProperty(
+        "opencv_method_" + std::to_string(method) + "_translation_error_mm",
+        std::to_string(translationError(X_cv, s.X)));
+  }
 }
 
 // Ours against cv::calibrateHandEye (PARK, TSAI, HORAUD, DANIILIDIS) on the same
@@ -176,19 +218,6 @@ TEST(HandEyeParkMartinAndTsai, AgreeWithOpenCvCalibrateHandEyeOnWellSpreadStatio
   std::mt19937_64 rng(testing::seedFromTestName());
   for (int trial = 0; trial < 10; ++trial) {
     const Session s = makeSession(rng, 12, 0.8, 0.05 * kDeg, 0.2);
-    std::vector<cv::Mat> R_g2b, t_g2b, R_t2c, t_t2c;
-    for (size_t i = 0; i < s.T_base_flange.size(); ++i) {
-      // Separate Mats: eigen2cv writes into an allocated Mat in place.
-      cv::Mat Rg, tg, Rc, tc;
-      cv::eigen2cv(Eigen::Matrix3d(s.T_base_flange[i].linear()), Rg);
-      cv::eigen2cv(Eigen::Vector3d(s.T_base_flange[i].translation()), tg);
-      cv::eigen2cv(Eigen::Matrix3d(s.T_camera_target[i].linear()), Rc);
-      cv::eigen2cv(Eigen::Vector3d(s.T_camera_target[i].translation()), tc);
-      R_g2b.push_back(Rg);
-      t_g2b.push_back(tg);
-      R_t2c.push_back(Rc);
-      t_t2c.push_back(tc);
-    }
     std::vector<HandEyeMotion> motions;
     handEyeMotionPairs(s.T_base_flange, s.T_camera_target, &motions);
     Eigen::Isometry3d X_park, X_tsai;
@@ -196,15 +225,7 @@ TEST(HandEyeParkMartinAndTsai, AgreeWithOpenCvCalibrateHandEyeOnWellSpreadStatio
     ASSERT_EQ(handEyeTsai(motions, &X_tsai), 1);
     for (auto method : {cv::CALIB_HAND_EYE_PARK, cv::CALIB_HAND_EYE_TSAI, cv::CALIB_HAND_EYE_HORAUD,
                         cv::CALIB_HAND_EYE_DANIILIDIS}) {
-      cv::Mat R, t;
-      cv::calibrateHandEye(R_g2b, t_g2b, R_t2c, t_t2c, R, t, method);
-      Eigen::Matrix3d Re;
-      Eigen::Vector3d te;
-      cv::cv2eigen(R, Re);
-      cv::cv2eigen(t, te);
-      Eigen::Isometry3d X_cv = Eigen::Isometry3d::Identity();
-      X_cv.linear() = Re;
-      X_cv.translation() = te;
+      const Eigen::Isometry3d X_cv = openCvHandEye(s.T_base_flange, s.T_camera_target, method);
       ASSERT_TRUE(X_cv.matrix().allFinite()) << method;
       EXPECT_LT(rotationAngleBetween(X_cv, s.X), 0.2 * kDeg) << method;
       EXPECT_LT(rotationAngleBetween(X_cv, X_park), 0.2 * kDeg) << method;

@@ -10,7 +10,8 @@
 // stacking two rows per point,
 //   [X^T 1  0^T 0  -x X^T -x] f = 0,   [0^T 0  X^T 1  -y X^T -y] f = 0,
 // f = (P_11 .. P_14, P_21 .. P_24, P_31 .. P_34), and takes f as the right singular
-// vector of the smallest singular value of the (normalised) 2n x 12 matrix. R is the
+// vector of the smallest singular value of the (normalised) 2n x 12 matrix A (computed
+// as the eigenvector of the smallest eigenvalue of A^T A). R is the
 // nearest rotation to the left 3x3 block (SVD), t = P_4 / s with s the mean singular
 // value of that block, the sign chosen so that the points lie in front of the camera.
 //

@@ -46,7 +46,9 @@ int refinePnp(const PinholeCamera& camera, const std::vector<Eigen::Vector2d>& u
   double cost = r.squaredNorm();
   double mu = options.initial_mu;
   int it = 0;
-  for (; it < options.max_iterations; ++it) {
+  bool done = false;
+  while (!done && it < options.max_iterations) {
+    ++it;
     const Eigen::Matrix<double, 6, 6> JtJ = J.transpose() * J;
     const Vector6d g = J.transpose() * r;
     if (g.lpNorm<Eigen::Infinity>() < options.gradient_tolerance) break;
@@ -59,11 +61,12 @@ int refinePnp(const PinholeCamera& camera, const std::vector<Eigen::Vector2d>& u
       pnpReprojectionResiduals(camera, uv, p_obj, T_new, &r_new);
       const double cost_new = r_new.squaredNorm();
       if (cost_new < cost) {
+        done = cost - cost_new < options.cost_tolerance * cost ||
+               delta.norm() < options.step_tolerance;
         *T_cam_obj = T_new;
         cost = cost_new;
         mu = std::max(mu * 0.1, 1e-12);
         improved = true;
-        if (delta.norm() < options.step_tolerance) it = options.max_iterations;
       } else {
         mu *= 10.0;
       }

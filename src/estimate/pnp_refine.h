@@ -24,6 +24,7 @@ struct PnpRefineOptions {
   double initial_mu = 1e-3;
   double gradient_tolerance = 1e-12;  // stop when ||J^T r||_inf falls below
   double step_tolerance = 1e-12;      // stop when ||delta|| falls below
+  double cost_tolerance = 1e-10;      // stop when a step lowers the cost by less (relative)
 };
 
 // Stacked residuals r (2n) and, if J is given, their Jacobian (2n x 6) with respect to
