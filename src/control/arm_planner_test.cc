@@ -158,5 +158,18 @@ TEST(ArmPlanner, RefusesUnreachableTargetBeforeAnyMotion) {
   EXPECT_FALSE(deep.message.empty());
 }
 
+TEST(ArmPlanner, RefusesApproachWhenNoBranchAllowsTheInsertion) {
+  // Joint steps over 1e-5 rad per 1 mm of path count as leaving the IK branch, so no
+  // straight insertion passes: the approach itself must be refused.
+  const ArmModel arm = armWithTool();
+  ArmPlannerOptions options;
+  options.max_joint_step = 1e-5;
+  const ArmPlan plan =
+      planApproach(arm, homeJoints(arm), connectorPose({900, 50, 400}, 0, 0), options);
+  EXPECT_EQ(plan.status, PlanStatus::kInsertionBlocked);
+  EXPECT_TRUE(plan.trajectory.samples.empty());
+  EXPECT_NE(plan.message.find("IK branch"), std::string::npos) << plan.message;
+}
+
 }  // namespace
 }  // namespace vdock

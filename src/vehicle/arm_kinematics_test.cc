@@ -99,6 +99,12 @@ TEST(AuboI10Kinematics, GeometricJacobianMatchesFiniteDifferences) {
   }
 }
 
+TEST(AuboI10Model, ReadsTheExampleArmFile) {
+  const ArmModel arm = readArmModel(std::string(VDOCK_SOURCE_DIR) + "/data/arm/aubo_i10_example.json");
+  EXPECT_NEAR(arm.T_flange_tool.translation().z(), 150.0, 1e-12);
+  EXPECT_NEAR(arm.max_speed[3], 180.0 * kPi / 180.0, 1e-12);
+}
+
 TEST(AuboI10Model, ArmFileRoundTripsAndNamesBadField) {
   const auto dir = testing::scratchDir();
   ArmModel arm = auboI10();
