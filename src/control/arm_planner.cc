@@ -142,7 +142,7 @@ ArmPlan planApproach(const ArmModel& arm, const JointVector& q_now,
                      const Eigen::Isometry3d& T_base_connector, const ArmPlannerOptions& options) {
   ArmPlan plan;
   if (!arm.withinLimits(q_now)) {
-    plan.status = PlanStatus::kInsertionBlocked;
+    plan.status = PlanStatus::kStartOutsideLimits;
     plan.message = "the current joint set " + jointsText(q_now) + " is outside the joint limits";
     return plan;
   }

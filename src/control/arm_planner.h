@@ -45,6 +45,7 @@ struct ArmPlannerOptions {
 
 enum class PlanStatus {
   kOk,
+  kStartOutsideLimits,   // the current joint set is already outside the joint limits
   kUnreachableStandoff,  // no IK solution within limits at the stand-off
   kUnreachableDock,      // no IK solution within limits at the docked pose
   kInsertionBlocked,     // the straight insertion leaves the limits or its IK branch

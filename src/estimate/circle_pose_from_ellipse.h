@@ -42,6 +42,8 @@ Eigen::Matrix3d conicFromEllipse(const Eigen::Vector2d& center, double semi_majo
 
 // Maps a pixel conic to normalised coordinates: C_norm = K^T C_pixel K. Distortion
 // must have been removed from the ellipse beforehand (fit it to undistorted points).
+// With a distorted camera it is simpler to map the rim edge points through
+// PinholeCamera::pixelToNormalized, fit the ellipse there and skip this step.
 Eigen::Matrix3d normalizeConic(const Eigen::Matrix3d& C_pixel, const Eigen::Matrix3d& K);
 
 // Returns the number of candidates (2, or 0 if the conic is not an ellipse seen from

@@ -81,7 +81,6 @@ TEST(AuboI10Kinematics, GeometricJacobianMatchesFiniteDifferences) {
   for (int trial = 0; trial < 20; ++trial) {
     const JointVector q = randomJoints(rng);
     const Matrix6d J = geometricJacobian(arm.dh, q);
-    const Eigen::Isometry3d T = forwardKinematics(arm.dh, q);
     const double h = 1e-6;
     for (int i = 0; i < 6; ++i) {
       JointVector qp = q, qm = q;
@@ -94,13 +93,13 @@ TEST(AuboI10Kinematics, GeometricJacobianMatchesFiniteDifferences) {
       const Eigen::Vector3d w = aa.angle() * aa.axis() / (2 * h);
       EXPECT_LT((J.block<3, 1>(0, i) - v).norm(), 1e-5 * (1 + v.norm()));
       EXPECT_LT((J.block<3, 1>(3, i) - w).norm(), 1e-7);
-      (void)T;
     }
   }
 }
 
 TEST(AuboI10Model, ReadsTheExampleArmFile) {
-  const ArmModel arm = readArmModel(std::string(VDOCK_SOURCE_DIR) + "/data/arm/aubo_i10_example.json");
+  const ArmModel arm =
+      readArmModel(std::string(VDOCK_SOURCE_DIR) + "/data/arm/aubo_i10_example.json");
   EXPECT_NEAR(arm.T_flange_tool.translation().z(), 150.0, 1e-12);
   EXPECT_NEAR(arm.max_speed[3], 180.0 * kPi / 180.0, 1e-12);
 }

@@ -11,10 +11,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-double wrapAngle(double a) {
-  a = std::remainder(a, 2.0 * kPi);
-  return a;
-}
+double wrapAngle(double a) { return std::remainder(a, 2.0 * kPi); }
 
 }  // namespace
 
@@ -60,9 +57,8 @@ int solveAuboI10InverseKinematics(const ArmModel& arm, const Eigen::Isometry3d& 
             std::atan2(py, px) - std::atan2(a3 * std::sin(th3), a2 + a3 * std::cos(th3));
         const double th4 = sum234 - th2 - th3;
         JointVector q;
-        q << th1, th2 - dh[1].theta_offset, -th3 - dh[2].theta_offset, th4 - dh[3].theta_offset,
-            th5 - dh[4].theta_offset, th6 - dh[5].theta_offset;
-        q[0] -= dh[0].theta_offset;
+        q << th1 - dh[0].theta_offset, th2 - dh[1].theta_offset, -th3 - dh[2].theta_offset,
+            th4 - dh[3].theta_offset, th5 - dh[4].theta_offset, th6 - dh[5].theta_offset;
         if (options.polish) refineInverseKinematics(dh, T_base_flange, &q);
         for (int i = 0; i < 6; ++i) q[i] = wrapAngle(q[i]);
         const auto e = flangePoseError(dh, T_base_flange, q);
