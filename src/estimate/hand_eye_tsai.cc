@@ -4,14 +4,10 @@
 
 #include <Eigen/Dense>
 
+#include "geometry/se3.h"
+
 namespace vdock {
 namespace {
-
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d S;
-  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return S;
-}
 
 Eigen::Vector3d modifiedRodrigues(const Eigen::Matrix3d& R) {
   const Eigen::AngleAxisd aa(R);

@@ -9,6 +9,9 @@ namespace vdock {
 
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 
+// The cross-product matrix: skew(v) * w = v x w.
+Eigen::Matrix3d skew(const Eigen::Vector3d& v);
+
 // T from a unit quaternion (w, x, y, z) and a translation.
 Eigen::Isometry3d makePose(const Eigen::Quaterniond& q, const Eigen::Vector3d& t);
 

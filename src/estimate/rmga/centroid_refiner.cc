@@ -6,6 +6,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 
+#include "camera/sphere_silhouette.h"
 #include "geometry/se3.h"
 
 namespace vdock {
@@ -30,22 +31,16 @@ bool CentroidRefiner::predictCentre(const Eigen::Isometry3d& T, int s, bool righ
   const auto& sphere = model_.spheres[s];
   const Eigen::Vector3d c_left = T * sphere.center_mm;
   const Eigen::Vector3d c = right ? Eigen::Vector3d(rig_.T_right_left * c_left) : c_left;
-  const double r = sphere.radius_mm, d2 = c.squaredNorm();
-  if (c.z() <= 1.2 * r || d2 <= 1.5 * r * r) return false;
+  SphereSilhouette sil;
+  if (c.z() <= 1.2 * sphere.radius_mm || !sphereSilhouette(c, sphere.radius_mm, &sil))
+    return false;
   const PinholeCamera& cam = right ? rig_.right : rig_.left;
-  const Eigen::Vector3d q = c * (1.0 - r * r / d2);
-  const double a = r * std::sqrt(d2 - r * r) / std::sqrt(d2);
-  const Eigen::Vector3d dir = c.normalized();
-  const Eigen::Vector3d helper =
-      std::abs(dir.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-  const Eigen::Vector3d e1 = dir.cross(helper).normalized();
-  const Eigen::Vector3d e2 = dir.cross(e1);
   Eigen::Vector2d sum = Eigen::Vector2d::Zero();
   double rsum = 0.0;
   std::array<Eigen::Vector2d, kOutline> pts;
   for (int i = 0; i < kOutline; ++i) {
     const double ang = 2.0 * M_PI * i / kOutline;
-    pts[i] = cam.project(q + a * (std::cos(ang) * e1 + std::sin(ang) * e2));
+    pts[i] = cam.project(sil.point(1.0, ang));
     sum += pts[i];
   }
   *uv = sum / kOutline;

@@ -6,17 +6,12 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 
+#include "camera/sphere_silhouette.h"
 #include "geometry/se3.h"
 
 namespace vdock {
 
 namespace {
-
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d S;
-  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return S;
-}
 
 }  // namespace
 
@@ -44,29 +39,20 @@ double PoseRefiner::accumulate(const LabelMap& left, const LabelMap& right,
     const auto& sphere = model_.spheres[term.sphere];
     const Eigen::Vector3d c_left = T * sphere.center_mm;
     const Eigen::Vector3d c = term.right ? Eigen::Vector3d(rig_.T_right_left * c_left) : c_left;
-    const double r = sphere.radius_mm;
-    const double d2 = c.squaredNorm();
-    if (c.z() <= 1.05 * r || d2 <= 1.1 * r * r) continue;
+    SphereSilhouette sil;
+    if (c.z() <= 1.05 * sphere.radius_mm || !sphereSilhouette(c, sphere.radius_mm, &sil)) continue;
     const PinholeCamera& cam = term.right ? rig_.right : rig_.left;
     const LabelMap& map = term.right ? right : left;
-    const Eigen::Vector3d q = c * (1.0 - r * r / d2);
-    const double a = r * std::sqrt(d2 - r * r) / std::sqrt(d2);
-    const Eigen::Vector3d dir = c.normalized();
-    const Eigen::Vector3d helper =
-        std::abs(dir.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-    const Eigen::Vector3d e1 = dir.cross(helper).normalized();
-    const Eigen::Vector3d e2 = dir.cross(e1);
     Eigen::Matrix<double, 3, 6> dp;
     dp.leftCols<3>().setIdentity();
     dp.rightCols<3>() = -skew(c_left);
     if (term.right) dp = R_rl * dp;
-    const double a_scaled = a * std::exp(log_scale);
+    const double scale = std::exp(log_scale);
     for (size_t k = 0; k < ring_rho_.size(); ++k) {
       for (int i = 0; i < angles_; ++i) {
         const double ang = 2.0 * M_PI * (i + 0.5 * (k % 2)) / angles_;
-        const Eigen::Vector3d offset =
-            ring_rho_[k] * a_scaled * (std::cos(ang) * e1 + std::sin(ang) * e2);
-        const Eigen::Vector3d s = q + offset;
+        const Eigen::Vector3d s = sil.point(ring_rho_[k] * scale, ang);
+        const Eigen::Vector3d offset = s - sil.center;
         if (s.z() <= 1e-6) continue;
         Eigen::Matrix<double, 2, 3> J;
         const Eigen::Vector2d uv = H ? cam.project(s, &J) : cam.project(s);
