@@ -1,0 +1,111 @@
+#pragma once
+// RGB-D simulation of the refuelling connector on a tank face, as an eye-in-hand
+// RealSense D435i sees it: an 8-bit BGR colour image and a 16-bit depth image in mm
+// aligned to it (0 = no data), both by exact ray casting of the scene.
+//
+// Scene (connector frame, see target/connector_model.h): the connector's front face
+// at z = 0 with its rim (the annulus between bore and outside), the bore down to a
+// valve face at z = bore_floor_mm, the slots cut through the wall, the outer
+// cylinder from z = 0 back to the tank face at z = tank_face_offset_mm, and the
+// tank face, a textured painted plate of half size tank_face_half_size_mm.
+//
+// Sensor: the colour camera's intrinsics (D435i colour 640x480 fx = fy = 613.8,
+// cx 317.1, cy 248.8, or 1280x720 fx = fy = 920.7) for both images. Depth is the
+// camera-frame Z of the surface seen, with
+//   - noise of RMS Z^2 * subpixel / (depth_focal_px * baseline_mm) (Intel's model),
+//   - 1 mm quantisation, no data below min_range_mm or beyond max_range_mm,
+//   - holes where the right imager (at x = +baseline) cannot see the point
+//     (occlusion shadows beside foreground edges), on dark surfaces (IR albedo
+//     below dark_albedo), and on some depth-edge pixels; the other depth-edge
+//     pixels are flying pixels with a depth between foreground and background,
+//   - the invalid band at the left edge of the depth imager, mapped into the
+//     colour image.
+// The depth imager is assumed coincident with the colour camera (ideal alignment).
+//
+// Light: ambient plus one point light near the camera with cast shadows; level
+// scales it from dim (0.15) to bright (2). Colour noise is shot plus read noise.
+// Every random draw comes from the seed: same inputs and seed, same images.
+//
+// Cost: one primary ray per pixel plus a light and a stereo-occlusion ray, and four
+// extra samples on pixels at surface boundaries (anti-aliasing): about 20-40 ms per
+// 640x480 frame on one core.
+
+#include <cstdint>
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "camera/pinhole_camera.h"
+#include "target/connector_model.h"
+
+namespace vdock {
+
+struct ConnectorScene {
+  ConnectorModel connector;
+  Eigen::Isometry3d T_camera_connector = Eigen::Isometry3d::Identity();
+  double tank_face_offset_mm = 30.0;  // the connector stands this far out of the tank face
+  double bore_floor_mm = 45.0;        // depth of the valve face inside the bore
+  double tank_face_half_size_mm = 450.0;
+  uint64_t texture_seed = 1;  // paint and metal texture
+};
+
+struct RgbdSensorModel {
+  PinholeCamera color;
+  double baseline_mm = 50.0;
+  double depth_focal_px = 382.6;  // D435 depth imager at 640x480
+  double depth_cx_px = 319.0;
+  double subpixel = 0.08;
+  double min_range_mm = 170.0;
+  double max_range_mm = 4000.0;
+  double dark_albedo = 0.2;            // IR albedo below which depth drops out
+  double edge_jump_mm = 8.0;           // depth step that makes a pixel a depth-edge pixel
+  double edge_hole_probability = 0.5;  // else the edge pixel is a flying pixel
+
+  double depthNoiseRmsMm(double z_mm) const {
+    return z_mm * z_mm * subpixel / (depth_focal_px * baseline_mm);
+  }
+};
+
+// The D435i colour camera at 640x480 or 1280x720 (factory figures of reference.md).
+PinholeCamera d435iColorCamera(int width = 640);
+RgbdSensorModel d435iSensor(int width = 640);
+
+struct Lighting {
+  double level = 1.0;    // 0.15 dim ... 2 bright
+  double ambient = 0.3;  // fraction of the level that reaches every surface
+  Eigen::Vector3d light_camera_mm{60.0, -90.0, 0.0};  // point light beside the camera
+};
+
+// Surfaces of the scene, as written to RgbdFrame::surface.
+enum class ConnectorSurface : uint8_t {
+  kNone = 0,
+  kTankFace,
+  kOuterWall,
+  kRim,
+  kBoreWall,
+  kBoreFloor,
+  kSlotFloor,
+  kSlotWall,
+};
+
+struct RgbdFrame {
+  cv::Mat color;    // CV_8UC3, BGR
+  cv::Mat depth;    // CV_16UC1, mm, 0 = no data
+  cv::Mat surface;  // CV_8UC1, ConnectorSurface of each pixel centre (ground truth)
+  Eigen::Isometry3d T_camera_connector = Eigen::Isometry3d::Identity();  // ground truth
+};
+
+class RgbdRenderer {
+ public:
+  explicit RgbdRenderer(const RgbdSensorModel& sensor);
+
+  const RgbdSensorModel& sensor() const { return sensor_; }
+
+  RgbdFrame render(const ConnectorScene& scene, const Lighting& lighting, uint64_t seed) const;
+
+ private:
+  RgbdSensorModel sensor_;
+  std::vector<Eigen::Vector3f> rays_;  // (x, y, 1) through each pixel centre, row-major
+};
+
+}  // namespace vdock
