@@ -1,0 +1,378 @@
+#include "vision/connector_detector.h"
+
+#include "vision/dark_notches.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <numbers>
+#include <random>
+
+#include <opencv2/imgproc.hpp>
+
+namespace vdock {
+namespace {
+
+// An ellipse as cv::RotatedRect describes it, with the distances a fit needs.
+struct Ellipse {
+  Eigen::Vector2d c;
+  double a = 0, b = 0;  // half axes along the rotated x and y
+  double cs = 1, sn = 0;
+
+  static Ellipse from(const cv::RotatedRect& r) {
+    Ellipse e;
+    e.c = {r.center.x, r.center.y};
+    e.a = 0.5 * r.size.width;
+    e.b = 0.5 * r.size.height;
+    const double t = r.angle * std::numbers::pi / 180.0;
+    e.cs = std::cos(t);
+    e.sn = std::sin(t);
+    return e;
+  }
+  Eigen::Vector2d local(const Eigen::Vector2d& p) const {
+    const Eigen::Vector2d d = p - c;
+    return {cs * d.x() + sn * d.y(), -sn * d.x() + cs * d.y()};
+  }
+  // Sampson (first-order geometric) distance and the unit outward normal.
+  double distance(const Eigen::Vector2d& p, Eigen::Vector2d* normal = nullptr) const {
+    const Eigen::Vector2d q = local(p);
+    const double f = q.x() * q.x() / (a * a) + q.y() * q.y() / (b * b) - 1.0;
+    const double gx = 2 * q.x() / (a * a), gy = 2 * q.y() / (b * b);
+    const double g = std::hypot(gx, gy);
+    if (normal && g > 0) *normal = Eigen::Vector2d(cs * gx - sn * gy, sn * gx + cs * gy) / g;
+    return g > 0 ? std::fabs(f) / g : 1e9;
+  }
+  double meanRadius() const { return std::sqrt(a * b); }
+  double perimeter() const {
+    const double h = (a - b) * (a - b) / ((a + b) * (a + b));
+    return std::numbers::pi * (a + b) * (1 + 3 * h / (10 + std::sqrt(4 - 3 * h)));
+  }
+  // Distance along the ray from `origin` (inside) in direction `u` to the ellipse.
+  double rayHit(const Eigen::Vector2d& origin, const Eigen::Vector2d& u) const {
+    const Eigen::Vector2d q = local(origin);
+    const Eigen::Vector2d du(cs * u.x() + sn * u.y(), -sn * u.x() + cs * u.y());
+    const double A = du.x() * du.x() / (a * a) + du.y() * du.y() / (b * b);
+    const double B = 2 * (q.x() * du.x() / (a * a) + q.y() * du.y() / (b * b));
+    const double C = q.x() * q.x() / (a * a) + q.y() * q.y() / (b * b) - 1;
+    const double disc = std::max(0.0, B * B - 4 * A * C);
+    return (-B + std::sqrt(disc)) / (2 * A);
+  }
+};
+
+struct Candidate {
+  cv::RotatedRect rect;
+  Ellipse e;
+  std::vector<Eigen::Vector2d> support;
+  double coverage = 0;
+};
+
+bool plausible(const cv::RotatedRect& r, const ConnectorDetectorOptions& o, double min_scale) {
+  const double a = 0.5 * std::max(r.size.width, r.size.height);
+  const double b = 0.5 * std::min(r.size.width, r.size.height);
+  return std::isfinite(a) && std::isfinite(b) && b >= min_scale * o.min_rim_radius_px &&
+         a <= o.max_rim_radius_px && b > 0.5 * a;
+}
+
+// Edge pixels of `edges` within `tol` px of the ellipse.
+std::vector<Eigen::Vector2d> gather(const cv::Mat& edges, const Ellipse& e, double tol) {
+  std::vector<Eigen::Vector2d> out;
+  const double r = std::max(e.a, e.b) + tol + 1;
+  const int u0 = std::max(0, static_cast<int>(e.c.x() - r));
+  const int u1 = std::min(edges.cols - 1, static_cast<int>(e.c.x() + r));
+  const int v0 = std::max(0, static_cast<int>(e.c.y() - r));
+  const int v1 = std::min(edges.rows - 1, static_cast<int>(e.c.y() + r));
+  for (int v = v0; v <= v1; ++v) {
+    const uint8_t* row = edges.ptr<uint8_t>(v);
+    for (int u = u0; u <= u1; ++u)
+      if (row[u] && e.distance(Eigen::Vector2d(u, v)) < tol) out.emplace_back(u, v);
+  }
+  return out;
+}
+
+cv::RotatedRect fit(const std::vector<Eigen::Vector2d>& pts) {
+  std::vector<cv::Point2f> cv_pts;
+  cv_pts.reserve(pts.size());
+  for (const auto& p : pts)
+    cv_pts.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()));
+  return cv::fitEllipseAMS(cv_pts);
+}
+
+bool refitCandidate(const cv::Mat& edges, Candidate* c, const ConnectorDetectorOptions& o) {
+  for (int round = 0; round < 4; ++round) {
+    c->support = gather(edges, c->e, round == 0 ? 3.0 : round == 1 ? 2.0 : 1.5);
+    if (c->support.size() < 20) return false;
+    c->rect = fit(c->support);
+    if (!plausible(c->rect, o, 0.5)) return false;
+    c->e = Ellipse::from(c->rect);
+  }
+  c->coverage = std::min(1.0, static_cast<double>(c->support.size()) / c->e.perimeter());
+  return true;
+}
+
+float bilinear(const cv::Mat& img, double x, double y) {
+  x = std::clamp(x, 0.0, img.cols - 1.001);
+  y = std::clamp(y, 0.0, img.rows - 1.001);
+  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
+  const float fx = static_cast<float>(x - x0), fy = static_cast<float>(y - y0);
+  const float* r0 = img.ptr<float>(y0);
+  const float* r1 = img.ptr<float>(y0 + 1);
+  return (r0[x0] * (1 - fx) + r0[x0 + 1] * fx) * (1 - fy) +
+         (r1[x0] * (1 - fx) + r1[x0 + 1] * fx) * fy;
+}
+
+// Moves each point to the gradient-magnitude peak along the ellipse normal, refits,
+// and trims points more than `trim` px off the fit.
+void subpixelRefine(const cv::Mat& grad_mag, Candidate* c, double trim) {
+  std::vector<Eigen::Vector2d> moved;
+  moved.reserve(c->support.size());
+  for (const auto& p : c->support) {
+    Eigen::Vector2d n = Eigen::Vector2d::UnitX();
+    c->e.distance(p, &n);
+    double m[5];
+    for (int k = -2; k <= 2; ++k)
+      m[k + 2] = bilinear(grad_mag, p.x() + k * n.x(), p.y() + k * n.y());
+    const int best = static_cast<int>(std::max_element(m + 1, m + 4) - m);
+    const double den = m[best - 1] - 2 * m[best] + m[best + 1];
+    double off = best - 2;
+    if (den < 0) off += std::clamp(0.5 * (m[best - 1] - m[best + 1]) / den, -0.5, 0.5);
+    moved.push_back(p + off * n);
+  }
+  for (int round = 0; round < 2; ++round) {
+    if (moved.size() < 10) return;
+    c->rect = fit(moved);
+    c->e = Ellipse::from(c->rect);
+    std::vector<Eigen::Vector2d> kept;
+    for (const auto& p : moved)
+      if (c->e.distance(p) < trim) kept.push_back(p);
+    moved.swap(kept);
+  }
+  c->rect = fit(moved);
+  c->e = Ellipse::from(c->rect);
+  c->support = moved;
+}
+
+double meanInside(const cv::Mat& gray, const Ellipse& outer, const Ellipse* inner) {
+  double sum = 0;
+  int n = 0;
+  const double r = std::max(outer.a, outer.b);
+  for (int v = std::max(0, static_cast<int>(outer.c.y() - r));
+       v <= std::min(gray.rows - 1, static_cast<int>(outer.c.y() + r)); v += 2)
+    for (int u = std::max(0, static_cast<int>(outer.c.x() - r));
+         u <= std::min(gray.cols - 1, static_cast<int>(outer.c.x() + r)); u += 2) {
+      const Eigen::Vector2d p(u, v);
+      const Eigen::Vector2d qo = outer.local(p);
+      if (qo.x() * qo.x() / (outer.a * outer.a) + qo.y() * qo.y() / (outer.b * outer.b) > 1)
+        continue;
+      if (inner) {
+        const Eigen::Vector2d qi = inner->local(p);
+        if (qi.x() * qi.x() / (inner->a * inner->a) + qi.y() * qi.y() / (inner->b * inner->b) < 1)
+          continue;
+      }
+      sum += gray.at<float>(v, u);
+      ++n;
+    }
+  return n ? sum / n : 0;
+}
+
+}  // namespace
+
+ConnectorDetection detectConnectorClassic(const cv::Mat& image, const ConnectorModel& model,
+                                          const ConnectorDetectorOptions& o) {
+  ConnectorDetection det;
+  cv::Mat gray8;
+  if (image.channels() == 3)
+    cv::cvtColor(image, gray8, cv::COLOR_BGR2GRAY);
+  else
+    gray8 = image;
+  cv::Mat blur8;
+  cv::GaussianBlur(gray8, blur8, cv::Size(5, 5), 1.0);
+  cv::Mat scratch;
+  const double otsu = cv::threshold(blur8, scratch, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
+  const double hi = std::clamp(otsu, 20.0, 200.0);
+  cv::Mat edges;
+  cv::Canny(blur8, edges, 0.5 * hi, hi, 3, true);
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(edges, contours, cv::RETR_LIST, cv::CHAIN_APPROX_NONE);
+
+  // 2. Ellipse candidates.
+  std::mt19937_64 rng(o.seed);
+  std::vector<Candidate> candidates;
+  const double min_len = 0.25 * 2 * std::numbers::pi * (0.5 * o.min_rim_radius_px);
+  for (const auto& contour : contours) {
+    if (contour.size() < std::max<size_t>(12, static_cast<size_t>(min_len))) continue;
+    const cv::Rect box = cv::boundingRect(contour);
+    if (std::max(box.width, box.height) < o.min_rim_radius_px ||
+        std::min(box.width, box.height) > 2.2 * o.max_rim_radius_px)
+      continue;
+    std::vector<Eigen::Vector2d> pts;
+    pts.reserve(contour.size());
+    for (const auto& p : contour) pts.emplace_back(p.x, p.y);
+    // Samples are five points along a stretch of the chain, which mostly lies on one
+    // curve even when the contour runs round the rim's outer and inner edges; after
+    // each ellipse its inliers leave and the next is sought.
+    std::vector<bool> taken(pts.size(), false);
+    for (int round = 0; round < 3; ++round) {
+      const size_t len = pts.size();
+      const size_t span = std::max<size_t>(20, len / 6);
+      std::uniform_int_distribution<size_t> pick(0, len - 1);
+      Ellipse best;
+      size_t best_inliers = 0;
+      for (int it = 0; it < o.ransac_iterations; ++it) {
+        const size_t start = pick(rng);
+        std::vector<cv::Point2f> sample;
+        for (int k = 0; k < 5; ++k) {
+          const auto& p = pts[(start + k * span / 4) % len];
+          sample.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()));
+        }
+        const cv::RotatedRect r = cv::fitEllipseDirect(sample);
+        if (!plausible(r, o, 0.5)) continue;
+        const Ellipse e = Ellipse::from(r);
+        size_t inliers = 0;
+        for (size_t i = 0; i < len; ++i) inliers += !taken[i] && e.distance(pts[i]) < 1.5;
+        if (inliers > best_inliers) {
+          best_inliers = inliers;
+          best = e;
+        }
+      }
+      if (best_inliers < 20 || best_inliers < 0.2 * best.perimeter()) break;
+      for (size_t i = 0; i < len; ++i) taken[i] = taken[i] || best.distance(pts[i]) < 1.5;
+      // Skip a candidate already found from another contour.
+      bool duplicate = false;
+      for (const auto& c : candidates)
+        duplicate |=
+            (c.e.c - best.c).norm() < 1.5 && std::fabs(c.e.meanRadius() - best.meanRadius()) < 1.5;
+      if (duplicate) continue;
+      Candidate c;
+      c.e = best;
+      if (refitCandidate(edges, &c, o)) candidates.push_back(std::move(c));
+    }
+  }
+
+  if (std::getenv("VDOCK_DEBUG_DETECTOR")) {
+    std::fprintf(stderr, "otsu %.1f contours %zu candidates %zu\n", otsu, contours.size(),
+                 candidates.size());
+    for (const auto& c : candidates)
+      std::fprintf(stderr, "  c (%.2f %.2f) r %.2f cov %.2f n %zu\n", c.e.c.x(), c.e.c.y(),
+                   c.e.meanRadius(), c.coverage, c.support.size());
+  }
+  // 3. The concentric pair with the model's radius ratio.
+  cv::Mat gray;
+  blur8.convertTo(gray, CV_32F);
+  const double ratio = model.boreRadiusMm() / model.outerRadiusMm();
+  int best_o = -1, best_i = -1;
+  double best_score = 0;
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    const Ellipse& eo = candidates[i].e;
+    if (eo.meanRadius() < o.min_rim_radius_px) continue;
+    for (size_t k = 0; k < candidates.size(); ++k) {
+      if (k == i) continue;
+      const Ellipse& ei = candidates[k].e;
+      if (std::fabs(ei.meanRadius() / eo.meanRadius() - ratio) > o.ratio_tolerance) continue;
+      if ((ei.c - eo.c).norm() > 0.15 * eo.meanRadius() + 2) continue;
+      const double score = candidates[i].coverage + candidates[k].coverage;
+      if (score <= best_score) continue;
+      const double rim = meanInside(gray, eo, &ei), bore = meanInside(gray, ei, nullptr);
+      if (std::fabs(rim - bore) < 8.0) continue;
+      best_score = score;
+      best_o = static_cast<int>(i);
+      best_i = static_cast<int>(k);
+    }
+  }
+  if (best_o < 0) return det;
+  Candidate outer = candidates[best_o], inner = candidates[best_i];
+
+  // 4. Sub-pixel edges.
+  const double r_roi = std::max(outer.e.a, outer.e.b) + 6;
+  const cv::Rect roi =
+      cv::Rect(static_cast<int>(outer.e.c.x() - r_roi), static_cast<int>(outer.e.c.y() - r_roi),
+               static_cast<int>(2 * r_roi), static_cast<int>(2 * r_roi)) &
+      cv::Rect(0, 0, gray.cols, gray.rows);
+  cv::Mat gx, gy, mag(gray.size(), CV_32F, cv::Scalar(0));
+  cv::Sobel(gray(roi), gx, CV_32F, 1, 0, 3);
+  cv::Sobel(gray(roi), gy, CV_32F, 0, 1, 3);
+  cv::Mat mag_roi = mag(roi);
+  cv::magnitude(gx, gy, mag_roi);
+  subpixelRefine(mag, &outer, 0.8);
+  subpixelRefine(mag, &inner, 0.8);
+
+  // 5. Slots: darkest notches of the rim's grey profile.
+  const Eigen::Vector2d c = outer.e.c;
+  const int n = o.profile_samples;
+  std::vector<double> profile(n);
+  for (int k = 0; k < n; ++k) {
+    const double phi = 2 * std::numbers::pi * k / n - std::numbers::pi;
+    const Eigen::Vector2d u(std::cos(phi), std::sin(phi));
+    const double ro = outer.e.rayHit(c, u), ri = inner.e.rayHit(c, u);
+    double s = 0;
+    for (double f : {0.3, 0.5, 0.7}) {
+      const Eigen::Vector2d p = c + (ri + f * (ro - ri)) * u;
+      s += bilinear(gray, p.x(), p.y());
+    }
+    profile[k] = s / 3;
+  }
+  const double r_mid = 0.5 * (model.outerRadiusMm() + model.boreRadiusMm());
+  const int half = std::max(2, static_cast<int>(std::ceil(0.5 * model.slot_width_mm / r_mid * n /
+                                                          (2 * std::numbers::pi))));
+  const std::vector<DarkNotch> notches =
+      findDarkNotches(profile, static_cast<int>(model.slot_angles_deg.size()), half);
+  struct Slot {
+    double phi;
+  };
+  std::vector<Slot> slots;
+  std::vector<double> contrast;
+  for (const auto& notch : notches) {
+    const double phi = 2 * std::numbers::pi * notch.index / n - std::numbers::pi;
+    slots.push_back({std::remainder(phi, 2 * std::numbers::pi)});
+    contrast.push_back(notch.contrast);
+  }
+  if (slots.size() != model.slot_angles_deg.size()) return det;
+  std::sort(slots.begin(), slots.end(), [](const Slot& a, const Slot& b) { return a.phi < b.phi; });
+
+  det.detected = true;
+  det.rim_ellipse = outer.rect;
+  det.bore_ellipse = inner.rect;
+  det.center_px = c;
+  for (const auto& s : slots) {
+    const Eigen::Vector2d u(std::cos(s.phi), std::sin(s.phi));
+    det.slot_px.push_back(c + outer.e.rayHit(c, u) * u);
+    det.slot_inner_px.push_back(c + inner.e.rayHit(c, u) * u);
+    det.slot_angle_rad.push_back(s.phi);
+  }
+  det.rim_edge_px = outer.support;
+  det.bore_edge_px = inner.support;
+  const double min_contrast = *std::min_element(contrast.begin(), contrast.end());
+  det.score = 0.5 * (std::min(1.0, outer.coverage) + std::min(1.0, inner.coverage)) *
+              std::min(1.0, 2.0 * min_contrast);
+  return det;
+}
+
+void drawConnectorDetection(cv::Mat* bgr, const ConnectorDetection& d) {
+  if (!d.detected) {
+    cv::putText(*bgr, "no connector", cv::Point(10, 25), cv::FONT_HERSHEY_SIMPLEX, 0.7,
+                cv::Scalar(0, 0, 255), 2);
+    return;
+  }
+  for (const auto& p : d.rim_edge_px)
+    cv::circle(*bgr, cv::Point(cvRound(p.x()), cvRound(p.y())), 0, cv::Scalar(0, 255, 255), -1);
+  for (const auto& p : d.bore_edge_px)
+    cv::circle(*bgr, cv::Point(cvRound(p.x()), cvRound(p.y())), 0, cv::Scalar(255, 255, 0), -1);
+  cv::ellipse(*bgr, d.rim_ellipse, cv::Scalar(0, 200, 0), 1, cv::LINE_AA);
+  cv::ellipse(*bgr, d.bore_ellipse, cv::Scalar(0, 140, 255), 1, cv::LINE_AA);
+  cv::drawMarker(*bgr, cv::Point(cvRound(d.center_px.x()), cvRound(d.center_px.y())),
+                 cv::Scalar(0, 0, 255), cv::MARKER_CROSS, 10, 1);
+  for (size_t k = 0; k < d.slot_px.size(); ++k) {
+    const cv::Point a(cvRound(d.slot_px[k].x()), cvRound(d.slot_px[k].y()));
+    const cv::Point b(cvRound(d.slot_inner_px[k].x()), cvRound(d.slot_inner_px[k].y()));
+    cv::line(*bgr, a, b, cv::Scalar(255, 0, 255), 1, cv::LINE_AA);
+    cv::circle(*bgr, a, 3, cv::Scalar(255, 0, 255), 1, cv::LINE_AA);
+    cv::putText(*bgr, std::to_string(k), a + cv::Point(4, -4), cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                cv::Scalar(255, 0, 255), 1);
+  }
+  char text[64];
+  std::snprintf(text, sizeof text, "score %.2f", d.score);
+  cv::putText(*bgr, text, cv::Point(10, 25), cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 255, 0),
+              1);
+}
+
+}  // namespace vdock

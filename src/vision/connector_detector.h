@@ -1,0 +1,63 @@
+#pragma once
+// The classic detector of the refuelling connector (seed 003's OpenCV baseline):
+// the rim's outer and inner (bore) edges as two concentric ellipses, and the slots
+// as dark notches cutting the bright rim.
+//
+//  1. Canny edges of the blurred grey image (thresholds from Otsu's level, so they
+//     follow the lighting), contours of the edge map.
+//  2. Per contour, RANSAC over five-point conics for ellipses; each candidate
+//     gathers the edge pixels within 1.5 px of it from the whole edge map (a rim
+//     broken into arcs by the slots is gathered again) and is refitted
+//     (cv::fitEllipseAMS).
+//  3. The pair of candidates that are concentric, with the model's bore/outside
+//     radius ratio and a contrast between rim and bore, and the most edge support.
+//  4. Edge points moved to the gradient maximum along their normal (sub-pixel),
+//     both ellipses refitted with outliers trimmed.
+//  5. Slots: the grey profile around the rim midway between the two ellipses; the
+//     darkest notches, one per model slot, their darkness-weighted centres.
+//
+// Cost: about 2-5 ms per 640x480 frame on one core.
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "target/connector_model.h"
+
+namespace vdock {
+
+struct ConnectorDetectorOptions {
+  double min_rim_radius_px = 12.0;
+  double max_rim_radius_px = 300.0;
+  double ratio_tolerance = 0.08;  // allowed |r_bore / r_rim - model ratio|
+  int ransac_iterations = 60;
+  int profile_samples = 720;
+  uint64_t seed = 1;  // RANSAC sampling
+};
+
+struct ConnectorDetection {
+  bool detected = false;
+  cv::RotatedRect rim_ellipse;                          // outer edge of the front face
+  cv::RotatedRect bore_ellipse;                         // inner edge of the front face
+  Eigen::Vector2d center_px = Eigen::Vector2d::Zero();  // rim ellipse centre
+  // One entry per model slot, ordered by increasing image angle atan2(dv, du) around
+  // the centre: the slot's centre line where it meets the rim ellipse and the bore
+  // ellipse.
+  std::vector<Eigen::Vector2d> slot_px;
+  std::vector<Eigen::Vector2d> slot_inner_px;
+  std::vector<double> slot_angle_rad;  // image angle of each slot around center_px
+  // Sub-pixel edge points that support each ellipse (slot notches excluded).
+  std::vector<Eigen::Vector2d> rim_edge_px;
+  std::vector<Eigen::Vector2d> bore_edge_px;
+  double score = 0.0;  // 0..1: edge coverage of both ellipses times slot contrast
+};
+
+// `image` is 8-bit BGR or grey. Returns detected = false when no rim is found.
+ConnectorDetection detectConnectorClassic(const cv::Mat& image, const ConnectorModel& model,
+                                          const ConnectorDetectorOptions& options = {});
+
+// Draws the ellipses, the edge points and the numbered slot points onto a BGR image.
+void drawConnectorDetection(cv::Mat* bgr, const ConnectorDetection& detection);
+
+}  // namespace vdock
