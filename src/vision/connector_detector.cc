@@ -100,7 +100,7 @@ cv::RotatedRect fit(const std::vector<Eigen::Vector2d>& pts) {
 
 bool refitCandidate(const cv::Mat& edges, Candidate* c, const ConnectorDetectorOptions& o) {
   for (int round = 0; round < 4; ++round) {
-    c->support = gather(edges, c->e, round == 0 ? 3.0 : round == 1 ? 2.0 : 1.5);
+    c->support = gather(edges, c->e, round == 0 ? 2.0 : round == 1 ? 1.5 : 1.0);
     if (c->support.size() < 20) return false;
     c->rect = fit(c->support);
     if (!plausible(c->rect, o, 0.5)) return false;
@@ -119,37 +119,6 @@ float bilinear(const cv::Mat& img, double x, double y) {
   const float* r1 = img.ptr<float>(y0 + 1);
   return (r0[x0] * (1 - fx) + r0[x0 + 1] * fx) * (1 - fy) +
          (r1[x0] * (1 - fx) + r1[x0 + 1] * fx) * fy;
-}
-
-// Moves each point to the gradient-magnitude peak along the ellipse normal, refits,
-// and trims points more than `trim` px off the fit.
-void subpixelRefine(const cv::Mat& grad_mag, Candidate* c, double trim) {
-  std::vector<Eigen::Vector2d> moved;
-  moved.reserve(c->support.size());
-  for (const auto& p : c->support) {
-    Eigen::Vector2d n = Eigen::Vector2d::UnitX();
-    c->e.distance(p, &n);
-    double m[5];
-    for (int k = -2; k <= 2; ++k)
-      m[k + 2] = bilinear(grad_mag, p.x() + k * n.x(), p.y() + k * n.y());
-    const int best = static_cast<int>(std::max_element(m + 1, m + 4) - m);
-    const double den = m[best - 1] - 2 * m[best] + m[best + 1];
-    double off = best - 2;
-    if (den < 0) off += std::clamp(0.5 * (m[best - 1] - m[best + 1]) / den, -0.5, 0.5);
-    moved.push_back(p + off * n);
-  }
-  for (int round = 0; round < 2; ++round) {
-    if (moved.size() < 10) return;
-    c->rect = fit(moved);
-    c->e = Ellipse::from(c->rect);
-    std::vector<Eigen::Vector2d> kept;
-    for (const auto& p : moved)
-      if (c->e.distance(p) < trim) kept.push_back(p);
-    moved.swap(kept);
-  }
-  c->rect = fit(moved);
-  c->e = Ellipse::from(c->rect);
-  c->support = moved;
 }
 
 double meanInside(const cv::Mat& gray, const Ellipse& outer, const Ellipse* inner) {
@@ -173,6 +142,100 @@ double meanInside(const cv::Mat& gray, const Ellipse& outer, const Ellipse* inne
       ++n;
     }
   return n ? sum / n : 0;
+}
+
+// Along `rays` rays from `c`, the strongest grey-level step (either sign) between
+// lo and hi times the ray's distance to `ref` scaled by `scale`; the first step of
+// at least half the strongest is taken, so a rim edge wins over a silhouette
+// further out. Sub-pixel by a parabola through the derivative peak.
+std::vector<Eigen::Vector2d> radialEdges(const cv::Mat& gray, const Eigen::Vector2d& c,
+                                         const Ellipse& ref, double scale, double lo, double hi,
+                                         int rays) {
+  std::vector<Eigen::Vector2d> pts;
+  std::vector<double> strength;
+  std::vector<double> I, D;
+  for (int k = 0; k < rays; ++k) {
+    const double phi = 2 * std::numbers::pi * k / rays;
+    const Eigen::Vector2d u(std::cos(phi), std::sin(phi));
+    const double r = ref.rayHit(c, u) * scale;
+    const double r0 = lo * r - 1.5, r1 = hi * r + 1.5, step = 0.5;
+    const int m = static_cast<int>((r1 - r0) / step) + 1;
+    if (m < 5) continue;
+    I.resize(m);
+    D.assign(m, 0.0);
+    for (int j = 0; j < m; ++j) {
+      const Eigen::Vector2d p = c + (r0 + j * step) * u;
+      I[j] = bilinear(gray, p.x(), p.y());
+    }
+    double dmax = 0;
+    for (int j = 1; j + 1 < m; ++j) {
+      D[j] = std::fabs(I[j + 1] - I[j - 1]);
+      dmax = std::max(dmax, D[j]);
+    }
+    if (dmax <= 0) continue;
+    int pick = -1;
+    for (int j = 2; j + 2 < m; ++j)
+      if (D[j] >= 0.5 * dmax && D[j] >= D[j - 1] && D[j] >= D[j + 1]) {
+        pick = j;
+        break;
+      }
+    if (pick < 0) continue;
+    const double den = D[pick - 1] - 2 * D[pick] + D[pick + 1];
+    const double off = den < 0 ? std::clamp(0.5 * (D[pick - 1] - D[pick + 1]) / den, -0.5, 0.5) : 0;
+    pts.push_back(c + (r0 + (pick + off) * step) * u);
+    strength.push_back(D[pick]);
+  }
+  // Rays through a slot find only a weak step; drop them.
+  if (strength.empty()) return pts;
+  std::vector<double> sorted = strength;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  std::vector<Eigen::Vector2d> kept;
+  for (size_t i = 0; i < pts.size(); ++i)
+    if (strength[i] >= 0.4 * median) kept.push_back(pts[i]);
+  return kept;
+}
+
+// RANSAC (five-point fits) then cv::fitEllipseAMS on the inliers, trimmed twice.
+// `inliers` is the size of the final support.
+bool fitRobustEllipse(const std::vector<Eigen::Vector2d>& pts, const ConnectorDetectorOptions& o,
+                      std::mt19937_64& rng, Candidate* out, double* inliers) {
+  if (pts.size() < 12) return false;
+  std::uniform_int_distribution<size_t> pick(0, pts.size() - 1);
+  Ellipse best;
+  size_t best_n = 0;
+  for (int it = 0; it < o.ransac_iterations; ++it) {
+    std::vector<cv::Point2f> sample;
+    for (int k = 0; k < 5; ++k) {
+      const auto& p = pts[pick(rng)];
+      sample.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()));
+    }
+    const cv::RotatedRect r = cv::fitEllipseDirect(sample);
+    if (!plausible(r, o, 0.3)) continue;
+    const Ellipse e = Ellipse::from(r);
+    size_t n = 0;
+    for (const auto& p : pts) n += e.distance(p) < 1.0;
+    if (n > best_n) {
+      best_n = n;
+      best = e;
+    }
+  }
+  if (best_n < 10) return false;
+  Ellipse e = best;
+  std::vector<Eigen::Vector2d> support;
+  for (double tol : {1.0, 0.7, 0.7}) {
+    support.clear();
+    for (const auto& p : pts)
+      if (e.distance(p) < tol) support.push_back(p);
+    if (support.size() < 10) return false;
+    out->rect = fit(support);
+    if (!plausible(out->rect, o, 0.3)) return false;
+    e = Ellipse::from(out->rect);
+  }
+  out->e = e;
+  out->support = support;
+  *inliers = static_cast<double>(support.size());
+  return true;
 }
 
 }  // namespace
@@ -256,45 +319,69 @@ ConnectorDetection detectConnectorClassic(const cv::Mat& image, const ConnectorM
       std::fprintf(stderr, "  c (%.2f %.2f) r %.2f cov %.2f n %zu\n", c.e.c.x(), c.e.c.y(),
                    c.e.meanRadius(), c.coverage, c.support.size());
   }
-  // 3. The concentric pair with the model's radius ratio.
+  // 3. The bore: a candidate with an annulus of the model's ratio around it that
+  // differs in grey level from its inside (a bright rim round a dark bore).
   cv::Mat gray;
   blur8.convertTo(gray, CV_32F);
   const double ratio = model.boreRadiusMm() / model.outerRadiusMm();
-  int best_o = -1, best_i = -1;
-  double best_score = 0;
+  struct Ranked {
+    size_t index;
+    double score;
+  };
+  std::vector<Ranked> bores;
   for (size_t i = 0; i < candidates.size(); ++i) {
-    const Ellipse& eo = candidates[i].e;
-    if (eo.meanRadius() < o.min_rim_radius_px) continue;
-    for (size_t k = 0; k < candidates.size(); ++k) {
-      if (k == i) continue;
-      const Ellipse& ei = candidates[k].e;
-      if (std::fabs(ei.meanRadius() / eo.meanRadius() - ratio) > o.ratio_tolerance) continue;
-      if ((ei.c - eo.c).norm() > 0.15 * eo.meanRadius() + 2) continue;
-      const double score = candidates[i].coverage + candidates[k].coverage;
-      if (score <= best_score) continue;
-      const double rim = meanInside(gray, eo, &ei), bore = meanInside(gray, ei, nullptr);
-      if (std::fabs(rim - bore) < 8.0) continue;
-      best_score = score;
-      best_o = static_cast<int>(i);
-      best_i = static_cast<int>(k);
+    const Ellipse& e = candidates[i].e;
+    if (e.meanRadius() < ratio * o.min_rim_radius_px) continue;
+    Ellipse inside = e, ring_in = e, ring_out = e;
+    inside.a *= 0.85, inside.b *= 0.85;
+    ring_in.a *= 1.15, ring_in.b *= 1.15;
+    ring_out.a *= 0.9 / ratio, ring_out.b *= 0.9 / ratio;
+    const double contrast =
+        std::fabs(meanInside(gray, ring_out, &ring_in) - meanInside(gray, inside, nullptr));
+    if (contrast < o.min_rim_contrast) continue;
+    bores.push_back({i, candidates[i].coverage * contrast});
+  }
+  std::sort(bores.begin(), bores.end(),
+            [](const Ranked& a, const Ranked& b) { return a.score > b.score; });
+  if (std::getenv("VDOCK_DEBUG_DETECTOR"))
+    for (const auto& b : bores) std::fprintf(stderr, "  bore %zu score %.2f\n", b.index, b.score);
+
+  // 4. Sub-pixel edges along rays from the bore's centre: the bore edge near the
+  // candidate, then the rim's outer edge near radius r_bore / ratio.
+  Candidate outer, inner;
+  double best_cov = 0;
+  for (size_t b = 0; b < std::min<size_t>(3, bores.size()); ++b) {
+    Candidate in, out;
+    const Ellipse& seed = candidates[bores[b].index].e;
+    double cov_in = 0, cov_out = 0;
+    // Twice: the second search starts from the first fit, not the rough candidate.
+    if (!fitRobustEllipse(radialEdges(gray, seed.c, seed, 1.0, 0.8, 1.2, o.rays), o, rng, &in,
+                          &cov_in))
+      continue;
+    const Ellipse first = in.e;
+    if (!fitRobustEllipse(radialEdges(gray, first.c, first, 1.0, 0.9, 1.1, o.rays), o, rng, &in,
+                          &cov_in))
+      continue;
+    const auto rim_pts = radialEdges(gray, in.e.c, in.e, 1.0 / ratio, 0.9, 1.12, o.rays);
+    if (!fitRobustEllipse(rim_pts, o, rng, &out, &cov_out)) continue;
+    cov_in /= o.rays;
+    cov_out /= o.rays;
+    if (std::getenv("VDOCK_DEBUG_DETECTOR"))
+      std::fprintf(stderr, "  pair bore r %.2f cov %.2f rim r %.2f cov %.2f offset %.2f\n",
+                   in.e.meanRadius(), cov_in, out.e.meanRadius(), cov_out,
+                   (in.e.c - out.e.c).norm());
+    if (cov_in < o.min_coverage || cov_out < o.min_coverage) continue;
+    if (std::fabs(in.e.meanRadius() / out.e.meanRadius() - ratio) > o.ratio_tolerance) continue;
+    if ((in.e.c - out.e.c).norm() > o.max_center_offset_px + 0.02 * out.e.meanRadius()) continue;
+    if (cov_in + cov_out > best_cov) {
+      best_cov = cov_in + cov_out;
+      outer = out;
+      inner = in;
+      outer.coverage = cov_out;
+      inner.coverage = cov_in;
     }
   }
-  if (best_o < 0) return det;
-  Candidate outer = candidates[best_o], inner = candidates[best_i];
-
-  // 4. Sub-pixel edges.
-  const double r_roi = std::max(outer.e.a, outer.e.b) + 6;
-  const cv::Rect roi =
-      cv::Rect(static_cast<int>(outer.e.c.x() - r_roi), static_cast<int>(outer.e.c.y() - r_roi),
-               static_cast<int>(2 * r_roi), static_cast<int>(2 * r_roi)) &
-      cv::Rect(0, 0, gray.cols, gray.rows);
-  cv::Mat gx, gy, mag(gray.size(), CV_32F, cv::Scalar(0));
-  cv::Sobel(gray(roi), gx, CV_32F, 1, 0, 3);
-  cv::Sobel(gray(roi), gy, CV_32F, 0, 1, 3);
-  cv::Mat mag_roi = mag(roi);
-  cv::magnitude(gx, gy, mag_roi);
-  subpixelRefine(mag, &outer, 0.8);
-  subpixelRefine(mag, &inner, 0.8);
+  if (best_cov == 0) return det;
 
   // 5. Slots: darkest notches of the rim's grey profile.
   const Eigen::Vector2d c = outer.e.c;

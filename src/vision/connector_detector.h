@@ -5,14 +5,19 @@
 //
 //  1. Canny edges of the blurred grey image (thresholds from Otsu's level, so they
 //     follow the lighting), contours of the edge map.
-//  2. Per contour, RANSAC over five-point conics for ellipses; each candidate
-//     gathers the edge pixels within 1.5 px of it from the whole edge map (a rim
-//     broken into arcs by the slots is gathered again) and is refitted
+//  2. Per contour, RANSAC over five-point ellipses sampled along stretches of the
+//     chain (a contour often runs round both edges of the rim); each candidate
+//     gathers the edge pixels near it from the whole edge map and is refitted
 //     (cv::fitEllipseAMS).
-//  3. The pair of candidates that are concentric, with the model's bore/outside
-//     radius ratio and a contrast between rim and bore, and the most edge support.
-//  4. Edge points moved to the gradient maximum along their normal (sub-pixel),
-//     both ellipses refitted with outliers trimmed.
+//  3. Bore candidates: ellipses with an annulus of the model's bore/outside ratio
+//     around them whose grey level differs from their inside (rim against bore).
+//  4. Sub-pixel edges along 360 rays from the bore's centre (first strong grey step,
+//     parabola through the derivative peak; rays through a slot give weak steps and
+//     are dropped): the bore edge (searched twice), then the rim's outer edge near
+//     r_bore / ratio, so the outer wall's silhouette further out is not taken.
+//     Robust fits (RANSAC, then AMS on the trimmed inliers). The pair must be
+//     concentric to max_center_offset_px with the model's ratio, and each ellipse
+//     must fit at least min_coverage of the rays.
 //  5. Slots: the grey profile around the rim midway between the two ellipses; the
 //     darkest notches, one per model slot, their darkness-weighted centres.
 //
@@ -30,10 +35,14 @@ namespace vdock {
 struct ConnectorDetectorOptions {
   double min_rim_radius_px = 12.0;
   double max_rim_radius_px = 300.0;
-  double ratio_tolerance = 0.08;  // allowed |r_bore / r_rim - model ratio|
-  int ransac_iterations = 60;
+  double ratio_tolerance = 0.06;      // allowed |r_bore / r_rim - model ratio|
+  double max_center_offset_px = 1.5;  // rim vs bore ellipse centres, plus 2 % of the radius
+  int ransac_iterations = 100;
   int profile_samples = 720;
-  uint64_t seed = 1;  // RANSAC sampling
+  int rays = 360;                // radial edge search
+  double min_coverage = 0.5;     // fraction of rays whose edge fits each ellipse
+  double min_rim_contrast = 12;  // grey levels between rim and bore
+  uint64_t seed = 1;             // RANSAC sampling
 };
 
 struct ConnectorDetection {
