@@ -9,3 +9,5 @@ vdock_add_benchmark(sim_benchmark SOURCES rgbd_renderer_benchmark.cc DEPS vdock_
 # Detector and pose on rendered frames (links the perception layers, which come before sim).
 vdock_add_test(connector_perception_test SOURCES connector_perception_test.cc
   DEPS vdock_sim vdock_estimate vdock_vision opencv_imgcodecs)
+vdock_add_benchmark(connector_perception_benchmark SOURCES connector_perception_benchmark.cc
+  DEPS vdock_sim vdock_estimate vdock_vision)

@@ -9,6 +9,8 @@
 #include <numbers>
 #include <random>
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <opencv2/imgproc.hpp>
 
 namespace vdock {
@@ -39,11 +41,60 @@ struct Ellipse {
     const Eigen::Vector2d q = local(p);
     const double f = q.x() * q.x() / (a * a) + q.y() * q.y() / (b * b) - 1.0;
     const double gx = 2 * q.x() / (a * a), gy = 2 * q.y() / (b * b);
-    const double g = std::hypot(gx, gy);
+    const double g = std::sqrt(gx * gx + gy * gy);
     if (normal && g > 0) *normal = Eigen::Vector2d(cs * gx - sn * gy, sn * gx + cs * gy) / g;
     return g > 0 ? std::fabs(f) / g : 1e9;
   }
+  // distance(p) < tol without the square root (the RANSAC inner loop).
+  bool within(const Eigen::Vector2d& p, double tol) const {
+    const double dx = p.x() - c.x(), dy = p.y() - c.y();
+    const double qx = cs * dx + sn * dy, qy = -sn * dx + cs * dy;
+    const double ia = 1.0 / (a * a), ib = 1.0 / (b * b);
+    const double f = qx * qx * ia + qy * qy * ib - 1.0;
+    const double gx = 2 * qx * ia, gy = 2 * qy * ib;
+    return f * f < tol * tol * (gx * gx + gy * gy);
+  }
   double meanRadius() const { return std::sqrt(a * b); }
+
+  // The ellipse through five points (the conic's null vector), or false when the
+  // conic through them is not an ellipse.
+  static bool throughFive(const Eigen::Vector2d* p, Ellipse* out) {
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (int i = 0; i < 5; ++i) mean += p[i];
+    mean /= 5;
+    double scale = 0;
+    for (int i = 0; i < 5; ++i) scale += (p[i] - mean).norm();
+    scale = scale > 0 ? 5 / scale : 1;
+    // Centred on the points' mean, which lies inside the curve, the conic cannot pass
+    // through the origin, so F = 1 fixes its scale.
+    Eigen::Matrix<double, 5, 5> M;
+    for (int i = 0; i < 5; ++i) {
+      const double x = (p[i].x() - mean.x()) * scale, y = (p[i].y() - mean.y()) * scale;
+      M.row(i) << x * x, x * y, y * y, x, y;
+    }
+    const Eigen::PartialPivLU<Eigen::Matrix<double, 5, 5>> lu(M);
+    const Eigen::Matrix<double, 5, 1> k = lu.solve(-Eigen::Matrix<double, 5, 1>::Ones());
+    if (!k.allFinite()) return false;
+    const double A = k(0), B = k(1), C = k(2), D = k(3), E = k(4), F = 1.0;
+    const double disc = B * B - 4 * A * C;
+    if (disc >= 0) return false;
+    const double x0 = (2 * C * D - B * E) / disc, y0 = (2 * A * E - B * D) / disc;
+    const double F0 = A * x0 * x0 + B * x0 * y0 + C * y0 * y0 + D * x0 + E * y0 + F;
+    const Eigen::Matrix2d Q = (Eigen::Matrix2d() << A, 0.5 * B, 0.5 * B, C).finished();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(Q);
+    const double l0 = es.eigenvalues()(0), l1 = es.eigenvalues()(1);
+    if (-F0 / l0 <= 0 || -F0 / l1 <= 0) return false;
+    out->c = mean + Eigen::Vector2d(x0, y0) / scale;
+    out->a = std::sqrt(-F0 / l0) / scale;
+    out->b = std::sqrt(-F0 / l1) / scale;
+    const Eigen::Vector2d v = es.eigenvectors().col(0);
+    const double norm = v.norm();
+    out->cs = v.x() / norm;
+    out->sn = v.y() / norm;
+    return std::isfinite(out->a) && std::isfinite(out->b);
+  }
+  double minorRadius() const { return std::min(a, b); }
+  double majorRadius() const { return std::max(a, b); }
   double perimeter() const {
     const double h = (a - b) * (a - b) / ((a + b) * (a + b));
     return std::numbers::pi * (a + b) * (1 + 3 * h / (10 + std::sqrt(4 - 3 * h)));
@@ -67,6 +118,11 @@ struct Candidate {
   double coverage = 0;
 };
 
+bool plausible(const Ellipse& e, const ConnectorDetectorOptions& o, double min_scale) {
+  const double a = e.majorRadius(), b = e.minorRadius();
+  return b >= min_scale * o.min_rim_radius_px && a <= o.max_rim_radius_px && b > 0.5 * a;
+}
+
 bool plausible(const cv::RotatedRect& r, const ConnectorDetectorOptions& o, double min_scale) {
   const double a = 0.5 * std::max(r.size.width, r.size.height);
   const double b = 0.5 * std::min(r.size.width, r.size.height);
@@ -85,7 +141,7 @@ std::vector<Eigen::Vector2d> gather(const cv::Mat& edges, const Ellipse& e, doub
   for (int v = v0; v <= v1; ++v) {
     const uint8_t* row = edges.ptr<uint8_t>(v);
     for (int u = u0; u <= u1; ++u)
-      if (row[u] && e.distance(Eigen::Vector2d(u, v)) < tol) out.emplace_back(u, v);
+      if (row[u] && e.within(Eigen::Vector2d(u, v), tol)) out.emplace_back(u, v);
   }
   return out;
 }
@@ -205,19 +261,16 @@ bool fitRobustEllipse(const std::vector<Eigen::Vector2d>& pts, const ConnectorDe
   Ellipse best;
   size_t best_n = 0;
   for (int it = 0; it < o.ransac_iterations; ++it) {
-    std::vector<cv::Point2f> sample;
-    for (int k = 0; k < 5; ++k) {
-      const auto& p = pts[pick(rng)];
-      sample.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()));
-    }
-    const cv::RotatedRect r = cv::fitEllipseDirect(sample);
-    if (!plausible(r, o, 0.3)) continue;
-    const Ellipse e = Ellipse::from(r);
+    Eigen::Vector2d sample[5];
+    for (int k = 0; k < 5; ++k) sample[k] = pts[pick(rng)];
+    Ellipse e;
+    if (!Ellipse::throughFive(sample, &e) || !plausible(e, o, 0.3)) continue;
     size_t n = 0;
-    for (const auto& p : pts) n += e.distance(p) < 1.0;
+    for (const auto& p : pts) n += e.within(p, 1.0);
     if (n > best_n) {
       best_n = n;
       best = e;
+      if (best_n > 0.85 * pts.size()) break;
     }
   }
   if (best_n < 10) return false;
@@ -281,25 +334,31 @@ ConnectorDetection detectConnectorClassic(const cv::Mat& image, const ConnectorM
       std::uniform_int_distribution<size_t> pick(0, len - 1);
       Ellipse best;
       size_t best_inliers = 0;
-      for (int it = 0; it < o.ransac_iterations; ++it) {
+      for (int it = 0; it < o.contour_ransac_iterations; ++it) {
         const size_t start = pick(rng);
-        std::vector<cv::Point2f> sample;
-        for (int k = 0; k < 5; ++k) {
-          const auto& p = pts[(start + k * span / 4) % len];
-          sample.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()));
+        Eigen::Vector2d sample[5];
+        for (int k = 0; k < 5; ++k) sample[k] = pts[(start + k * span / 4) % len];
+        Ellipse e;
+        if (!Ellipse::throughFive(sample, &e)) {
+          // Five close points on a noisy arc often fit a hyperbola exactly; the
+          // direct least-squares fit is constrained to ellipses.
+          std::vector<cv::Point2f> cv_sample;
+          for (const auto& q : sample)
+            cv_sample.emplace_back(static_cast<float>(q.x()), static_cast<float>(q.y()));
+          e = Ellipse::from(cv::fitEllipseDirect(cv_sample));
+          if (!std::isfinite(e.a) || !std::isfinite(e.b) || !std::isfinite(e.c.x())) continue;
         }
-        const cv::RotatedRect r = cv::fitEllipseDirect(sample);
-        if (!plausible(r, o, 0.5)) continue;
-        const Ellipse e = Ellipse::from(r);
+        if (!plausible(e, o, 0.5)) continue;
         size_t inliers = 0;
-        for (size_t i = 0; i < len; ++i) inliers += !taken[i] && e.distance(pts[i]) < 1.5;
+        for (size_t i = 0; i < len; ++i) inliers += !taken[i] && e.within(pts[i], 1.5);
         if (inliers > best_inliers) {
           best_inliers = inliers;
           best = e;
+          if (best_inliers > len / 2) break;  // most of the chain: good enough for a seed
         }
       }
       if (best_inliers < 20 || best_inliers < 0.2 * best.perimeter()) break;
-      for (size_t i = 0; i < len; ++i) taken[i] = taken[i] || best.distance(pts[i]) < 1.5;
+      for (size_t i = 0; i < len; ++i) taken[i] = taken[i] || best.within(pts[i], 1.5);
       // Skip a candidate already found from another contour.
       bool duplicate = false;
       for (const auto& c : candidates)
@@ -350,9 +409,14 @@ ConnectorDetection detectConnectorClassic(const cv::Mat& image, const ConnectorM
   // candidate, then the rim's outer edge near radius r_bore / ratio.
   Candidate outer, inner;
   double best_cov = 0;
-  for (size_t b = 0; b < std::min<size_t>(3, bores.size()); ++b) {
+  // Each seed is tried as the bore's edge and as the rim's outer edge.
+  for (size_t attempt = 0; attempt < 2 * std::min<size_t>(3, bores.size()); ++attempt) {
     Candidate in, out;
-    const Ellipse& seed = candidates[bores[b].index].e;
+    Ellipse seed = candidates[bores[attempt / 2].index].e;
+    if (attempt % 2 == 1) {
+      seed.a *= ratio;
+      seed.b *= ratio;
+    }
     double cov_in = 0, cov_out = 0;
     // Twice: the second search starts from the first fit, not the rough candidate.
     if (!fitRobustEllipse(radialEdges(gray, seed.c, seed, 1.0, 0.8, 1.2, o.rays), o, rng, &in,
@@ -380,6 +444,7 @@ ConnectorDetection detectConnectorClassic(const cv::Mat& image, const ConnectorM
       outer.coverage = cov_out;
       inner.coverage = cov_in;
     }
+    if (cov_in > 0.8 && cov_out > 0.8) break;  // no other seed will do better
   }
   if (best_cov == 0) return det;
 

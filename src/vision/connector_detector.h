@@ -35,9 +35,10 @@ namespace vdock {
 struct ConnectorDetectorOptions {
   double min_rim_radius_px = 12.0;
   double max_rim_radius_px = 300.0;
-  double ratio_tolerance = 0.06;      // allowed |r_bore / r_rim - model ratio|
-  double max_center_offset_px = 1.5;  // rim vs bore ellipse centres, plus 2 % of the radius
-  int ransac_iterations = 100;
+  double ratio_tolerance = 0.06;       // allowed |r_bore / r_rim - model ratio|
+  double max_center_offset_px = 1.5;   // rim vs bore ellipse centres, plus 2 % of the radius
+  int contour_ransac_iterations = 80;  // per ellipse sought in a contour (rough seeds)
+  int ransac_iterations = 100;         // final fits of the radial edge points
   int profile_samples = 720;
   int rays = 360;                // radial edge search
   double min_coverage = 0.5;     // fraction of rays whose edge fits each ellipse
