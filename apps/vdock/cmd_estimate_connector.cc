@@ -1,0 +1,219 @@
+// `vdock estimate-connector`: the refuelling connector's pose T_camera_connector from
+// one RGB-D frame (colour PNG plus 16-bit depth PNG in mm aligned to it), printed as
+// one JSON object. `vdock render-connector`: a simulated D435i frame of the connector
+// with its ground truth, to make inputs for the former.
+
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+#include <numbers>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "apps/vdock/command.h"
+#include "camera/stereo_rig.h"
+#include "core/error.h"
+#include "core/json_file.h"
+#include "estimate/connector_pose.h"
+#include "geometry/se3.h"
+#include "sim/rgbd_renderer.h"
+#include "target/connector_model.h"
+#include "vision/connector_detector.h"
+
+namespace vdock::app {
+namespace {
+
+nlohmann::json poseJson(const Eigen::Isometry3d& T) {
+  const Eigen::Vector3d t = T.translation();
+  const Eigen::Quaterniond q(T.linear());
+  return {{"position_mm", {t.x(), t.y(), t.z()}},
+          {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
+}
+
+cv::Mat readColor(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw InputError(path, "", "file not found");
+  cv::Mat img = cv::imread(path, cv::IMREAD_UNCHANGED);
+  if (img.empty()) throw InputError(path, "", "cannot read as an image");
+  if (img.depth() != CV_8U) throw InputError(path, "", "expected an 8-bit colour image");
+  if (img.channels() == 4) cv::cvtColor(img, img, cv::COLOR_BGRA2BGR);
+  if (img.channels() != 3 && img.channels() != 1)
+    throw InputError(path, "", "expected a colour (3-channel) or grey image");
+  return img;
+}
+
+cv::Mat readDepth(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw InputError(path, "", "file not found");
+  const cv::Mat d = cv::imread(path, cv::IMREAD_UNCHANGED);
+  if (d.empty()) throw InputError(path, "", "cannot read as an image");
+  if (d.channels() != 1)
+    throw InputError(path, "",
+                     "expected a single-channel 16-bit depth image in mm, got " +
+                         std::to_string(d.channels()) + " channels");
+  if (d.depth() != CV_16U)
+    throw InputError(path, "",
+                     d.depth() == CV_8U ? "expected a 16-bit depth image in mm, got an 8-bit image"
+                                        : "expected a 16-bit unsigned depth image in mm");
+  return d;
+}
+
+Eigen::Vector3d parseTriple(const std::string& text, const std::string& option) {
+  std::stringstream ss(text);
+  Eigen::Vector3d v;
+  char comma = 0;
+  if (!(ss >> v.x() >> comma >> v.y() >> comma >> v.z()) || !v.allFinite())
+    throw InputError(option, "", "expected three numbers separated by commas, got '" + text + "'");
+  return v;
+}
+
+struct EstimateArgs {
+  std::string rgbd, connector, color, depth, detector = "classic", overlay;
+  int repeat = 1;
+};
+
+const CommandRegistration kEstimate("estimate-connector", [](CLI::App& root) {
+  auto* cmd = root.add_subcommand(
+      "estimate-connector",
+      "Pose of the refuelling connector in the camera frame from one RGB-D frame (JSON)");
+  auto a = std::make_shared<EstimateArgs>();
+  cmd->add_option("--rgbd", a->rgbd,
+                  "colour camera calibration (OpenCV FileStorage: image_width, "
+                  "image_height, K, D)")
+      ->required();
+  cmd->add_option("--connector", a->connector, "connector model (JSON)")->required();
+  cmd->add_option("--color", a->color, "colour image (PNG)")->required();
+  cmd->add_option("--depth", a->depth,
+                  "depth image aligned to the colour image: 16-bit PNG in mm, 0 = no data "
+                  "(without it the pose is from the colour image only)");
+  cmd->add_option("--detector", a->detector, "classic (OpenCV rim and slot detector) or learned")
+      ->check(CLI::IsMember({"classic", "learned"}));
+  cmd->add_option("--overlay", a->overlay, "write the detection drawn on the colour image here");
+  cmd->add_option("--repeat", a->repeat,
+                  "process the frame this many times; time_ms and cpu_ms are the last run's "
+                  "(the first run in a process also pays one-time start-up costs)")
+      ->check(CLI::Range(1, 1000));
+  cmd->callback([a] {
+    const PinholeCamera cam = readCamera(a->rgbd);
+    const ConnectorModel model = readConnectorModel(a->connector);
+    if (a->detector == "learned")
+      throw InputError("--detector", "",
+                       "the learned detector is not in this build yet; use --detector classic");
+    const cv::Mat color = readColor(a->color);
+    if (color.cols != cam.width() || color.rows != cam.height())
+      throw InputError(a->color, "",
+                       "image is " + std::to_string(color.cols) + "x" + std::to_string(color.rows) +
+                           " but " + a->rgbd + " is calibrated for " + std::to_string(cam.width()) +
+                           "x" + std::to_string(cam.height()));
+    cv::Mat depth;
+    if (!a->depth.empty()) {
+      depth = readDepth(a->depth);
+      if (depth.size() != color.size())
+        throw InputError(a->depth, "",
+                         "depth image is " + std::to_string(depth.cols) + "x" +
+                             std::to_string(depth.rows) + " but the colour image is " +
+                             std::to_string(color.cols) + "x" + std::to_string(color.rows) +
+                             " (depth must be aligned to colour)");
+    }
+    ConnectorDetection det;
+    ConnectorPose pose;
+    double time_ms = 0, cpu_ms = 0;
+    for (int run = 0; run < a->repeat; ++run) {
+      timespec c0{}, c1{};
+      clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
+      const auto t0 = std::chrono::steady_clock::now();
+      det = detectConnectorClassic(color, model);
+      pose = estimateConnectorPose(det, color, depth, cam, model);
+      time_ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1);
+      cpu_ms = (c1.tv_sec - c0.tv_sec) * 1e3 + (c1.tv_nsec - c0.tv_nsec) * 1e-6;
+    }
+    if (!a->overlay.empty()) {
+      cv::Mat overlay = color.channels() == 3 ? color.clone() : cv::Mat();
+      if (overlay.empty()) cv::cvtColor(color, overlay, cv::COLOR_GRAY2BGR);
+      drawConnectorDetection(&overlay, det);
+      if (!cv::imwrite(a->overlay, overlay)) throw InputError(a->overlay, "", "cannot write");
+    }
+    nlohmann::json out = {{"detected", det.detected && pose.valid}};
+    if (det.detected && pose.valid) {
+      out.update(poseJson(pose.T_camera_connector));
+      out["depth_used"] = pose.depth_used;
+      out["score"] = det.score;
+      out["reprojection_rms_px"] = pose.reprojection_rms_px;
+    } else {
+      out["position_mm"] = nullptr;
+      out["quaternion_wxyz"] = nullptr;
+    }
+    out["time_ms"] = time_ms;  // wall clock, detection + pose (no file reading)
+    out["cpu_ms"] = cpu_ms;
+    std::cout << out.dump() << "\n";
+  });
+});
+
+struct RenderArgs {
+  std::string out, connector, position = "0,0,400", ypr = "0,0,0";
+  double light = 1.0, tank_offset = 30.0;
+  uint64_t seed = 1;
+  int width = 640;
+};
+
+const CommandRegistration kRender("render-connector", [](CLI::App& root) {
+  auto* cmd = root.add_subcommand(
+      "render-connector",
+      "Simulated D435i frame of the refuelling connector: colour.png, depth.png (16-bit mm), "
+      "camera.yaml, connector.json, truth.json");
+  auto a = std::make_shared<RenderArgs>();
+  cmd->add_option("--out", a->out, "output directory (created)")->required();
+  cmd->add_option("--connector", a->connector, "connector model (JSON); default: seed 003's");
+  cmd->add_option("--position", a->position, "connector origin in the camera frame, mm: x,y,z");
+  cmd->add_option("--ypr", a->ypr,
+                  "connector attitude in the camera frame, degrees: yaw,pitch,roll "
+                  "(R = Rz(yaw) Ry(pitch) Rx(roll); 0,0,0 faces the camera)");
+  cmd->add_option("--light", a->light, "light level, 0.15 (dim) to 2 (bright)")
+      ->check(CLI::Range(0.01, 10.0));
+  cmd->add_option("--tank-offset", a->tank_offset,
+                  "how far the connector stands out of the tank face, mm")
+      ->check(CLI::Range(0.0, 1000.0));
+  cmd->add_option("--seed", a->seed, "noise and texture seed");
+  cmd->add_option("--width", a->width, "640 (640x480) or 1280 (1280x720)")
+      ->check(CLI::IsMember({640, 1280}));
+  cmd->callback([a] {
+    constexpr double kDeg = std::numbers::pi / 180.0;
+    ConnectorScene scene;
+    if (!a->connector.empty()) scene.connector = readConnectorModel(a->connector);
+    const Eigen::Vector3d p = parseTriple(a->position, "--position");
+    const Eigen::Vector3d ypr = parseTriple(a->ypr, "--ypr") * kDeg;
+    scene.T_camera_connector.linear() = rotationFromYawPitchRoll(ypr.x(), ypr.y(), ypr.z());
+    scene.T_camera_connector.translation() = p;
+    scene.tank_face_offset_mm = a->tank_offset;
+    scene.texture_seed = a->seed;
+    Lighting light;
+    light.level = a->light;
+    const RgbdRenderer renderer(d435iSensor(a->width));
+    const RgbdFrame f = renderer.render(scene, light, a->seed);
+    const std::filesystem::path dir(a->out);
+    std::filesystem::create_directories(dir);
+    if (!cv::imwrite((dir / "colour.png").string(), f.color) ||
+        !cv::imwrite((dir / "depth.png").string(), f.depth))
+      throw InputError(a->out, "", "cannot write images");
+    writeCamera(dir / "camera.yaml", renderer.sensor().color);
+    writeConnectorModel(dir / "connector.json", scene.connector);
+    nlohmann::json truth = {
+        {"T_camera_connector", poseJson(f.T_camera_connector)},
+        {"T_camera_connector_canonical",
+         poseJson(canonicalConnectorPose(f.T_camera_connector, scene.connector))},
+        {"note", "canonical: the slot-symmetric equivalent pose vdock estimate-connector reports"},
+        {"light", a->light},
+        {"seed", a->seed},
+        {"tank_offset_mm", a->tank_offset},
+        {"width", a->width}};
+    writeJsonFile(dir / "truth.json", truth);
+    std::cout << truth.dump() << "\n";
+  });
+});
+
+}  // namespace
+}  // namespace vdock::app
