@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -60,8 +61,10 @@ Plane fitPlaneLeastSquares(const std::vector<Eigen::Vector3d>& pts) {
   return pl;
 }
 
+// Bilinear grey level; NaN off the image (unknown to the notch search).
 double gray(const cv::Mat& img, double x, double y) {
-  if (x < 0 || y < 0 || x > img.cols - 1.001 || y > img.rows - 1.001) return 0;
+  if (x < 1 || y < 1 || x > img.cols - 2 || y > img.rows - 2)
+    return std::numeric_limits<double>::quiet_NaN();
   const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
   const double fx = x - x0, fy = y - y0;
   auto at = [&](int yy, int xx) { return static_cast<double>(img.at<uint8_t>(yy, xx)); };

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -330,13 +331,15 @@ ConnectorDetection detectConnectorClassic(const cv::Mat& image, const ConnectorM
     std::vector<bool> taken(pts.size(), false);
     for (int round = 0; round < 3; ++round) {
       const size_t len = pts.size();
-      const size_t span = std::max<size_t>(20, len / 6);
       std::uniform_int_distribution<size_t> pick(0, len - 1);
       Ellipse best;
       size_t best_inliers = 0;
       for (int it = 0; it < o.contour_ransac_iterations; ++it) {
         const size_t start = pick(rng);
         Eigen::Vector2d sample[5];
+        // Stretches of a sixth, a quarter and a third of the chain in turn: short ones
+        // stay on one curve, long ones condition the fit.
+        const size_t span = std::max<size_t>(20, len / (6 - it % 3));
         for (int k = 0; k < 5; ++k) sample[k] = pts[(start + k * span / 4) % len];
         Ellipse e;
         if (!Ellipse::throughFive(sample, &e)) {
@@ -459,7 +462,10 @@ ConnectorDetection detectConnectorClassic(const cv::Mat& image, const ConnectorM
     double s = 0;
     for (double f : {0.3, 0.5, 0.7}) {
       const Eigen::Vector2d p = c + (ri + f * (ro - ri)) * u;
-      s += bilinear(gray, p.x(), p.y());
+      if (p.x() < 1 || p.y() < 1 || p.x() > gray.cols - 2 || p.y() > gray.rows - 2)
+        s = std::numeric_limits<double>::quiet_NaN();
+      else
+        s += bilinear(gray, p.x(), p.y());
     }
     profile[k] = s / 3;
   }

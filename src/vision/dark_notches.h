@@ -15,7 +15,8 @@ struct DarkNotch {
 // (weights = how far below the half-depth level each sample is) of the samples within
 // 3 * half_width of a minimum; samples within 4 * half_width of a found notch are not
 // searched again. A dip shallower than max(min_depth, min_relative_depth * median)
-// stops the search, so fewer than `count` notches may come back.
+// stops the search, so fewer than `count` notches may come back. NaN samples are
+// unknown (off the image): no notch is reported within 3 * half_width of one.
 std::vector<DarkNotch> findDarkNotches(const std::vector<double>& profile, int count,
                                        int half_width, double min_depth = 6.0,
                                        double min_relative_depth = 0.2);

@@ -1,0 +1,130 @@
+// `vdock evaluate-connector`: the classic detector and the connector pose on seeded
+// rendered frames over a platform range; prints recall, pose errors against the
+// simulator's truth and timing as one JSON object (the figures of issue 5).
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <numbers>
+#include <vector>
+
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "apps/vdock/command.h"
+#include "estimate/connector_pose.h"
+#include "sim/connector_trials.h"
+#include "sim/rgbd_renderer.h"
+#include "vision/connector_detector.h"
+
+namespace vdock::app {
+namespace {
+
+struct EvaluateArgs {
+  int trials = 100;
+  uint64_t seed = 1;
+  int width = 640;
+  ConnectorTrialRange range;
+  std::string failures_dir;
+};
+
+nlohmann::json stats(std::vector<double> v) {
+  if (v.empty()) return nullptr;
+  std::sort(v.begin(), v.end());
+  double sum = 0;
+  for (double x : v) sum += x;
+  return {{"mean", sum / v.size()},
+          {"median", v[v.size() / 2]},
+          {"p95", v[std::min(v.size() - 1, static_cast<size_t>(0.95 * v.size()))]},
+          {"max", v.back()}};
+}
+
+const CommandRegistration kEvaluate("evaluate-connector", [](CLI::App& root) {
+  auto* cmd = root.add_subcommand(
+      "evaluate-connector",
+      "Classic connector detection and pose on seeded rendered RGB-D frames: recall, errors, time");
+  auto a = std::make_shared<EvaluateArgs>();
+  cmd->add_option("--trials", a->trials, "number of frames")->check(CLI::Range(1, 100000));
+  cmd->add_option("--seed", a->seed, "seed of the poses, light, texture and noise");
+  cmd->add_option("--width", a->width, "640 or 1280")->check(CLI::IsMember({640, 1280}));
+  cmd->add_option("--standoff", a->range.standoff_mm, "nominal distance, mm")
+      ->check(CLI::Range(100.0, 3000.0));
+  cmd->add_option("--translation", a->range.translation_mm,
+                  "platform translation range, +-mm on each axis")
+      ->check(CLI::Range(0.0, 1000.0));
+  cmd->add_option("--tilt", a->range.tilt_deg, "platform rotation range, +-deg about each axis")
+      ->check(CLI::Range(0.0, 60.0));
+  cmd->add_option("--light-min", a->range.light_min, "dimmest light level")
+      ->check(CLI::Range(0.01, 10.0));
+  cmd->add_option("--light-max", a->range.light_max, "brightest light level")
+      ->check(CLI::Range(0.01, 10.0));
+  cmd->add_option("--failures", a->failures_dir,
+                  "write the overlay of every missed frame, or of a fused pose off by more than "
+                  "1 mm or 1 deg, into this directory");
+  cmd->callback([a] {
+    const ConnectorModel model = seedConnector();
+    const RgbdRenderer renderer(d435iSensor(a->width));
+    const auto trials = seedRangeConnectorTrials(a->trials, a->seed, a->range, model);
+    int detected = 0, fused = 0;
+    std::vector<double> pos, att, pnp_pos, pnp_att, ms;
+    if (!a->failures_dir.empty()) std::filesystem::create_directories(a->failures_dir);
+    nlohmann::json failures = nlohmann::json::array();
+    for (size_t i = 0; i < trials.size(); ++i) {
+      const ConnectorTrial& t = trials[i];
+      const RgbdFrame f = renderer.render(t.scene, t.lighting, t.noise_seed);
+      const auto t0 = std::chrono::steady_clock::now();
+      const ConnectorDetection d = detectConnectorClassic(f.color, model);
+      const ConnectorPose p =
+          estimateConnectorPose(d, f.color, f.depth, renderer.sensor().color, model);
+      ms.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      auto fail = [&](const std::string& why) {
+        failures.push_back({{"trial", i}, {"why", why}});
+        if (a->failures_dir.empty()) return;
+        cv::Mat overlay = f.color.clone();
+        drawConnectorDetection(&overlay, d);
+        cv::imwrite(a->failures_dir + "/trial_" + std::to_string(i) + ".png", overlay);
+      };
+      if (!d.detected || !p.valid) {
+        fail("not detected");
+        continue;
+      }
+      ++detected;
+      const Eigen::Isometry3d& truth = f.T_camera_connector;
+      pnp_pos.push_back((p.T_camera_connector_pnp.translation() - truth.translation()).norm());
+      pnp_att.push_back(connectorAttitudeError(p.T_camera_connector_pnp, truth, model) * 180 /
+                        std::numbers::pi);
+      if (!p.depth_used) continue;
+      ++fused;
+      pos.push_back((p.T_camera_connector.translation() - truth.translation()).norm());
+      att.push_back(connectorAttitudeError(p.T_camera_connector, truth, model) * 180 /
+                    std::numbers::pi);
+      if (pos.back() > 1.0 || att.back() > 1.0)
+        fail("pose off by " + std::to_string(pos.back()) + " mm, " + std::to_string(att.back()) +
+             " deg");
+    }
+    const nlohmann::json out = {{"trials", a->trials},
+                                {"detected", detected},
+                                {"recall", static_cast<double>(detected) / a->trials},
+                                {"depth_fused", fused},
+                                {"position_error_mm", stats(pos)},
+                                {"attitude_error_deg", stats(att)},
+                                {"pnp_only_position_error_mm", stats(pnp_pos)},
+                                {"pnp_only_attitude_error_deg", stats(pnp_att)},
+                                {"time_ms", stats(ms)},
+                                {"failures", failures},
+                                {"range",
+                                 {{"standoff_mm", a->range.standoff_mm},
+                                  {"translation_mm", a->range.translation_mm},
+                                  {"tilt_deg", a->range.tilt_deg},
+                                  {"light", {a->range.light_min, a->range.light_max}},
+                                  {"width", a->width}}}};
+    std::cout << out.dump() << "\n";
+  });
+});
+
+}  // namespace
+}  // namespace vdock::app
