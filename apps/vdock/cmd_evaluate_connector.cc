@@ -69,7 +69,7 @@ const CommandRegistration kEvaluate("evaluate-connector", [](CLI::App& root) {
     const RgbdRenderer renderer(d435iSensor(a->width));
     const auto trials = seedRangeConnectorTrials(a->trials, a->seed, a->range, model);
     int detected = 0, fused = 0;
-    std::vector<double> pos, att, pnp_pos, pnp_att, ms;
+    std::vector<double> pos, att, axis, pnp_pos, pnp_att, ms;
     if (!a->failures_dir.empty()) std::filesystem::create_directories(a->failures_dir);
     nlohmann::json failures = nlohmann::json::array();
     for (size_t i = 0; i < trials.size(); ++i) {
@@ -102,6 +102,10 @@ const CommandRegistration kEvaluate("evaluate-connector", [](CLI::App& root) {
       pos.push_back((p.T_camera_connector.translation() - truth.translation()).norm());
       att.push_back(connectorAttitudeError(p.T_camera_connector, truth, model) * 180 /
                     std::numbers::pi);
+      axis.push_back(
+          std::acos(std::clamp(p.T_camera_connector.linear().col(2).dot(truth.linear().col(2)),
+                               -1.0, 1.0)) *
+          180 / std::numbers::pi);
       if (pos.back() > 1.0 || att.back() > 1.0)
         fail("pose off by " + std::to_string(pos.back()) + " mm, " + std::to_string(att.back()) +
              " deg");
@@ -112,6 +116,7 @@ const CommandRegistration kEvaluate("evaluate-connector", [](CLI::App& root) {
                                 {"depth_fused", fused},
                                 {"position_error_mm", stats(pos)},
                                 {"attitude_error_deg", stats(att)},
+                                {"axis_error_deg", stats(axis)},
                                 {"pnp_only_position_error_mm", stats(pnp_pos)},
                                 {"pnp_only_attitude_error_deg", stats(pnp_att)},
                                 {"time_ms", stats(ms)},

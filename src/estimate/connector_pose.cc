@@ -134,6 +134,38 @@ bool fitConcentricCircles(const std::vector<Eigen::Vector2d>& outer,
   return std::isfinite(ro) && ro > 0;
 }
 
+// RANSAC over three-point planes, then least squares on the inliers (twice).
+bool ransacPlane(const std::vector<Eigen::Vector3d>& pts, const ConnectorPoseOptions& o,
+                 std::mt19937_64& rng, Plane* plane, std::vector<Eigen::Vector3d>* inliers) {
+  if (static_cast<int>(pts.size()) < o.min_plane_inliers) return false;
+  std::uniform_int_distribution<size_t> pick(0, pts.size() - 1);
+  Plane best;
+  int best_count = 0;
+  for (int it = 0; it < o.plane_ransac_iterations; ++it) {
+    const Eigen::Vector3d &p0 = pts[pick(rng)], &p1 = pts[pick(rng)], &p2 = pts[pick(rng)];
+    Eigen::Vector3d n = (p1 - p0).cross(p2 - p0);
+    if (n.norm() < 1e-6) continue;
+    n.normalize();
+    if (n.dot(p0) < 0) n = -n;
+    const double d = n.dot(p0);
+    int count = 0;
+    for (const auto& p : pts) count += std::fabs(n.dot(p) - d) < o.plane_inlier_mm;
+    if (count > best_count) {
+      best_count = count;
+      best = {n, d};
+    }
+  }
+  *plane = best;
+  for (int round = 0; round < 2; ++round) {
+    inliers->clear();
+    for (const auto& p : pts)
+      if (std::fabs(plane->n.dot(p) - plane->d) < o.plane_inlier_mm) inliers->push_back(p);
+    if (static_cast<int>(inliers->size()) < o.min_plane_inliers) return false;
+    *plane = fitPlaneLeastSquares(*inliers);
+  }
+  return true;
+}
+
 }  // namespace
 
 Eigen::Isometry3d canonicalConnectorPose(const Eigen::Isometry3d& T, const ConnectorModel& model) {
@@ -219,31 +251,38 @@ ConnectorPose estimateConnectorPose(const ConnectorDetection& det, const cv::Mat
   }
   if (static_cast<int>(pts.size()) < o.min_plane_inliers) return out;
   std::mt19937_64 rng(o.seed);
-  std::uniform_int_distribution<size_t> pick(0, pts.size() - 1);
-  Plane best;
-  int best_count = 0;
-  for (int it = 0; it < o.plane_ransac_iterations; ++it) {
-    const Eigen::Vector3d &p0 = pts[pick(rng)], &p1 = pts[pick(rng)], &p2 = pts[pick(rng)];
-    Eigen::Vector3d n = (p1 - p0).cross(p2 - p0);
-    if (n.norm() < 1e-6) continue;
-    n.normalize();
-    if (n.dot(p0) < 0) n = -n;
-    const double d = n.dot(p0);
-    int count = 0;
-    for (const auto& p : pts) count += std::fabs(n.dot(p) - d) < o.plane_inlier_mm;
-    if (count > best_count) {
-      best_count = count;
-      best = {n, d};
-    }
-  }
-  Plane plane = best;
+  Plane plane;
   std::vector<Eigen::Vector3d> inliers;
-  for (int round = 0; round < 2; ++round) {
-    inliers.clear();
-    for (const auto& p : pts)
-      if (std::fabs(plane.n.dot(p) - plane.d) < o.plane_inlier_mm) inliers.push_back(p);
-    if (static_cast<int>(inliers.size()) < o.min_plane_inliers) return out;
-    plane = fitPlaneLeastSquares(inliers);
+  if (!ransacPlane(pts, o, rng, &plane, &inliers)) return out;
+  // The tank face round the connector is parallel to its front face and far larger:
+  // when it is there, it gives the axis, and the rim only the distance along it.
+  if (o.axis_from_tank_face) {
+    std::vector<Eigen::Vector3d> ring;
+    const double r_in = o.tank_ring_inner, r_out = o.tank_ring_outer;
+    const double reach = 0.5 * std::max(rim.size.width, rim.size.height) * r_out;
+    const cv::Rect ring_box = cv::Rect(cvRound(rim.center.x - reach), cvRound(rim.center.y - reach),
+                                       cvRound(2 * reach), cvRound(2 * reach)) &
+                              cv::Rect(0, 0, depth.cols, depth.rows);
+    for (int v = ring_box.y; v < ring_box.y + ring_box.height; v += 2) {
+      const uint16_t* row = depth.ptr<uint16_t>(v);
+      for (int u = ring_box.x; u < ring_box.x + ring_box.width; u += 2) {
+        if (row[u] == 0 || insideEllipse(rim, r_in, u, v) || !insideEllipse(rim, r_out, u, v))
+          continue;
+        ring.push_back(row[u] * cam.pixelToRay(Eigen::Vector2d(u, v)));
+      }
+    }
+    Plane tank;
+    std::vector<Eigen::Vector3d> tank_inliers;
+    if (static_cast<int>(ring.size()) >= 4 * o.min_plane_inliers &&
+        ransacPlane(ring, o, rng, &tank, &tank_inliers) &&
+        static_cast<int>(tank_inliers.size()) >= 4 * o.min_plane_inliers &&
+        tank.n.dot(plane.n) > std::cos(o.max_tank_tilt_deg * kPi / 180.0)) {
+      double sum = 0;
+      for (const auto& p : inliers) sum += tank.n.dot(p);
+      plane.n = tank.n;
+      plane.d = sum / inliers.size();
+      out.axis_from_tank_face = true;
+    }
   }
   double ss = 0;
   for (const auto& p : inliers) ss += std::pow(plane.n.dot(p) - plane.d, 2);

@@ -12,7 +12,11 @@
 // With depth (fused, the result when it succeeds):
 //  1. RANSAC plane fit (then least squares on the inliers) of the depth pixels on the
 //     rim's front face, between the detected rim and bore ellipses: the face plane
-//     n . p = d gives the axis z = n and the distance.
+//     n . p = d gives the axis z = n and the distance. When the tank face shows in a
+//     ring round the connector (1.6 to 3 rim radii), a RANSAC plane of it gives the
+//     axis instead (the connector stands square on the tank; ten times the pixels,
+//     so the 1 mm depth steps average out: axis error ~0.02 deg instead of ~0.1),
+//     and the rim pixels only the distance along it.
 //  2. The sub-pixel rim and bore edge points cast onto that plane; one circle centre
 //     shared by both (Gauss-Newton on the geometric distance): the origin. Edge bias
 //     (a bright rim reads slightly larger) moves the radii, not the centre.
@@ -26,7 +30,7 @@
 // to the symmetry. vdock reports the equivalent pose whose connector x axis makes
 // the smallest angle with the camera's x axis (canonicalConnectorPose).
 //
-// Cost: about 1 ms (plane fit over a few thousand pixels, a few PnP calls).
+// Cost: about 1-2 ms (plane fits over some thousand pixels, a few PnP calls).
 
 #include <cstdint>
 
@@ -45,6 +49,11 @@ struct ConnectorPoseOptions {
   double plane_inlier_mm = 2.0;
   int min_plane_inliers = 150;
   double max_radius_error = 0.10;  // relative, fitted rim radius vs model
+  // Axis from the tank face in a ring of tank_ring_inner..tank_ring_outer rim radii
+  // (used when it has enough inliers and is within max_tank_tilt_deg of the rim's plane).
+  bool axis_from_tank_face = true;
+  double tank_ring_inner = 1.6, tank_ring_outer = 3.0;
+  double max_tank_tilt_deg = 3.0;
   uint64_t seed = 1;
 };
 
@@ -57,6 +66,7 @@ struct ConnectorPose {
   int plane_inliers = 0;
   double plane_rms_mm = 0;
   double rim_radius_mm = 0;  // fitted on the plane (depth path)
+  bool axis_from_tank_face = false;
 };
 
 // `image` is the colour (BGR) or grey image the detection came from; `depth` is

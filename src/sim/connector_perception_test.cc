@@ -61,10 +61,15 @@ TEST(ConnectorPerception, ClassicDetectorAndDepthPoseMeetTheSeedRangeTargets) {
   std::printf("recall %d/%d depth-fused %d mean pos %.3f mm max %.3f, mean att %.3f deg max %.3f\n",
               detected, n, depth_used, sum_pos / std::max(1, depth_used), max_pos,
               sum_att / std::max(1, depth_used), max_att);
-  EXPECT_GE(detected, n * 9 / 10);
-  EXPECT_GE(depth_used, detected * 9 / 10);
-  EXPECT_LT(sum_pos / depth_used, 1.0);
-  EXPECT_LT(sum_att / depth_used, 0.3);
+  // Issue 5's targets are 1 mm and 0.3 deg; measured here 0.02 mm and 0.07 deg mean
+  // (max 0.09 mm, 0.23 deg), so these bounds catch a regression well before the targets.
+  EXPECT_GE(detected, n * 95 / 100);
+  EXPECT_GE(depth_used, detected * 95 / 100);
+  ASSERT_GT(depth_used, 0);
+  EXPECT_LT(sum_pos / depth_used, 0.1);
+  EXPECT_LT(max_pos, 0.5);
+  EXPECT_LT(sum_att / depth_used, 0.15);
+  EXPECT_LT(max_att, 0.5);
 }
 
 }  // namespace
