@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <numbers>
 #include <random>
@@ -374,13 +373,6 @@ ConnectorDetection detectConnectorClassic(const cv::Mat& image, const ConnectorM
     }
   }
 
-  if (std::getenv("VDOCK_DEBUG_DETECTOR")) {
-    std::fprintf(stderr, "otsu %.1f contours %zu candidates %zu\n", otsu, contours.size(),
-                 candidates.size());
-    for (const auto& c : candidates)
-      std::fprintf(stderr, "  c (%.2f %.2f) r %.2f cov %.2f n %zu\n", c.e.c.x(), c.e.c.y(),
-                   c.e.meanRadius(), c.coverage, c.support.size());
-  }
   // 3. The bore: a candidate with an annulus of the model's ratio around it that
   // differs in grey level from its inside (a bright rim round a dark bore).
   cv::Mat gray;
@@ -405,8 +397,6 @@ ConnectorDetection detectConnectorClassic(const cv::Mat& image, const ConnectorM
   }
   std::sort(bores.begin(), bores.end(),
             [](const Ranked& a, const Ranked& b) { return a.score > b.score; });
-  if (std::getenv("VDOCK_DEBUG_DETECTOR"))
-    for (const auto& b : bores) std::fprintf(stderr, "  bore %zu score %.2f\n", b.index, b.score);
 
   // 4. Sub-pixel edges along rays from the bore's centre: the bore edge near the
   // candidate, then the rim's outer edge near radius r_bore / ratio.
@@ -433,10 +423,6 @@ ConnectorDetection detectConnectorClassic(const cv::Mat& image, const ConnectorM
     if (!fitRobustEllipse(rim_pts, o, rng, &out, &cov_out)) continue;
     cov_in /= o.rays;
     cov_out /= o.rays;
-    if (std::getenv("VDOCK_DEBUG_DETECTOR"))
-      std::fprintf(stderr, "  pair bore r %.2f cov %.2f rim r %.2f cov %.2f offset %.2f\n",
-                   in.e.meanRadius(), cov_in, out.e.meanRadius(), cov_out,
-                   (in.e.c - out.e.c).norm());
     if (cov_in < o.min_coverage || cov_out < o.min_coverage) continue;
     if (std::fabs(in.e.meanRadius() / out.e.meanRadius() - ratio) > o.ratio_tolerance) continue;
     if ((in.e.c - out.e.c).norm() > o.max_center_offset_px + 0.02 * out.e.meanRadius()) continue;
