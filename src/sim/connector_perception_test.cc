@@ -22,7 +22,14 @@ namespace {
 TEST(ConnectorPerception, ClassicDetectorAndDepthPoseMeetTheSeedRangeTargets) {
   const RgbdRenderer renderer(d435iSensor());
   const ConnectorModel model = seedConnector();
-  const auto trials = seedRangeConnectorTrials(40, testing::seedFromTestName());
+  // Under AddressSanitizer (a Debug build, ~100x slower to render) fewer frames keep
+  // the suite short; the checks stay the same.
+#if defined(__SANITIZE_ADDRESS__)
+  const int kFrames = 6;
+#else
+  const int kFrames = 40;
+#endif
+  const auto trials = seedRangeConnectorTrials(kFrames, testing::seedFromTestName());
   int detected = 0, depth_used = 0;
   double sum_pos = 0, sum_att = 0, max_pos = 0, max_att = 0;
   const char* out = std::getenv("VDOCK_PERCEPTION_OUT");
