@@ -16,13 +16,18 @@ set(VDOCK_HANDEYE_SOURCES
   hand_eye_park_martin.cc
   hand_eye_tsai.cc
   hand_eye_pose_list.cc)
+# Connector pose from a detection and the depth image (seed 003).
+set(VDOCK_CONNECTOR_POSE_SOURCES connector_pose.cc)
 set(VDOCK_PNP_TESTS
+  connector_pose_test.cc
   pnp_test.cc
   circle_pose_from_ellipse_test.cc
   hand_eye_test.cc)
 
 vdock_add_library(vdock_estimate
   SOURCES ${VDOCK_MARKER_ESTIMATE_SOURCES} ${VDOCK_PNP_SOURCES} ${VDOCK_HANDEYE_SOURCES}
-  DEPS vdock_vision vdock_camera vdock_target vdock_geometry vdock_core opencv_core opencv_calib3d)
+          ${VDOCK_CONNECTOR_POSE_SOURCES}
+  DEPS vdock_vision vdock_camera vdock_target vdock_geometry vdock_core opencv_core opencv_calib3d
+       opencv_imgproc)
 vdock_add_test(estimate_pnp_test SOURCES ${VDOCK_PNP_TESTS} DEPS vdock_estimate opencv_imgproc)
 vdock_add_benchmark(pnp_benchmark SOURCES pnp_benchmark.cc DEPS vdock_estimate opencv_calib3d)

@@ -1,0 +1,522 @@
+#include "vision/connector_detector.h"
+
+#include "vision/dark_notches.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <random>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <opencv2/imgproc.hpp>
+
+namespace vdock {
+namespace {
+
+// An ellipse as cv::RotatedRect describes it, with the distances a fit needs.
+struct Ellipse {
+  Eigen::Vector2d c;
+  double a = 0, b = 0;  // half axes along the rotated x and y
+  double cs = 1, sn = 0;
+
+  static Ellipse from(const cv::RotatedRect& r) {
+    Ellipse e;
+    e.c = {r.center.x, r.center.y};
+    e.a = 0.5 * r.size.width;
+    e.b = 0.5 * r.size.height;
+    const double t = r.angle * std::numbers::pi / 180.0;
+    e.cs = std::cos(t);
+    e.sn = std::sin(t);
+    return e;
+  }
+  Eigen::Vector2d local(const Eigen::Vector2d& p) const {
+    const Eigen::Vector2d d = p - c;
+    return {cs * d.x() + sn * d.y(), -sn * d.x() + cs * d.y()};
+  }
+  // Sampson (first-order geometric) distance and the unit outward normal.
+  double distance(const Eigen::Vector2d& p, Eigen::Vector2d* normal = nullptr) const {
+    const Eigen::Vector2d q = local(p);
+    const double f = q.x() * q.x() / (a * a) + q.y() * q.y() / (b * b) - 1.0;
+    const double gx = 2 * q.x() / (a * a), gy = 2 * q.y() / (b * b);
+    const double g = std::sqrt(gx * gx + gy * gy);
+    if (normal && g > 0) *normal = Eigen::Vector2d(cs * gx - sn * gy, sn * gx + cs * gy) / g;
+    return g > 0 ? std::fabs(f) / g : 1e9;
+  }
+  // distance(p) < tol without the square root (the RANSAC inner loop).
+  bool within(const Eigen::Vector2d& p, double tol) const {
+    const double dx = p.x() - c.x(), dy = p.y() - c.y();
+    const double qx = cs * dx + sn * dy, qy = -sn * dx + cs * dy;
+    const double ia = 1.0 / (a * a), ib = 1.0 / (b * b);
+    const double f = qx * qx * ia + qy * qy * ib - 1.0;
+    const double gx = 2 * qx * ia, gy = 2 * qy * ib;
+    return f * f < tol * tol * (gx * gx + gy * gy);
+  }
+  double meanRadius() const { return std::sqrt(a * b); }
+
+  // The ellipse through five points (the conic's null vector), or false when the
+  // conic through them is not an ellipse.
+  static bool throughFive(const Eigen::Vector2d* p, Ellipse* out) {
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (int i = 0; i < 5; ++i) mean += p[i];
+    mean /= 5;
+    double scale = 0;
+    for (int i = 0; i < 5; ++i) scale += (p[i] - mean).norm();
+    scale = scale > 0 ? 5 / scale : 1;
+    // Centred on the points' mean, which lies inside the curve, the conic cannot pass
+    // through the origin, so F = 1 fixes its scale.
+    Eigen::Matrix<double, 5, 5> M;
+    for (int i = 0; i < 5; ++i) {
+      const double x = (p[i].x() - mean.x()) * scale, y = (p[i].y() - mean.y()) * scale;
+      M.row(i) << x * x, x * y, y * y, x, y;
+    }
+    const Eigen::PartialPivLU<Eigen::Matrix<double, 5, 5>> lu(M);
+    const Eigen::Matrix<double, 5, 1> k = lu.solve(-Eigen::Matrix<double, 5, 1>::Ones());
+    if (!k.allFinite()) return false;
+    const double A = k(0), B = k(1), C = k(2), D = k(3), E = k(4), F = 1.0;
+    const double disc = B * B - 4 * A * C;
+    if (disc >= 0) return false;
+    const double x0 = (2 * C * D - B * E) / disc, y0 = (2 * A * E - B * D) / disc;
+    const double F0 = A * x0 * x0 + B * x0 * y0 + C * y0 * y0 + D * x0 + E * y0 + F;
+    const Eigen::Matrix2d Q = (Eigen::Matrix2d() << A, 0.5 * B, 0.5 * B, C).finished();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(Q);
+    const double l0 = es.eigenvalues()(0), l1 = es.eigenvalues()(1);
+    if (-F0 / l0 <= 0 || -F0 / l1 <= 0) return false;
+    out->c = mean + Eigen::Vector2d(x0, y0) / scale;
+    out->a = std::sqrt(-F0 / l0) / scale;
+    out->b = std::sqrt(-F0 / l1) / scale;
+    const Eigen::Vector2d v = es.eigenvectors().col(0);
+    const double norm = v.norm();
+    out->cs = v.x() / norm;
+    out->sn = v.y() / norm;
+    return std::isfinite(out->a) && std::isfinite(out->b);
+  }
+  double minorRadius() const { return std::min(a, b); }
+  double majorRadius() const { return std::max(a, b); }
+  double perimeter() const {
+    const double h = (a - b) * (a - b) / ((a + b) * (a + b));
+    return std::numbers::pi * (a + b) * (1 + 3 * h / (10 + std::sqrt(4 - 3 * h)));
+  }
+  // Distance along the ray from `origin` (inside) in direction `u` to the ellipse.
+  double rayHit(const Eigen::Vector2d& origin, const Eigen::Vector2d& u) const {
+    const Eigen::Vector2d q = local(origin);
+    const Eigen::Vector2d du(cs * u.x() + sn * u.y(), -sn * u.x() + cs * u.y());
+    const double A = du.x() * du.x() / (a * a) + du.y() * du.y() / (b * b);
+    const double B = 2 * (q.x() * du.x() / (a * a) + q.y() * du.y() / (b * b));
+    const double C = q.x() * q.x() / (a * a) + q.y() * q.y() / (b * b) - 1;
+    const double disc = std::max(0.0, B * B - 4 * A * C);
+    return (-B + std::sqrt(disc)) / (2 * A);
+  }
+};
+
+struct Candidate {
+  cv::RotatedRect rect;
+  Ellipse e;
+  std::vector<Eigen::Vector2d> support;
+  double coverage = 0;
+};
+
+bool plausible(const Ellipse& e, const ConnectorDetectorOptions& o, double min_scale) {
+  const double a = e.majorRadius(), b = e.minorRadius();
+  return b >= min_scale * o.min_rim_radius_px && a <= o.max_rim_radius_px && b > 0.5 * a;
+}
+
+bool plausible(const cv::RotatedRect& r, const ConnectorDetectorOptions& o, double min_scale) {
+  const double a = 0.5 * std::max(r.size.width, r.size.height);
+  const double b = 0.5 * std::min(r.size.width, r.size.height);
+  return std::isfinite(a) && std::isfinite(b) && b >= min_scale * o.min_rim_radius_px &&
+         a <= o.max_rim_radius_px && b > 0.5 * a;
+}
+
+// Edge pixels of `edges` within `tol` px of the ellipse.
+std::vector<Eigen::Vector2d> gather(const cv::Mat& edges, const Ellipse& e, double tol) {
+  std::vector<Eigen::Vector2d> out;
+  const double r = std::max(e.a, e.b) + tol + 1;
+  const int u0 = std::max(0, static_cast<int>(e.c.x() - r));
+  const int u1 = std::min(edges.cols - 1, static_cast<int>(e.c.x() + r));
+  const int v0 = std::max(0, static_cast<int>(e.c.y() - r));
+  const int v1 = std::min(edges.rows - 1, static_cast<int>(e.c.y() + r));
+  for (int v = v0; v <= v1; ++v) {
+    const uint8_t* row = edges.ptr<uint8_t>(v);
+    for (int u = u0; u <= u1; ++u)
+      if (row[u] && e.within(Eigen::Vector2d(u, v), tol)) out.emplace_back(u, v);
+  }
+  return out;
+}
+
+cv::RotatedRect fit(const std::vector<Eigen::Vector2d>& pts) {
+  std::vector<cv::Point2f> cv_pts;
+  cv_pts.reserve(pts.size());
+  for (const auto& p : pts)
+    cv_pts.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()));
+  return cv::fitEllipseAMS(cv_pts);
+}
+
+bool refitCandidate(const cv::Mat& edges, Candidate* c, const ConnectorDetectorOptions& o) {
+  for (int round = 0; round < 4; ++round) {
+    c->support = gather(edges, c->e, round == 0 ? 2.0 : round == 1 ? 1.5 : 1.0);
+    if (c->support.size() < 20) return false;
+    c->rect = fit(c->support);
+    if (!plausible(c->rect, o, 0.5)) return false;
+    c->e = Ellipse::from(c->rect);
+  }
+  c->coverage = std::min(1.0, static_cast<double>(c->support.size()) / c->e.perimeter());
+  return true;
+}
+
+float bilinear(const cv::Mat& img, double x, double y) {
+  x = std::clamp(x, 0.0, img.cols - 1.001);
+  y = std::clamp(y, 0.0, img.rows - 1.001);
+  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
+  const float fx = static_cast<float>(x - x0), fy = static_cast<float>(y - y0);
+  const float* r0 = img.ptr<float>(y0);
+  const float* r1 = img.ptr<float>(y0 + 1);
+  return (r0[x0] * (1 - fx) + r0[x0 + 1] * fx) * (1 - fy) +
+         (r1[x0] * (1 - fx) + r1[x0 + 1] * fx) * fy;
+}
+
+double meanInside(const cv::Mat& gray, const Ellipse& outer, const Ellipse* inner) {
+  double sum = 0;
+  int n = 0;
+  const double r = std::max(outer.a, outer.b);
+  for (int v = std::max(0, static_cast<int>(outer.c.y() - r));
+       v <= std::min(gray.rows - 1, static_cast<int>(outer.c.y() + r)); v += 2)
+    for (int u = std::max(0, static_cast<int>(outer.c.x() - r));
+         u <= std::min(gray.cols - 1, static_cast<int>(outer.c.x() + r)); u += 2) {
+      const Eigen::Vector2d p(u, v);
+      const Eigen::Vector2d qo = outer.local(p);
+      if (qo.x() * qo.x() / (outer.a * outer.a) + qo.y() * qo.y() / (outer.b * outer.b) > 1)
+        continue;
+      if (inner) {
+        const Eigen::Vector2d qi = inner->local(p);
+        if (qi.x() * qi.x() / (inner->a * inner->a) + qi.y() * qi.y() / (inner->b * inner->b) < 1)
+          continue;
+      }
+      sum += gray.at<float>(v, u);
+      ++n;
+    }
+  return n ? sum / n : 0;
+}
+
+// Along `rays` rays from `c`, the strongest grey-level step (either sign) between
+// lo and hi times the ray's distance to `ref` scaled by `scale`; the first step of
+// at least half the strongest is taken, so a rim edge wins over a silhouette
+// further out. Sub-pixel by a parabola through the derivative peak.
+std::vector<Eigen::Vector2d> radialEdges(const cv::Mat& gray, const Eigen::Vector2d& c,
+                                         const Ellipse& ref, double scale, double lo, double hi,
+                                         int rays) {
+  std::vector<Eigen::Vector2d> pts;
+  std::vector<double> strength;
+  std::vector<double> I, D;
+  for (int k = 0; k < rays; ++k) {
+    const double phi = 2 * std::numbers::pi * k / rays;
+    const Eigen::Vector2d u(std::cos(phi), std::sin(phi));
+    const double r = ref.rayHit(c, u) * scale;
+    const double r0 = lo * r - 1.5, r1 = hi * r + 1.5, step = 0.5;
+    const int m = static_cast<int>((r1 - r0) / step) + 1;
+    if (m < 5) continue;
+    I.resize(m);
+    D.assign(m, 0.0);
+    for (int j = 0; j < m; ++j) {
+      const Eigen::Vector2d p = c + (r0 + j * step) * u;
+      I[j] = bilinear(gray, p.x(), p.y());
+    }
+    double dmax = 0;
+    for (int j = 1; j + 1 < m; ++j) {
+      D[j] = std::fabs(I[j + 1] - I[j - 1]);
+      dmax = std::max(dmax, D[j]);
+    }
+    if (dmax <= 0) continue;
+    int pick = -1;
+    for (int j = 2; j + 2 < m; ++j)
+      if (D[j] >= 0.5 * dmax && D[j] >= D[j - 1] && D[j] >= D[j + 1]) {
+        pick = j;
+        break;
+      }
+    if (pick < 0) continue;
+    const double den = D[pick - 1] - 2 * D[pick] + D[pick + 1];
+    const double off = den < 0 ? std::clamp(0.5 * (D[pick - 1] - D[pick + 1]) / den, -0.5, 0.5) : 0;
+    pts.push_back(c + (r0 + (pick + off) * step) * u);
+    strength.push_back(D[pick]);
+  }
+  // Rays through a slot find only a weak step; drop them.
+  if (strength.empty()) return pts;
+  std::vector<double> sorted = strength;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  std::vector<Eigen::Vector2d> kept;
+  for (size_t i = 0; i < pts.size(); ++i)
+    if (strength[i] >= 0.4 * median) kept.push_back(pts[i]);
+  return kept;
+}
+
+// RANSAC (five-point fits) then cv::fitEllipseAMS on the inliers, trimmed twice.
+// `inliers` is the size of the final support.
+bool fitRobustEllipse(const std::vector<Eigen::Vector2d>& pts, const ConnectorDetectorOptions& o,
+                      std::mt19937_64& rng, Candidate* out, double* inliers) {
+  if (pts.size() < 12) return false;
+  std::uniform_int_distribution<size_t> pick(0, pts.size() - 1);
+  Ellipse best;
+  size_t best_n = 0;
+  for (int it = 0; it < o.ransac_iterations; ++it) {
+    Eigen::Vector2d sample[5];
+    for (int k = 0; k < 5; ++k) sample[k] = pts[pick(rng)];
+    Ellipse e;
+    if (!Ellipse::throughFive(sample, &e) || !plausible(e, o, 0.3)) continue;
+    size_t n = 0;
+    for (const auto& p : pts) n += e.within(p, 1.0);
+    if (n > best_n) {
+      best_n = n;
+      best = e;
+      if (best_n > 0.85 * pts.size()) break;
+    }
+  }
+  if (best_n < 10) return false;
+  Ellipse e = best;
+  std::vector<Eigen::Vector2d> support;
+  for (double tol : {1.0, 0.7, 0.7}) {
+    support.clear();
+    for (const auto& p : pts)
+      if (e.distance(p) < tol) support.push_back(p);
+    if (support.size() < 10) return false;
+    out->rect = fit(support);
+    if (!plausible(out->rect, o, 0.3)) return false;
+    e = Ellipse::from(out->rect);
+  }
+  out->e = e;
+  out->support = support;
+  *inliers = static_cast<double>(support.size());
+  return true;
+}
+
+}  // namespace
+
+ConnectorDetection detectConnectorClassic(const cv::Mat& image, const ConnectorModel& model,
+                                          const ConnectorDetectorOptions& o) {
+  ConnectorDetection det;
+  cv::Mat gray8;
+  if (image.channels() == 3)
+    cv::cvtColor(image, gray8, cv::COLOR_BGR2GRAY);
+  else
+    gray8 = image;
+  cv::Mat blur8;
+  cv::GaussianBlur(gray8, blur8, cv::Size(5, 5), 1.0);
+  cv::Mat scratch;
+  const double otsu = cv::threshold(blur8, scratch, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
+  const double hi = std::clamp(otsu, 20.0, 200.0);
+  cv::Mat edges;
+  cv::Canny(blur8, edges, 0.5 * hi, hi, 3, true);
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(edges, contours, cv::RETR_LIST, cv::CHAIN_APPROX_NONE);
+
+  // 2. Ellipse candidates.
+  std::mt19937_64 rng(o.seed);
+  std::vector<Candidate> candidates;
+  const double min_len = 0.25 * 2 * std::numbers::pi * (0.5 * o.min_rim_radius_px);
+  for (const auto& contour : contours) {
+    if (contour.size() < std::max<size_t>(12, static_cast<size_t>(min_len))) continue;
+    const cv::Rect box = cv::boundingRect(contour);
+    if (std::max(box.width, box.height) < o.min_rim_radius_px ||
+        std::min(box.width, box.height) > 2.2 * o.max_rim_radius_px)
+      continue;
+    std::vector<Eigen::Vector2d> pts;
+    pts.reserve(contour.size());
+    for (const auto& p : contour) pts.emplace_back(p.x, p.y);
+    // Samples are five points along a stretch of the chain, which mostly lies on one
+    // curve even when the contour runs round the rim's outer and inner edges; after
+    // each ellipse its inliers leave and the next is sought.
+    std::vector<bool> taken(pts.size(), false);
+    for (int round = 0; round < 3; ++round) {
+      const size_t len = pts.size();
+      std::uniform_int_distribution<size_t> pick(0, len - 1);
+      Ellipse best;
+      size_t best_inliers = 0;
+      for (int it = 0; it < o.contour_ransac_iterations; ++it) {
+        const size_t start = pick(rng);
+        Eigen::Vector2d sample[5];
+        // Stretches of a sixth, a quarter and a third of the chain in turn: short ones
+        // stay on one curve, long ones condition the fit.
+        const size_t span = std::max<size_t>(20, len / (6 - it % 3));
+        for (int k = 0; k < 5; ++k) sample[k] = pts[(start + k * span / 4) % len];
+        Ellipse e;
+        if (!Ellipse::throughFive(sample, &e)) {
+          // Five close points on a noisy arc often fit a hyperbola exactly; the
+          // direct least-squares fit is constrained to ellipses.
+          std::vector<cv::Point2f> cv_sample;
+          for (const auto& q : sample)
+            cv_sample.emplace_back(static_cast<float>(q.x()), static_cast<float>(q.y()));
+          e = Ellipse::from(cv::fitEllipseDirect(cv_sample));
+          if (!std::isfinite(e.a) || !std::isfinite(e.b) || !std::isfinite(e.c.x())) continue;
+        }
+        if (!plausible(e, o, 0.5)) continue;
+        size_t inliers = 0;
+        for (size_t i = 0; i < len; ++i) inliers += !taken[i] && e.within(pts[i], 1.5);
+        if (inliers > best_inliers) {
+          best_inliers = inliers;
+          best = e;
+          if (best_inliers > len / 2) break;  // most of the chain: good enough for a seed
+        }
+      }
+      if (best_inliers < 20 || best_inliers < 0.2 * best.perimeter()) break;
+      for (size_t i = 0; i < len; ++i) taken[i] = taken[i] || best.within(pts[i], 1.5);
+      // Skip a candidate already found from another contour.
+      bool duplicate = false;
+      for (const auto& c : candidates)
+        duplicate |=
+            (c.e.c - best.c).norm() < 1.5 && std::fabs(c.e.meanRadius() - best.meanRadius()) < 1.5;
+      if (duplicate) continue;
+      Candidate c;
+      c.e = best;
+      if (refitCandidate(edges, &c, o)) candidates.push_back(std::move(c));
+    }
+  }
+
+  // 3. The bore: a candidate with an annulus of the model's ratio around it that
+  // differs in grey level from its inside (a bright rim round a dark bore).
+  cv::Mat gray;
+  blur8.convertTo(gray, CV_32F);
+  const double ratio = model.boreRadiusMm() / model.outerRadiusMm();
+  struct Ranked {
+    size_t index;
+    double score;
+  };
+  std::vector<Ranked> bores;
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    const Ellipse& e = candidates[i].e;
+    if (e.meanRadius() < ratio * o.min_rim_radius_px) continue;
+    Ellipse inside = e, ring_in = e, ring_out = e;
+    inside.a *= 0.85, inside.b *= 0.85;
+    ring_in.a *= 1.15, ring_in.b *= 1.15;
+    ring_out.a *= 0.9 / ratio, ring_out.b *= 0.9 / ratio;
+    const double contrast =
+        std::fabs(meanInside(gray, ring_out, &ring_in) - meanInside(gray, inside, nullptr));
+    if (contrast < o.min_rim_contrast) continue;
+    bores.push_back({i, candidates[i].coverage * contrast});
+  }
+  std::sort(bores.begin(), bores.end(),
+            [](const Ranked& a, const Ranked& b) { return a.score > b.score; });
+
+  // 4. Sub-pixel edges along rays from the bore's centre: the bore edge near the
+  // candidate, then the rim's outer edge near radius r_bore / ratio.
+  Candidate outer, inner;
+  double best_cov = 0;
+  // Each seed is tried as the bore's edge and as the rim's outer edge.
+  for (size_t attempt = 0; attempt < 2 * std::min<size_t>(3, bores.size()); ++attempt) {
+    Candidate in, out;
+    Ellipse seed = candidates[bores[attempt / 2].index].e;
+    if (attempt % 2 == 1) {
+      seed.a *= ratio;
+      seed.b *= ratio;
+    }
+    double cov_in = 0, cov_out = 0;
+    // Twice: the second search starts from the first fit, not the rough candidate.
+    if (!fitRobustEllipse(radialEdges(gray, seed.c, seed, 1.0, 0.8, 1.2, o.rays), o, rng, &in,
+                          &cov_in))
+      continue;
+    const Ellipse first = in.e;
+    if (!fitRobustEllipse(radialEdges(gray, first.c, first, 1.0, 0.9, 1.1, o.rays), o, rng, &in,
+                          &cov_in))
+      continue;
+    const auto rim_pts = radialEdges(gray, in.e.c, in.e, 1.0 / ratio, 0.9, 1.12, o.rays);
+    if (!fitRobustEllipse(rim_pts, o, rng, &out, &cov_out)) continue;
+    cov_in /= o.rays;
+    cov_out /= o.rays;
+    if (cov_in < o.min_coverage || cov_out < o.min_coverage) continue;
+    if (std::fabs(in.e.meanRadius() / out.e.meanRadius() - ratio) > o.ratio_tolerance) continue;
+    if ((in.e.c - out.e.c).norm() > o.max_center_offset_px + 0.02 * out.e.meanRadius()) continue;
+    if (cov_in + cov_out > best_cov) {
+      best_cov = cov_in + cov_out;
+      outer = out;
+      inner = in;
+      outer.coverage = cov_out;
+      inner.coverage = cov_in;
+    }
+    if (cov_in > 0.8 && cov_out > 0.8) break;  // no other seed will do better
+  }
+  if (best_cov == 0) return det;
+
+  // 5. Slots: darkest notches of the rim's grey profile.
+  const Eigen::Vector2d c = outer.e.c;
+  const int n = o.profile_samples;
+  std::vector<double> profile(n);
+  for (int k = 0; k < n; ++k) {
+    const double phi = 2 * std::numbers::pi * k / n - std::numbers::pi;
+    const Eigen::Vector2d u(std::cos(phi), std::sin(phi));
+    const double ro = outer.e.rayHit(c, u), ri = inner.e.rayHit(c, u);
+    double s = 0;
+    for (double f : {0.3, 0.5, 0.7}) {
+      const Eigen::Vector2d p = c + (ri + f * (ro - ri)) * u;
+      if (p.x() < 1 || p.y() < 1 || p.x() > gray.cols - 2 || p.y() > gray.rows - 2)
+        s = std::numeric_limits<double>::quiet_NaN();
+      else
+        s += bilinear(gray, p.x(), p.y());
+    }
+    profile[k] = s / 3;
+  }
+  const double r_mid = 0.5 * (model.outerRadiusMm() + model.boreRadiusMm());
+  const int half = std::max(2, static_cast<int>(std::ceil(0.5 * model.slot_width_mm / r_mid * n /
+                                                          (2 * std::numbers::pi))));
+  const std::vector<DarkNotch> notches =
+      findDarkNotches(profile, static_cast<int>(model.slot_angles_deg.size()), half);
+  struct Slot {
+    double phi;
+  };
+  std::vector<Slot> slots;
+  std::vector<double> contrast;
+  for (const auto& notch : notches) {
+    const double phi = 2 * std::numbers::pi * notch.index / n - std::numbers::pi;
+    slots.push_back({std::remainder(phi, 2 * std::numbers::pi)});
+    contrast.push_back(notch.contrast);
+  }
+  if (slots.size() != model.slot_angles_deg.size()) return det;
+  std::sort(slots.begin(), slots.end(), [](const Slot& a, const Slot& b) { return a.phi < b.phi; });
+
+  det.detected = true;
+  det.rim_ellipse = outer.rect;
+  det.bore_ellipse = inner.rect;
+  det.center_px = c;
+  for (const auto& s : slots) {
+    const Eigen::Vector2d u(std::cos(s.phi), std::sin(s.phi));
+    det.slot_px.push_back(c + outer.e.rayHit(c, u) * u);
+    det.slot_inner_px.push_back(c + inner.e.rayHit(c, u) * u);
+    det.slot_angle_rad.push_back(s.phi);
+  }
+  det.rim_edge_px = outer.support;
+  det.bore_edge_px = inner.support;
+  const double min_contrast = *std::min_element(contrast.begin(), contrast.end());
+  det.score = 0.5 * (std::min(1.0, outer.coverage) + std::min(1.0, inner.coverage)) *
+              std::min(1.0, 2.0 * min_contrast);
+  return det;
+}
+
+void drawConnectorDetection(cv::Mat* bgr, const ConnectorDetection& d) {
+  if (!d.detected) {
+    cv::putText(*bgr, "no connector", cv::Point(10, 25), cv::FONT_HERSHEY_SIMPLEX, 0.7,
+                cv::Scalar(0, 0, 255), 2);
+    return;
+  }
+  for (const auto& p : d.rim_edge_px)
+    cv::circle(*bgr, cv::Point(cvRound(p.x()), cvRound(p.y())), 0, cv::Scalar(0, 255, 255), -1);
+  for (const auto& p : d.bore_edge_px)
+    cv::circle(*bgr, cv::Point(cvRound(p.x()), cvRound(p.y())), 0, cv::Scalar(255, 255, 0), -1);
+  cv::ellipse(*bgr, d.rim_ellipse, cv::Scalar(0, 200, 0), 1, cv::LINE_AA);
+  cv::ellipse(*bgr, d.bore_ellipse, cv::Scalar(0, 140, 255), 1, cv::LINE_AA);
+  cv::drawMarker(*bgr, cv::Point(cvRound(d.center_px.x()), cvRound(d.center_px.y())),
+                 cv::Scalar(0, 0, 255), cv::MARKER_CROSS, 10, 1);
+  for (size_t k = 0; k < d.slot_px.size(); ++k) {
+    const cv::Point a(cvRound(d.slot_px[k].x()), cvRound(d.slot_px[k].y()));
+    const cv::Point b(cvRound(d.slot_inner_px[k].x()), cvRound(d.slot_inner_px[k].y()));
+    cv::line(*bgr, a, b, cv::Scalar(255, 0, 255), 1, cv::LINE_AA);
+    cv::circle(*bgr, a, 3, cv::Scalar(255, 0, 255), 1, cv::LINE_AA);
+    cv::putText(*bgr, std::to_string(k), a + cv::Point(4, -4), cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                cv::Scalar(255, 0, 255), 1);
+  }
+  char text[64];
+  std::snprintf(text, sizeof text, "score %.2f", d.score);
+  cv::putText(*bgr, text, cv::Point(10, 25), cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 255, 0),
+              1);
+}
+
+}  // namespace vdock
