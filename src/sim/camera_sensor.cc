@@ -1,0 +1,70 @@
+#include "sim/camera_sensor.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+namespace vdock::sim {
+
+namespace {
+constexpr int kNormalTableSize = 1 << 21;  // > 3 * 640 * 480, so a frame never repeats itself
+
+double srgbEncode(double v) {
+  return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055;
+}
+}  // namespace
+
+Exposure autoExposure(const SensorModel& s, double mean_radiance) {
+  Exposure e;
+  const double target_e = s.ae_target * s.full_well_e;
+  const double per_ms = std::max(mean_radiance, 1e-9) * s.electrons_per_cdm2_ms;
+  e.exposure_ms = std::clamp(target_e / per_ms, s.min_exposure_ms, s.max_exposure_ms);
+  e.gain = std::clamp(target_e / (per_ms * e.exposure_ms), 1.0, s.max_gain);
+  return e;
+}
+
+CameraSensor::CameraSensor(SensorModel model) : model_(model) {
+  srgb_lut_.resize(model_.adc_max + 1);
+  for (int i = 0; i <= model_.adc_max; ++i)
+    srgb_lut_[i] = static_cast<uint8_t>(
+        std::lround(255.0 * srgbEncode(static_cast<double>(i) / model_.adc_max)));
+  std::mt19937_64 rng(0x5eed1288);
+  std::normal_distribution<float> n01(0.0f, 1.0f);
+  normal_table_.resize(kNormalTableSize);
+  for (auto& v : normal_table_) v = n01(rng);
+}
+
+void CameraSensor::expose(const cv::Mat& radiance, const Exposure& e, bool noise, uint64_t seed,
+                          cv::Mat* out_8u) const {
+  CV_Assert(radiance.type() == CV_32FC3 && radiance.isContinuous());
+  out_8u->create(radiance.size(), CV_8UC3);
+  const int n = static_cast<int>(radiance.total() * 3);
+  const float* src = radiance.ptr<float>();
+  uint8_t* dst = out_8u->ptr<uint8_t>();
+  const float to_e = static_cast<float>(model_.electrons_per_cdm2_ms * e.exposure_ms);
+  const float full_well = static_cast<float>(model_.full_well_e);
+  // ADC code per electron: the ADC spans the full well at gain 1.
+  const float k_dn = static_cast<float>(e.gain * model_.adc_max / model_.full_well_e);
+  const float read2 = static_cast<float>(model_.read_noise_e * model_.read_noise_e);
+  const float adc_max = static_cast<float>(model_.adc_max);
+  const uint8_t* lut = srgb_lut_.data();
+  if (!noise) {
+    for (int i = 0; i < n; ++i) {
+      const float el = std::min(src[i] * to_e, full_well);
+      const float dn = std::min(el * k_dn + 0.5f, adc_max);
+      dst[i] = lut[static_cast<int>(std::max(dn, 0.0f))];
+    }
+    return;
+  }
+  std::mt19937_64 rng(seed);
+  const size_t offset = rng() % (normal_table_.size() - n);
+  const float* z = normal_table_.data() + offset;
+  for (int i = 0; i < n; ++i) {
+    const float el = src[i] * to_e;
+    const float noisy = std::min(el + std::sqrt(el + read2) * z[i], full_well);
+    const float dn = std::clamp(noisy * k_dn + 0.5f, 0.0f, adc_max);
+    dst[i] = lut[static_cast<int>(dn)];
+  }
+}
+
+}  // namespace vdock::sim

@@ -1,0 +1,57 @@
+#pragma once
+// The camera behind the lens, after EMVA 1288: radiance -> electrons (exposure),
+// shot noise (Poisson, drawn as Gaussian of variance = mean) + read noise, analog
+// gain, full-well and ADC clipping, 12-bit quantisation, then the sRGB transfer
+// curve to 8 bits. Channels are white balanced (a grey surface gives R = G = B).
+//
+// Constants (estimates for a small 1/3" CMOS board camera at f/2, documented in
+// docs/simulator.md): 1.5 e- per (cd/m^2 ms) per channel, full well 10 000 e-, read
+// noise 3 e-, 12-bit ADC spanning the full well at gain 1.
+//
+// Auto exposure meters the mean green radiance of the frame it exposes (an ideal,
+// lag-free AE) toward 18 % of full scale, first with exposure (up to 33 ms, a 30 Hz
+// frame), then with gain (up to 16).
+
+#include <cstdint>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace vdock::sim {
+
+struct SensorModel {
+  double electrons_per_cdm2_ms = 1.5;
+  double full_well_e = 10000.0;
+  double read_noise_e = 3.0;
+  int adc_max = 4095;
+  double max_exposure_ms = 33.0, min_exposure_ms = 0.02;
+  double max_gain = 16.0;
+  double ae_target = 0.18;
+};
+
+struct Exposure {
+  double exposure_ms = 10.0;
+  double gain = 1.0;
+};
+
+// Auto exposure for a frame of mean channel radiance `mean_radiance` (cd/m^2).
+Exposure autoExposure(const SensorModel& s, double mean_radiance);
+
+class CameraSensor {
+ public:
+  explicit CameraSensor(SensorModel model = {});
+
+  // radiance: CV_32FC3 (any channel order, kept). Writes CV_8UC3. With noise, the
+  // noise is drawn from `seed` (same seed, same image).
+  void expose(const cv::Mat& radiance, const Exposure& e, bool noise, uint64_t seed,
+              cv::Mat* out_8u) const;
+
+  const SensorModel& model() const { return model_; }
+
+ private:
+  SensorModel model_;
+  std::vector<uint8_t> srgb_lut_;    // ADC code -> 8-bit sRGB
+  std::vector<float> normal_table_;  // standard normal samples, reused at random offsets
+};
+
+}  // namespace vdock::sim

@@ -1,0 +1,591 @@
+#include "sim/stereo_renderer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include <opencv2/imgproc.hpp>
+
+#include "sim/forward_scatter.h"
+#include "sim/led_model.h"
+
+namespace vdock::sim {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr float kInf = std::numeric_limits<float>::infinity();
+constexpr int kRangeTableSize = 2048;
+constexpr int kDepthTableSize = 256;
+// Horizontal radiance of the underwater ambient light field relative to an isotropic
+// field of the same downwelling + upwelling irradiance (light comes mostly from above):
+// estimate.
+constexpr double kVeilRadianceFactor = 0.6;
+// The lamp's backscatter integral starts where its beam enters the camera's view.
+constexpr double kLampOverlapStartMm = 100.0;
+// Radiance of the water surface seen from below: the sky through Snell's window, the
+// pool by total internal reflection outside it (critical angle 48.6 deg): estimates.
+constexpr double kSnellWindowCos = 0.661;
+constexpr double kSkyTransmission = 0.9;
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// Channel order inside the renderer is B, G, R (OpenCV's); model arrays are R, G, B.
+struct Bgr {
+  float c[3] = {0, 0, 0};
+  Bgr() = default;
+  Bgr(float b, float g, float r) : c{b, g, r} {}
+  static Bgr fromRgb(const Eigen::Array3d& rgb) {
+    return Bgr(static_cast<float>(rgb[2]), static_cast<float>(rgb[1]), static_cast<float>(rgb[0]));
+  }
+  static Bgr fromRgb(const Eigen::Vector3d& rgb) { return fromRgb(Eigen::Array3d(rgb.array())); }
+  float& operator[](int i) { return c[i]; }
+  float operator[](int i) const { return c[i]; }
+};
+
+inline uint32_t hash2(int a, int b) {
+  uint32_t h = static_cast<uint32_t>(a) * 0x9E3779B1u ^ (static_cast<uint32_t>(b) * 0x85EBCA77u);
+  h ^= h >> 15;
+  h *= 0x2C1B3C6Du;
+  h ^= h >> 12;
+  return h;
+}
+
+// Tiled albedo at in-plane coordinates (u, v) mm: tiles vary by +-6 % so the walls
+// carry texture; grout lines between them.
+inline Bgr finishAlbedo(const SurfaceFinish& f, const Bgr& albedo, const Bgr& grout, float u,
+                        float v) {
+  if (f.tile_mm <= 0) return albedo;
+  const float t = static_cast<float>(f.tile_mm);
+  const float fu = u / t, fv = v / t;
+  const float iu = std::floor(fu), iv = std::floor(fv);
+  const float g = static_cast<float>(f.grout_mm) / t;
+  if (fu - iu < g || fv - iv < g) return grout;
+  const float k =
+      0.94f + 0.12f * static_cast<float>(hash2(static_cast<int>(iu), static_cast<int>(iv)) & 1023) /
+                  1023.0f;
+  return Bgr(albedo[0] * k, albedo[1] * k, albedo[2] * k);
+}
+
+}  // namespace
+
+struct StereoRenderer::View {
+  PinholeCamera camera;
+  int w = 0, h = 0, hw = 0, hh = 0;
+  std::vector<float> ray_full;  // unit ray per pixel, camera frame (x, y, z)
+  std::vector<float> ray_half;  // unit ray per half-resolution pixel
+  // Per-frame buffers.
+  cv::Mat u_half, n_half, w_half, s_half, full;
+  std::vector<float> zbuf;
+  std::vector<int> hits;
+  std::vector<Bgr> hit_j;
+};
+
+// Light and water for one frame, tabulated over range and depth.
+struct StereoRenderer::FrameLight {
+  float range_step = 1, inv_range_step = 1;
+  // Per range bin: T0[3], Tn[3], Tw[3], B[3] (ambient veil), G[3] (lamp backscatter
+  // per cd of lamp intensity).
+  std::vector<float> range_table;
+  float depth_step = 1, inv_depth_step = 1;
+  std::vector<float> depth_table;  // E_d per depth bin, 3 channels (lx)
+  Bgr e_up;                        // upwelling irradiance (lx)
+  Bgr e_surface;                   // just below the surface (lx)
+  float surface_z = 0;
+  // Lamp.
+  bool lamp = false;
+  float lamp_intensity_cd = 0, lamp_cos_inner = 1, lamp_cos_outer = 1;
+
+  inline const float* atRange(float z) const {
+    const float f = std::min(z * inv_range_step, static_cast<float>(kRangeTableSize - 1));
+    return &range_table[static_cast<size_t>(f + 0.5f) * 15];
+  }
+  inline Bgr downwelling(float depth) const {
+    const float f =
+        std::clamp(depth * inv_depth_step, 0.0f, static_cast<float>(kDepthTableSize - 1));
+    const float* e = &depth_table[static_cast<size_t>(f + 0.5f) * 3];
+    return Bgr(e[0], e[1], e[2]);
+  }
+  // Ambient irradiance on a surface with world normal z-component nz at `depth`.
+  inline Bgr ambient(float nz, float depth) const {
+    const Bgr ed = downwelling(depth);
+    const float up = 0.5f * (1 + nz), dn = 0.5f * (1 - nz);
+    return Bgr(ed[0] * up + e_up[0] * dn, ed[1] * up + e_up[1] * dn, ed[2] * up + e_up[2] * dn);
+  }
+  inline float lampProfile(float cos_theta) const {
+    if (cos_theta >= lamp_cos_inner) return lamp_intensity_cd;
+    if (cos_theta <= lamp_cos_outer) return 0.0f;
+    return lamp_intensity_cd * (cos_theta - lamp_cos_outer) / (lamp_cos_inner - lamp_cos_outer);
+  }
+};
+
+// Objects of a frame in one camera's frame.
+struct StereoRenderer::Objects {
+  struct Sphere {
+    Eigen::Vector3f c;
+    float r;
+    Bgr emitted, albedo;
+  };
+  struct Box {
+    Eigen::Matrix3f R_cam_box;  // box axes in the camera frame
+    Eigen::Vector3f center;
+    Eigen::Vector3f half;
+    Bgr albedo;
+  };
+  std::vector<Sphere> spheres;
+  std::vector<Box> boxes;
+};
+
+StereoRenderer::StereoRenderer(const Scene& scene) : scene_(scene) {
+  setWater(scene.water);
+  const PinholeCamera* cams[2] = {&scene_.rig.left, &scene_.rig.right};
+  for (int v = 0; v < 2; ++v) {
+    auto view = std::make_unique<View>();
+    view->camera = *cams[v];
+    view->w = cams[v]->width();
+    view->h = cams[v]->height();
+    view->hw = view->w / 2;
+    view->hh = view->h / 2;
+    view->ray_full.resize(static_cast<size_t>(view->w) * view->h * 3);
+    for (int y = 0; y < view->h; ++y)
+      for (int x = 0; x < view->w; ++x) {
+        const Eigen::Vector3d d = cams[v]->pixelToRay(Eigen::Vector2d(x, y)).normalized();
+        float* r = &view->ray_full[(static_cast<size_t>(y) * view->w + x) * 3];
+        r[0] = static_cast<float>(d.x());
+        r[1] = static_cast<float>(d.y());
+        r[2] = static_cast<float>(d.z());
+      }
+    // A half-resolution pixel covers full-resolution pixels 2x..2x+1: its centre is 2x+0.5.
+    view->ray_half.resize(static_cast<size_t>(view->hw) * view->hh * 3);
+    for (int y = 0; y < view->hh; ++y)
+      for (int x = 0; x < view->hw; ++x) {
+        const Eigen::Vector3d d =
+            cams[v]->pixelToRay(Eigen::Vector2d(2 * x + 0.5, 2 * y + 0.5)).normalized();
+        float* r = &view->ray_half[(static_cast<size_t>(y) * view->hw + x) * 3];
+        r[0] = static_cast<float>(d.x());
+        r[1] = static_cast<float>(d.y());
+        r[2] = static_cast<float>(d.z());
+      }
+    view->zbuf.assign(static_cast<size_t>(view->w) * view->h, kInf);
+    view->hit_j.resize(static_cast<size_t>(view->w) * view->h);
+    views_.push_back(std::move(view));
+  }
+}
+
+StereoRenderer::~StereoRenderer() = default;
+
+void StereoRenderer::setWater(const Water& water) {
+  scene_.water = water;
+  optics_ = waterOpticsForTurbidity(water.turbidity_ftu);
+}
+void StereoRenderer::setLight(const Light& light) { scene_.light = light; }
+void StereoRenderer::setCameraSettings(const CameraSettings& camera) { scene_.camera = camera; }
+
+RenderedPair StereoRenderer::render(const Eigen::Isometry3d& T_world_left,
+                                    const Eigen::Isometry3d& T_left_marker, uint64_t frame_index) {
+  return render(FramePoses{T_world_left, T_world_left * T_left_marker}, frame_index);
+}
+
+RenderedPair StereoRenderer::render(const FramePoses& poses, uint64_t frame_index) {
+  timings_ = {};
+  auto t0 = Clock::now();
+  const WaterOptics& w = optics_;
+  const Pool& pool = scene_.pool;
+  FrameLight light;
+  light.surface_z = static_cast<float>(pool.size_mm.z());
+  const Eigen::Array3d kd = w.diffuseAttenuation();
+  const double e0 = scene_.light.ambient_lux;
+  light.depth_step = static_cast<float>(pool.size_mm.z() / (kDepthTableSize - 1));
+  light.inv_depth_step = 1.0f / light.depth_step;
+  light.depth_table.resize(kDepthTableSize * 3);
+  for (int i = 0; i < kDepthTableSize; ++i) {
+    const Bgr e = Bgr::fromRgb(Eigen::Array3d(e0 * (-kd * (i * light.depth_step)).exp()));
+    for (int c = 0; c < 3; ++c) light.depth_table[i * 3 + c] = e[c];
+  }
+  light.e_surface = Bgr::fromRgb(Eigen::Array3d(Eigen::Array3d::Constant(e0)));
+  // Upwelling light: the floor's reflection of the light reaching it.
+  const Eigen::Array3d e_floor = e0 * (-kd * pool.size_mm.z()).exp();
+  light.e_up = Bgr::fromRgb(Eigen::Array3d(e_floor * pool.floor.albedo_rgb.array()));
+
+  const double cam_depth = pool.size_mm.z() - poses.T_world_left.translation().z();
+  const Eigen::Array3d e_cam = e0 * (-kd * std::clamp(cam_depth, 0.0, pool.size_mm.z())).exp();
+  const Eigen::Array3d e_up_rgb = e_floor * pool.floor.albedo_rgb.array();
+  const Eigen::Array3d veil_inf =
+      switches_.backscatter ? Eigen::Array3d(w.singleScatterAlbedo() * kVeilRadianceFactor *
+                                             (e_cam + e_up_rgb) / (2 * kPi))
+                            : Eigen::Array3d::Zero();
+
+  const VehicleLamp& lamp = scene_.light.lamp;
+  light.lamp = lamp.flux_lm > 0;
+  if (light.lamp) {
+    const double th = lamp.beam_half_angle_deg * kPi / 180.0;
+    const double th_outer = th + 5.0 * kPi / 180.0;
+    light.lamp_cos_inner = static_cast<float>(std::cos(th));
+    light.lamp_cos_outer = static_cast<float>(std::cos(th_outer));
+    light.lamp_intensity_cd = static_cast<float>(lamp.flux_lm / (2 * kPi * (1 - std::cos(th))));
+  }
+
+  const double z_max = pool.size_mm.norm() + 2000.0;
+  light.range_step = static_cast<float>(z_max / (kRangeTableSize - 1));
+  light.inv_range_step = 1.0f / light.range_step;
+  light.range_table.assign(kRangeTableSize * 15, 0.0f);
+  const Eigen::Array3d c_att = w.attenuation();
+  // Lamp backscatter per cd: beta(pi) * int_{s0}^{z} exp(-2 c s) / s^2 ds (s in m),
+  // accumulated with the trapezoid rule along the table.
+  Eigen::Array3d g_acc = Eigen::Array3d::Zero();
+  Eigen::Array3d g_prev = Eigen::Array3d::Zero();
+  const Eigen::Array3d beta_pi = w.scattering_per_mm * 1e3 * w.backscatter_vsf_per_sr;  // 1/(m sr)
+  for (int i = 0; i < kRangeTableSize; ++i) {
+    const double z = i * light.range_step;
+    const PathTransmission t = pathTransmission(w, z);
+    Eigen::Array3d g_here = Eigen::Array3d::Zero();
+    if (z >= kLampOverlapStartMm) {
+      const double s_m = z * 1e-3;
+      g_here = (-2.0 * c_att * z).exp() / (s_m * s_m);
+      g_acc += 0.5 * (g_here + g_prev) * (light.range_step * 1e-3);
+    }
+    g_prev = g_here;
+    const Eigen::Array3d veil = veil_inf * (1.0 - (-c_att * z).exp());
+    const Eigen::Array3d lamp_bs =
+        switches_.backscatter ? Eigen::Array3d(beta_pi * g_acc) : Eigen::Array3d::Zero();
+    const Bgr vals[5] = {Bgr::fromRgb(t.unscattered), Bgr::fromRgb(t.narrow), Bgr::fromRgb(t.wide),
+                         Bgr::fromRgb(veil), Bgr::fromRgb(lamp_bs)};
+    for (int k = 0; k < 5; ++k)
+      for (int c = 0; c < 3; ++c) light.range_table[i * 15 + k * 3 + c] = vals[k][c];
+  }
+
+  // Objects in the left camera frame; the right view maps them through T_right_left.
+  Objects objects_left;
+  const Eigen::Isometry3d T_left_world = poses.T_world_left.inverse();
+  const Eigen::Isometry3d T_left_marker = T_left_world * poses.T_world_marker;
+  for (const auto& s : scene_.marker.spheres) {
+    const std::string& color = scene_.marker.colors[s.color].name;
+    double current = 0.0;
+    for (const auto& [name, ma] : scene_.light.led_current_ma)
+      if (name == color) current = ma;
+    const SphereAppearance a = sphereAppearance(color, s.radius_mm, current);
+    objects_left.spheres.push_back({(T_left_marker * s.center_mm).cast<float>(),
+                                    static_cast<float>(s.radius_mm), Bgr::fromRgb(a.emitted_rgb),
+                                    Bgr::fromRgb(a.albedo_rgb)});
+  }
+  if (scene_.marker.box) {
+    const MarkerBox& b = *scene_.marker.box;
+    objects_left.boxes.push_back(
+        {T_left_marker.linear().cast<float>(), (T_left_marker * b.center_mm).cast<float>(),
+         (0.5 * b.size_mm).cast<float>(), Bgr::fromRgb(scene_.marker_box_albedo_rgb)});
+  }
+  for (const auto& o : scene_.clutter) {
+    const Eigen::Vector3f c = (T_left_world * o.center_world_mm).cast<float>();
+    if (o.shape == ClutterObject::Shape::kSphere)
+      objects_left.spheres.push_back(
+          {c, static_cast<float>(o.radius_mm), Bgr(), Bgr::fromRgb(o.albedo_rgb)});
+    else
+      objects_left.boxes.push_back({T_left_world.linear().cast<float>(), c,
+                                    (0.5 * o.size_mm).cast<float>(), Bgr::fromRgb(o.albedo_rgb)});
+  }
+  Objects objects_right = objects_left;
+  const Eigen::Isometry3f T_rl = scene_.rig.T_right_left.cast<float>();
+  for (auto& s : objects_right.spheres) s.c = T_rl * s.c;
+  for (auto& b : objects_right.boxes) {
+    b.center = T_rl * b.center;
+    b.R_cam_box = T_rl.linear() * b.R_cam_box;
+  }
+  timings_.setup_ms += msSince(t0);
+
+  RenderedPair out;
+  cv::Mat radiance[2];
+  renderView(0, poses.T_world_left, objects_left, light, &radiance[0]);
+  renderView(1, poses.T_world_left * scene_.rig.T_right_left.inverse(), objects_right, light,
+             &radiance[1]);
+
+  t0 = Clock::now();
+  Exposure e{scene_.camera.exposure_ms, scene_.camera.gain};
+  if (scene_.camera.auto_exposure) {
+    // Meter the left image's green channel (a 1/4 subsample is plenty).
+    double sum = 0;
+    int n = 0;
+    for (int y = 0; y < radiance[0].rows; y += 4) {
+      const float* p = radiance[0].ptr<float>(y);
+      for (int x = 0; x < radiance[0].cols; x += 4, ++n) sum += p[3 * x + 1];
+    }
+    e = autoExposure(sensor_.model(), sum / std::max(n, 1));
+  }
+  out.exposure = e;
+  const uint64_t seed = scene_.camera.seed * 0x9E3779B97F4A7C15ull + frame_index * 2;
+  sensor_.expose(radiance[0], e, scene_.camera.noise, seed, &out.left);
+  sensor_.expose(radiance[1], e, scene_.camera.noise, seed + 1, &out.right);
+  if (switches_.keep_radiance) {
+    out.left_radiance = radiance[0].clone();
+    out.right_radiance = radiance[1].clone();
+  }
+  timings_.sensor_ms += msSince(t0);
+  return out;
+}
+
+void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
+                                const Objects& objects, const FrameLight& L, cv::Mat* radiance) {
+  View& v = *views_[vi];
+  const Pool& pool = scene_.pool;
+  auto t0 = Clock::now();
+  v.u_half.create(v.hh, v.hw, CV_32FC3);
+  v.n_half.create(v.hh, v.hw, CV_32FC3);
+  v.w_half.create(v.hh, v.hw, CV_32FC3);
+  const Eigen::Matrix3f R = T_world_cam.linear().cast<float>();
+  const Eigen::Vector3f o = T_world_cam.translation().cast<float>();
+  const Eigen::Vector3f lo(-0.5f * pool.size_mm.x(), -0.5f * pool.size_mm.y(), 0.0f);
+  const Eigen::Vector3f hi(0.5f * pool.size_mm.x(), 0.5f * pool.size_mm.y(), pool.size_mm.z());
+  const Bgr floor_a = Bgr::fromRgb(pool.floor.albedo_rgb),
+            floor_g = Bgr::fromRgb(pool.floor.grout_rgb);
+  const Bgr wall_a = Bgr::fromRgb(pool.walls.albedo_rgb),
+            wall_g = Bgr::fromRgb(pool.walls.grout_rgb);
+  const float inv_pi = static_cast<float>(1.0 / kPi);
+  const float floor_mean = static_cast<float>(pool.floor.albedo_rgb.mean());
+  // Lamp in this camera's frame: at the left camera, along its axis.
+  Eigen::Vector3f lamp_pos = Eigen::Vector3f::Zero(), lamp_axis = Eigen::Vector3f::UnitZ();
+  if (vi == 1) {
+    const Eigen::Isometry3f T_rl = scene_.rig.T_right_left.cast<float>();
+    lamp_pos = T_rl.translation();
+    lamp_axis = T_rl.linear().col(2);
+  }
+  // Irradiance from the lamp on a point p (camera frame) with normal n, in lx.
+  const auto lampIrradiance = [&](const Eigen::Vector3f& p, const Eigen::Vector3f& n, Bgr* e) {
+    const Eigen::Vector3f d = p - lamp_pos;
+    const float dist = d.norm();
+    const float cos_beam = d.dot(lamp_axis) / dist;
+    const float cos_inc = -n.dot(d) / dist;
+    if (cos_inc <= 0) return;
+    const float i = L.lampProfile(cos_beam);
+    if (i <= 0) return;
+    const float* tr = L.atRange(dist);
+    const float k = i * cos_inc / (dist * dist * 1e-6f);
+    for (int c = 0; c < 3; ++c) (*e)[c] += k * tr[c];
+  };
+
+  // Background: the pool, analytically, at half resolution.
+  for (int y = 0; y < v.hh; ++y) {
+    float* u_row = v.u_half.ptr<float>(y);
+    float* n_row = v.n_half.ptr<float>(y);
+    float* w_row = v.w_half.ptr<float>(y);
+    const float* ray = &v.ray_half[static_cast<size_t>(y) * v.hw * 3];
+    for (int x = 0; x < v.hw; ++x, ray += 3) {
+      const Eigen::Vector3f dc(ray[0], ray[1], ray[2]);
+      const Eigen::Vector3f d = R * dc;
+      float t = kInf;
+      int axis = 0;
+      for (int a = 0; a < 3; ++a) {
+        if (std::abs(d[a]) < 1e-9f) continue;
+        const float ta = ((d[a] > 0 ? hi[a] : lo[a]) - o[a]) / d[a];
+        if (ta < t) {
+          t = ta;
+          axis = a;
+        }
+      }
+      t = std::max(t, 1.0f);
+      const Eigen::Vector3f p = o + t * d;
+      Bgr j;
+      if (axis == 2 && d.z() > 0) {
+        // Water surface from below.
+        if (d.z() > kSnellWindowCos) {
+          const Bgr ed = L.downwelling(0);
+          for (int c = 0; c < 3; ++c) j[c] = static_cast<float>(kSkyTransmission) * ed[c] * inv_pi;
+        } else {
+          const Bgr ed = L.downwelling(pool.size_mm.z());
+          for (int c = 0; c < 3; ++c) j[c] = floor_mean * ed[c] * inv_pi;
+        }
+      } else {
+        Bgr albedo;
+        float nz;
+        Eigen::Vector3f n = Eigen::Vector3f::Zero();
+        if (axis == 2) {
+          albedo = finishAlbedo(pool.floor, floor_a, floor_g, p.x() - lo.x(), p.y() - lo.y());
+          nz = 1.0f;
+          n.z() = 1.0f;
+        } else {
+          const float along = axis == 0 ? p.y() - lo.y() : p.x() - lo.x();
+          albedo = finishAlbedo(pool.walls, wall_a, wall_g, along, p.z());
+          nz = 0.0f;
+          n[axis] = d[axis] > 0 ? -1.0f : 1.0f;
+        }
+        Bgr e = L.ambient(nz, L.surface_z - p.z());
+        if (L.lamp) lampIrradiance(t * dc, R.transpose() * n, &e);
+        for (int c = 0; c < 3; ++c) j[c] = albedo[c] * e[c] * inv_pi;
+      }
+      const float* tr = L.atRange(t);
+      const float lamp_i = L.lamp ? L.lampProfile(dc.dot(lamp_axis)) : 0.0f;
+      for (int c = 0; c < 3; ++c) {
+        u_row[3 * x + c] = j[c] * tr[c] + tr[9 + c] + lamp_i * tr[12 + c];
+        n_row[3 * x + c] = j[c] * tr[3 + c];
+        w_row[3 * x + c] = j[c] * tr[6 + c];
+      }
+    }
+  }
+  timings_.background_ms += msSince(t0);
+
+  // Objects: ray-cast at full resolution inside their projected bounding rectangles.
+  t0 = Clock::now();
+  v.hits.clear();
+  const PinholeCamera& cam = v.camera;
+  const cv::Rect image_rect(0, 0, v.w, v.h);
+  const auto rectOf = [&](const std::vector<Eigen::Vector3f>& pts) {
+    double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
+    for (const auto& p : pts) {
+      if (p.z() < 1.0f) return image_rect;
+      const Eigen::Vector2d uv = cam.project(p.cast<double>());
+      x0 = std::min(x0, uv.x()), y0 = std::min(y0, uv.y());
+      x1 = std::max(x1, uv.x()), y1 = std::max(y1, uv.y());
+    }
+    const int m = 3;
+    x0 = std::clamp(x0, -1.0 * m, v.w + 1.0 * m), x1 = std::clamp(x1, -1.0 * m, v.w + 1.0 * m);
+    y0 = std::clamp(y0, -1.0 * m, v.h + 1.0 * m), y1 = std::clamp(y1, -1.0 * m, v.h + 1.0 * m);
+    const cv::Rect r(static_cast<int>(std::floor(x0)) - m, static_cast<int>(std::floor(y0)) - m,
+                     static_cast<int>(std::ceil(x1 - x0)) + 2 * m + 1,
+                     static_cast<int>(std::ceil(y1 - y0)) + 2 * m + 1);
+    return r & image_rect;
+  };
+  const Eigen::Vector3f world_up_cam = R.transpose() * Eigen::Vector3f::UnitZ();
+  const float cam_z = o.z();
+  // Shade a hit at p (camera frame) with normal n: emission + albedo * irradiance / pi.
+  const auto shade = [&](int idx, float t, const Eigen::Vector3f& p, const Eigen::Vector3f& n,
+                         const Bgr& albedo, const Bgr& emitted) {
+    if (!(t < v.zbuf[idx])) return;
+    if (v.zbuf[idx] == kInf) v.hits.push_back(idx);
+    v.zbuf[idx] = t;
+    const float depth = L.surface_z - (cam_z + world_up_cam.dot(p));
+    Bgr e = L.ambient(world_up_cam.dot(n), depth);
+    if (L.lamp) lampIrradiance(p, n, &e);
+    Bgr& j = v.hit_j[idx];
+    for (int c = 0; c < 3; ++c) j[c] = emitted[c] + albedo[c] * e[c] * inv_pi;
+  };
+  for (const auto& s : objects.spheres) {
+    const float dist = s.c.norm();
+    if (dist <= s.r) continue;
+    // Silhouette: the circle where the tangent cone touches the sphere.
+    const Eigen::Vector3f axis = s.c / dist;
+    const Eigen::Vector3f e1 = axis.unitOrthogonal(), e2 = axis.cross(e1);
+    const float k = 1.0f - s.r * s.r / (dist * dist);
+    const float rad = s.r * std::sqrt(k);
+    std::vector<Eigen::Vector3f> pts;
+    for (int i = 0; i < 24; ++i) {
+      const float a = static_cast<float>(2 * kPi * i / 24);
+      pts.push_back(s.c * k + rad * 1.02f * (std::cos(a) * e1 + std::sin(a) * e2));
+    }
+    const cv::Rect r = rectOf(pts);
+    const float cc = s.c.squaredNorm() - s.r * s.r;
+    for (int y = r.y; y < r.y + r.height; ++y)
+      for (int x = r.x; x < r.x + r.width; ++x) {
+        const int idx = y * v.w + x;
+        const float* ray = &v.ray_full[static_cast<size_t>(idx) * 3];
+        const Eigen::Vector3f d(ray[0], ray[1], ray[2]);
+        const float b = d.dot(s.c);
+        const float disc = b * b - cc;
+        if (disc < 0) continue;
+        const float t = b - std::sqrt(disc);
+        if (t <= 0) continue;
+        const Eigen::Vector3f p = t * d;
+        shade(idx, t, p, (p - s.c) / s.r, s.albedo, s.emitted);
+      }
+  }
+  for (const auto& b : objects.boxes) {
+    std::vector<Eigen::Vector3f> pts;
+    for (int i = 0; i < 8; ++i) {
+      const Eigen::Vector3f corner((i & 1 ? 1 : -1) * b.half.x(), (i & 2 ? 1 : -1) * b.half.y(),
+                                   (i & 4 ? 1 : -1) * b.half.z());
+      pts.push_back(b.center + b.R_cam_box * corner);
+    }
+    const cv::Rect r = rectOf(pts);
+    const Eigen::Matrix3f Rt = b.R_cam_box.transpose();
+    const Eigen::Vector3f ob = -(Rt * b.center);  // camera origin in the box frame
+    for (int y = r.y; y < r.y + r.height; ++y)
+      for (int x = r.x; x < r.x + r.width; ++x) {
+        const int idx = y * v.w + x;
+        const float* ray = &v.ray_full[static_cast<size_t>(idx) * 3];
+        const Eigen::Vector3f d(ray[0], ray[1], ray[2]);
+        const Eigen::Vector3f db = Rt * d;
+        float t_near = -kInf, t_far = kInf;
+        int face = 0;
+        for (int a = 0; a < 3; ++a) {
+          const float inv = 1.0f / db[a];
+          float ta = (-b.half[a] - ob[a]) * inv, tb = (b.half[a] - ob[a]) * inv;
+          if (ta > tb) std::swap(ta, tb);
+          if (ta > t_near) {
+            t_near = ta;
+            face = a;
+          }
+          t_far = std::min(t_far, tb);
+        }
+        if (t_near > t_far || t_near <= 0) continue;
+        Eigen::Vector3f nb = Eigen::Vector3f::Zero();
+        nb[face] = db[face] > 0 ? -1.0f : 1.0f;
+        shade(idx, t_near, t_near * d, b.R_cam_box * nb, b.albedo, Bgr());
+      }
+  }
+  // Hits: their direct signal and backscatter at full resolution; their scattered
+  // parts replace the background's share of the half-resolution sources.
+  cv::Mat n_bg = v.n_half.clone(), w_bg = v.w_half.clone();
+  std::vector<Bgr> hit_u(v.hits.size());
+  for (size_t i = 0; i < v.hits.size(); ++i) {
+    const int idx = v.hits[i];
+    const int x = idx % v.w, y = idx / v.w;
+    const float t = v.zbuf[idx];
+    const float* tr = L.atRange(t);
+    const float* ray = &v.ray_full[static_cast<size_t>(idx) * 3];
+    const float lamp_i =
+        L.lamp ? L.lampProfile(Eigen::Vector3f(ray[0], ray[1], ray[2]).dot(lamp_axis)) : 0.0f;
+    const Bgr& j = v.hit_j[idx];
+    const int hx = std::min(x / 2, v.hw - 1), hy = std::min(y / 2, v.hh - 1);
+    float* nq = v.n_half.ptr<float>(hy) + 3 * hx;
+    float* wq = v.w_half.ptr<float>(hy) + 3 * hx;
+    const float* nb = n_bg.ptr<float>(hy) + 3 * hx;
+    const float* wb = w_bg.ptr<float>(hy) + 3 * hx;
+    for (int c = 0; c < 3; ++c) {
+      hit_u[i][c] = j[c] * tr[c] + tr[9 + c] + lamp_i * tr[12 + c];
+      nq[c] += 0.25f * (j[c] * tr[3 + c] - nb[c]);
+      wq[c] += 0.25f * (j[c] * tr[6 + c] - wb[c]);
+    }
+  }
+  timings_.objects_ms += msSince(t0);
+
+  t0 = Clock::now();
+  const double f_half = 0.25 * (cam.fx() + cam.fy());
+  if (switches_.forward_scatter) {
+    forwardScatter(v.n_half, v.w_half, optics_.narrow_sigma_rad * f_half,
+                   optics_.wide_sigma_rad * f_half, &v.s_half);
+  } else {
+    // Without forward scatter its light is dropped (the image is J T0 + B).
+    v.s_half.create(v.hh, v.hw, CV_32FC3);
+    v.s_half.setTo(0);
+  }
+  timings_.scatter_ms += msSince(t0);
+
+  t0 = Clock::now();
+  cv::Mat composed_half;
+  cv::add(v.u_half, v.s_half, composed_half);
+  cv::resize(composed_half, v.full, cv::Size(v.w, v.h), 0, 0, cv::INTER_LINEAR);
+  for (size_t i = 0; i < v.hits.size(); ++i) {
+    const int idx = v.hits[i];
+    const int x = idx % v.w, y = idx / v.w;
+    // Bilinear sample of the scattered light at this pixel (cv::resize's mapping).
+    const float sx = std::clamp((x + 0.5f) * 0.5f - 0.5f, 0.0f, v.hw - 1.0f);
+    const float sy = std::clamp((y + 0.5f) * 0.5f - 0.5f, 0.0f, v.hh - 1.0f);
+    const int x0 = static_cast<int>(sx), y0 = static_cast<int>(sy);
+    const int x1 = std::min(x0 + 1, v.hw - 1), y1 = std::min(y0 + 1, v.hh - 1);
+    const float fx = sx - x0, fy = sy - y0;
+    const float* a = v.s_half.ptr<float>(y0);
+    const float* b = v.s_half.ptr<float>(y1);
+    float* dst = v.full.ptr<float>(y) + 3 * x;
+    for (int c = 0; c < 3; ++c) {
+      const float s = (1 - fy) * ((1 - fx) * a[3 * x0 + c] + fx * a[3 * x1 + c]) +
+                      fy * ((1 - fx) * b[3 * x0 + c] + fx * b[3 * x1 + c]);
+      dst[c] = hit_u[i][c] + s;
+    }
+    v.zbuf[idx] = kInf;
+  }
+  *radiance = v.full;
+  timings_.compose_ms += msSince(t0);
+}
+
+}  // namespace vdock::sim

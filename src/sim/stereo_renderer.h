@@ -1,0 +1,94 @@
+#pragma once
+// Renders the left and right images of a Scene (see scene.h) through the water and
+// the cameras' real distortion, per colour channel (docs/simulator.md):
+//   direct signal J T0(z), forward scatter (narrow blur + wide glow of J Tn, J Tw),
+//   backscatter B_inf (1 - exp(-c z)) of the ambient light plus the lamp's, then the
+//   camera sensor (exposure, shot/read noise, gain, clipping, 12-bit ADC, sRGB).
+//
+// Cost: rays through every pixel are precomputed once per camera (inverse
+// distortion); per frame the pool background is computed analytically at half
+// resolution, the marker and clutter are ray-cast at full resolution only inside
+// their projected bounding rectangles, and all range-dependent factors come from a
+// per-frame table over range. lastTimings() says where the time went.
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "sim/camera_sensor.h"
+#include "sim/scene.h"
+#include "sim/water_optics.h"
+
+namespace vdock::sim {
+
+struct RenderedPair {
+  cv::Mat left, right;                    // CV_8UC3, BGR
+  cv::Mat left_radiance, right_radiance;  // CV_32FC3, BGR, cd/m^2-equivalent (if asked)
+  Exposure exposure;                      // shared by both cameras (synchronised rig)
+};
+
+struct RenderTimings {
+  double setup_ms = 0, background_ms = 0, objects_ms = 0, scatter_ms = 0, compose_ms = 0,
+         sensor_ms = 0;
+  double total() const {
+    return setup_ms + background_ms + objects_ms + scatter_ms + compose_ms + sensor_ms;
+  }
+};
+
+// Switches for tests and studies; the defaults are the physical model.
+struct RenderSwitches {
+  bool backscatter = true;
+  bool forward_scatter = true;
+  bool keep_radiance = false;
+};
+
+class StereoRenderer {
+ public:
+  explicit StereoRenderer(const Scene& scene);
+
+  // Conditions that can change between frames without new ray tables.
+  void setWater(const Water& water);
+  void setLight(const Light& light);
+  void setCameraSettings(const CameraSettings& camera);
+  void setSwitches(const RenderSwitches& s) { switches_ = s; }
+  // Replaces the water model (e.g. to calibrate its constant); setWater resets it.
+  void setWaterOptics(const WaterOptics& optics) { optics_ = optics; }
+
+  const Scene& scene() const { return scene_; }
+  const WaterOptics& waterOptics() const { return optics_; }
+
+  // Renders one frame. frame_index enters the noise seed (scene camera.seed), so a
+  // sequence has fresh noise per frame and the same scene gives the same images.
+  RenderedPair render(const FramePoses& poses, uint64_t frame_index = 0);
+
+  // Renders with the marker at T_left_marker from the rig at T_world_left.
+  RenderedPair render(const Eigen::Isometry3d& T_world_left, const Eigen::Isometry3d& T_left_marker,
+                      uint64_t frame_index = 0);
+
+  const RenderTimings& lastTimings() const { return timings_; }
+
+ private:
+  struct View;
+  struct FrameLight;
+  struct Objects;
+  void renderView(int view, const Eigen::Isometry3d& T_world_cam, const Objects& objects,
+                  const FrameLight& light, cv::Mat* radiance);
+
+  Scene scene_;
+  WaterOptics optics_;
+  RenderSwitches switches_;
+  CameraSensor sensor_;
+  std::vector<std::unique_ptr<View>> views_;  // left, right
+  RenderTimings timings_;
+
+ public:
+  ~StereoRenderer();
+  StereoRenderer(const StereoRenderer&) = delete;
+  StereoRenderer& operator=(const StereoRenderer&) = delete;
+};
+
+}  // namespace vdock::sim

@@ -1,0 +1,47 @@
+// One 640x480 stereo pair of the default scene (seed marker at 600 mm, LEDs on) at
+// several turbidities and light levels; counters give the share of each stage (ms).
+
+#include <benchmark/benchmark.h>
+
+#include "sim/scene.h"
+#include "sim/stereo_renderer.h"
+
+namespace vdock::sim {
+namespace {
+
+void BM_RenderStereoPair(benchmark::State& state) {
+  Scene scene = parseScene("", "bench", ".");
+  scene.water.turbidity_ftu = static_cast<double>(state.range(0));
+  scene.light.ambient_lux = static_cast<double>(state.range(1));
+  StereoRenderer renderer(scene);
+  RenderTimings sum;
+  uint64_t i = 0;
+  for (auto _ : state) {
+    RenderedPair p = renderer.render(scene.frames[0], i++);
+    benchmark::DoNotOptimize(p.left.data);
+    const RenderTimings& t = renderer.lastTimings();
+    sum.setup_ms += t.setup_ms;
+    sum.background_ms += t.background_ms;
+    sum.objects_ms += t.objects_ms;
+    sum.scatter_ms += t.scatter_ms;
+    sum.compose_ms += t.compose_ms;
+    sum.sensor_ms += t.sensor_ms;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["setup_ms"] = sum.setup_ms / n;
+  state.counters["background_ms"] = sum.background_ms / n;
+  state.counters["objects_ms"] = sum.objects_ms / n;
+  state.counters["scatter_ms"] = sum.scatter_ms / n;
+  state.counters["compose_ms"] = sum.compose_ms / n;
+  state.counters["sensor_ms"] = sum.sensor_ms / n;
+}
+BENCHMARK(BM_RenderStereoPair)
+    ->Args({0, 1280})
+    ->Args({20, 1280})
+    ->Args({40, 80})
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace vdock::sim
+
+BENCHMARK_MAIN();
