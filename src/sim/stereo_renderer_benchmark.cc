@@ -2,6 +2,7 @@
 // several turbidities and light levels; counters give the share of each stage (ms).
 
 #include <benchmark/benchmark.h>
+#include <opencv2/core.hpp>
 
 #include "sim/scene.h"
 #include "sim/stereo_renderer.h"
@@ -10,6 +11,7 @@ namespace vdock::sim {
 namespace {
 
 void BM_RenderStereoPair(benchmark::State& state) {
+  cv::setNumThreads(1);  // the target is one core
   Scene scene = parseScene("", "bench", ".");
   scene.water.turbidity_ftu = static_cast<double>(state.range(0));
   scene.light.ambient_lux = static_cast<double>(state.range(1));
