@@ -7,7 +7,7 @@
 // conserved (a uniform field stays uniform; a source inside the image keeps its total).
 //
 // The blurs run at reduced resolution (narrow at 1/2 of the input, wide at 1/4),
-// which the kernels' widths (7 px and 60 px at full resolution) allow.
+// which the kernels' widths (about 4 px and 30 px at full resolution) allow.
 
 #include <opencv2/core.hpp>
 

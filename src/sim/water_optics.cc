@@ -18,8 +18,8 @@ const Eigen::Array3d kMudScatteringShape(0.95, 1.0, 1.05);
 constexpr double kMudAbsorptionRatio = 0.15;
 const Eigen::Array3d kMudAbsorptionShape(0.7, 1.0, 1.5);
 // Angular split of particle scattering (Petzold-like, strongly forward): estimates.
-constexpr double kNarrowFraction = 0.50, kNarrowSigmaDeg = 0.6;
-constexpr double kWideFraction = 0.35, kWideSigmaDeg = 5.0;
+constexpr double kNarrowFraction = 0.40, kNarrowSigmaDeg = 0.3;
+constexpr double kWideFraction = 0.45, kWideSigmaDeg = 2.5;
 // beta(180 deg) / b: Petzold's backscatter fraction b_b/b ~ 0.013-0.02 spread over the
 // back hemisphere gives ~0.003-0.005 /sr at 180 deg: estimate.
 constexpr double kBackscatterVsfPerSr = 0.004;
