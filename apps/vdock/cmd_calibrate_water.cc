@@ -25,7 +25,7 @@ void runCalibrateWater(const std::string& out_dir, int seeds) {
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
   if (ec) throw InputError(out_dir, "", "cannot create output folder: " + ec.message());
-  std::cout << "calibrate-water: scanning mud scattering 0..6 /m (41 x 2 lightings x " << seeds
+  std::cout << "calibrate-water: scanning mud scattering 0..9 /m (46 x 2 lightings x " << seeds
             << " frames)...\n"
             << std::flush;
   const sim::WaterCalibrationResult r = sim::calibrateWater(seeds);

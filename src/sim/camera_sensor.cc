@@ -34,13 +34,13 @@ CameraSensor::CameraSensor(SensorModel model) : model_(model) {
   for (auto& v : normal_table_) v = n01(rng);
 }
 
-void CameraSensor::expose(const cv::Mat& radiance, const Exposure& e, bool noise, uint64_t seed,
-                          cv::Mat* out_8u) const {
-  CV_Assert(radiance.type() == CV_32FC3 && radiance.isContinuous());
-  out_8u->create(radiance.size(), CV_8UC3);
-  const int n = static_cast<int>(radiance.total() * 3);
-  const float* src = radiance.ptr<float>();
-  uint8_t* dst = out_8u->ptr<uint8_t>();
+size_t CameraSensor::noiseOffset(uint64_t seed, size_t n_values) const {
+  std::mt19937_64 rng(seed);
+  return rng() % (normal_table_.size() - n_values);
+}
+
+void CameraSensor::exposeRow(const float* src, int n, const Exposure& e, bool noise,
+                             size_t noise_offset, uint8_t* dst) const {
   const float to_e = static_cast<float>(model_.electrons_per_cdm2_ms * e.exposure_ms);
   const float full_well = static_cast<float>(model_.full_well_e);
   // ADC code per electron: the ADC spans the full well at gain 1.
@@ -48,23 +48,37 @@ void CameraSensor::expose(const cv::Mat& radiance, const Exposure& e, bool noise
   const float read2 = static_cast<float>(model_.read_noise_e * model_.read_noise_e);
   const float adc_max = static_cast<float>(model_.adc_max);
   const uint8_t* lut = srgb_lut_.data();
-  if (!noise) {
-    for (int i = 0; i < n; ++i) {
-      const float el = std::min(src[i] * to_e, full_well);
-      const float dn = std::min(el * k_dn + 0.5f, adc_max);
-      dst[i] = lut[static_cast<int>(std::max(dn, 0.0f))];
+  const float* z = normal_table_.data() + noise_offset;
+  // Two passes over chunks: the arithmetic vectorises, the table look-up does not.
+  constexpr int kChunk = 512;
+  int32_t code[kChunk];
+  for (int start = 0; start < n; start += kChunk) {
+    const int m = std::min(kChunk, n - start);
+    const float* s = src + start;
+    if (noise) {
+      const float* zz = z + start;
+      for (int i = 0; i < m; ++i) {
+        const float el = s[i] * to_e;
+        const float noisy = std::min(el + std::sqrt(el + read2) * zz[i], full_well);
+        code[i] = static_cast<int32_t>(std::clamp(noisy * k_dn + 0.5f, 0.0f, adc_max));
+      }
+    } else {
+      for (int i = 0; i < m; ++i) {
+        const float el = std::min(s[i] * to_e, full_well);
+        code[i] = static_cast<int32_t>(std::clamp(el * k_dn + 0.5f, 0.0f, adc_max));
+      }
     }
-    return;
+    for (int i = 0; i < m; ++i) dst[start + i] = lut[code[i]];
   }
-  std::mt19937_64 rng(seed);
-  const size_t offset = rng() % (normal_table_.size() - n);
-  const float* z = normal_table_.data() + offset;
-  for (int i = 0; i < n; ++i) {
-    const float el = src[i] * to_e;
-    const float noisy = std::min(el + std::sqrt(el + read2) * z[i], full_well);
-    const float dn = std::clamp(noisy * k_dn + 0.5f, 0.0f, adc_max);
-    dst[i] = lut[static_cast<int>(dn)];
-  }
+}
+
+void CameraSensor::expose(const cv::Mat& radiance, const Exposure& e, bool noise, uint64_t seed,
+                          cv::Mat* out_8u) const {
+  CV_Assert(radiance.type() == CV_32FC3 && radiance.isContinuous());
+  out_8u->create(radiance.size(), CV_8UC3);
+  const int n = static_cast<int>(radiance.total() * 3);
+  exposeRow(radiance.ptr<float>(), n, e, noise, noise ? noiseOffset(seed, n) : 0,
+            out_8u->ptr<uint8_t>());
 }
 
 }  // namespace vdock::sim

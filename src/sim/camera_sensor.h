@@ -46,6 +46,14 @@ class CameraSensor {
   void expose(const cv::Mat& radiance, const Exposure& e, bool noise, uint64_t seed,
               cv::Mat* out_8u) const;
 
+  // The same for one row of n values (n = 3 x width) whose noise starts at
+  // noise_offset in the noise sequence of `seed` (see noiseOffset); expose() is this
+  // applied row by row, so rendering row by row gives the same image.
+  void exposeRow(const float* radiance, int n, const Exposure& e, bool noise, size_t noise_offset,
+                 uint8_t* out) const;
+  // Where the noise of an image of n_values values drawn from `seed` starts.
+  size_t noiseOffset(uint64_t seed, size_t n_values) const;
+
   const SensorModel& model() const { return model_; }
 
  private:

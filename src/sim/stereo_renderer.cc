@@ -79,8 +79,9 @@ struct StereoRenderer::View {
   std::vector<float> ray_full;  // unit ray per pixel, camera frame (x, y, z)
   std::vector<float> ray_half;  // unit ray per half-resolution pixel
   // Per-frame buffers.
-  cv::Mat u_half, n_half, w_half, s_half, full;
+  cv::Mat u_half, n_half, w_half, s_half, composed_half;
   std::vector<float> zbuf;
+  std::vector<uint8_t> row_has_hit;
   std::vector<int> hits;
   std::vector<Bgr> hit_j;
 };
@@ -138,6 +139,7 @@ struct StereoRenderer::Objects {
   };
   std::vector<Sphere> spheres;
   std::vector<Box> boxes;
+  float reference_range_mm = 1000;  // the marker's distance: sets the blur widths
 };
 
 StereoRenderer::StereoRenderer(const Scene& scene) : scene_(scene) {
@@ -171,6 +173,7 @@ StereoRenderer::StereoRenderer(const Scene& scene) : scene_(scene) {
         r[2] = static_cast<float>(d.z());
       }
     view->zbuf.assign(static_cast<size_t>(view->w) * view->h, kInf);
+    view->row_has_hit.assign(view->h, 0);
     view->hit_j.resize(static_cast<size_t>(view->w) * view->h);
     views_.push_back(std::move(view));
   }
@@ -287,7 +290,10 @@ RenderedPair StereoRenderer::render(const FramePoses& poses, uint64_t frame_inde
       objects_left.boxes.push_back({T_left_world.linear().cast<float>(), c,
                                     (0.5 * o.size_mm).cast<float>(), Bgr::fromRgb(o.albedo_rgb)});
   }
+  objects_left.reference_range_mm = static_cast<float>(T_left_marker.translation().norm());
   Objects objects_right = objects_left;
+  objects_right.reference_range_mm =
+      static_cast<float>((scene_.rig.T_right_left * T_left_marker).translation().norm());
   const Eigen::Isometry3f T_rl = scene_.rig.T_right_left.cast<float>();
   for (auto& s : objects_right.spheres) s.c = T_rl * s.c;
   for (auto& b : objects_right.boxes) {
@@ -297,37 +303,34 @@ RenderedPair StereoRenderer::render(const FramePoses& poses, uint64_t frame_inde
   timings_.setup_ms += msSince(t0);
 
   RenderedPair out;
-  cv::Mat radiance[2];
-  renderView(0, poses.T_world_left, objects_left, light, &radiance[0]);
-  renderView(1, poses.T_world_left * scene_.rig.T_right_left.inverse(), objects_right, light,
-             &radiance[1]);
+  renderView(0, poses.T_world_left, objects_left, light);
+  renderView(1, poses.T_world_left * scene_.rig.T_right_left.inverse(), objects_right, light);
 
   t0 = Clock::now();
   Exposure e{scene_.camera.exposure_ms, scene_.camera.gain};
   if (scene_.camera.auto_exposure) {
-    // Meter the left image's green channel (a 1/4 subsample is plenty).
+    // Meter the left image's green channel (its half-resolution composite, a 1/2
+    // subsample of it is plenty).
+    const cv::Mat& m = views_[0]->composed_half;
     double sum = 0;
     int n = 0;
-    for (int y = 0; y < radiance[0].rows; y += 4) {
-      const float* p = radiance[0].ptr<float>(y);
-      for (int x = 0; x < radiance[0].cols; x += 4, ++n) sum += p[3 * x + 1];
+    for (int y = 0; y < m.rows; y += 2) {
+      const float* p = m.ptr<float>(y);
+      for (int x = 0; x < m.cols; x += 2, ++n) sum += p[3 * x + 1];
     }
     e = autoExposure(sensor_.model(), sum / std::max(n, 1));
   }
   out.exposure = e;
   const uint64_t seed = scene_.camera.seed * 0x9E3779B97F4A7C15ull + frame_index * 2;
-  sensor_.expose(radiance[0], e, scene_.camera.noise, seed, &out.left);
-  sensor_.expose(radiance[1], e, scene_.camera.noise, seed + 1, &out.right);
-  if (switches_.keep_radiance) {
-    out.left_radiance = radiance[0].clone();
-    out.right_radiance = radiance[1].clone();
-  }
+  const bool keep = switches_.keep_radiance;
+  composeAndExpose(0, e, seed, &out.left, keep ? &out.left_radiance : nullptr);
+  composeAndExpose(1, e, seed + 1, &out.right, keep ? &out.right_radiance : nullptr);
   timings_.sensor_ms += msSince(t0);
   return out;
 }
 
 void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
-                                const Objects& objects, const FrameLight& L, cv::Mat* radiance) {
+                                const Objects& objects, const FrameLight& L) {
   View& v = *views_[vi];
   const Pool& pool = scene_.pool;
   auto t0 = Clock::now();
@@ -552,8 +555,12 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
   t0 = Clock::now();
   const double f_half = 0.25 * (cam.fx() + cam.fy());
   if (switches_.forward_scatter) {
-    forwardScatter(v.n_half, v.w_half, optics_.narrow_sigma_rad * f_half,
-                   optics_.wide_sigma_rad * f_half, &v.s_half);
+    const double b_mm = optics_.scattering_per_mm[1];
+    const double n_narrow = optics_.narrow_fraction * b_mm * objects.reference_range_mm;
+    const double n_wide = optics_.wide_fraction * b_mm * objects.reference_range_mm;
+    forwardScatter(v.n_half, v.w_half,
+                   optics_.narrow_sigma_rad * std::sqrt(1.0 + n_narrow / 3.0) * f_half,
+                   optics_.wide_sigma_rad * std::sqrt(1.0 + n_wide / 3.0) * f_half, &v.s_half);
   } else {
     // Without forward scatter its light is dropped (the image is J T0 + B).
     v.s_half.create(v.hh, v.hw, CV_32FC3);
@@ -562,13 +569,13 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
   timings_.scatter_ms += msSince(t0);
 
   t0 = Clock::now();
-  cv::Mat composed_half;
-  cv::add(v.u_half, v.s_half, composed_half);
-  cv::resize(composed_half, v.full, cv::Size(v.w, v.h), 0, 0, cv::INTER_LINEAR);
+  cv::add(v.u_half, v.s_half, v.composed_half);
+  // Hits keep their full-resolution direct signal plus the scattered light sampled
+  // bilinearly (the mapping of the 2x upsampling in composeAndExpose).
+  std::fill(v.row_has_hit.begin(), v.row_has_hit.end(), 0);
   for (size_t i = 0; i < v.hits.size(); ++i) {
     const int idx = v.hits[i];
     const int x = idx % v.w, y = idx / v.w;
-    // Bilinear sample of the scattered light at this pixel (cv::resize's mapping).
     const float sx = std::clamp((x + 0.5f) * 0.5f - 0.5f, 0.0f, v.hw - 1.0f);
     const float sy = std::clamp((y + 0.5f) * 0.5f - 0.5f, 0.0f, v.hh - 1.0f);
     const int x0 = static_cast<int>(sx), y0 = static_cast<int>(sy);
@@ -576,16 +583,58 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
     const float fx = sx - x0, fy = sy - y0;
     const float* a = v.s_half.ptr<float>(y0);
     const float* b = v.s_half.ptr<float>(y1);
-    float* dst = v.full.ptr<float>(y) + 3 * x;
+    Bgr& dst = v.hit_j[idx];
     for (int c = 0; c < 3; ++c) {
       const float s = (1 - fy) * ((1 - fx) * a[3 * x0 + c] + fx * a[3 * x1 + c]) +
                       fy * ((1 - fx) * b[3 * x0 + c] + fx * b[3 * x1 + c]);
       dst[c] = hit_u[i][c] + s;
     }
-    v.zbuf[idx] = kInf;
+    v.row_has_hit[y] = 1;
   }
-  *radiance = v.full;
   timings_.compose_ms += msSince(t0);
+}
+
+void StereoRenderer::composeAndExpose(int vi, const Exposure& e, uint64_t seed, cv::Mat* out_8u,
+                                      cv::Mat* radiance) {
+  View& v = *views_[vi];
+  out_8u->create(v.h, v.w, CV_8UC3);
+  if (radiance) radiance->create(v.h, v.w, CV_32FC3);
+  const int n_row = 3 * v.w;
+  const bool noise = scene_.camera.noise;
+  const size_t offset = noise ? sensor_.noiseOffset(seed, static_cast<size_t>(n_row) * v.h) : 0;
+  std::vector<float> mid(3 * v.hw), row(n_row);
+  for (int y = 0; y < v.h; ++y) {
+    // 2x bilinear upsampling (pixel centres: full x = 2 * half x + 0.5).
+    const float sy = std::clamp((y + 0.5f) * 0.5f - 0.5f, 0.0f, v.hh - 1.0f);
+    const int y0 = static_cast<int>(sy), y1 = std::min(y0 + 1, v.hh - 1);
+    const float fy = sy - y0;
+    const float* a = v.composed_half.ptr<float>(y0);
+    const float* b = v.composed_half.ptr<float>(y1);
+    for (int i = 0; i < 3 * v.hw; ++i) mid[i] = a[i] + fy * (b[i] - a[i]);
+    const int last = v.hw - 1;
+    for (int i = 0; i < v.hw; ++i) {
+      const float* m = &mid[3 * i];
+      const float* l = &mid[3 * std::max(i - 1, 0)];
+      const float* r = &mid[3 * std::min(i + 1, last)];
+      float* even = &row[6 * i];
+      for (int c = 0; c < 3; ++c) {
+        even[c] = 0.75f * m[c] + 0.25f * l[c];
+        even[3 + c] = 0.75f * m[c] + 0.25f * r[c];
+      }
+    }
+    if (v.row_has_hit[y]) {
+      const size_t base = static_cast<size_t>(y) * v.w;
+      for (int x = 0; x < v.w; ++x)
+        if (v.zbuf[base + x] != kInf) {
+          const Bgr& h = v.hit_j[base + x];
+          row[3 * x] = h[0], row[3 * x + 1] = h[1], row[3 * x + 2] = h[2];
+        }
+    }
+    if (radiance) std::copy(row.begin(), row.end(), radiance->ptr<float>(y));
+    sensor_.exposeRow(row.data(), n_row, e, noise, offset + static_cast<size_t>(y) * n_row,
+                      out_8u->ptr<uint8_t>(y));
+  }
+  for (const int idx : v.hits) v.zbuf[idx] = kInf;
 }
 
 }  // namespace vdock::sim

@@ -76,7 +76,11 @@ class StereoRenderer {
   struct FrameLight;
   struct Objects;
   void renderView(int view, const Eigen::Isometry3d& T_world_cam, const Objects& objects,
-                  const FrameLight& light, cv::Mat* radiance);
+                  const FrameLight& light);
+  // Upsamples the view's composite to full resolution row by row, puts in the hits and
+  // exposes each row on the sensor (no full-resolution float image unless asked).
+  void composeAndExpose(int view, const Exposure& e, uint64_t seed, cv::Mat* out_8u,
+                        cv::Mat* radiance);
 
   Scene scene_;
   WaterOptics optics_;

@@ -56,15 +56,15 @@ TEST(StereoRendererPhysics, BackscatterTendsToItsLimitWithRange) {
   s.pool.floor.grout_rgb.setZero();
   StereoRenderer r(s);
   r.setSwitches({.backscatter = true, .forward_scatter = true, .keep_radiance = true});
-  const Eigen::Array3d c_att = r.waterOptics().attenuation();
+  const Eigen::Array3d beta_b = r.waterOptics().attenuation();  // beta_B = c
   const double step = 500.0;
   const Eigen::Vector3d l1 = centreRadiance(r, 500.0), l2 = centreRadiance(r, 500.0 + step),
                         l3 = centreRadiance(r, 500.0 + 2 * step),
                         l_far = centreRadiance(r, 11000.0);
   for (int c = 0; c < 3; ++c) {
-    // B(z) = B_inf (1 - exp(-c z)): successive increments shrink by exp(-c step).
+    // B(z) = B_inf (1 - exp(-beta_B z)): successive increments shrink by exp(-beta_B step).
     const double q = (l3[c] - l2[c]) / (l2[c] - l1[c]);
-    EXPECT_NEAR(q, std::exp(-c_att[c] * step), 0.01) << "channel " << c;
+    EXPECT_NEAR(q, std::exp(-beta_b[c] * step), 0.01) << "channel " << c;
     const double b_inf = l1[c] + (l2[c] - l1[c]) / (1.0 - q);
     EXPECT_GT(l2[c], l1[c]);
     EXPECT_NEAR(l_far[c], b_inf, 0.01 * b_inf) << "channel " << c;

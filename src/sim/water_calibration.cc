@@ -50,9 +50,9 @@ double interp(const std::vector<FitnessCurvePoint>& scan, double x, bool day) {
 
 WaterCalibrationResult calibrateWater(int seeds) {
   WaterCalibrationResult res;
-  // Scan mud scattering x = k * FTU from 0 to 6 /m (FTU = x at k = 1).
-  for (int i = 0; i <= 40; ++i) {
-    const double x = 6.0 * i / 40.0;
+  // Scan mud scattering x = k * FTU from 0 to 9 /m (FTU = x at k = 1).
+  for (int i = 0; i <= 45; ++i) {
+    const double x = 9.0 * i / 45.0;
     res.scan.push_back(seedFitnessAt(1.0, x, seeds));
   }
   const double day0 = res.scan.front().day, night0 = res.scan.front().night;
@@ -65,7 +65,7 @@ WaterCalibrationResult calibrateWater(int seeds) {
   // Dense search over log k (the cost is cheap: interpolation of the scan).
   double best_k = 0.001, best_cost = 1e9;
   for (int i = 0; i <= 2000; ++i) {
-    const double k = 0.001 * std::pow(0.12 / 0.001, i / 2000.0);
+    const double k = 0.001 * std::pow(0.179 / 0.001, i / 2000.0);
     const double c = cost(k);
     if (c < best_cost) best_cost = c, best_k = k;
   }

@@ -10,8 +10,15 @@
 //   T0 = exp(-c z)                                   unscattered
 //   Tn = exp(-(a + (1 - eta_n) b) z) - T0            scattered only by narrow angles
 //   Tw = exp(-(a + eta_l b) z) - exp(-(a + (1 - eta_n) b) z)
-// so that a flat field is attenuated by exp(-beta_D z), beta_D = a + eta_l b, and
-// backscatter B = B_inf (1 - exp(-c z)) (beta_B = c).
+// so that a flat field is attenuated by exp(-beta_D z), beta_D = a + eta_l b. The veil
+// (backscatter of the ambient light field L_amb) follows Akkaynak & Treibitz with its
+// own coefficient: B = B_inf (1 - exp(-beta_B z)), beta_B = c, B_inf = (b / c) L_amb.
+// (A variant that keeps the forward lobes in the path radiance too, beta_B = beta_D
+// and B_inf = eta_l b / (a + eta_l b) L_amb, was tried: with it the passive marker
+// stays visible by day far beyond seed 000's 50 FTU, so it was not kept.)
+// The blur widths grow with the number n = eta b z of scattering events in the lobe
+// at the marker's range: sigma_eff = sigma sqrt(1 + n / 3) (small-angle multiple
+// scattering, events spread along the path).
 //
 // Turbidity: b_mud = k_ftu * FTU * shape_c, a_mud = mud_absorption_ratio * b_mud *
 // absorption shape. k_ftu is the ONE calibration constant of the water model, fitted
