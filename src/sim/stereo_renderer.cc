@@ -60,14 +60,13 @@ inline uint32_t hash2(int a, int b) {
 inline Bgr finishAlbedo(const SurfaceFinish& f, const Bgr& albedo, const Bgr& grout, float u,
                         float v) {
   if (f.tile_mm <= 0) return albedo;
+  // u, v >= 0 inside the pool, so truncation is floor (and needs no libm call).
   const float t = static_cast<float>(f.tile_mm);
-  const float fu = u / t, fv = v / t;
-  const float iu = std::floor(fu), iv = std::floor(fv);
+  const float fu = std::max(u, 0.0f) / t, fv = std::max(v, 0.0f) / t;
+  const int iu = static_cast<int>(fu), iv = static_cast<int>(fv);
   const float g = static_cast<float>(f.grout_mm) / t;
   if (fu - iu < g || fv - iv < g) return grout;
-  const float k =
-      0.94f + 0.12f * static_cast<float>(hash2(static_cast<int>(iu), static_cast<int>(iv)) & 1023) /
-                  1023.0f;
+  const float k = 0.94f + 0.12f * static_cast<float>(hash2(iu, iv) & 1023) / 1023.0f;
   return Bgr(albedo[0] * k, albedo[1] * k, albedo[2] * k);
 }
 
@@ -463,6 +462,7 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
     Bgr& j = v.hit_j[idx];
     for (int c = 0; c < 3; ++c) j[c] = emitted[c] + albedo[c] * e[c] * inv_pi;
   };
+  cv::Rect hit_rect;
   for (const auto& s : objects.spheres) {
     const float dist = s.c.norm();
     if (dist <= s.r) continue;
@@ -477,6 +477,7 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
       pts.push_back(s.c * k + rad * 1.02f * (std::cos(a) * e1 + std::sin(a) * e2));
     }
     const cv::Rect r = rectOf(pts);
+    hit_rect |= r;
     const float cc = s.c.squaredNorm() - s.r * s.r;
     for (int y = r.y; y < r.y + r.height; ++y)
       for (int x = r.x; x < r.x + r.width; ++x) {
@@ -500,6 +501,7 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
       pts.push_back(b.center + b.R_cam_box * corner);
     }
     const cv::Rect r = rectOf(pts);
+    hit_rect |= r;
     const Eigen::Matrix3f Rt = b.R_cam_box.transpose();
     const Eigen::Vector3f ob = -(Rt * b.center);  // camera origin in the box frame
     for (int y = r.y; y < r.y + r.height; ++y)
@@ -528,7 +530,12 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
   }
   // Hits: their direct signal and backscatter at full resolution; their scattered
   // parts replace the background's share of the half-resolution sources.
-  cv::Mat n_bg = v.n_half.clone(), w_bg = v.w_half.clone();
+  // The background's scattered sources where hits may replace them (the union of
+  // the objects' rectangles, at half resolution).
+  const cv::Rect half_rect =
+      cv::Rect(hit_rect.x / 2, hit_rect.y / 2, hit_rect.width / 2 + 2, hit_rect.height / 2 + 2) &
+      cv::Rect(0, 0, v.hw, v.hh);
+  const cv::Mat n_bg = v.n_half(half_rect).clone(), w_bg = v.w_half(half_rect).clone();
   std::vector<Bgr> hit_u(v.hits.size());
   for (size_t i = 0; i < v.hits.size(); ++i) {
     const int idx = v.hits[i];
@@ -542,8 +549,8 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
     const int hx = std::min(x / 2, v.hw - 1), hy = std::min(y / 2, v.hh - 1);
     float* nq = v.n_half.ptr<float>(hy) + 3 * hx;
     float* wq = v.w_half.ptr<float>(hy) + 3 * hx;
-    const float* nb = n_bg.ptr<float>(hy) + 3 * hx;
-    const float* wb = w_bg.ptr<float>(hy) + 3 * hx;
+    const float* nb = n_bg.ptr<float>(hy - half_rect.y) + 3 * (hx - half_rect.x);
+    const float* wb = w_bg.ptr<float>(hy - half_rect.y) + 3 * (hx - half_rect.x);
     for (int c = 0; c < 3; ++c) {
       hit_u[i][c] = j[c] * tr[c] + tr[9 + c] + lamp_i * tr[12 + c];
       nq[c] += 0.25f * (j[c] * tr[3 + c] - nb[c]);

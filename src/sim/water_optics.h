@@ -30,7 +30,7 @@
 namespace vdock::sim {
 
 // Calibrated by `vdock calibrate-water` (docs/simulator.md, docs/figures/water_calibration.png).
-inline constexpr double kFtuScatteringPerMetre = 0.09;
+inline constexpr double kFtuScatteringPerMetre = 0.17;
 
 struct WaterOptics {
   // Per channel R, G, B, in 1/mm.

@@ -1,6 +1,6 @@
 set terminal pngcairo size 1000,420 font 'Sans,10'
 set output 'docs/figures/water_calibration/water_calibration.png'
-set multiplot layout 1,2 title 'Seed-faithful fitness at 600 mm, fitted k_{ftu} = 0.0896089 /m per FTU'
+set multiplot layout 1,2 title 'Seed-faithful fitness at 600 mm, fitted k_{ftu} = 0.169072 /m per FTU'
 set xlabel 'turbidity (FTU)'
 set grid
 set key top right
