@@ -1,0 +1,83 @@
+#pragma once
+// The seed's per-axis proportional controller (seed 000, §2.4, eq. 1-4):
+//
+//   v1 = kp1 (x_d - x) + 2.5        depth direction (surge channel)
+//   v2 = kp2 (eps3_d - eps3) + 2.5  rotation about the vertical axis (yaw channel)
+//   v3 = kp3 (z_d - z) + 2.5        vertical direction (heave channel)
+//   v4 = kp4 (y_d - y) + 2.5        horizontal direction (sway channel)
+//
+// each clamped to [min_v, max_v]. Voltages come out in the vehicle's channel order
+// (vehicle/rov_dynamics.h: surge, yaw, heave, sway). x, y, z, eps3 are the relative pose
+// of relative_pose.h.
+//
+// Signs: the seed gives no signs. In vdock a voltage above neutral pushes the vehicle
+// along its + axis, and (x, y, z) is the marker seen from the vehicle, which shrinks as the
+// vehicle moves toward it. So every axis needs a negative gain to close the loop (too far:
+// x > x_d, x_d - x < 0, forward thrust needs v1 > 2.5). The same holds for yaw: a dock turned
+// to the right (eps3 > 0) needs a right turn (v2 > 2.5). The defaults are negative.
+//
+// Beyond the seed, optional and off by default: a derivative term per axis on the same
+// error, v_i += kd_i * d/dt(desired_i - estimate_i), with the estimate's rate taken from
+// consecutive estimates by the caller (DockingStateMachine: a first-order filtered
+// difference). kd has the same sign as kp. The seed's P controller is kd = 0.
+//
+// With YawMeasure::kEps3 (the seed's choice) the yaw error is sin(yaw_d / 2) - eps3 and
+// kp2 is in volts per unit eps3; with kYawAngle it is yaw_d - yaw in radians.
+
+#include "control/relative_pose.h"
+#include "vehicle/rov_dynamics.h"
+
+namespace vdock {
+
+enum class YawMeasure { kEps3, kYawAngle };
+
+// Default gains are ours (the seed tuned its gains by experiment and does not give them),
+// chosen on the default BlueROV2 model with the test-only truth perception: at the T200
+// curve's 20.8 N/V, kp1 = -0.008 V/mm gives 167 N/m (surge natural frequency 2.9 rad/s) and a
+// steady offset of about 30 mm against a 0.1 m/s head current; kp3 = kp4 = -0.01 V/mm leave
+// a 10 mm dead zone from the 0.1 V thruster deadband; kp2 = -6 V per unit eps3 (about 3 V/rad)
+// leaves a 1.9 deg yaw dead zone. See docking_loop_test.cc for the closed-loop checks.
+struct SeedPGains {
+  double x_v_per_mm = -0.008;  // kp1
+  double yaw_v = -6.0;         // kp2, V per unit eps3 (or per rad with kYawAngle)
+  double z_v_per_mm = -0.01;   // kp3
+  double y_v_per_mm = -0.01;   // kp4
+};
+
+// Derivative gains: V per (mm/s), V per (unit eps3 / s) or V per (rad/s).
+struct DerivativeGains {
+  double x_v_s_per_mm = 0;
+  double yaw_v_s = 0;
+  double z_v_s_per_mm = 0;
+  double y_v_s_per_mm = 0;
+};
+
+struct SeedPControllerConfig {
+  SeedPGains gains;
+  DerivativeGains derivative_gains;  // all zero: the seed's pure P control
+  double rate_filter_time_s = 0.1;   // time constant of the estimate-rate filter
+  YawMeasure yaw_measure = YawMeasure::kEps3;
+  double neutral_v = 2.5;
+  double min_v = 0.0;
+  double max_v = 5.0;
+};
+
+// Desired relative pose (mm, rad).
+struct ServoSetpoint {
+  double x = 600;
+  double y = 15;
+  double z = -20;
+  double yaw = 0;
+};
+
+// Rate of change of the relative pose estimate (mm/s, rad/s and eps3 per s).
+struct RelativePoseRate {
+  double x = 0, y = 0, z = 0, yaw = 0, eps3 = 0;
+};
+
+// `rate` may be null (no derivative term, as with zero derivative gains).
+ThrusterVoltages seedPControl(const RelativePose& measured, const ServoSetpoint& desired,
+                              const SeedPControllerConfig& config,
+                              const RelativePoseRate* rate = nullptr);
+
+}  // namespace vdock
