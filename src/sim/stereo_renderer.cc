@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "sim/forward_scatter.h"
@@ -68,6 +69,31 @@ inline Bgr finishAlbedo(const SurfaceFinish& f, const Bgr& albedo, const Bgr& gr
   if (fu - iu < g || fv - iv < g) return grout;
   const float k = 0.94f + 0.12f * static_cast<float>(hash2(iu, iv) & 1023) / 1023.0f;
   return Bgr(albedo[0] * k, albedo[1] * k, albedo[2] * k);
+}
+
+// Unit rays (camera frame) through the pixels (scale * x + offset, scale * y + offset)
+// of a w x h grid: the inverse of the camera's distortion, by OpenCV's iterative
+// undistortion run to convergence (the same model PinholeCamera::project applies).
+std::vector<float> rayTable(const PinholeCamera& cam, int w, int h, double scale, double offset) {
+  cv::Mat uv(1, w * h, CV_64FC2), xy;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      uv.at<cv::Vec2d>(0, y * w + x) = cv::Vec2d(scale * x + offset, scale * y + offset);
+  cv::Mat K(3, 3, CV_64F), D(1, 8, CV_64F);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) K.at<double>(r, c) = cam.K()(r, c);
+  for (int i = 0; i < 8; ++i) D.at<double>(0, i) = cam.distortion().coeffs[i];
+  cv::undistortPoints(uv, xy, K, D, cv::noArray(), cv::noArray(),
+                      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 1e-12));
+  std::vector<float> rays(static_cast<size_t>(w) * h * 3);
+  for (int i = 0; i < w * h; ++i) {
+    const cv::Vec2d p = xy.at<cv::Vec2d>(0, i);
+    const double n = std::sqrt(p[0] * p[0] + p[1] * p[1] + 1.0);
+    rays[3 * i] = static_cast<float>(p[0] / n);
+    rays[3 * i + 1] = static_cast<float>(p[1] / n);
+    rays[3 * i + 2] = static_cast<float>(1.0 / n);
+  }
+  return rays;
 }
 
 }  // namespace
@@ -151,26 +177,9 @@ StereoRenderer::StereoRenderer(const Scene& scene) : scene_(scene) {
     view->h = cams[v]->height();
     view->hw = view->w / 2;
     view->hh = view->h / 2;
-    view->ray_full.resize(static_cast<size_t>(view->w) * view->h * 3);
-    for (int y = 0; y < view->h; ++y)
-      for (int x = 0; x < view->w; ++x) {
-        const Eigen::Vector3d d = cams[v]->pixelToRay(Eigen::Vector2d(x, y)).normalized();
-        float* r = &view->ray_full[(static_cast<size_t>(y) * view->w + x) * 3];
-        r[0] = static_cast<float>(d.x());
-        r[1] = static_cast<float>(d.y());
-        r[2] = static_cast<float>(d.z());
-      }
     // A half-resolution pixel covers full-resolution pixels 2x..2x+1: its centre is 2x+0.5.
-    view->ray_half.resize(static_cast<size_t>(view->hw) * view->hh * 3);
-    for (int y = 0; y < view->hh; ++y)
-      for (int x = 0; x < view->hw; ++x) {
-        const Eigen::Vector3d d =
-            cams[v]->pixelToRay(Eigen::Vector2d(2 * x + 0.5, 2 * y + 0.5)).normalized();
-        float* r = &view->ray_half[(static_cast<size_t>(y) * view->hw + x) * 3];
-        r[0] = static_cast<float>(d.x());
-        r[1] = static_cast<float>(d.y());
-        r[2] = static_cast<float>(d.z());
-      }
+    view->ray_full = rayTable(*cams[v], view->w, view->h, 1.0, 0.0);
+    view->ray_half = rayTable(*cams[v], view->hw, view->hh, 2.0, 0.5);
     view->zbuf.assign(static_cast<size_t>(view->w) * view->h, kInf);
     view->row_has_hit.assign(view->h, 0);
     view->hit_j.resize(static_cast<size_t>(view->w) * view->h);
