@@ -19,7 +19,9 @@ struct Measurement {
   Eigen::Vector2d uv;
 };
 
-constexpr int kOutline = 16;
+// Outline points per silhouette: their mean is the outline's centre to well under
+// 0.01 px for the near-elliptic outlines of a sphere (checked against 64 points).
+constexpr int kOutline = 8;
 
 }  // namespace
 
@@ -56,7 +58,7 @@ RefineResult CentroidRefiner::refine(const LabelMap& left, const LabelMap& right
   Eigen::Isometry3d T = T_init;
   const int ns = static_cast<int>(model_.spheres.size());
 
-  for (int outer = 0; outer < 3; ++outer) {
+  for (int outer = 0; outer < 2; ++outer) {
     // 1. Centroids in windows around the predicted silhouettes.
     std::vector<Measurement> meas;
     int both = 0;
@@ -162,7 +164,7 @@ RefineResult CentroidRefiner::refine(const LabelMap& left, const LabelMap& right
         T = T_try;
         r = r_try;
         lambda = std::max(1e-9, lambda * 0.3);
-        if (step.head<3>().norm() < 1e-4 && step.tail<3>().norm() < 1e-7) break;
+        if (step.head<3>().norm() < 1e-3 && step.tail<3>().norm() < 1e-6) break;
       } else {
         lambda *= 10;
         if (lambda > 1e6) break;

@@ -14,7 +14,7 @@
 //      silhouette centres (mean of the exact silhouette outline projected through the
 //      full camera model, which is where a blob's centroid lies for an off-axis sphere)
 //      by Levenberg-Marquardt over the 6 pose parameters, numeric Jacobian;
-//   3. steps 1-2 repeated with windows re-centred on the new pose.
+//   3. steps 1-2 once more with windows re-centred on the new pose.
 // Requires at least two spheres measured in both views and five views in all;
 // otherwise the pose is returned unchanged.
 
