@@ -125,8 +125,10 @@ void wholeFrame(benchmark::State& state, bool roi) {
   for (int i = 0; i < 3; ++i) est.estimate(s.left, s.right);
   PoseEstimate e;
   for (auto _ : state) e = est.estimate(s.left, s.right);
-  state.counters["position_error_mm"] = (e.T_left_marker.translation() - s.truth.translation()).norm();
-  state.counters["rotation_error_deg"] = rotationAngleBetween(e.T_left_marker, s.truth) * 180 / M_PI;
+  state.counters["position_error_mm"] =
+      (e.T_left_marker.translation() - s.truth.translation()).norm();
+  state.counters["rotation_error_deg"] =
+      rotationAngleBetween(e.T_left_marker, s.truth) * 180 / M_PI;
   state.counters["fitness"] = e.fitness;
 }
 void BM_WholeFrame_Tracking_RegionOfInterest(benchmark::State& state) { wholeFrame(state, true); }
@@ -144,7 +146,8 @@ void BM_WholeFrame_ColdStart(benchmark::State& state) {
     est.reset();
     e = est.estimate(s.left, s.right);
   }
-  state.counters["position_error_mm"] = (e.T_left_marker.translation() - s.truth.translation()).norm();
+  state.counters["position_error_mm"] =
+      (e.T_left_marker.translation() - s.truth.translation()).norm();
   state.counters["detected"] = e.detected;
 }
 BENCHMARK(BM_WholeFrame_ColdStart)->Unit(benchmark::kMicrosecond);
@@ -154,7 +157,8 @@ void BM_BlobBaseline_WholeFrame(benchmark::State& state) {
   BlobEstimator est(s.rig, s.model);
   PoseEstimate e;
   for (auto _ : state) e = est.estimate(s.left, s.right);
-  state.counters["position_error_mm"] = (e.T_left_marker.translation() - s.truth.translation()).norm();
+  state.counters["position_error_mm"] =
+      (e.T_left_marker.translation() - s.truth.translation()).norm();
 }
 BENCHMARK(BM_BlobBaseline_WholeFrame)->Unit(benchmark::kMicrosecond);
 

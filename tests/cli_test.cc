@@ -26,8 +26,8 @@ std::string slurp(const std::filesystem::path& p) {
 }
 
 CliRun vdock(const std::string& args, const std::filesystem::path& dir) {
-  const std::string cmd = std::string(VDOCK_BINARY) + " " + args + " > " + (dir / "out.txt").string() +
-                          " 2> " + (dir / "err.txt").string();
+  const std::string cmd = std::string(VDOCK_BINARY) + " " + args + " > " +
+                          (dir / "out.txt").string() + " 2> " + (dir / "err.txt").string();
   const int status = std::system(cmd.c_str());
   return {WEXITSTATUS(status), slurp(dir / "out.txt"), slurp(dir / "err.txt")};
 }
@@ -38,8 +38,8 @@ class Cli : public ::testing::Test {
     dir_ = vdock::testing::scratchDir();
     ASSERT_EQ(std::system((std::string(VDOCK_MAKE_EXAMPLE) + " " + dir_.string()).c_str()), 0);
   }
-  std::string pair(const std::string& calib = "stereo.yaml", const std::string& marker = "marker.json",
-                   const std::string& left = "L.png") {
+  std::string pair(const std::string& calib = "stereo.yaml",
+                   const std::string& marker = "marker.json", const std::string& left = "L.png") {
     return "estimate --calib " + (dir_ / calib).string() + " --marker " + (dir_ / marker).string() +
            " --left " + (dir_ / left).string() + " --right " + (dir_ / "R.png").string();
   }
@@ -50,7 +50,9 @@ class Cli : public ::testing::Test {
     EXPECT_NE(r.err.find(mentions), std::string::npos) << r.err;
     EXPECT_TRUE(r.out.empty()) << r.out;
   }
-  void write(const std::string& name, const std::string& text) { std::ofstream(dir_ / name) << text; }
+  void write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+  }
   std::filesystem::path dir_;
 };
 
@@ -74,7 +76,9 @@ TEST_F(Cli, BlobsMethodAlsoFindsIt) {
   EXPECT_TRUE(nlohmann::json::parse(r.out)["detected"].get<bool>());
 }
 
-TEST_F(Cli, MissingImageIsNamed) { expectOneLineError(vdock(pair("stereo.yaml", "marker.json", "nope.png"), dir_), "nope.png"); }
+TEST_F(Cli, MissingImageIsNamed) {
+  expectOneLineError(vdock(pair("stereo.yaml", "marker.json", "nope.png"), dir_), "nope.png");
+}
 
 TEST_F(Cli, CorruptImageIsNamed) {
   write("bad.png", "garbage");
@@ -121,11 +125,11 @@ TEST_F(Cli, SequenceWithAGapPrintsAMissingLine) {
     std::filesystem::copy_file(dir_ / "L.png", dir_ / "seq" / l);
     std::filesystem::copy_file(dir_ / "R.png", dir_ / "seq" / r);
   }
-  const CliRun r = vdock("estimate --calib " + (dir_ / "stereo.yaml").string() + " --marker " +
-                          (dir_ / "marker.json").string() + " --left " +
-                          (dir_ / "seq/L_%04d.png").string() + " --right " +
-                          (dir_ / "seq/R_%04d.png").string(),
-                      dir_);
+  const CliRun r =
+      vdock("estimate --calib " + (dir_ / "stereo.yaml").string() + " --marker " +
+                (dir_ / "marker.json").string() + " --left " + (dir_ / "seq/L_%04d.png").string() +
+                " --right " + (dir_ / "seq/R_%04d.png").string(),
+            dir_);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::istringstream lines(r.out);
   std::string line;

@@ -17,9 +17,8 @@ constexpr double kDeg = M_PI / 180.0;
 
 Eigen::Isometry3d randomPose(std::mt19937_64& rng, double depth, double lateral, double tilt_deg) {
   std::uniform_real_distribution<double> u(-1, 1);
-  const Eigen::Matrix3d R = rotationFromYawPitchRoll(u(rng) * tilt_deg * kDeg,
-                                                     u(rng) * tilt_deg * kDeg,
-                                                     u(rng) * tilt_deg * kDeg);
+  const Eigen::Matrix3d R = rotationFromYawPitchRoll(
+      u(rng) * tilt_deg * kDeg, u(rng) * tilt_deg * kDeg, u(rng) * tilt_deg * kDeg);
   return makePose(Eigen::Quaterniond(R), {u(rng) * lateral, u(rng) * lateral * 0.6, depth});
 }
 

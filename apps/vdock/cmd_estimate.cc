@@ -45,20 +45,22 @@ void applyConfig(const std::string& path, RmgaOptions* o) {
   const nlohmann::json j = readJsonFile(path);
   for (const auto& [key, value] : j.items()) {
     (void)value;
-    if (key != "search_box" && key != "population" && key != "generations" &&
-        key != "threshold" && key != "elites" && key != "mutation_per_bit" &&
-        key != "crossover_probability")
+    if (key != "search_box" && key != "population" && key != "generations" && key != "threshold" &&
+        key != "elites" && key != "mutation_per_bit" && key != "crossover_probability")
       throw InputError(path, key, "unknown field");
   }
   if (j.contains("search_box")) {
     o->search_box.min_mm = requireVector3(j["search_box"], "min_mm", path + ": search_box");
     o->search_box.max_mm = requireVector3(j["search_box"], "max_mm", path + ": search_box");
   }
-  if (j.contains("population")) o->ga.population = static_cast<int>(requireNumber(j, "population", path));
-  if (j.contains("generations")) o->generations = static_cast<int>(requireNumber(j, "generations", path));
+  if (j.contains("population"))
+    o->ga.population = static_cast<int>(requireNumber(j, "population", path));
+  if (j.contains("generations"))
+    o->generations = static_cast<int>(requireNumber(j, "generations", path));
   if (j.contains("threshold")) o->threshold = requireNumber(j, "threshold", path);
   if (j.contains("elites")) o->ga.elites = static_cast<int>(requireNumber(j, "elites", path));
-  if (j.contains("mutation_per_bit")) o->ga.mutation_per_bit = requireNumber(j, "mutation_per_bit", path);
+  if (j.contains("mutation_per_bit"))
+    o->ga.mutation_per_bit = requireNumber(j, "mutation_per_bit", path);
   if (j.contains("crossover_probability"))
     o->ga.crossover_probability = requireNumber(j, "crossover_probability", path);
 }
@@ -91,10 +93,10 @@ nlohmann::json toJson(const PoseEstimate& e, const std::string& method) {
 void checkSize(const cv::Mat& img, const PinholeCamera& cam, const std::string& name,
                const std::string& calib, const std::string& which) {
   if (img.cols != cam.width() || img.rows != cam.height())
-    throw InputError(name, "", "image is " + std::to_string(img.cols) + "x" +
-                                   std::to_string(img.rows) + " but the calibration " + calib +
-                                   " gives " + std::to_string(cam.width()) + "x" +
-                                   std::to_string(cam.height()) + " for the " + which + " camera");
+    throw InputError(name, "",
+                     "image is " + std::to_string(img.cols) + "x" + std::to_string(img.rows) +
+                         " but the calibration " + calib + " gives " + std::to_string(cam.width()) +
+                         "x" + std::to_string(cam.height()) + " for the " + which + " camera");
 }
 
 void run(const EstimateArgs& a) {
@@ -108,7 +110,8 @@ void run(const EstimateArgs& a) {
     opt.search_box.max_mm = {a.search_box[1], a.search_box[3], a.search_box[5]};
   }
   if (!opt.search_box.isValid())
-    throw InputError("--search-box", "", "empty or non-finite search box (need min < max on x, y, z)");
+    throw InputError("--search-box", "",
+                     "empty or non-finite search box (need min < max on x, y, z)");
   opt.ga.population = a.population;
   opt.generations = a.generations;
   opt.budget_ms = a.budget_ms;
@@ -123,8 +126,10 @@ void run(const EstimateArgs& a) {
     throw InputError("--generations", "", "must be at least 1");
 
   std::unique_ptr<MarkerPoseEstimator> estimator;
-  if (a.method == "rmga") estimator = std::make_unique<RmgaEstimator>(rig, model, opt);
-  else estimator = std::make_unique<BlobEstimator>(rig, model, opt.threshold, opt.labels);
+  if (a.method == "rmga")
+    estimator = std::make_unique<RmgaEstimator>(rig, model, opt);
+  else
+    estimator = std::make_unique<BlobEstimator>(rig, model, opt.threshold, opt.labels);
 
   auto left = openImageSource(a.left, "--left");
   auto right = openImageSource(a.right, "--right");
@@ -181,9 +186,9 @@ const CommandRegistration kEstimate("estimate", [](CLI::App& root) {
                   "left image, sequence pattern (L_%04d.png), video file or camera:N")
       ->required();
   cmd->add_option("--right", a->right, "right image, sequence, video or camera:N")->required();
-  cmd->add_option("--method", a->method, "rmga or blobs")
-      ->check(CLI::IsMember({"rmga", "blobs"}));
-  cmd->add_option("--generations", a->generations, "GA generations per frame")->capture_default_str();
+  cmd->add_option("--method", a->method, "rmga or blobs")->check(CLI::IsMember({"rmga", "blobs"}));
+  cmd->add_option("--generations", a->generations, "GA generations per frame")
+      ->capture_default_str();
   cmd->add_option("--budget-ms", a->budget_ms,
                   "wall-time budget per frame (ms); overrides --generations");
   cmd->add_option("--population", a->population, "GA population")->capture_default_str();

@@ -11,8 +11,7 @@ bool Distortion::isZero() const {
   return std::all_of(coeffs.begin(), coeffs.end(), [](double c) { return c == 0.0; });
 }
 
-PinholeCamera::PinholeCamera(int width, int height, const Eigen::Matrix3d& K,
-                             const Distortion& D)
+PinholeCamera::PinholeCamera(int width, int height, const Eigen::Matrix3d& K, const Distortion& D)
     : width_(width), height_(height), K_(K), D_(D) {}
 
 Eigen::Vector2d PinholeCamera::normalizedToPixel(const Eigen::Vector2d& xy) const {

@@ -19,8 +19,8 @@ cv::FileStorage openForRead(const std::filesystem::path& path) {
     if (!fs.isOpened()) throw InputError(path.string(), "", "cannot open as OpenCV FileStorage");
     return fs;
   } catch (const cv::Exception& e) {
-    throw InputError(path.string(), "", std::string("not a valid OpenCV FileStorage file: ") +
-                                            e.err);
+    throw InputError(path.string(), "",
+                     std::string("not a valid OpenCV FileStorage file: ") + e.err);
   }
 }
 
@@ -53,8 +53,7 @@ cv::Mat readMat(const cv::FileStorage& fs, const std::string& field, const std::
   return m;
 }
 
-Eigen::Matrix3d readK(const cv::FileStorage& fs, const std::string& field,
-                      const std::string& src) {
+Eigen::Matrix3d readK(const cv::FileStorage& fs, const std::string& field, const std::string& src) {
   const cv::Mat m = readMat(fs, field, src);
   if (m.rows != 3 || m.cols != 3) throw InputError(src, field, "expected a 3x3 matrix");
   Eigen::Matrix3d K;

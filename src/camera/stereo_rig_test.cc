@@ -18,8 +18,7 @@ StereoRig exampleRig() {
   StereoRig rig;
   rig.left = PinholeCamera(640, 480, K, D);
   rig.right = PinholeCamera(640, 480, K, D);
-  rig.T_right_left.linear() =
-      Eigen::AngleAxisd(0.02, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  rig.T_right_left.linear() = Eigen::AngleAxisd(0.02, Eigen::Vector3d::UnitY()).toRotationMatrix();
   rig.T_right_left.translation() = Eigen::Vector3d(-120, 0.5, 1.0);
   return rig;
 }
@@ -118,7 +117,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCalib{"negative height", "image_height: 480", "image_height: -4",
                                "image_height"},
                       BadCalib{"nan focal", "data: [ 600.", "data: [ .nan", "K1"},
-                      BadCalib{"zero T", "data: [ -120., 5.0000000000000000e-01, 1. ]", "data: [ 0., 0., 0. ]", "T"}),
+                      BadCalib{"zero T", "data: [ -120., 5.0000000000000000e-01, 1. ]",
+                               "data: [ 0., 0., 0. ]", "T"}),
     [](const auto& info) {
       std::string n = info.param.what;
       for (auto& c : n)

@@ -5,8 +5,7 @@
 namespace vdock {
 
 BlobEstimator::BlobEstimator(const StereoRig& rig, const MarkerModel& model, double threshold,
-                             const LabelMapOptions& labels,
-                             const BlobTriangulationOptions& options)
+                             const LabelMapOptions& labels, const BlobTriangulationOptions& options)
     : classifier_(model.colors),
       fitness_(rig, model),
       blobs_(rig, model, options),

@@ -104,8 +104,7 @@ std::vector<BlobPoseCandidate> BlobTriangulation::candidates(const LabelMap& lef
       }
       const Eigen::Matrix4d M = Eigen::umeyama(src, dst, false);
       Eigen::Isometry3d T(M);
-      const double rms =
-          std::sqrt(((T * src) - dst).colwise().squaredNorm().mean());
+      const double rms = std::sqrt(((T * src) - dst).colwise().squaredNorm().mean());
       if (rms > options_.max_alignment_rms_mm) return;
       out.push_back({T, rms, static_cast<int>(used.size())});
       return;
@@ -148,8 +147,8 @@ std::vector<BlobPoseCandidate> BlobTriangulation::candidates(const LabelMap& lef
             if (si.color == sk.color && a == b) continue;
             const Eigen::Vector3d pa = points[si.color][a], pb = points[sk.color][b];
             if (std::abs((pa - pb).norm() - dm) > 0.1 * dm + 5.0) continue;
-            const Eigen::Quaterniond align = Eigen::Quaterniond::FromTwoVectors(
-                sk.center_mm - si.center_mm, pb - pa);
+            const Eigen::Quaterniond align =
+                Eigen::Quaterniond::FromTwoVectors(sk.center_mm - si.center_mm, pb - pa);
             const Eigen::Vector3d axis = (pb - pa).normalized();
             for (int step = 0; step < 12; ++step) {
               const Eigen::Matrix3d R =

@@ -19,15 +19,15 @@ namespace vdock {
 
 struct BlobPoseCandidate {
   Eigen::Isometry3d T_left_marker = Eigen::Isometry3d::Identity();
-  double rms_mm = 0.0;   // alignment residual of the sphere centres
+  double rms_mm = 0.0;  // alignment residual of the sphere centres
   int spheres_used = 0;
 };
 
 struct BlobTriangulationOptions {
   BlobOptions blobs;
-  double max_reprojection_px = 3.0;   // plus 15 % of the blob radius
+  double max_reprojection_px = 3.0;  // plus 15 % of the blob radius
   double max_alignment_rms_mm = 15.0;
-  int max_assignments = 4000;         // bound on the combinations tried
+  int max_assignments = 4000;  // bound on the combinations tried
 };
 
 class BlobTriangulation {

@@ -21,8 +21,7 @@ GeneCoding::GeneCoding(const SearchBox& box) : box_(box) {
 }
 
 Eigen::Vector3d GeneCoding::decodePosition(const Gene& g) const {
-  return box_.min_mm +
-         step_.cwiseProduct(Eigen::Vector3d(g.field[0], g.field[1], g.field[2]));
+  return box_.min_mm + step_.cwiseProduct(Eigen::Vector3d(g.field[0], g.field[1], g.field[2]));
 }
 
 Eigen::Vector3d GeneCoding::decodeEpsilon(const Gene& g) const {
@@ -53,8 +52,10 @@ Gene GeneCoding::encode(const Eigen::Isometry3d& T) const {
   // Rounding can push |eps| just over 1 near eta = 0; pull it back inside.
   while (decodeEpsilon(g).squaredNorm() > 1.0) {
     for (int i = 3; i < 6; ++i) {
-      if (g.field[i] > kFieldMax / 2 + 1) --g.field[i];
-      else if (g.field[i] < kFieldMax / 2) ++g.field[i];
+      if (g.field[i] > kFieldMax / 2 + 1)
+        --g.field[i];
+      else if (g.field[i] < kFieldMax / 2)
+        ++g.field[i];
     }
   }
   return g;

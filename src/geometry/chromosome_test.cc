@@ -15,8 +15,8 @@ TEST(Chromosome, EncodeDecodeRoundTripsToGridResolution) {
   const GeneCoding coding(SearchBox{});
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int i = 0; i < 500; ++i) {
-    const Eigen::Vector3d p = coding.box().min_mm +
-                              (coding.box().max_mm - coding.box().min_mm)
+    const Eigen::Vector3d p =
+        coding.box().min_mm + (coding.box().max_mm - coding.box().min_mm)
                                   .cwiseProduct(Eigen::Vector3d(u(rng), u(rng), u(rng)));
     // Rotations up to 120 deg (eta >= 0.5): near eta = 0 the coding itself loses
     // resolution (d eta = -eps . d eps / eta), a property of the seeds' coding.

@@ -17,11 +17,16 @@ namespace {
 
 cv::Mat toBgr8(const cv::Mat& img) {
   cv::Mat out = img;
-  if (out.depth() == CV_16U) out.convertTo(out, CV_8U, 1.0 / 257.0);
-  else if (out.depth() != CV_8U) return {};
-  if (out.channels() == 1) cv::cvtColor(out, out, cv::COLOR_GRAY2BGR);
-  else if (out.channels() == 4) cv::cvtColor(out, out, cv::COLOR_BGRA2BGR);
-  else if (out.channels() != 3) return {};
+  if (out.depth() == CV_16U)
+    out.convertTo(out, CV_8U, 1.0 / 257.0);
+  else if (out.depth() != CV_8U)
+    return {};
+  if (out.channels() == 1)
+    cv::cvtColor(out, out, cv::COLOR_GRAY2BGR);
+  else if (out.channels() == 4)
+    cv::cvtColor(out, out, cv::COLOR_BGRA2BGR);
+  else if (out.channels() != 3)
+    return {};
   return out;
 }
 
@@ -69,8 +74,9 @@ class SequenceSource : public ImageSource {
           i = j;
           continue;
         }
-        throw InputError(option, "", "sequence pattern '" + pattern_ +
-                                         "' must contain one %d or %0Nd and no other %");
+        throw InputError(
+            option, "",
+            "sequence pattern '" + pattern_ + "' must contain one %d or %0Nd and no other %");
       }
       if (std::string(".[]{}()*+?^$|\\").find(name[i]) != std::string::npos) rx += '\\';
       rx += name[i];
@@ -126,8 +132,8 @@ class CaptureSource : public ImageSource {
       cap_.open(spec);
     }
     if (!cap_.isOpened())
-      throw InputError(option, "", (camera ? "cannot open camera '" : "cannot open video '") +
-                                       spec + "'");
+      throw InputError(option, "",
+                       (camera ? "cannot open camera '" : "cannot open video '") + spec + "'");
     if (!camera) count_ = static_cast<int>(cap_.get(cv::CAP_PROP_FRAME_COUNT));
   }
   bool next(SourceFrame* f) override {

@@ -18,10 +18,10 @@
 namespace vdock {
 
 struct SourceFrame {
-  cv::Mat bgr;          // empty when missing
+  cv::Mat bgr;  // empty when missing
   bool missing = false;
-  int index = 0;        // frame number in the source
-  std::string name;     // file name or "video frame N"
+  int index = 0;     // frame number in the source
+  std::string name;  // file name or "video frame N"
 };
 
 class ImageSource {

@@ -24,7 +24,8 @@ void drawMarkerOverlay(const PinholeCamera& cam, const Eigen::Isometry3d& T,
   for (const auto& s : model.spheres) {
     const Eigen::Vector3d c = T * s.center_mm;
     if (c.z() <= s.radius_mm) continue;
-    const double r_px = cam.fx() * s.radius_mm / std::sqrt(c.squaredNorm() - s.radius_mm * s.radius_mm);
+    const double r_px =
+        cam.fx() * s.radius_mm / std::sqrt(c.squaredNorm() - s.radius_mm * s.radius_mm);
     cv::circle(*bgr, toPoint(cam.project(c)), static_cast<int>(std::lround(r_px * 4)),
                colorFor(model.colors[s.color]), thickness, cv::LINE_AA, 2);
     cv::circle(*bgr, toPoint(cam.project(c)), static_cast<int>(std::lround(r_px * 4)),

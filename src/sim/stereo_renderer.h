@@ -6,10 +6,10 @@
 //   camera sensor (exposure, shot/read noise, gain, clipping, 12-bit ADC, sRGB).
 //
 // Cost: rays through every pixel are precomputed once per camera (inverse
-// distortion, ~0.5 s at construction); per frame the pool background is computed analytically at half
-// resolution, the marker and clutter are ray-cast at full resolution only inside
-// their projected bounding rectangles, and all range-dependent factors come from a
-// per-frame table over range. lastTimings() says where the time went.
+// distortion, ~0.5 s at construction); per frame the pool background is computed analytically at
+// half resolution, the marker and clutter are ray-cast at full resolution only inside their
+// projected bounding rectangles, and all range-dependent factors come from a per-frame table over
+// range. lastTimings() says where the time went.
 
 #include <cstdint>
 #include <memory>

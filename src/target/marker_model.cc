@@ -41,8 +41,7 @@ std::optional<ColorClass> defaultColorClass(const std::string& name) {
 
 MarkerModel seedMarker() {
   MarkerModel m;
-  m.colors = {*defaultColorClass("red"), *defaultColorClass("green"),
-              *defaultColorClass("blue")};
+  m.colors = {*defaultColorClass("red"), *defaultColorClass("green"), *defaultColorClass("blue")};
   // Red and green on the front face's lower corners, blue on top, set back: three
   // non-collinear centres spread in depth so that every rotation is observable.
   m.spheres = {{0, {-50.0, 20.0, -20.0}, 20.0},
@@ -64,8 +63,10 @@ MarkerModel readMarkerModel(const std::filesystem::path& path) {
   double scale = 1.0;
   if (j.contains("units")) {
     const std::string units = requireString(j, "units", src);
-    if (units == "m") scale = 1000.0;
-    else if (units != "mm") throw InputError(src, "units", "expected \"mm\" or \"m\"");
+    if (units == "m")
+      scale = 1000.0;
+    else if (units != "mm")
+      throw InputError(src, "units", "expected \"mm\" or \"m\"");
   }
 
   MarkerModel model;
@@ -99,8 +100,9 @@ MarkerModel readMarkerModel(const std::filesystem::path& path) {
   const auto& spheres = j.at("spheres");
   if (!spheres.is_array()) throw InputError(src, "spheres", "expected an array");
   if (spheres.size() < 3)
-    throw InputError(src, "spheres", "a marker needs at least three spheres, got " +
-                                         std::to_string(spheres.size()));
+    throw InputError(
+        src, "spheres",
+        "a marker needs at least three spheres, got " + std::to_string(spheres.size()));
   for (size_t i = 0; i < spheres.size(); ++i) {
     const std::string f = "spheres[" + std::to_string(i) + "]";
     const auto& s = spheres[i];
@@ -109,8 +111,10 @@ MarkerModel readMarkerModel(const std::filesystem::path& path) {
     int idx = model.colorIndex(color);
     if (idx < 0) {
       std::optional<ColorClass> cc;
-      if (custom.count(color)) cc = custom[color];
-      else cc = defaultColorClass(color);
+      if (custom.count(color))
+        cc = custom[color];
+      else
+        cc = defaultColorClass(color);
       if (!cc)
         throw InputError(src, f + ".color",
                          "unknown colour '" + color +
@@ -139,9 +143,8 @@ MarkerModel readMarkerModel(const std::filesystem::path& path) {
   double best = 0.0;
   for (size_t a = 1; a < model.spheres.size(); ++a)
     for (size_t b = a + 1; b < model.spheres.size(); ++b)
-      best = std::max(best, (model.spheres[a].center_mm - p0)
-                                .cross(model.spheres[b].center_mm - p0)
-                                .norm());
+      best = std::max(
+          best, (model.spheres[a].center_mm - p0).cross(model.spheres[b].center_mm - p0).norm());
   if (best < 1.0) throw InputError(src, "spheres", "sphere centres are collinear");
 
   if (j.contains("box")) {
@@ -174,9 +177,9 @@ void writeMarkerModel(const std::filesystem::path& path, const MarkerModel& mode
                       {"min_value", c.min_value}};
   j["colors"] = colors;
   if (model.box)
-    j["box"] = {{"size", {model.box->size_mm.x(), model.box->size_mm.y(), model.box->size_mm.z()}},
-                {"center",
-                 {model.box->center_mm.x(), model.box->center_mm.y(), model.box->center_mm.z()}}};
+    j["box"] = {
+        {"size", {model.box->size_mm.x(), model.box->size_mm.y(), model.box->size_mm.z()}},
+        {"center", {model.box->center_mm.x(), model.box->center_mm.y(), model.box->center_mm.z()}}};
   writeJsonFile(path, j);
 }
 

@@ -24,14 +24,14 @@ namespace vdock {
 // A window of hue (degrees on the colour wheel) that classifies a pixel as one colour.
 struct ColorClass {
   std::string name;
-  double hue_deg = 0.0;         // window centre
-  double half_width_deg = 30.0; // membership falls to zero at centre +- half width
-  double min_saturation = 0.2;  // below this, hue is not trusted (fraction 0..1)
-  double min_value = 0.04;      // below this (max channel / 255), hue is not trusted
+  double hue_deg = 0.0;          // window centre
+  double half_width_deg = 30.0;  // membership falls to zero at centre +- half width
+  double min_saturation = 0.2;   // below this, hue is not trusted (fraction 0..1)
+  double min_value = 0.04;       // below this (max channel / 255), hue is not trusted
 };
 
 struct MarkerSphere {
-  int color = 0;                 // index into MarkerModel::colors
+  int color = 0;  // index into MarkerModel::colors
   Eigen::Vector3d center_mm = Eigen::Vector3d::Zero();
   double radius_mm = 20.0;
 };
@@ -42,7 +42,7 @@ struct MarkerBox {
 };
 
 struct MarkerModel {
-  std::vector<ColorClass> colors;   // the classes the spheres use, each once
+  std::vector<ColorClass> colors;  // the classes the spheres use, each once
   std::vector<MarkerSphere> spheres;
   std::optional<MarkerBox> box;
 

@@ -18,7 +18,8 @@ std::vector<ColorBlob> findColorBlobs(const LabelMap& map, int channel,
   const uint8_t threshold = static_cast<uint8_t>(std::clamp(options.threshold, 1, 255));
   for (int y = valid.y; y < valid.y + valid.height; ++y) {
     uint8_t* m = mask.ptr<uint8_t>(y / 2);
-    const uint8_t* d = &map.data[(static_cast<size_t>(y) * map.width + valid.x) * map.stride + channel];
+    const uint8_t* d =
+        &map.data[(static_cast<size_t>(y) * map.width + valid.x) * map.stride + channel];
     for (int x = valid.x; x < valid.x + valid.width; ++x, d += map.stride)
       if (*d >= threshold) m[x / 2] = 1;
   }
@@ -27,7 +28,8 @@ std::vector<ColorBlob> findColorBlobs(const LabelMap& map, int channel,
   std::vector<ColorBlob> blobs;
   for (int i = 1; i < n; ++i) {
     if (4 * stats.at<int>(i, cv::CC_STAT_AREA) < options.min_area_px) continue;
-    const int x0 = 2 * stats.at<int>(i, cv::CC_STAT_LEFT), y0 = 2 * stats.at<int>(i, cv::CC_STAT_TOP);
+    const int x0 = 2 * stats.at<int>(i, cv::CC_STAT_LEFT),
+              y0 = 2 * stats.at<int>(i, cv::CC_STAT_TOP);
     const int x1 = std::min(map.width, x0 + 2 * stats.at<int>(i, cv::CC_STAT_WIDTH));
     const int y1 = std::min(map.height, y0 + 2 * stats.at<int>(i, cv::CC_STAT_HEIGHT));
     double sx = 0, sy = 0, sm = 0;

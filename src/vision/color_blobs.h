@@ -18,9 +18,9 @@ struct ColorBlob {
 };
 
 struct BlobOptions {
-  int threshold = 110;        // membership (0..255) a pixel needs to belong to a blob
+  int threshold = 110;  // membership (0..255) a pixel needs to belong to a blob
   double min_area_px = 6.0;
-  int max_blobs = 4;          // per colour and image, largest first
+  int max_blobs = 4;  // per colour and image, largest first
 };
 
 // Blobs of `channel`, largest mass first.

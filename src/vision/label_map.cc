@@ -52,9 +52,12 @@ double ColorClassifier::membership(const ColorClass& cls, double r, double g, do
   if (w_val == 0.0 || w_sat == 0.0) return 0.0;
   const double c = mx - mn;
   double hue;
-  if (mx == r) hue = 60.0 * std::fmod((g - b) / c + 6.0, 6.0);
-  else if (mx == g) hue = 60.0 * ((b - r) / c + 2.0);
-  else hue = 60.0 * ((r - g) / c + 4.0);
+  if (mx == r)
+    hue = 60.0 * std::fmod((g - b) / c + 6.0, 6.0);
+  else if (mx == g)
+    hue = 60.0 * ((b - r) / c + 2.0);
+  else
+    hue = 60.0 * ((r - g) / c + 4.0);
   double d = std::abs(hue - cls.hue_deg);
   d = std::min(d, 360.0 - d);
   const double w_hue = 1.0 - ramp(d, 0.5 * cls.half_width_deg, cls.half_width_deg);

@@ -65,7 +65,7 @@ class ColorClassifier {
 struct LabelMap {
   int width = 0;
   int height = 0;
-  int stride = 4;           // bytes per pixel
+  int stride = 4;  // bytes per pixel
   int brightness_channel = 3;
   std::vector<uint8_t> data;  // row-major, data[(y * width + x) * stride + channel]
 

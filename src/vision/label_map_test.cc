@@ -23,8 +23,8 @@ TEST(ColorClassifier, SaturatedPrimariesBelongToTheirClassOnly) {
 TEST(ColorClassifier, GreyDarkAndWashedOutPixelsHaveNoColour) {
   for (const auto& c : {kRed, kGreen, kBlue}) {
     EXPECT_EQ(ColorClassifier::membership(c, 128, 128, 128), 0.0);
-    EXPECT_EQ(ColorClassifier::membership(c, 5, 2, 2), 0.0);          // below min_value
-    EXPECT_EQ(ColorClassifier::membership(c, 250, 240, 240), 0.0);    // saturated to white
+    EXPECT_EQ(ColorClassifier::membership(c, 5, 2, 2), 0.0);        // below min_value
+    EXPECT_EQ(ColorClassifier::membership(c, 250, 240, 240), 0.0);  // saturated to white
   }
 }
 

@@ -35,8 +35,8 @@ int main(int argc, char** argv) {
   const Eigen::Quaterniond q(Eigen::Matrix3d(truth.linear()));
   writeJsonFile(out / "truth.json",
                 {{"T_left_marker",
-                  {{"position_mm", {truth.translation().x(), truth.translation().y(),
-                                    truth.translation().z()}},
+                  {{"position_mm",
+                    {truth.translation().x(), truth.translation().y(), truth.translation().z()}},
                    {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}}},
                  {"generator", "tests/support/make_example_pair (synthetic painter, seed 2026)"}});
   return 0;

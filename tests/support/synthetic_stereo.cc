@@ -30,8 +30,7 @@ StereoRig exampleRig() {
   Eigen::Matrix3d K2 = K;
   K2(0, 2) = 318;
   rig.right = PinholeCamera(640, 480, K2, D);
-  rig.T_right_left.linear() =
-      Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  rig.T_right_left.linear() = Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitY()).toRotationMatrix();
   rig.T_right_left.translation() = Eigen::Vector3d(-120, 0.3, 0.5);
   return rig;
 }
@@ -125,7 +124,8 @@ std::pair<cv::Mat, cv::Mat> synthesizeStereoPair(const StereoRig& rig, const Mar
                             Eigen::Vector2d(0, 1)}) {
         const Eigen::Vector3d p_left(r.x + c.x() * r.w, r.y + c.y() * r.h, 2000);
         const Eigen::Vector2d uv = cam.project(T_cam_left * p_left);
-        poly.emplace_back(static_cast<int>(std::lround(uv.x())), static_cast<int>(std::lround(uv.y())));
+        poly.emplace_back(static_cast<int>(std::lround(uv.x())),
+                          static_cast<int>(std::lround(uv.y())));
       }
       cv::fillConvexPoly(img, poly, r.color, cv::LINE_AA);
     }

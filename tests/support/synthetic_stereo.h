@@ -17,12 +17,12 @@ namespace vdock::testing {
 
 struct SyntheticOptions {
   uint64_t seed = 1;
-  double noise_sigma = 3.0;        // Gaussian noise per channel, 8-bit levels
-  int clutter = 8;                 // random near-neutral rectangles on a backdrop
-  bool distractor = false;         // adds a saturated red bar (same hue as the red sphere)
+  double noise_sigma = 3.0;  // Gaussian noise per channel, 8-bit levels
+  int clutter = 8;           // random near-neutral rectangles on a backdrop
+  bool distractor = false;   // adds a saturated red bar (same hue as the red sphere)
   cv::Scalar background_bgr{95, 105, 70};
-  double sphere_value = 220.0;     // brightness of a lit sphere's colour (0..255)
-  double glow_px = 0.0;            // Gaussian glow around each sphere (0 = none)
+  double sphere_value = 220.0;  // brightness of a lit sphere's colour (0..255)
+  double glow_px = 0.0;         // Gaussian glow around each sphere (0 = none)
 };
 
 // Draws the marker posed by T_cam_marker into `bgr` (8-bit, already holding a background).

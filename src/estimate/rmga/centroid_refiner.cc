@@ -34,8 +34,7 @@ bool CentroidRefiner::predictCentre(const Eigen::Isometry3d& T, int s, bool righ
   const Eigen::Vector3d c_left = T * sphere.center_mm;
   const Eigen::Vector3d c = right ? Eigen::Vector3d(rig_.T_right_left * c_left) : c_left;
   SphereSilhouette sil;
-  if (c.z() <= 1.2 * sphere.radius_mm || !sphereSilhouette(c, sphere.radius_mm, &sil))
-    return false;
+  if (c.z() <= 1.2 * sphere.radius_mm || !sphereSilhouette(c, sphere.radius_mm, &sil)) return false;
   const PinholeCamera& cam = right ? rig_.right : rig_.left;
   Eigen::Vector2d sum = Eigen::Vector2d::Zero();
   double rsum = 0.0;

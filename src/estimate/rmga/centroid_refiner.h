@@ -36,8 +36,8 @@ class CentroidRefiner {
 
   // Predicted silhouette centre of sphere `s` seen by the left (right = false) or
   // right camera; false when the sphere is behind the camera.
-  bool predictCentre(const Eigen::Isometry3d& T_left_marker, int s, bool right,
-                     Eigen::Vector2d* uv, double* radius_px) const;
+  bool predictCentre(const Eigen::Isometry3d& T_left_marker, int s, bool right, Eigen::Vector2d* uv,
+                     double* radius_px) const;
 
  private:
   StereoRig rig_;

@@ -18,8 +18,8 @@ inline void projectCentre(const double* k, bool distorted, double fx, double fy,
   double x = X * iz, y = Y * iz;
   if (distorted) {
     const double r2 = x * x + y * y;
-    const double radial =
-        (1.0 + r2 * (k[0] + r2 * (k[1] + r2 * k[4]))) / (1.0 + r2 * (k[5] + r2 * (k[6] + r2 * k[7])));
+    const double radial = (1.0 + r2 * (k[0] + r2 * (k[1] + r2 * k[4]))) /
+                          (1.0 + r2 * (k[5] + r2 * (k[6] + r2 * k[7])));
     const double xd = x * radial + 2.0 * k[2] * x * y + k[3] * (r2 + 2.0 * x * x);
     const double yd = y * radial + k[2] * (r2 + 2.0 * y * y) + 2.0 * k[3] * x * y;
     x = xd;

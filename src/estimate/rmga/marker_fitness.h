@@ -74,8 +74,8 @@ class MarkerFitness {
   };
   static constexpr int kRadiusStepsPerPixel = 4;
   static constexpr int kMaxPatternRadiusPx = 160;
-  void scoreSphere(const ViewCamera& cam, const LabelMap& map, const Eigen::Vector3d& p, int channel,
-                   double radius, double* hue, double* bright) const;
+  void scoreSphere(const ViewCamera& cam, const LabelMap& map, const Eigen::Vector3d& p,
+                   int channel, double radius, double* hue, double* bright) const;
   void buildOffsets(ViewCamera* cam) const;
 
   StereoRig rig_;

@@ -11,9 +11,7 @@
 
 namespace vdock {
 
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 PoseRefiner::PoseRefiner(const StereoRig& rig, const MarkerModel& model,
                          const RefineOptions& options)
@@ -87,8 +85,7 @@ RefineResult PoseRefiner::refine(const LabelMap& left, const LabelMap& right,
       const size_t idx = static_cast<size_t>(view * ns + s);
       if (idx < hue_scores.size() && hue_scores[idx] >= options_.min_channel_score)
         terms.push_back({s, view == 1, model_.spheres[s].color});
-      if (idx < brightness_scores.size() &&
-          brightness_scores[idx] >= options_.min_brightness_score)
+      if (idx < brightness_scores.size() && brightness_scores[idx] >= options_.min_brightness_score)
         terms.push_back({s, view == 1, left.brightness_channel});
     }
 
@@ -142,7 +139,8 @@ RefineResult PoseRefiner::refine(const LabelMap& left, const LabelMap& right,
   if (count > 7) {
     const double sigma2 = cost / (count - 7);
     Eigen::FullPivLU<Matrix7d> lu(H);
-    if (lu.isInvertible()) result.covariance = Matrix6d(sigma2 * lu.inverse().topLeftCorner<6, 6>());
+    if (lu.isInvertible())
+      result.covariance = Matrix6d(sigma2 * lu.inverse().topLeftCorner<6, 6>());
   }
   return result;
 }

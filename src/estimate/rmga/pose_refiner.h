@@ -66,8 +66,8 @@ class PoseRefiner {
 
   // hue_scores / brightness_scores: per sphere-view scores at T_init, left views first
   // (MarkerFitness::sphereScores), which select the channels that take part.
-  RefineResult refine(const LabelMap& left, const LabelMap& right,
-                      const Eigen::Isometry3d& T_init, const std::vector<double>& hue_scores,
+  RefineResult refine(const LabelMap& left, const LabelMap& right, const Eigen::Isometry3d& T_init,
+                      const std::vector<double>& hue_scores,
                       const std::vector<double>& brightness_scores) const;
 
  private:

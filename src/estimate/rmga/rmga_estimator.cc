@@ -45,7 +45,8 @@ cv::Rect RmgaEstimator::regionOfInterest(const PinholeCamera& cam,
     y1 = std::max(y1, uv.y() + r);
   }
   const cv::Rect box(static_cast<int>(std::floor(x0)), static_cast<int>(std::floor(y0)),
-                     static_cast<int>(std::ceil(x1 - x0)) + 1, static_cast<int>(std::ceil(y1 - y0)) + 1);
+                     static_cast<int>(std::ceil(x1 - x0)) + 1,
+                     static_cast<int>(std::ceil(y1 - y0)) + 1);
   return box & cv::Rect(0, 0, cam.width(), cam.height());
 }
 

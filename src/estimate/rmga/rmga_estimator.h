@@ -33,9 +33,9 @@ namespace vdock {
 struct RmgaOptions {
   GaOptions ga;
   SearchBox search_box;
-  int generations = 9;           // per frame, used when budget_ms <= 0
-  double budget_ms = 0.0;        // wall-time budget per frame (overrides generations)
-  double threshold = 0.4;        // detected when F >= threshold
+  int generations = 9;     // per frame, used when budget_ms <= 0
+  double budget_ms = 0.0;  // wall-time budget per frame (overrides generations)
+  double threshold = 0.4;  // detected when F >= threshold
   bool refine = true;
   // centroid: windowed-centroid reprojection (CentroidRefiner, default);
   // silhouette: Levenberg-Marquardt on bilinear label samples (PoseRefiner), which is
