@@ -80,6 +80,32 @@ class ObjectReader {
     return out;
   }
 
+  Eigen::Vector2d vector2(const std::string& key, const Eigen::Vector2d& fallback) {
+    if (!has(key)) return fallback;
+    const auto& v = object_.at(key);
+    if (!v.is_array() || v.size() != 2) throw InputError(source_, field(key), "expected [x, y]");
+    Eigen::Vector2d out;
+    for (int i = 0; i < 2; ++i) {
+      if (!v[i].is_number() || !std::isfinite(v[i].get<double>()))
+        throw InputError(source_, field(key), "expected two finite numbers");
+      out[i] = v[i].get<double>();
+    }
+    return out;
+  }
+
+  bool boolean(const std::string& key, bool fallback) {
+    if (!has(key)) return fallback;
+    const auto& v = object_.at(key);
+    if (!v.is_boolean()) throw InputError(source_, field(key), "expected true or false");
+    return v.get<bool>();
+  }
+
+  // The raw value of an optional key (nullptr when absent).
+  const nlohmann::json* raw(const std::string& key) {
+    if (!has(key)) return nullptr;
+    return &object_.at(key);
+  }
+
   Eigen::Vector3d requiredVector3(const std::string& key) {
     if (!has(key)) throw InputError(source_, field(key), "missing (expected [x, y, z])");
     return vector3(key, Eigen::Vector3d::Zero());
@@ -137,6 +163,14 @@ nlohmann::json rowMajor(const Eigen::Matrix3d& R) {
 
 nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
+// A file path field: "builtin"-style keywords stay, relative paths join base_dir.
+std::string resolvePath(const std::string& value, const std::string& keyword,
+                        const std::filesystem::path& base_dir) {
+  if (value == keyword || base_dir.empty()) return value;
+  const std::filesystem::path p(value);
+  return p.is_absolute() ? value : (base_dir / p).lexically_normal().string();
+}
+
 }  // namespace
 
 RovConfig DockingScenario::rovConfig() const {
@@ -158,6 +192,21 @@ RelativePoseAxes DockingScenario::axes() const {
   return a;
 }
 
+double DockingScenario::illuminanceAt(double time_s) const {
+  double lux = illuminance_lux;
+  for (const IlluminanceStep& step : illuminance_schedule)
+    if (time_s >= step.from_s - 1e-9) lux = step.lux;
+  return lux;
+}
+
+Eigen::Isometry3d DockingScenario::rovWorldInPool() const {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::Vector3d(1, -1, -1).asDiagonal();
+  T.translation() = Eigen::Vector3d(render.surface_origin_mm.x(), render.surface_origin_mm.y(),
+                                    render.pool_size_mm.z());
+  return T;
+}
+
 Eigen::Isometry3d DockingScenario::T_world_marker() const {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = Eigen::AngleAxisd(marker_facing_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
@@ -166,8 +215,10 @@ Eigen::Isometry3d DockingScenario::T_world_marker() const {
   return T;
 }
 
-DockingScenario parseDockingScenario(const nlohmann::json& root, const std::string& source) {
+DockingScenario parseDockingScenario(const nlohmann::json& root, const std::string& source,
+                                     const std::filesystem::path& base_dir) {
   DockingScenario s;
+  s.source = source;
   ObjectReader top(root, source, "");
   s.seed = static_cast<uint64_t>(top.integer("seed", 1, 0));
 
@@ -207,12 +258,32 @@ DockingScenario parseDockingScenario(const nlohmann::json& root, const std::stri
     s.T_vehicle_left.linear() =
         r.rotation("R_vehicle_left", RelativePoseAxes::forwardCameraRotation());
     s.T_vehicle_left.translation() = r.vector3("t_vehicle_left_mm", Eigen::Vector3d(250, 0, 0));
+    s.render.calibration =
+        resolvePath(r.string("calibration", s.render.calibration), "builtin", base_dir);
+    if (s.render.calibration.empty())
+      throw InputError(source, r.field("calibration"), "expected a file path or \"builtin\"");
+    s.render.camera_noise = r.boolean("noise", s.render.camera_noise);
     r.rejectUnknown();
   }
   {
     ObjectReader r = top.requiredChild("marker");
     s.p_world_marker = r.requiredVector3("position_mm");
     s.marker_facing_yaw = r.number("facing_yaw_deg", 0) * kDegToRad;
+    s.render.marker_model = resolvePath(r.string("model", s.render.marker_model), "seed", base_dir);
+    if (s.render.marker_model.empty())
+      throw InputError(source, r.field("model"), "expected a file path or \"seed\"");
+    if (const nlohmann::json* leds = r.raw("led_current_ma")) {
+      const std::string f = r.field("led_current_ma");
+      if (!leds->is_object())
+        throw InputError(source, f, "expected an object of colour: mA, e.g. {\"red\": 7}");
+      s.render.led_current_ma.clear();
+      for (const auto& [color, value] : leds->items()) {
+        if (!value.is_number() || !std::isfinite(value.get<double>()) || value.get<double>() < 0 ||
+            value.get<double>() > 16)
+          throw InputError(source, f + "." + color, "expected a current in 0..16 mA");
+        s.render.led_current_ma.emplace_back(color, value.get<double>());
+      }
+    }
     r.rejectUnknown();
   }
   {
@@ -222,12 +293,39 @@ DockingScenario parseDockingScenario(const nlohmann::json& root, const std::stri
       throw InputError(source, r.field("current_mps"), "expected a current below 5 m/s");
     s.turbidity_ftu = r.nonNegative("turbidity_ftu", s.turbidity_ftu);
     s.illuminance_lux = r.nonNegative("illuminance_lux", s.illuminance_lux);
+    if (const nlohmann::json* schedule = r.raw("illuminance_schedule")) {
+      const std::string f = r.field("illuminance_schedule");
+      if (!schedule->is_array())
+        throw InputError(source, f, "expected a list of {\"from_s\": t, \"lux\": E}");
+      for (size_t i = 0; i < schedule->size(); ++i) {
+        ObjectReader e((*schedule)[i], source, f + "[" + std::to_string(i) + "]");
+        if (!e.has("from_s") || !e.has("lux"))
+          throw InputError(source, e.field(e.has("from_s") ? "lux" : "from_s"), "missing");
+        IlluminanceStep step{e.nonNegative("from_s", 0), e.nonNegative("lux", 0)};
+        if (!s.illuminance_schedule.empty() && step.from_s <= s.illuminance_schedule.back().from_s)
+          throw InputError(source, e.field("from_s"), "expected strictly increasing times");
+        e.rejectUnknown();
+        s.illuminance_schedule.push_back(step);
+      }
+    }
     r.rejectUnknown();
   }
   {
     ObjectReader r = top.child("estimator");
     s.generations_per_frame =
         static_cast<int>(r.integer("generations_per_frame", s.generations_per_frame, 1));
+    s.render.population = static_cast<int>(r.integer("population", s.render.population, 4));
+    r.rejectUnknown();
+  }
+  {
+    ObjectReader r = top.child("pool");
+    s.render.pool_size_mm = r.vector3("size_mm", s.render.pool_size_mm);
+    if (!(s.render.pool_size_mm.minCoeff() > 0))
+      throw InputError(source, r.field("size_mm"), "expected positive length, width and depth");
+    s.render.surface_origin_mm = r.vector2("surface_origin_mm", s.render.surface_origin_mm);
+    if (std::abs(s.render.surface_origin_mm.x()) >= 0.5 * s.render.pool_size_mm.x() ||
+        std::abs(s.render.surface_origin_mm.y()) >= 0.5 * s.render.pool_size_mm.y())
+      throw InputError(source, r.field("surface_origin_mm"), "expected a point inside the pool");
     r.rejectUnknown();
   }
   {
@@ -301,7 +399,7 @@ DockingScenario parseDockingScenario(const nlohmann::json& root, const std::stri
 }
 
 DockingScenario readDockingScenario(const std::filesystem::path& path) {
-  return parseDockingScenario(readJsonFile(path), path.string());
+  return parseDockingScenario(readJsonFile(path), path.string(), path.parent_path());
 }
 
 nlohmann::json dockingScenarioToJson(const DockingScenario& s) {
@@ -322,13 +420,29 @@ nlohmann::json dockingScenarioToJson(const DockingScenario& s) {
       {"thrust_noise_fraction", s.thrust_noise_fraction},
       {"yaw_moment_arm_m", s.yaw_moment_arm_m}};
   j["camera"] = {{"R_vehicle_left", rowMajor(s.T_vehicle_left.linear())},
-                 {"t_vehicle_left_mm", vec(s.T_vehicle_left.translation())}};
+                 {"t_vehicle_left_mm", vec(s.T_vehicle_left.translation())},
+                 {"calibration", s.render.calibration},
+                 {"noise", s.render.camera_noise}};
+  nlohmann::json leds = nlohmann::json::object();
+  for (const auto& [color, ma] : s.render.led_current_ma) leds[color] = ma;
   j["marker"] = {{"position_mm", vec(s.p_world_marker)},
-                 {"facing_yaw_deg", s.marker_facing_yaw / kDegToRad}};
+                 {"facing_yaw_deg", s.marker_facing_yaw / kDegToRad},
+                 {"model", s.render.marker_model},
+                 {"led_current_ma", leds}};
   j["water"] = {{"current_mps", vec(s.current_world_mps)},
                 {"turbidity_ftu", s.turbidity_ftu},
                 {"illuminance_lux", s.illuminance_lux}};
-  j["estimator"] = {{"generations_per_frame", s.generations_per_frame}};
+  if (!s.illuminance_schedule.empty()) {
+    nlohmann::json schedule = nlohmann::json::array();
+    for (const IlluminanceStep& step : s.illuminance_schedule)
+      schedule.push_back({{"from_s", step.from_s}, {"lux", step.lux}});
+    j["water"]["illuminance_schedule"] = schedule;
+  }
+  j["estimator"] = {{"generations_per_frame", s.generations_per_frame},
+                    {"population", s.render.population}};
+  j["pool"] = {
+      {"size_mm", vec(s.render.pool_size_mm)},
+      {"surface_origin_mm", {s.render.surface_origin_mm.x(), s.render.surface_origin_mm.y()}}};
   j["controller"] = {
       {"yaw_measure", s.controller.yaw_measure == YawMeasure::kEps3 ? "eps3" : "yaw"},
       {"gains",

@@ -32,6 +32,24 @@
 //               "missed_periods_to_lose": 5, "lost_hold_s": 2, "search_yaw_offset_v": 0}
 // }
 //
+// Optional fields for the rendered-image perception (src/experiment); the vehicle and the
+// controller ignore them:
+//
+//   "camera":  {..., "calibration": "builtin", "noise": true}   // or a stereo.yaml path
+//   "marker":  {..., "model": "seed",                           // or a marker.json path
+//               "led_current_ma": {"red": 7, "green": 11, "blue": 2}}   // 0..16 mA
+//   "water":   {..., "illuminance_schedule": [{"from_s": 0, "lux": 1280},
+//                                              {"from_s": 12, "lux": 80}]}
+//   "pool":    {"size_mm": [4000, 2500, 1500], "surface_origin_mm": [-1000, 0]}
+//   "estimator": {..., "population": 60}
+//
+// Relative file paths are taken relative to the scenario file's folder (readDockingScenario).
+// The illuminance schedule is stepwise: from each entry's from_s (strictly increasing) its
+// lux holds until the next; before the first entry illuminance_lux holds.
+// The ROV world (x forward along the pool, y right, z down, origin on the water surface)
+// sits in the pool with its origin at surface_origin_mm (pool plan x, y; the pool frame's
+// origin is the floor centre, see sim/scene.h); renderers map it with rovWorldInPool().
+//
 // Matrices are 9 numbers, row-major. The marker stands upright: R_world_marker =
 // Rz(facing_yaw) * R_marker_dock^T, so a vehicle at yaw = facing_yaw looking at it with the
 // configured camera sees it square. Turbidity, illuminance and generations per frame are
@@ -40,6 +58,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
@@ -51,13 +71,34 @@
 
 namespace vdock {
 
+// What the rendering perception needs beyond the vehicle and the controller.
+struct DockingRenderSettings {
+  std::string calibration = "builtin";  // stereo.yaml path, or "builtin" (sim::builtinStereoRig)
+  std::string marker_model = "seed";    // marker.json path, or "seed" (seedMarker)
+  // LED current per marker colour name, mA (the simulator's default: seed 002's best).
+  std::vector<std::pair<std::string, double>> led_current_ma = {
+      {"red", 7.0}, {"green", 11.0}, {"blue", 2.0}};
+  bool camera_noise = true;
+  Eigen::Vector3d pool_size_mm = Eigen::Vector3d(4000, 2500, 1500);  // length, width, depth
+  Eigen::Vector2d surface_origin_mm = Eigen::Vector2d(-1000, 0);     // ROV origin, pool plan
+  int population = 60;                                               // RM-GA population
+};
+
+struct IlluminanceStep {
+  double from_s = 0;
+  double lux = 0;
+};
+
 struct DockingScenario {
+  std::string source;  // the file (or name) it was read from, for error messages
   uint64_t seed = 1;
   double physics_rate_hz = 400;
   double frame_rate_hz = 30;
   int generations_per_frame = 9;  // for the RM-GA perception, unused here
   double turbidity_ftu = 0;
   double illuminance_lux = 1280;
+  std::vector<IlluminanceStep> illuminance_schedule;  // empty: illuminance_lux throughout
+  DockingRenderSettings render;
 
   double timeout_s = 60;                // copied into thresholds.timeout_s
   double control_latency_s = 1.0 / 30;  // image to thrust: one frame of RM-GA work
@@ -84,11 +125,19 @@ struct DockingScenario {
   RelativePoseAxes axes() const;
   // The marker's pose in the world (mm), from its position and facing yaw.
   Eigen::Isometry3d T_world_marker() const;
+  // Ambient illuminance at time t (the schedule, else illuminance_lux).
+  double illuminanceAt(double time_s) const;
+  // T_pool_world: maps ROV world points (z down, origin on the surface at
+  // render.surface_origin_mm) into the pool frame (z up, origin at the floor centre):
+  // x_pool = x + ox, y_pool = -y + oy, z_pool = depth - z (a 180 degree turn about x).
+  Eigen::Isometry3d rovWorldInPool() const;
 };
 
 // Parses a scenario object; `source` names it in errors (a file path). Throws InputError
 // naming the field ("docking.approach_end_x_mm") for missing, unknown or bad values.
-DockingScenario parseDockingScenario(const nlohmann::json& root, const std::string& source);
+// Relative calibration / marker paths are resolved against base_dir when it is not empty.
+DockingScenario parseDockingScenario(const nlohmann::json& root, const std::string& source,
+                                     const std::filesystem::path& base_dir = {});
 
 DockingScenario readDockingScenario(const std::filesystem::path& path);
 

@@ -164,6 +164,97 @@ TEST(DockingScenario, RejectsBadRatesAndImpossibleThresholds) {
   EXPECT_EQ(rejectedField(nlohmann::json::array()), "");  // not an object: still an InputError
 }
 
+TEST(DockingScenario, ReadsTheRenderingFields) {
+  nlohmann::json j = minimal();
+  j["camera"] = {{"calibration", "calib/stereo.yaml"}, {"noise", false}};
+  j["marker"]["model"] = "/abs/marker.json";
+  j["marker"]["led_current_ma"] = {{"red", 6}, {"green", 6}, {"blue", 1}};
+  j["water"] = nlohmann::json::parse(
+      R"({"illuminance_lux": 1280,
+          "illuminance_schedule": [{"from_s": 0, "lux": 640}, {"from_s": 10, "lux": 80}]})");
+  j["pool"] = {{"size_mm", {6000, 3000, 2000}}, {"surface_origin_mm", {-2000, 100}}};
+  j["estimator"] = {{"population", 40}};
+  const DockingScenario s = parseDockingScenario(j, "dir/test.json", "dir");
+  EXPECT_EQ(s.source, "dir/test.json");
+  EXPECT_EQ(s.render.calibration, "dir/calib/stereo.yaml");  // relative to the file's folder
+  EXPECT_EQ(s.render.marker_model, "/abs/marker.json");
+  EXPECT_FALSE(s.render.camera_noise);
+  ASSERT_EQ(s.render.led_current_ma.size(), 3u);
+  double blue = -1;
+  for (const auto& [color, ma] : s.render.led_current_ma)
+    if (color == "blue") blue = ma;
+  EXPECT_EQ(blue, 1);
+  EXPECT_EQ(s.render.pool_size_mm, Eigen::Vector3d(6000, 3000, 2000));
+  EXPECT_EQ(s.render.population, 40);
+  EXPECT_EQ(s.illuminanceAt(0), 640);
+  EXPECT_EQ(s.illuminanceAt(9.99), 640);
+  EXPECT_EQ(s.illuminanceAt(10), 80);
+  EXPECT_EQ(s.illuminanceAt(100), 80);
+  // Round trip keeps them.
+  const DockingScenario b = parseDockingScenario(dockingScenarioToJson(s), "b");
+  EXPECT_EQ(dockingScenarioToJson(b), dockingScenarioToJson(s));
+}
+
+TEST(DockingScenario, RenderingFieldsDefaultToTheBuiltinRigAndSeedMarker) {
+  const DockingScenario s = parseDockingScenario(minimal(), "test.json", "some/dir");
+  EXPECT_EQ(s.render.calibration, "builtin");
+  EXPECT_EQ(s.render.marker_model, "seed");
+  EXPECT_TRUE(s.render.camera_noise);
+  EXPECT_TRUE(s.illuminance_schedule.empty());
+  EXPECT_EQ(s.illuminanceAt(30), s.illuminance_lux);
+}
+
+TEST(DockingScenario, RovWorldMapsIntoThePoolZUpWithTheOriginOnTheSurface) {
+  nlohmann::json j = minimal();
+  j["pool"] = {{"size_mm", {4000, 2500, 1500}}, {"surface_origin_mm", {-1000, 200}}};
+  const DockingScenario s = parseDockingScenario(j, "test.json");
+  const Eigen::Isometry3d T = s.rovWorldInPool();
+  // 1 m down, 0.3 m ahead, 0.1 m to the right in the ROV world.
+  EXPECT_TRUE((T * Eigen::Vector3d(300, 100, 1000)).isApprox(Eigen::Vector3d(-700, 100, 500)));
+  EXPECT_NEAR(T.linear().determinant(), 1.0, 1e-12);
+}
+
+TEST(DockingScenario, RejectsBadRenderingFields) {
+  nlohmann::json j = minimal();
+  j["marker"]["led_current_ma"] = {{"red", 17}};
+  EXPECT_EQ(rejectedField(j), "marker.led_current_ma.red");
+  j = minimal();
+  j["marker"]["led_current_ma"] = 7;
+  EXPECT_EQ(rejectedField(j), "marker.led_current_ma");
+  j = minimal();
+  j["camera"] = {{"noise", "yes"}};
+  EXPECT_EQ(rejectedField(j), "camera.noise");
+  j = minimal();
+  j["camera"] = {{"calibration", ""}};
+  EXPECT_EQ(rejectedField(j), "camera.calibration");
+  j = minimal();
+  j["water"] = nlohmann::json::parse(
+      R"({"illuminance_schedule": [{"from_s": 5, "lux": 80}, {"from_s": 5, "lux": 8}]})");
+  EXPECT_EQ(rejectedField(j), "water.illuminance_schedule[1].from_s");
+  j = minimal();
+  j["water"] = nlohmann::json::parse(R"({"illuminance_schedule": [{"from_s": 0}]})");
+  EXPECT_EQ(rejectedField(j), "water.illuminance_schedule[0].lux");
+  j = minimal();
+  j["water"] = nlohmann::json::parse(R"({"illuminance_schedule": [{"from_s": 0, "lux": -1}]})");
+  EXPECT_EQ(rejectedField(j), "water.illuminance_schedule[0].lux");
+  j = minimal();
+  j["water"] =
+      nlohmann::json::parse(R"({"illuminance_schedule": [{"from_s": 0, "lux": 1, "lx": 2}]})");
+  EXPECT_EQ(rejectedField(j), "water.illuminance_schedule[0].lx");
+  j = minimal();
+  j["pool"] = {{"size_mm", {4000, 0, 1500}}};
+  EXPECT_EQ(rejectedField(j), "pool.size_mm");
+  j = minimal();
+  j["pool"] = {{"surface_origin_mm", {-2500, 0}}};
+  EXPECT_EQ(rejectedField(j), "pool.surface_origin_mm");
+  j = minimal();
+  j["pool"] = {{"depth", 3}};
+  EXPECT_EQ(rejectedField(j), "pool.depth");
+  j = minimal();
+  j["estimator"] = {{"population", 2}};
+  EXPECT_EQ(rejectedField(j), "estimator.population");
+}
+
 TEST(DockingScenario, NonObjectRootIsAnInputError) {
   EXPECT_THROW(parseDockingScenario(nlohmann::json::array(), "x.json"), InputError);
 }

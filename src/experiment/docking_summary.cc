@@ -1,0 +1,48 @@
+#include "experiment/docking_summary.h"
+
+#include <cmath>
+
+namespace vdock {
+
+nlohmann::json dockingSummaryJson(const DockingScenario& scenario, const DockingRunResult& result,
+                                  const DockingRunCost& cost) {
+  constexpr double kDeg = 180.0 / M_PI;
+  const ServoSetpoint& sp = scenario.thresholds.servo_setpoint;
+  nlohmann::json j;
+  j["scenario"] = scenario.source;
+  j["docked"] = result.docked;
+  j["dock_time_s"] = result.docked ? nlohmann::json(result.dock_time_s) : nlohmann::json(nullptr);
+  j["final_state"] = dockingStateName(result.final_state);
+  j["timeout_s"] = scenario.timeout_s;
+  j["periods"] = result.log.size();
+  if (!result.log.empty()) {
+    const DockingLogRow& last = result.log.back();
+    const RelativePose& t = last.true_relative;
+    j["final_true"] = {{"x_mm", t.x},
+                       {"lateral_y_error_mm", t.y - sp.y},
+                       {"vertical_z_error_mm", t.z - sp.z},
+                       {"yaw_error_deg", (t.yaw - sp.yaw) * kDeg}};
+    if (last.has_estimate) {
+      const RelativePose& e = last.estimated;
+      j["final_estimated"] = {{"x_mm", e.x},
+                              {"lateral_y_error_mm", e.y - sp.y},
+                              {"vertical_z_error_mm", e.z - sp.z},
+                              {"yaw_error_deg", (e.yaw - sp.yaw) * kDeg}};
+    } else {
+      j["final_estimated"] = nullptr;
+    }
+    int detected = 0;
+    for (const DockingLogRow& r : result.log) detected += r.detected ? 1 : 0;
+    j["detected_fraction"] = static_cast<double>(detected) / result.log.size();
+  }
+  const double frames = std::max<size_t>(result.log.size(), 1);
+  j["simulated_s"] = result.simulated_s;
+  j["wall_s"] = cost.wall_s;
+  j["realtime_ratio"] = cost.wall_s > 0 ? result.simulated_s / cost.wall_s : 0.0;
+  j["render_ms_per_frame"] = cost.render_ms_total / frames;
+  j["estimate_ms_per_frame"] = cost.estimate_ms_total / frames;
+  j["generations_per_frame"] = scenario.generations_per_frame;
+  return j;
+}
+
+}  // namespace vdock

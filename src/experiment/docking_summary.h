@@ -1,0 +1,23 @@
+#pragma once
+// summary.json of one docking run: the outcome (docked, dock time, final state), the
+// TRUE errors at the end against the servo set-point (lateral y, vertical z, yaw) and the
+// final depth x, the estimator's last view of the same, and the run's cost (wall time,
+// simulated time, realtime ratio = simulated / wall).
+
+#include <nlohmann/json.hpp>
+
+#include "control/docking_loop.h"
+#include "control/docking_scenario.h"
+
+namespace vdock {
+
+struct DockingRunCost {
+  double wall_s = 0;
+  double render_ms_total = 0;    // wall time spent rendering
+  double estimate_ms_total = 0;  // wall time spent in the RM-GA
+};
+
+nlohmann::json dockingSummaryJson(const DockingScenario& scenario, const DockingRunResult& result,
+                                  const DockingRunCost& cost);
+
+}  // namespace vdock

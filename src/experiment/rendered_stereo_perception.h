@@ -1,0 +1,80 @@
+#pragma once
+// The docking loop's real perception: render the stereo pair the vehicle's cameras would
+// see (sim::StereoRenderer: water, light, LEDs, sensor), run the RM-GA on the two images
+// and report what it found. The true vehicle state enters ONLY the renderer (where the
+// cameras are); the estimator sees pixels, the calibration and the marker model, and
+// control sees only the returned MarkerObservation.
+//
+// Frames. The docking scenario's world is the ROV's: x forward along the pool, y right,
+// z DOWN, origin on the water surface. The simulator's pool frame has z UP and its origin
+// at the centre of the pool floor. DockingScenario::rovWorldInPool() is the map between
+// them (x_pool = x + ox, y_pool = -y + oy, z_pool = depth - z; ox, oy from
+// pool.surface_origin_mm), so per frame
+//   T_pool_left   = T_pool_world * T_world_vehicle(truth) * T_vehicle_left
+//   T_pool_marker = T_pool_world * T_world_marker (the scenario's marker)
+// and the relative pose T_left_marker the renderer draws is the one the loop logs as truth.
+//
+// Per frame the renderer gets the scenario's turbidity, LED currents and the illuminance
+// of the scenario's schedule at that time; the RM-GA runs a fixed number of generations
+// (estimator.generations_per_frame, no wall-time budget) from a seed derived from the
+// scenario seed, so the same scenario gives the same run.
+
+#include <cstdint>
+#include <memory>
+
+#include <opencv2/core.hpp>
+
+#include "camera/stereo_rig.h"
+#include "control/docking_scenario.h"
+#include "control/perception.h"
+#include "estimate/pose_estimate.h"
+#include "estimate/rmga/rmga_estimator.h"
+#include "sim/scene.h"
+#include "sim/stereo_renderer.h"
+#include "target/marker_model.h"
+
+namespace vdock {
+
+// The last frame a RenderedStereoPerception handled (for videos and overlays).
+struct PerceivedFrame {
+  double time_s = 0;
+  uint64_t index = 0;
+  cv::Mat left_bgr, right_bgr;  // the rendered images (owned by the perception, reused)
+  PoseEstimate estimate;
+  double render_ms = 0, estimate_ms = 0;  // wall time of this frame's two stages
+};
+
+// The simulator scene for a docking scenario: pool, marker model, calibration, water,
+// light and camera settings from the scenario (camera noise seeded by scenario.seed),
+// one frame with the vehicle at its start. Throws InputError naming scenario.source and
+// the field for unreadable calibration / marker files, LED colours the marker does not
+// have, and a vehicle start or marker outside the pool.
+sim::Scene dockingScene(const DockingScenario& scenario);
+
+class RenderedStereoPerception : public Perception {
+ public:
+  explicit RenderedStereoPerception(const DockingScenario& scenario);
+  ~RenderedStereoPerception() override;
+
+  MarkerObservation observe(double time_s, const VehicleState& truth_for_rendering_only) override;
+
+  const PerceivedFrame& lastFrame() const { return last_; }
+  const StereoRig& rig() const { return scene_.rig; }
+  const MarkerModel& markerModel() const { return scene_.marker; }
+  // Accumulated wall time of all frames so far, ms.
+  double totalRenderMs() const { return total_render_ms_; }
+  double totalEstimateMs() const { return total_estimate_ms_; }
+
+ private:
+  DockingScenario scenario_;
+  sim::Scene scene_;
+  Eigen::Isometry3d T_pool_world_;
+  Eigen::Isometry3d T_pool_marker_;
+  std::unique_ptr<sim::StereoRenderer> renderer_;
+  std::unique_ptr<RmgaEstimator> estimator_;
+  PerceivedFrame last_;
+  uint64_t frames_ = 0;
+  double total_render_ms_ = 0, total_estimate_ms_ = 0;
+};
+
+}  // namespace vdock
