@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# Sets everything up and runs vdock's main job. Until the docking simulator lands this
-# is `vdock estimate` on the example stereo pair shipped under data/example/.
+# Sets everything up and runs vdock's main job: one closed-loop ROV docking run on the
+# default scenario (40 FTU pool, 1280 lx): the simulator renders the stereo cameras, the
+# RM-GA estimates the marker pose from the images, the seed's controller docks. Results
+# (log.csv, summary.json, PNG plots, video.mp4) go to out/dock.
+# Usage: scripts/run.sh [scenario.json]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/build.sh
-./build/vdock estimate --calib data/example/stereo.yaml --marker data/example/marker.json \
-  --left data/example/L.png --right data/example/R.png
+./build/vdock dock --scenario "${1:-data/scenarios/pool_40ftu_1280lx.json}" --out out/dock --video
