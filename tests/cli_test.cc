@@ -26,8 +26,8 @@ std::string slurp(const std::filesystem::path& p) {
 }
 
 CliRun vdock(const std::string& args, const std::filesystem::path& dir) {
-  const std::string cmd = std::string(VDOCK_BINARY) + " " + args + " > " + (dir / "out.txt").string() +
-                          " 2> " + (dir / "err.txt").string();
+  const std::string cmd = std::string(VDOCK_BINARY) + " " + args + " > " +
+                          (dir / "out.txt").string() + " 2> " + (dir / "err.txt").string();
   const int status = std::system(cmd.c_str());
   return {WEXITSTATUS(status), slurp(dir / "out.txt"), slurp(dir / "err.txt")};
 }
@@ -38,8 +38,8 @@ class Cli : public ::testing::Test {
     dir_ = vdock::testing::scratchDir();
     ASSERT_EQ(std::system((std::string(VDOCK_MAKE_EXAMPLE) + " " + dir_.string()).c_str()), 0);
   }
-  std::string pair(const std::string& calib = "stereo.yaml", const std::string& marker = "marker.json",
-                   const std::string& left = "L.png") {
+  std::string pair(const std::string& calib = "stereo.yaml",
+                   const std::string& marker = "marker.json", const std::string& left = "L.png") {
     return "estimate --calib " + (dir_ / calib).string() + " --marker " + (dir_ / marker).string() +
            " --left " + (dir_ / left).string() + " --right " + (dir_ / "R.png").string();
   }
@@ -50,7 +50,9 @@ class Cli : public ::testing::Test {
     EXPECT_NE(r.err.find(mentions), std::string::npos) << r.err;
     EXPECT_TRUE(r.out.empty()) << r.out;
   }
-  void write(const std::string& name, const std::string& text) { std::ofstream(dir_ / name) << text; }
+  void write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+  }
   std::filesystem::path dir_;
 };
 
@@ -74,7 +76,9 @@ TEST_F(Cli, BlobsMethodAlsoFindsIt) {
   EXPECT_TRUE(nlohmann::json::parse(r.out)["detected"].get<bool>());
 }
 
-TEST_F(Cli, MissingImageIsNamed) { expectOneLineError(vdock(pair("stereo.yaml", "marker.json", "nope.png"), dir_), "nope.png"); }
+TEST_F(Cli, MissingImageIsNamed) {
+  expectOneLineError(vdock(pair("stereo.yaml", "marker.json", "nope.png"), dir_), "nope.png");
+}
 
 TEST_F(Cli, CorruptImageIsNamed) {
   write("bad.png", "garbage");
@@ -121,11 +125,11 @@ TEST_F(Cli, SequenceWithAGapPrintsAMissingLine) {
     std::filesystem::copy_file(dir_ / "L.png", dir_ / "seq" / l);
     std::filesystem::copy_file(dir_ / "R.png", dir_ / "seq" / r);
   }
-  const CliRun r = vdock("estimate --calib " + (dir_ / "stereo.yaml").string() + " --marker " +
-                          (dir_ / "marker.json").string() + " --left " +
-                          (dir_ / "seq/L_%04d.png").string() + " --right " +
-                          (dir_ / "seq/R_%04d.png").string(),
-                      dir_);
+  const CliRun r =
+      vdock("estimate --calib " + (dir_ / "stereo.yaml").string() + " --marker " +
+                (dir_ / "marker.json").string() + " --left " + (dir_ / "seq/L_%04d.png").string() +
+                " --right " + (dir_ / "seq/R_%04d.png").string(),
+            dir_);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::istringstream lines(r.out);
   std::string line;
@@ -137,6 +141,44 @@ TEST_F(Cli, SequenceWithAGapPrintsAMissingLine) {
   }
   EXPECT_EQ(missing, (std::vector<bool>{false, false, true, false}));
   EXPECT_EQ(detected, (std::vector<bool>{true, true, false, true}));
+}
+
+}  // namespace
+
+namespace {
+
+TEST_F(Cli, DockRefusesABadScenarioNamingTheField) {
+  write("bad.json", R"({"vehicle": {"start": {"position_mm": [0, 0, 1000]}},
+                        "marker": {"position_mm": [1200, 0, 1000], "led_current_ma": {"red": 20}}})");
+  const CliRun r = vdock(
+      "dock --scenario " + (dir_ / "bad.json").string() + " --out " + (dir_ / "dock_bad").string(),
+      dir_);
+  expectOneLineError(r, "marker.led_current_ma.red");
+  EXPECT_EQ(r.exit_code, 2);
+}
+
+TEST_F(Cli, DockWritesLogSummaryAndPlotsAndEndsAtItsTimeout) {
+  // Clear water, a 1 s timeout: far too short to dock, so the run must end undocked.
+  write("short.json", R"({"timing": {"timeout_s": 1},
+                          "vehicle": {"start": {"position_mm": [0, -60, 1000], "yaw_deg": 5}},
+                          "marker": {"position_mm": [1150, 15, 980]},
+                          "water": {"turbidity_ftu": 0, "illuminance_lux": 1280},
+                          "estimator": {"generations_per_frame": 4}})");
+  const std::filesystem::path out = dir_ / "dock_short";
+  const CliRun r = vdock(
+      "dock --scenario " + (dir_ / "short.json").string() + " --out " + out.string() + " --video",
+      dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("NOT docked"), std::string::npos) << r.out;
+  const nlohmann::json summary = nlohmann::json::parse(slurp(out / "summary.json"));
+  EXPECT_FALSE(summary["docked"].get<bool>());
+  EXPECT_EQ(summary["final_state"], "Aborted");
+  EXPECT_NEAR(summary["simulated_s"].get<double>(), 1.0, 0.05);
+  EXPECT_GT(summary["detected_fraction"].get<double>(), 0.9);  // clear water: seen throughout
+  for (const char* f : {"log.csv", "docking_time_series.png", "docking_trajectory_3d.png"})
+    EXPECT_GT(std::filesystem::file_size(out / f), 1000u) << f;
+  EXPECT_TRUE(std::filesystem::exists(out / "video.mp4") ||
+              std::filesystem::exists(out / "video.avi"));
 }
 
 }  // namespace

@@ -260,10 +260,13 @@ TEST(DockingScenario, NonObjectRootIsAnInputError) {
 }
 
 TEST(DockingScenario, ShippedPoolScenariosParse) {
-  for (const char* name : {"pool_40ftu_1280lx.json", "pool_40ftu_80lx.json"}) {
+  for (const char* name :
+       {"pool_40ftu_1280lx.json", "pool_40ftu_80lx.json", "pool_clear_1280lx.json"}) {
     const DockingScenario s =
         readDockingScenario(std::string(VDOCK_SOURCE_DIR) + "/data/scenarios/" + name);
-    EXPECT_EQ(s.turbidity_ftu, 40) << name;
+    EXPECT_EQ(s.turbidity_ftu, std::string(name).find("40ftu") != std::string::npos ? 40 : 0)
+        << name;
+    EXPECT_EQ(s.render.calibration, "builtin") << name;
   }
   EXPECT_THROW(readDockingScenario("/nonexistent/scenario.json"), InputError);
 }

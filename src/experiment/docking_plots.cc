@@ -57,10 +57,10 @@ void writeDockingPlots(const std::filesystem::path& dir, const DockingScenario& 
            << " at " << log[i].time_s << ", graph 1.04 rotate by 20 font 'Sans,8'\n";
   }
   gp << "set multiplot layout 5,1 title "
-     << gnuplotQuoted("Docking run: " + scenario.source + "  (" +
-                      std::to_string(static_cast<int>(std::lround(scenario.turbidity_ftu))) +
-                      " FTU)")
-     << "\n"
+     << gnuplotQuoted(
+            "Docking run: " + std::filesystem::path(scenario.source).filename().string() + "  (" +
+            std::to_string(static_cast<int>(std::lround(scenario.turbidity_ftu))) + " FTU)")
+     << " noenhanced\n"
      << "set grid\nset xrange [0:" << std::max(t_end, 1e-3) << "]\n"
      << "set key outside right top\nset lmargin 12\nset rmargin 22\n"
      << labels.str() << "set tmargin 3\n"

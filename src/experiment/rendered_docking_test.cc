@@ -61,7 +61,7 @@ TEST(RenderedDocking, NearlyAlignedInClearWaterDocks) {
 
 TEST(RenderedDocking, TargetNeverSeenEndsAtTheTimeoutUndocked) {
   nlohmann::json j = nearlyAlignedClearWater();
-  j["timing"]["timeout_s"] = 1.5;
+  j["timing"]["timeout_s"] = 1.0;
   j["vehicle"]["start"]["yaw_deg"] = 180;  // looking away from the marker
   j["vehicle"]["start"]["position_mm"] = {600, -50, 1000};
   const DockingScenario s = parseDockingScenario(j, "test.json");
@@ -70,7 +70,7 @@ TEST(RenderedDocking, TargetNeverSeenEndsAtTheTimeoutUndocked) {
   const DockingRunResult r = loop.run();
   EXPECT_FALSE(r.docked);
   EXPECT_EQ(r.final_state, DockingState::kAborted);
-  EXPECT_NEAR(r.simulated_s, 1.5, 2.0 / s.frame_rate_hz);
+  EXPECT_NEAR(r.simulated_s, 1.0, 2.0 / s.frame_rate_hz);
   for (const DockingLogRow& row : r.log) EXPECT_FALSE(row.detected) << "at " << row.time_s;
 }
 
