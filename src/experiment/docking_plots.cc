@@ -54,7 +54,8 @@ void writeDockingPlots(const std::filesystem::path& dir, const DockingScenario& 
     gp << "set arrow " << changes << " from " << log[i].time_s << ", graph 0 to " << log[i].time_s
        << ", graph 1 nohead dt 2 lc rgb '#808080'\n";
     labels << "set label " << changes << " " << gnuplotQuoted(dockingStateName(log[i].state))
-           << " at " << log[i].time_s << ", graph 1.04 rotate by 20 font 'Sans,8'\n";
+           << " at " << log[i].time_s << ", graph " << 1.03 + 0.07 * ((changes - 1) % 3)
+           << " rotate by 15 font 'Sans,8'\n";  // staggered: close changes stay legible
   }
   gp << "set multiplot layout 5,1 title "
      << gnuplotQuoted(
@@ -63,7 +64,7 @@ void writeDockingPlots(const std::filesystem::path& dir, const DockingScenario& 
      << " noenhanced\n"
      << "set grid\nset xrange [0:" << std::max(t_end, 1e-3) << "]\n"
      << "set key outside right top\nset lmargin 12\nset rmargin 22\n"
-     << labels.str() << "set tmargin 3\n"
+     << labels.str() << "set tmargin 4\n"
      << "set ylabel 'fitness F'\nset yrange [0:1.4]\n"
      << "plot 'docking_plot.dat' u 1:2 w l lw 1.5 lc rgb '#1f77b4' t 'F (RM-GA)', "
      << d.detect_fitness << " w l dt 3 lc rgb '#d62728' t 'detect threshold'\n"
