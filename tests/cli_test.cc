@@ -144,3 +144,41 @@ TEST_F(Cli, SequenceWithAGapPrintsAMissingLine) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST_F(Cli, DockRefusesABadScenarioNamingTheField) {
+  write("bad.json", R"({"vehicle": {"start": {"position_mm": [0, 0, 1000]}},
+                        "marker": {"position_mm": [1200, 0, 1000], "led_current_ma": {"red": 20}}})");
+  const CliRun r = vdock(
+      "dock --scenario " + (dir_ / "bad.json").string() + " --out " + (dir_ / "dock_bad").string(),
+      dir_);
+  expectOneLineError(r, "marker.led_current_ma.red");
+  EXPECT_EQ(r.exit_code, 2);
+}
+
+TEST_F(Cli, DockWritesLogSummaryAndPlotsAndEndsAtItsTimeout) {
+  // Clear water, a 1 s timeout: far too short to dock, so the run must end undocked.
+  write("short.json", R"({"timing": {"timeout_s": 1},
+                          "vehicle": {"start": {"position_mm": [0, -60, 1000], "yaw_deg": 5}},
+                          "marker": {"position_mm": [1150, 15, 980]},
+                          "water": {"turbidity_ftu": 0, "illuminance_lux": 1280},
+                          "estimator": {"generations_per_frame": 4}})");
+  const std::filesystem::path out = dir_ / "dock_short";
+  const CliRun r = vdock(
+      "dock --scenario " + (dir_ / "short.json").string() + " --out " + out.string() + " --video",
+      dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("NOT docked"), std::string::npos) << r.out;
+  const nlohmann::json summary = nlohmann::json::parse(slurp(out / "summary.json"));
+  EXPECT_FALSE(summary["docked"].get<bool>());
+  EXPECT_EQ(summary["final_state"], "Aborted");
+  EXPECT_NEAR(summary["simulated_s"].get<double>(), 1.0, 0.05);
+  EXPECT_GT(summary["detected_fraction"].get<double>(), 0.9);  // clear water: seen throughout
+  for (const char* f : {"log.csv", "docking_time_series.png", "docking_trajectory_3d.png"})
+    EXPECT_GT(std::filesystem::file_size(out / f), 1000u) << f;
+  EXPECT_TRUE(std::filesystem::exists(out / "video.mp4") ||
+              std::filesystem::exists(out / "video.avi"));
+}
+
+}  // namespace
