@@ -8,4 +8,4 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/build.sh
-./build/vdock dock --scenario "${1:-data/scenarios/pool_40ftu_1280lx.json}" --out out/dock --video
+./build/vdock dock --scenario "${1:-data/scenarios/pool_clear_1280lx.json}" --out out/dock --video
