@@ -29,6 +29,8 @@ void RmgaEstimator::reset() {
   frames_lost_ = 0;
   cold_ = true;
   have_last_ = false;
+  have_velocity_ = false;
+  last_fitness_ = 0.0;
 }
 
 cv::Rect RmgaEstimator::regionOfInterest(const PinholeCamera& cam,
@@ -77,11 +79,17 @@ PoseEstimate RmgaEstimator::missingFrame() {
   coding_.decode(best.gene, &e.T_left_marker);
   ++frames_lost_;
   have_last_ = false;
+  have_velocity_ = false;
+  last_fitness_ = 0.0;
   return e;
 }
 
 PoseEstimate RmgaEstimator::estimate(const cv::Mat& left_bgr, const cv::Mat& right_bgr) {
   const auto t0 = std::chrono::steady_clock::now();
+  if (options_.predict_motion && have_last_ && have_velocity_) {
+    predictCameraMotion(velocity_);
+    last_T_ = velocity_ * last_T_;
+  }
   if (options_.roi_tracking && have_last_) {
     const cv::Rect roi_left = regionOfInterest(rig_.left, last_T_);
     const cv::Rect roi_right = regionOfInterest(rig_.right, rig_.T_right_left * last_T_);
@@ -105,7 +113,8 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
     ga_.randomize();
     frames_lost_ = 0;
   }
-  if (options_.smart_start && lost) smartSeed(left, right);
+  if (options_.smart_start && (lost || last_fitness_ < options_.reseed_below_fitness))
+    smartSeed(left, right);
   cold_ = false;
 
   const auto fit = [this](const Gene& g) { return geneFitness(g); };
@@ -156,8 +165,20 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
   e.fitness_brightness = f.brightness;
   e.detected = f.total >= options_.threshold;
   frames_lost_ = e.detected ? 0 : frames_lost_ + 1;
+  // The motion since the last detection, kept only across consecutive detections.
+  // (last_T_ already holds the prediction when one was applied; compare with the
+  // estimate of the previous frame, which is velocity_^-1 * last_T_ then.)
+  if (e.detected && have_last_) {
+    const Eigen::Isometry3d previous =
+        (options_.predict_motion && have_velocity_) ? velocity_.inverse() * last_T_ : last_T_;
+    velocity_ = T * previous.inverse();
+    have_velocity_ = true;
+  } else {
+    have_velocity_ = false;
+  }
   have_last_ = e.detected;
   last_T_ = T;
+  last_fitness_ = e.detected ? f.total : 0.0;
   e.time_ms = msSince(t0);
   return e;
 }

@@ -13,6 +13,9 @@
 //   start from random genes and need many frames to lock on);
 // - random immigrants each generation (5 % while tracking, 30 % while lost) and a
 //   full restart after `restart_after_lost_frames` frames without detection;
+// - constant-velocity prediction: the population and the region of interest follow
+//   the estimate's last inter-frame motion, so fast approaches stay locked (optionally,
+//   blob seeds are injected when the fitness slips below reseed_below_fitness);
 // - predictCameraMotion(): moves the whole population by the camera's own motion
 //   (e.g. from the vehicle's velocity) before the next frame.
 
@@ -49,6 +52,14 @@ struct RmgaOptions {
   // While tracking, label only a region of interest around the last pose: the disks of
   // the spheres grown by roi_margin_px (the marker's motion between frames) in each image.
   bool roi_tracking = true;
+  // Constant-velocity prediction: before each frame the population (and the region of
+  // interest) is moved by the last inter-frame motion of the estimate.
+  bool predict_motion = true;
+  // Blob seeds are also injected while tracking when the last frame's fitness fell
+  // below this. Off (0) by default: in closed-loop runs near the image border the
+  // two-sphere hypotheses then won with flipped poses; the motion prediction alone
+  // kept fast approaches locked.
+  double reseed_below_fitness = 0.0;
   double roi_margin_px = 48.0;
   LabelMapOptions labels;
   RefineOptions refinement;
@@ -97,6 +108,9 @@ class RmgaEstimator : public MarkerPoseEstimator {
   bool cold_ = true;
   bool have_last_ = false;  // last frame detected: track in a region of interest
   Eigen::Isometry3d last_T_ = Eigen::Isometry3d::Identity();
+  bool have_velocity_ = false;  // two consecutive detections: a motion to predict with
+  Eigen::Isometry3d velocity_ = Eigen::Isometry3d::Identity();  // T_k * T_{k-1}^-1
+  double last_fitness_ = 0.0;
 };
 
 }  // namespace vdock
