@@ -26,6 +26,11 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+# AprilTag 3 (BSD-2, libapriltag-dev): the tag on the simulated marker and the AprilTag
+# baseline of the accuracy experiment. Imported as vdock::apriltag.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(APRILTAG REQUIRED IMPORTED_TARGET GLOBAL apriltag)
+add_library(vdock::apriltag ALIAS PkgConfig::APRILTAG)
 if(VDOCK_BUILD_TESTS)
   find_package(GTest REQUIRED)
   enable_testing()

@@ -1,15 +1,16 @@
 # Underwater stereo simulator (seeds 000/002): scene files, water optics, LEDs, sensor,
 # renderer, the frozen seed-style fitness and the turbidity calibration.
 set(VDOCK_UNDERWATER_SOURCES scene.cc water_optics.cc led_model.cc camera_sensor.cc
-  forward_scatter.cc stereo_renderer.cc seed_fitness.cc water_calibration.cc)
-set(VDOCK_UNDERWATER_TESTS scene_test.cc stereo_renderer_test.cc seed_fitness_test.cc)
+  forward_scatter.cc stereo_renderer.cc seed_fitness.cc water_calibration.cc apriltag_bitmap.cc)
+set(VDOCK_UNDERWATER_TESTS scene_test.cc stereo_renderer_test.cc seed_fitness_test.cc
+  marker_tag_test.cc)
 # RGB-D simulation of the refuelling connector (seed 003).
 set(VDOCK_RGBD_SOURCES rgbd_renderer.cc connector_trials.cc)
 set(VDOCK_RGBD_TESTS rgbd_renderer_test.cc)
 
 vdock_add_library(vdock_sim SOURCES ${VDOCK_UNDERWATER_SOURCES} ${VDOCK_RGBD_SOURCES}
   DEPS vdock_target vdock_camera vdock_geometry vdock_core opencv_core opencv_imgproc
-       opencv_imgcodecs opencv_calib3d)
+       opencv_imgcodecs opencv_calib3d vdock::apriltag)
 # The renderer's pixel loops: no errno from sqrt so that they vectorise.
 target_compile_options(vdock_sim PRIVATE -O3 -fno-math-errno)
 vdock_add_test(sim_test SOURCES ${VDOCK_UNDERWATER_TESTS} ${VDOCK_RGBD_TESTS}

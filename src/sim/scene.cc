@@ -192,6 +192,13 @@ void validateFrames(const Scene& scene, const std::string& source) {
   }
 }
 
+Eigen::Isometry3d T_marker_tag(const MarkerModel& marker) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  if (marker.box)
+    T.translation() = marker.box->center_mm - Eigen::Vector3d(0, 0, 0.5 * marker.box->size_mm.z());
+  return T;
+}
+
 Scene parseScene(const std::string& yaml_text, const std::string& source,
                  const std::filesystem::path& base_dir) {
   std::string text = yaml_text;
@@ -224,7 +231,7 @@ Scene parseScene(const std::string& yaml_text, const std::string& source,
   bool marker_pose_given = false;
   if (root.has("marker")) {
     const Field m = root.at("marker");
-    m.requireMap({"model", "pose_world", "box_albedo_rgb"});
+    m.requireMap({"model", "pose_world", "box_albedo_rgb", "apriltag"});
     if (m.has("model")) {
       const std::string model = m.at("model").text();
       if (model != "seed") {
@@ -238,6 +245,27 @@ Scene parseScene(const std::string& yaml_text, const std::string& source,
       marker_pose_given = true;
     }
     if (m.has("box_albedo_rgb")) scene.marker_box_albedo_rgb = m.at("box_albedo_rgb").vector3(0, 1);
+    if (m.has("apriltag")) {
+      const Field t = m.at("apriltag");
+      t.requireMap({"family", "id", "size_mm"});
+      MarkerTag tag;
+      if (t.has("family")) {
+        tag.family = t.at("family").text();
+        if (tag.family != "tag36h11") t.at("family").fail("only tag36h11 is supported");
+      }
+      if (t.has("id")) {
+        const double id = t.at("id").number(0, 586);
+        if (id != std::floor(id)) t.at("id").fail("expected an integer tag id");
+        tag.id = static_cast<int>(id);
+      }
+      if (t.has("size_mm")) tag.size_mm = t.at("size_mm").number(1, 1e4);
+      if (!scene.marker.box) m.fail("apriltag needs a marker with a box");
+      const double full = tag.size_mm * 10.0 / 8.0;
+      if (full > scene.marker.box->size_mm.x() + 1e-9 ||
+          full > scene.marker.box->size_mm.y() + 1e-9)
+        t.at("size_mm").fail("the tag with its white border is larger than the box face");
+      scene.marker_tag = tag;
+    }
   }
 
   scene.rig = builtinStereoRig();

@@ -47,6 +47,19 @@ struct ClutterObject {
   Eigen::Vector3d albedo_rgb = Eigen::Vector3d(0.4, 0.4, 0.4);
 };
 
+// An AprilTag printed on the marker box's face toward the camera (its -z face: for the
+// seed marker the face at marker z = 0), centred on that face, its bitmap's columns
+// along marker x and rows along marker y, so that the tag frame of AprilTag's pose
+// (x right, y down, z into the tag) is the marker frame shifted to the face centre.
+// size_mm is AprilTag's tag size: the edge of the black square (8 of the 10 cells of a
+// tag36h11 bitmap); the white border around it is printed too.
+struct MarkerTag {
+  std::string family = "tag36h11";  // the only family the renderer knows
+  int id = 0;
+  double size_mm = 50.0;
+  double black_albedo = 0.04, white_albedo = 0.85;  // matte print: estimates
+};
+
 struct Water {
   double turbidity_ftu = 0.0;
 };
@@ -86,8 +99,9 @@ struct Scene {
   MarkerModel marker = seedMarker();
   std::string marker_source = "seed";  // "seed" or the marker.json path
   Eigen::Vector3d marker_box_albedo_rgb = Eigen::Vector3d(0.35, 0.35, 0.38);
-  StereoRig rig;                       // calibration
-  std::string rig_source = "builtin";  // "builtin" or the stereo.yaml path
+  std::optional<MarkerTag> marker_tag;  // none by default
+  StereoRig rig;                        // calibration
+  std::string rig_source = "builtin";   // "builtin" or the stereo.yaml path
   Water water;
   Light light;
   CameraSettings camera;
@@ -107,6 +121,9 @@ Eigen::Isometry3d defaultRigPoseWorld(const Pool& pool);
 // image y to world -z (cameras and the marker use it: the identity T_left_marker
 // rotation means the marker faces the camera).
 Eigen::Matrix3d lookingAlongWorldX();
+
+// The tag's frame in the marker frame (a translation to the box face's centre).
+Eigen::Isometry3d T_marker_tag(const MarkerModel& marker);
 
 // Parses a scene file. Relative paths inside it (marker, calibration) are taken
 // relative to the scene file's folder. Throws InputError naming the file and the

@@ -8,6 +8,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "sim/apriltag_bitmap.h"
 #include "sim/forward_scatter.h"
 #include "sim/led_model.h"
 
@@ -19,10 +20,6 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr int kRangeTableSize = 2048;
 constexpr int kDepthTableSize = 256;
-// Horizontal radiance of the underwater ambient light field relative to an isotropic
-// field of the same downwelling + upwelling irradiance (light comes mostly from above):
-// estimate.
-constexpr double kVeilRadianceFactor = 0.6;
 // The lamp's backscatter integral starts where its beam enters the camera's view.
 constexpr double kLampOverlapStartMm = 100.0;
 // Radiance of the water surface seen from below: the sky through Snell's window, the
@@ -44,6 +41,7 @@ struct Bgr {
     return Bgr(static_cast<float>(rgb[2]), static_cast<float>(rgb[1]), static_cast<float>(rgb[0]));
   }
   static Bgr fromRgb(const Eigen::Vector3d& rgb) { return fromRgb(Eigen::Array3d(rgb.array())); }
+  Bgr operator*(float k) const { return Bgr(c[0] * k, c[1] * k, c[2] * k); }
   float& operator[](int i) { return c[i]; }
   float operator[](int i) const { return c[i]; }
 };
@@ -161,6 +159,11 @@ struct StereoRenderer::Objects {
     Eigen::Vector3f center;
     Eigen::Vector3f half;
     Bgr albedo;
+    // A printed tag on the -z face: bitmap cells (0 black, else white) over a square
+    // of tag_width_mm centred on the face.
+    const cv::Mat* tag = nullptr;
+    float tag_width_mm = 0;
+    Bgr tag_black, tag_white;
   };
   std::vector<Sphere> spheres;
   std::vector<Box> boxes;
@@ -169,6 +172,8 @@ struct StereoRenderer::Objects {
 
 StereoRenderer::StereoRenderer(const Scene& scene) : scene_(scene) {
   setWater(scene.water);
+  if (scene_.marker_tag)
+    tag_bitmap_ = aprilTagBitmap(scene_.marker_tag->family, scene_.marker_tag->id);
   const PinholeCamera* cams[2] = {&scene_.rig.left, &scene_.rig.right};
   for (int v = 0; v < 2; ++v) {
     auto view = std::make_unique<View>();
@@ -226,7 +231,7 @@ RenderedPair StereoRenderer::render(const FramePoses& poses, uint64_t frame_inde
   const Eigen::Array3d e_cam = e0 * (-kd * std::clamp(cam_depth, 0.0, pool.size_mm.z())).exp();
   const Eigen::Array3d e_up_rgb = e_floor * pool.floor.albedo_rgb.array();
   const Eigen::Array3d veil_inf =
-      switches_.backscatter ? Eigen::Array3d(w.singleScatterAlbedo() * kVeilRadianceFactor *
+      switches_.backscatter ? Eigen::Array3d(w.singleScatterAlbedo() * w.ambient_veil_factor *
                                              (e_cam + e_up_rgb) / (2 * kPi))
                             : Eigen::Array3d::Zero();
 
@@ -287,7 +292,16 @@ RenderedPair StereoRenderer::render(const FramePoses& poses, uint64_t frame_inde
     const MarkerBox& b = *scene_.marker.box;
     objects_left.boxes.push_back(
         {T_left_marker.linear().cast<float>(), (T_left_marker * b.center_mm).cast<float>(),
-         (0.5 * b.size_mm).cast<float>(), Bgr::fromRgb(scene_.marker_box_albedo_rgb)});
+         (0.5 * b.size_mm).cast<float>(), Bgr::fromRgb(scene_.marker_box_albedo_rgb), nullptr, 0.0f,
+         Bgr(), Bgr()});
+    if (scene_.marker_tag && !tag_bitmap_.empty()) {
+      auto& box = objects_left.boxes.back();
+      box.tag = &tag_bitmap_;
+      box.tag_width_mm = static_cast<float>(scene_.marker_tag->size_mm * tag_bitmap_.cols /
+                                            (tag_bitmap_.cols - 2.0));
+      box.tag_black = Bgr(1, 1, 1) * static_cast<float>(scene_.marker_tag->black_albedo);
+      box.tag_white = Bgr(1, 1, 1) * static_cast<float>(scene_.marker_tag->white_albedo);
+    }
   }
   for (const auto& o : scene_.clutter) {
     const Eigen::Vector3f c = (T_left_world * o.center_world_mm).cast<float>();
@@ -296,7 +310,8 @@ RenderedPair StereoRenderer::render(const FramePoses& poses, uint64_t frame_inde
           {c, static_cast<float>(o.radius_mm), Bgr(), Bgr::fromRgb(o.albedo_rgb)});
     else
       objects_left.boxes.push_back({T_left_world.linear().cast<float>(), c,
-                                    (0.5 * o.size_mm).cast<float>(), Bgr::fromRgb(o.albedo_rgb)});
+                                    (0.5 * o.size_mm).cast<float>(), Bgr::fromRgb(o.albedo_rgb),
+                                    nullptr, 0.0f, Bgr(), Bgr()});
   }
   objects_left.reference_range_mm = static_cast<float>(T_left_marker.translation().norm());
   Objects objects_right = objects_left;
@@ -534,7 +549,18 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
         if (t_near > t_far || t_near <= 0) continue;
         Eigen::Vector3f nb = Eigen::Vector3f::Zero();
         nb[face] = db[face] > 0 ? -1.0f : 1.0f;
-        shade(idx, t_near, t_near * d, b.R_cam_box * nb, b.albedo, Bgr());
+        Bgr albedo = b.albedo;
+        if (b.tag && face == 2 && db[2] > 0) {
+          // On the -z face: the tag's cell under the hit.
+          const Eigen::Vector3f pb = ob + t_near * db;
+          const float cell = b.tag_width_mm / static_cast<float>(b.tag->cols);
+          const float u = (pb.x() + 0.5f * b.tag_width_mm) / cell;
+          const float w = (pb.y() + 0.5f * b.tag_width_mm) / cell;
+          if (u >= 0 && w >= 0 && u < b.tag->cols && w < b.tag->rows)
+            albedo = b.tag->at<uint8_t>(static_cast<int>(w), static_cast<int>(u)) ? b.tag_white
+                                                                                  : b.tag_black;
+        }
+        shade(idx, t_near, t_near * d, b.R_cam_box * nb, albedo, Bgr());
       }
   }
   // Hits: their direct signal and backscatter at full resolution; their scattered

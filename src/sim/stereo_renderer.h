@@ -6,10 +6,10 @@
 //   camera sensor (exposure, shot/read noise, gain, clipping, 12-bit ADC, sRGB).
 //
 // Cost: rays through every pixel are precomputed once per camera (inverse
-// distortion, ~0.5 s at construction); per frame the pool background is computed analytically at half
-// resolution, the marker and clutter are ray-cast at full resolution only inside
-// their projected bounding rectangles, and all range-dependent factors come from a
-// per-frame table over range. lastTimings() says where the time went.
+// distortion, ~0.5 s at construction); per frame the pool background is computed analytically at
+// half resolution, the marker and clutter are ray-cast at full resolution only inside their
+// projected bounding rectangles, and all range-dependent factors come from a per-frame table over
+// range. lastTimings() says where the time went.
 
 #include <cstdint>
 #include <memory>
@@ -87,6 +87,7 @@ class StereoRenderer {
   RenderSwitches switches_;
   CameraSensor sensor_;
   std::vector<std::unique_ptr<View>> views_;  // left, right
+  cv::Mat tag_bitmap_;                        // CV_8U cells of the marker's tag, if any
   RenderTimings timings_;
 
  public:

@@ -31,7 +31,7 @@ Eigen::Array3d WaterOptics::diffuseAttenuation() const {
   return (a * a + kG * a * b).sqrt() / kMu0;
 }
 
-WaterOptics waterOpticsForTurbidity(double ftu, double k_ftu_per_m) {
+WaterOptics waterOpticsForTurbidity(double ftu, double k_ftu_per_m, double ambient_veil_factor) {
   WaterOptics w;
   const Eigen::Array3d b_mud = k_ftu_per_m * ftu * kMudScatteringShape;
   const Eigen::Array3d a_mud = kMudAbsorptionRatio * k_ftu_per_m * ftu * kMudAbsorptionShape;
@@ -42,6 +42,7 @@ WaterOptics waterOpticsForTurbidity(double ftu, double k_ftu_per_m) {
   w.narrow_sigma_rad = kNarrowSigmaDeg * kDeg;
   w.wide_sigma_rad = kWideSigmaDeg * kDeg;
   w.backscatter_vsf_per_sr = kBackscatterVsfPerSr;
+  w.ambient_veil_factor = ambient_veil_factor;
   return w;
 }
 

@@ -21,26 +21,34 @@
 // scattering, events spread along the path).
 //
 // Turbidity: b_mud = k_ftu * FTU * shape_c, a_mud = mud_absorption_ratio * b_mud *
-// absorption shape. k_ftu is the ONE calibration constant of the water model, fitted
-// by `vdock calibrate-water` to seed 000 Fig. 9 (see docs/simulator.md); its rule-of-
-// thumb value (0.5-2 /m per NTU, reference.md) makes the seeds' marker invisible.
+// absorption shape. The veil's strength: B_inf = (b / c) * v * (E_d + E_u) / (2 pi),
+// v the horizontal radiance of the ambient light field relative to an isotropic field
+// of the same irradiance (light comes mostly from above, so v < 1).
+// The water model has TWO calibration constants, k_ftu and v, fitted together by
+// `vdock calibrate-water` to seed 000 Fig. 9 (see docs/simulator.md): k_ftu sets how
+// fast the marker fades with turbidity, v how much daylight's veil drowns it compared
+// with the night. k_ftu's rule-of-thumb value (0.5-2 /m per NTU, reference.md) makes
+// the seeds' marker invisible.
 
 #include <Eigen/Core>
 
 namespace vdock::sim {
 
-// Calibrated by `vdock calibrate-water` (docs/simulator.md, docs/figures/water_calibration.png).
+// Calibrated by `vdock calibrate-water` (docs/simulator.md, docs/figures/water_calibration/).
 inline constexpr double kFtuScatteringPerMetre = 0.17;
+// The ambient veil factor v (dimensionless), calibrated together with k_ftu.
+inline constexpr double kAmbientVeilFactor = 0.6;
 
 struct WaterOptics {
   // Per channel R, G, B, in 1/mm.
   Eigen::Array3d absorption_per_mm = Eigen::Array3d::Zero();
   Eigen::Array3d scattering_per_mm = Eigen::Array3d::Zero();
-  double narrow_fraction = 0.5;         // eta_n
-  double wide_fraction = 0.35;          // eta_w
-  double narrow_sigma_rad = 0.0;        // sigma_n
-  double wide_sigma_rad = 0.0;          // sigma_w
-  double backscatter_vsf_per_sr = 0.0;  // beta(180 deg) / b, for the lamp's backscatter
+  double narrow_fraction = 0.5;                     // eta_n
+  double wide_fraction = 0.35;                      // eta_w
+  double narrow_sigma_rad = 0.0;                    // sigma_n
+  double wide_sigma_rad = 0.0;                      // sigma_w
+  double backscatter_vsf_per_sr = 0.0;              // beta(180 deg) / b, for the lamp's backscatter
+  double ambient_veil_factor = kAmbientVeilFactor;  // v, see above
 
   double lostFraction() const { return 1.0 - narrow_fraction - wide_fraction; }
   Eigen::Array3d attenuation() const { return absorption_per_mm + scattering_per_mm; }
@@ -53,8 +61,10 @@ struct WaterOptics {
   Eigen::Array3d diffuseAttenuation() const;
 };
 
-// The water model at a turbidity (FTU), with the FTU constant k_ftu_per_m (1/m per FTU).
-WaterOptics waterOpticsForTurbidity(double ftu, double k_ftu_per_m = kFtuScatteringPerMetre);
+// The water model at a turbidity (FTU), with the FTU constant k_ftu_per_m (1/m per FTU)
+// and the ambient veil factor.
+WaterOptics waterOpticsForTurbidity(double ftu, double k_ftu_per_m = kFtuScatteringPerMetre,
+                                    double ambient_veil_factor = kAmbientVeilFactor);
 
 struct PathTransmission {
   Eigen::Array3d unscattered, narrow, wide;  // T0, Tn, Tw
