@@ -35,9 +35,9 @@
 namespace vdock::sim {
 
 // Calibrated by `vdock calibrate-water` (docs/simulator.md, docs/figures/water_calibration/).
-inline constexpr double kFtuScatteringPerMetre = 0.17;
+inline constexpr double kFtuScatteringPerMetre = 0.16;
 // The ambient veil factor v (dimensionless), calibrated together with k_ftu.
-inline constexpr double kAmbientVeilFactor = 0.6;
+inline constexpr double kAmbientVeilFactor = 0.45;
 
 struct WaterOptics {
   // Per channel R, G, B, in 1/mm.

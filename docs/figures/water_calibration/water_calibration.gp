@@ -1,6 +1,6 @@
-set terminal pngcairo size 1000,420 font 'Sans,10'
+set terminal pngcairo size 1400,420 font 'Sans,10'
 set output 'docs/figures/water_calibration/water_calibration.png'
-set multiplot layout 1,2 title 'Seed-faithful fitness at 600 mm, fitted k_{ftu} = 0.169072 /m per FTU'
+set multiplot layout 1,3 title 'Seed-faithful fitness at 600 mm, fitted k_{ftu} = 0.159492 /m per FTU, veil factor v = 0.45'
 set xlabel 'turbidity (FTU)'
 set grid
 set key top right
@@ -17,4 +17,10 @@ e
 0 1
 50.2 0.166667
 e
+set xlabel 'ambient veil factor v'
+set ylabel 'calibration cost (best k_{ftu})'
+set logscale xy
+set autoscale y
+unset key
+plot 'docs/figures/water_calibration/cost.csv' u 1:3 w lp pt 7 lc rgb '#404040'
 unset multiplot
