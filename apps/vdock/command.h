@@ -24,4 +24,17 @@ struct RegisteredCommand {
 
 std::vector<RegisteredCommand>& commandRegistry();
 
+// `vdock experiment <name>`: several files can each add a sub-subcommand under the one
+// `experiment` command (cmd_experiment.cc creates it). In cmd_experiment_<name>.cc:
+//   const ExperimentRegistration kMine("mine", [](CLI::App& experiment) {
+//     auto* cmd = experiment.add_subcommand("mine", "...");
+//     cmd->callback([] { ... });
+//   });
+// The setup receives the `experiment` CLI::App, not the root.
+struct ExperimentRegistration {
+  ExperimentRegistration(std::string name, CommandSetup setup);
+};
+
+std::vector<RegisteredCommand>& experimentRegistry();
+
 }  // namespace vdock::app

@@ -18,6 +18,8 @@ set(VDOCK_HANDEYE_SOURCES
   hand_eye_pose_list.cc)
 # Connector pose from a detection and the depth image (seed 003).
 set(VDOCK_CONNECTOR_POSE_SOURCES connector_pose.cc)
+# The AprilTag 3 baseline: a tag on the marker box face, left image only.
+set(VDOCK_APRILTAG_SOURCES apriltag_estimator.cc)
 set(VDOCK_PNP_TESTS
   connector_pose_test.cc
   pnp_test.cc
@@ -26,8 +28,8 @@ set(VDOCK_PNP_TESTS
 
 vdock_add_library(vdock_estimate
   SOURCES ${VDOCK_MARKER_ESTIMATE_SOURCES} ${VDOCK_PNP_SOURCES} ${VDOCK_HANDEYE_SOURCES}
-          ${VDOCK_CONNECTOR_POSE_SOURCES}
+          ${VDOCK_CONNECTOR_POSE_SOURCES} ${VDOCK_APRILTAG_SOURCES}
   DEPS vdock_vision vdock_camera vdock_target vdock_geometry vdock_core opencv_core opencv_calib3d
-       opencv_imgproc)
+       opencv_imgproc vdock::apriltag)
 vdock_add_test(estimate_pnp_test SOURCES ${VDOCK_PNP_TESTS} DEPS vdock_estimate opencv_imgproc)
 vdock_add_benchmark(pnp_benchmark SOURCES pnp_benchmark.cc DEPS vdock_estimate opencv_calib3d)

@@ -1,0 +1,193 @@
+// `vdock experiment accuracy --out DIR [--quick]`: the accuracy sweep of issue 3
+// (src/experiment/accuracy_sweep.h). Writes results.csv (a row per frame and method),
+// summary.json ({"rows": [...]}, per method, turbidity, lighting and LEDs),
+// summary_600mm.json (the same over poses 500..700 mm), protocol.json, the gnuplot
+// script and detection.png / position_error.png against turbidity.
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "apps/vdock/command.h"
+#include "core/error.h"
+#include "core/json_file.h"
+#include "experiment/accuracy_sweep.h"
+#include "geometry/se3.h"
+
+namespace vdock::app {
+namespace {
+
+using experiment::AccuracyRow;
+using experiment::AccuracySummaryRow;
+
+nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+
+nlohmann::json summaryJson(const std::vector<AccuracySummaryRow>& s) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const auto& r : s)
+    rows.push_back({{"method", r.method},
+                    {"ftu", r.ftu},
+                    {"lighting", r.lighting},
+                    {"leds", r.leds ? "on" : "off"},
+                    {"frames", r.frames},
+                    {"detection_rate", r.detection_rate},
+                    {"position_error_mm_median", number(r.position_error_mm_median)},
+                    {"position_error_mm_p95", number(r.position_error_mm_p95)},
+                    {"rotation_error_deg_median", number(r.rotation_error_deg_median)},
+                    {"rotation_error_deg_p95", number(r.rotation_error_deg_p95)}});
+  return {{"rows", rows}};
+}
+
+std::string resultsCsv(const std::vector<AccuracyRow>& rows) {
+  std::ostringstream o;
+  o << std::setprecision(6)
+    << "method,ftu,lighting,lux,leds,pose,distance_mm,truth_x_mm,truth_y_mm,truth_z_mm,"
+       "truth_yaw_deg,truth_pitch_deg,truth_roll_deg,est_x_mm,est_y_mm,est_z_mm,est_yaw_deg,"
+       "est_pitch_deg,est_roll_deg,reported,position_error_mm,rotation_error_deg,detected,"
+       "fitness,time_ms\n";
+  const double k = 180.0 / 3.14159265358979323846;
+  for (const auto& r : rows) {
+    const Eigen::Vector3d t = r.T_left_marker_truth.translation(),
+                          e = r.T_left_marker_estimate.translation();
+    const Eigen::Vector3d yt = yawPitchRoll(r.T_left_marker_truth.linear()) * k,
+                          ye = yawPitchRoll(r.T_left_marker_estimate.linear()) * k;
+    o << r.method << "," << r.ftu << "," << r.lighting << "," << r.lux << ","
+      << (r.leds ? "on" : "off") << "," << r.pose_index << "," << t.norm() << "," << t.x() << ","
+      << t.y() << "," << t.z() << "," << yt.x() << "," << yt.y() << "," << yt.z() << "," << e.x()
+      << "," << e.y() << "," << e.z() << "," << ye.x() << "," << ye.y() << "," << ye.z() << ","
+      << r.reported << "," << r.position_error_mm << "," << r.rotation_error_deg << ","
+      << r.detected << "," << r.fitness << "," << r.time_ms << "\n";
+  }
+  return o.str();
+}
+
+// One data file per (method, lighting, leds) for gnuplot: ftu rate median_mm.
+void writePlots(const std::filesystem::path& out, const std::vector<AccuracySummaryRow>& s) {
+  const std::vector<std::string> methods = {"rmga", "rmga_norefine", "blobs", "apriltag"};
+  const std::vector<std::string> colours = {"#c03020", "#e09020", "#2060c0", "#208040"};
+  std::ostringstream gp;
+  const std::filesystem::path data = out / "plot_data";
+  std::filesystem::create_directories(data);
+  for (const auto& m : methods)
+    for (const std::string light : {"day", "night"})
+      for (const bool leds : {true, false}) {
+        std::ostringstream d;
+        d << "# ftu detection_rate position_error_mm_median rotation_error_deg_median\n";
+        for (const auto& r : s)
+          if (r.method == m && r.lighting == light && r.leds == leds)
+            d << r.ftu << " " << r.detection_rate << " "
+              << (std::isfinite(r.position_error_mm_median) ? r.position_error_mm_median : NAN)
+              << " " << r.rotation_error_deg_median << "\n";
+        const std::string name = m + "_" + light + (leds ? "_on" : "_off") + ".dat";
+        writeTextFile(data / name, d.str());
+      }
+  for (const std::string what : {"detection", "position_error"}) {
+    gp << "set terminal pngcairo size 1200,800 font 'Sans,10'\n"
+       << "set output '" << (out / (what + ".png")).string() << "'\n"
+       << "set multiplot layout 2,2 title '"
+       << (what == "detection" ? "Detection rate (pose within 20 mm of truth)"
+                               : "Median position error of detections")
+       << " against turbidity, seed marker 400-900 mm'\n"
+       << "set grid\nset xlabel 'turbidity (FTU)'\nset xrange [-2:62]\n"
+       << "set datafile missing 'nan'\n";
+    if (what == "detection")
+      gp << "set ylabel 'detection rate'\nset yrange [-0.02:1.05]\nset key bottom left\n";
+    else
+      gp << "set ylabel 'median position error (mm)'\nset logscale y\nset yrange [0.1:30]\n"
+         << "set key top left\n";
+    const int col = what == "detection" ? 2 : 3;
+    for (const std::string light : {"day", "night"})
+      for (const bool leds : {true, false}) {
+        gp << "set title '" << (light == "day" ? "day 1280 lx" : "night 80 lx") << ", LEDs "
+           << (leds ? "on" : "off") << "'\nplot ";
+        for (size_t i = 0; i < methods.size(); ++i) {
+          const std::string name = methods[i] + "_" + light + (leds ? "_on" : "_off") + ".dat";
+          gp << (i ? ", " : "") << "'" << (data / name).string() << "' u 1:" << col
+             << " w lp pt 7 lw 2 lc rgb '" << colours[i] << "' t '" << methods[i] << "'";
+        }
+        gp << "\n";
+      }
+    gp << "unset multiplot\nunset logscale y\n";
+  }
+  writeTextFile(out / "accuracy.gp", gp.str());
+  const std::string cmd = "gnuplot '" + (out / "accuracy.gp").string() + "'";
+  if (std::system(cmd.c_str()) != 0) std::cerr << "experiment accuracy: gnuplot failed\n";
+}
+
+void runAccuracy(const std::string& out_dir, bool quick, int poses, uint64_t seed) {
+  const std::filesystem::path out(out_dir);
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec) throw InputError(out_dir, "", "cannot create output folder: " + ec.message());
+  experiment::AccuracySweepOptions o;
+  o.seed = seed;
+  if (quick) {
+    o.ftu = {0, 20, 40, 60};
+    o.poses = 4;
+  }
+  if (poses > 0) o.poses = poses;
+  const nlohmann::json protocol = {
+      {"ftu", o.ftu},
+      {"lux", o.lux},
+      {"leds", {"on", "off"}},
+      {"poses_per_condition", o.poses},
+      {"distance_mm", {o.distance_min_mm, o.distance_max_mm}},
+      {"lateral_x_mm", o.lateral_mm},
+      {"vertical_y_mm", o.vertical_mm},
+      {"yaw_pitch_deg", o.tilt_deg},
+      {"roll_deg", o.roll_deg},
+      {"rmga", "cold start (reset, smart start) then " + std::to_string(o.tracking_frames) +
+                   " tracking frames of the same pose with fresh noise, " +
+                   std::to_string(o.generations) + " generations each; the row is the last frame"},
+      {"blobs_apriltag", "single frame (the first render of the pose)"},
+      {"apriltag", {{"family", "tag36h11"}, {"id", o.tag_id}, {"size_mm", o.tag_size_mm}}},
+      {"detection", "reported and position error < 20 mm; errors over detections only"},
+      {"seed", seed}};
+  writeJsonFile(out / "protocol.json", protocol);
+  std::cout << "experiment accuracy: " << o.ftu.size() << " turbidities x 2 lightings x 2 LED "
+            << "states x " << o.poses << " poses, methods rmga, rmga_norefine, blobs, apriltag\n"
+            << std::flush;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto rows = experiment::runAccuracySweep(o, [&](int done, int total, const std::string& l) {
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::cout << "[" << done << "/" << total << ", " << std::fixed << std::setprecision(0) << s
+              << " s] " << std::defaultfloat << l << "\n"
+              << std::flush;
+  });
+  writeTextFile(out / "results.csv", resultsCsv(rows));
+  const auto summary = experiment::summarise(rows);
+  writeJsonFile(out / "summary.json", summaryJson(summary));
+  writeJsonFile(out / "summary_600mm.json",
+                summaryJson(experiment::summarise(rows, [](const AccuracyRow& r) {
+                  const double d = r.T_left_marker_truth.translation().norm();
+                  return d >= 500 && d <= 700;
+                })));
+  writePlots(out, summary);
+  std::cout << "wrote " << (out / "results.csv").string() << ", summary.json, "
+            << "summary_600mm.json, detection.png, position_error.png\n";
+}
+
+const ExperimentRegistration kAccuracy("accuracy", [](CLI::App& experiment) {
+  auto* cmd = experiment.add_subcommand(
+      "accuracy", "Sweep turbidity, lighting, LEDs and poses for rmga, blobs and AprilTag");
+  auto out = std::make_shared<std::string>();
+  auto quick = std::make_shared<bool>(false);
+  auto poses = std::make_shared<int>(0);
+  auto seed = std::make_shared<uint64_t>(1);
+  cmd->add_option("--out", *out, "output folder")->required();
+  cmd->add_flag("--quick", *quick, "small sweep (0/20/40/60 FTU, 4 poses), under two minutes");
+  cmd->add_option("--poses", *poses, "poses per condition (default 20, quick 4)")
+      ->check(CLI::Range(1, 10000));
+  cmd->add_option("--seed", *seed, "seed of the poses, the noise and the GA");
+  cmd->callback([=] { runAccuracy(*out, *quick, *poses, *seed); });
+});
+
+}  // namespace
+}  // namespace vdock::app

@@ -1,0 +1,78 @@
+#pragma once
+// The accuracy sweep of issue 3: renders the seed marker (with an AprilTag on its box
+// face) over turbidity x lighting x LEDs x seeded poses and runs every method on the
+// same renders; only this sweep compares estimates with the truth, the estimators see
+// the images and the calibration/marker files' contents only.
+//
+// Methods: "rmga" (refinement on), "rmga_norefine", "blobs", "apriltag".
+// RM-GA protocol per pose: a cold start (reset) then `tracking_frames` further frames
+// of the same pose with fresh noise, each with `generations` generations; the row
+// reports the last frame (cold start only when tracking_frames = 0).
+// Detection counts only when the estimator reports a pose within 20 mm of the truth.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+namespace vdock::experiment {
+
+struct AccuracySweepOptions {
+  std::vector<double> ftu = {0, 5, 10, 15, 20, 25, 30, 35, 40, 45, 50, 55, 60};
+  std::vector<double> lux = {1280.0, 80.0};  // "day", "night"
+  std::vector<bool> leds = {true, false};
+  int poses = 20;  // per condition, the same seeded poses in every condition
+  double distance_min_mm = 400, distance_max_mm = 900;
+  double lateral_mm = 100;  // x (horizontal) uniform in +-lateral_mm
+  double vertical_mm = 50;  // y uniform in +-vertical_mm
+  double tilt_deg = 25;     // yaw and pitch uniform in +-tilt_deg
+  double roll_deg = 10;     // about the optical axis
+  int generations = 9;
+  int tracking_frames = 2;
+  int tag_id = 0;
+  double tag_size_mm = 50.0;
+  double detection_limit_mm = 20.0;
+  uint64_t seed = 1;
+};
+
+struct AccuracyRow {  // one frame and method
+  std::string method, lighting;
+  double ftu = 0, lux = 0;
+  bool leds = false;
+  int pose_index = 0;
+  Eigen::Isometry3d T_left_marker_truth, T_left_marker_estimate;
+  bool reported = false;  // the estimator said "detected"
+  double position_error_mm = 0, rotation_error_deg = 0;
+  bool detected = false;  // reported and within the detection limit
+  double fitness = 0, time_ms = 0;
+};
+
+struct AccuracySummaryRow {
+  std::string method, lighting;
+  double ftu = 0;
+  bool leds = false;
+  int frames = 0;
+  double detection_rate = 0;
+  // Over the detected frames (NaN when none).
+  double position_error_mm_median = 0, position_error_mm_p95 = 0;
+  double rotation_error_deg_median = 0, rotation_error_deg_p95 = 0;
+};
+
+std::string lightingName(double lux);  // "day" (>= 500 lx), "night" (> 0), "dark"
+
+// The seeded poses of the sweep (T_left_marker).
+std::vector<Eigen::Isometry3d> sweepPoses(const AccuracySweepOptions& o);
+
+// Runs the sweep; progress(done, total, line) after each condition.
+std::vector<AccuracyRow> runAccuracySweep(
+    const AccuracySweepOptions& o,
+    const std::function<void(int, int, const std::string&)>& progress = {});
+
+// Groups by method, ftu, lighting and LEDs; `filter` (optional) keeps rows.
+std::vector<AccuracySummaryRow> summarise(
+    const std::vector<AccuracyRow>& rows,
+    const std::function<bool(const AccuracyRow&)>& filter = {});
+
+}  // namespace vdock::experiment
