@@ -110,7 +110,7 @@ void writePlots(const std::filesystem::path& out, const std::vector<AccuracySumm
         for (size_t i = 0; i < methods.size(); ++i) {
           const std::string name = methods[i] + "_" + light + (leds ? "_on" : "_off") + ".dat";
           gp << (i ? ", " : "") << "'" << (data / name).string() << "' u 1:" << col
-             << " w lp pt 7 lw 2 lc rgb '" << colours[i] << "' t '" << methods[i] << "'";
+             << " w lp pt 7 lw 2 lc rgb '" << colours[i] << "' t '" << methods[i] << "' noenhanced";
         }
         gp << "\n";
       }
