@@ -87,6 +87,7 @@ class StereoRenderer {
   RenderSwitches switches_;
   CameraSensor sensor_;
   std::vector<std::unique_ptr<View>> views_;  // left, right
+  cv::Mat tag_bitmap_;                        // CV_8U cells of the marker's tag, if any
   RenderTimings timings_;
 
  public:
