@@ -72,4 +72,12 @@ std::string requireString(const nlohmann::json& object, const std::string& field
   return v.get<std::string>();
 }
 
+double lengthUnitsToMm(const nlohmann::json& object, const std::string& source) {
+  if (!object.contains("units")) return 1.0;
+  const std::string units = requireString(object, "units", source);
+  if (units == "m") return 1000.0;
+  if (units != "mm") throw InputError(source, "units", "expected \"mm\" or \"m\"");
+  return 1.0;
+}
+
 }  // namespace vdock

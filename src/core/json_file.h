@@ -28,4 +28,8 @@ Eigen::Vector3d requireVector3(const nlohmann::json& object, const std::string& 
 std::string requireString(const nlohmann::json& object, const std::string& field,
                           const std::string& source);
 
+// The millimetres-per-unit of an optional "units" field: 1 for "mm" (or absent), 1000
+// for "m"; anything else is an InputError naming the field.
+double lengthUnitsToMm(const nlohmann::json& object, const std::string& source);
+
 }  // namespace vdock

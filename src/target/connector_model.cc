@@ -50,14 +50,7 @@ ConnectorModel readConnectorModel(const std::filesystem::path& path) {
                        "unknown field (expected units, outer_diameter, height, bore_diameter, "
                        "slot_width, slot_depth, slot_angles_deg, name)");
   }
-  double scale = 1.0;
-  if (j.contains("units")) {
-    const std::string units = requireString(j, "units", src);
-    if (units == "m")
-      scale = 1000.0;
-    else if (units != "mm")
-      throw InputError(src, "units", "expected \"mm\" or \"m\"");
-  }
+  const double scale = lengthUnitsToMm(j, src);
   auto positive = [&](const char* field) {
     const double v = requireNumber(j, field, src) * scale;
     if (!(v > 0)) throw InputError(src, field, "expected a positive length");

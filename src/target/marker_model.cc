@@ -60,14 +60,7 @@ MarkerModel readMarkerModel(const std::filesystem::path& path) {
     if (key != "units" && key != "spheres" && key != "colors" && key != "box" && key != "name")
       throw InputError(src, key, "unknown field (expected units, spheres, colors, box, name)");
   }
-  double scale = 1.0;
-  if (j.contains("units")) {
-    const std::string units = requireString(j, "units", src);
-    if (units == "m")
-      scale = 1000.0;
-    else if (units != "mm")
-      throw InputError(src, "units", "expected \"mm\" or \"m\"");
-  }
+  const double scale = lengthUnitsToMm(j, src);
 
   MarkerModel model;
   std::map<std::string, ColorClass> custom;

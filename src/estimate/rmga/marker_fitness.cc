@@ -29,23 +29,14 @@ inline void projectCentre(const double* k, bool distorted, double fx, double fy,
   *v = fy * y + cy;
 }
 
-// Mean of one channel over a pattern of offsets around (u, v), scaled by (ru, rv).
-// Returns the sum; samples outside the image read zero.
+// Sum of one channel over a pattern of offsets around (u, v), scaled by (ru, rv), with
+// a bounds check per sample (samples outside the image read zero): the slow path for
+// spheres at the image border; scoreSphere has the fast path.
 inline int sumPattern(const LabelMap& map, int channel, float u, float v, float ru, float rv,
                       const float* ox, const float* oy, int n) {
   const uint8_t* base = map.data.data() + channel;
   const int w = map.width, h = map.height, stride = map.stride;
   int sum = 0;
-  // Fast path: the whole pattern lies in the image.
-  const float reach_u = ru * 1.36f + 1.f, reach_v = rv * 1.36f + 1.f;
-  if (u - reach_u >= 0.f && v - reach_v >= 0.f && u + reach_u < w - 1 && v + reach_v < h - 1) {
-    for (int i = 0; i < n; ++i) {
-      const int x = static_cast<int>(u + ru * ox[i]);
-      const int y = static_cast<int>(v + rv * oy[i]);
-      sum += base[(y * w + x) * stride];
-    }
-    return sum;
-  }
   for (int i = 0; i < n; ++i) {
     const float fx = u + ru * ox[i], fy = v + rv * oy[i];
     if (fx < 0.f || fy < 0.f || fx >= w || fy >= h) continue;
