@@ -13,3 +13,8 @@ vdock_add_test(cli_test SOURCES cli_test.cc DEPS vdock_core)
 target_compile_definitions(cli_test PRIVATE VDOCK_BINARY="$<TARGET_FILE:vdock>"
   VDOCK_MAKE_EXAMPLE="$<TARGET_FILE:make_example_pair>")
 add_dependencies(cli_test vdock make_example_pair)
+
+# The connector, hand-eye and arm-experiment commands (issue 5).
+vdock_add_test(cli_arm_test SOURCES cli_arm_test.cc DEPS vdock_core)
+target_compile_definitions(cli_arm_test PRIVATE VDOCK_BINARY="$<TARGET_FILE:vdock>")
+add_dependencies(cli_arm_test vdock)

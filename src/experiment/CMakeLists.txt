@@ -6,9 +6,16 @@ set(VDOCK_DOCKING_TESTS rendered_docking_test.cc)
 # The accuracy sweep of issue 3 (vdock experiment accuracy).
 set(VDOCK_ACCURACY_SOURCES accuracy_sweep.cc)
 set(VDOCK_ACCURACY_TESTS accuracy_sweep_test.cc apriltag_estimator_test.cc)
+# Closed-loop arm docking onto the refuelling connector and the seed-003 experiments
+# (vdock experiment arm-position|arm-pose|arm-time|arm-range).
+set(VDOCK_ARM_SOURCES connector_detectors.cc simulated_hand_eye.cc arm_docking_trial.cc
+  seed003_table.cc arm_experiment.cc)
+set(VDOCK_ARM_TESTS arm_docking_trial_test.cc)
 
 vdock_add_library(vdock_experiment SOURCES ${VDOCK_DOCKING_SOURCES} ${VDOCK_ACCURACY_SOURCES}
-  DEPS vdock_control vdock_sim vdock_estimate vdock_io vdock_geometry vdock_core opencv_core
-       opencv_videoio)
+  ${VDOCK_ARM_SOURCES}
+  DEPS vdock_control vdock_vehicle vdock_sim vdock_estimate vdock_vision vdock_io vdock_geometry
+       vdock_core opencv_core opencv_videoio)
 vdock_add_test(experiment_test SOURCES ${VDOCK_DOCKING_TESTS} ${VDOCK_ACCURACY_TESTS}
   DEPS vdock_experiment)
+vdock_add_test(experiment_arm_test SOURCES ${VDOCK_ARM_TESTS} DEPS vdock_experiment)
