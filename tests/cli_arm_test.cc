@@ -41,10 +41,10 @@ class CliArm : public ::testing::Test {
   void SetUp() override { dir_ = vdock::testing::scratchDir(); }
   // A rendered D435i frame of the connector in dir_/name (colour.png, depth.png, ...).
   std::filesystem::path render(const std::string& name, int width = 640) {
-    const CliRun r = vdock("render-connector --out " + (dir_ / name).string() +
-                               " --position 10,-5,400 --ypr 10,2,-1 --seed 5 --width " +
-                               std::to_string(width),
-                           dir_);
+    const CliRun r =
+        vdock("render-connector --out " + (dir_ / name).string() +
+                  " --position 10,-5,400 --ypr 10,2,-1 --seed 5 --width " + std::to_string(width),
+              dir_);
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return dir_ / name;
   }
@@ -122,11 +122,10 @@ TEST_F(CliArm, HandEyeRecoversTheShippedSyntheticSession) {
 
 TEST_F(CliArm, ArmExperimentQuickWritesAValidSummary) {
   const std::filesystem::path out = dir_ / "arm_position";
-  const CliRun r = vdock("experiment arm-position --quick --detectors classic --out " +
-                             out.string() + " --table " + kSource +
-                             "/data/seed003/table_A1.csv --arm " + kSource +
-                             "/data/seed003/arm.json",
-                         dir_);
+  const CliRun r = vdock(
+      "experiment arm-position --quick --detectors classic --out " + out.string() + " --table " +
+          kSource + "/data/seed003/table_A1.csv --arm " + kSource + "/data/seed003/arm.json",
+      dir_);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("[2/2"), std::string::npos) << r.out;  // a progress line per trial
   const auto s = nlohmann::json::parse(slurp(out / "summary.json"));
@@ -144,18 +143,18 @@ TEST_F(CliArm, ArmExperimentQuickWritesAValidSummary) {
 }
 
 TEST_F(CliArm, ArmExperimentRefusesAnUnknownDetectorInOneLine) {
-  const CliRun r = vdock("experiment arm-time --quick --detectors classic,nonesuch --out " +
-                             (dir_ / "x").string() + " --table " + kSource +
-                             "/data/seed003/table_A3.csv --arm " + kSource +
-                             "/data/seed003/arm.json",
-                         dir_);
+  const CliRun r =
+      vdock("experiment arm-time --quick --detectors classic,nonesuch --out " +
+                (dir_ / "x").string() + " --table " + kSource +
+                "/data/seed003/table_A3.csv --arm " + kSource + "/data/seed003/arm.json",
+            dir_);
   expectOneLineError(r, "detector 'nonesuch' is not in this build");
   EXPECT_EQ(r.exit_code, 2);
 }
 
 TEST_F(CliArm, ArmExperimentRefusesAMissingTable) {
-  expectOneLineError(vdock("experiment arm-pose --out " + (dir_ / "x").string() +
-                               " --table " + (dir_ / "none.csv").string(),
+  expectOneLineError(vdock("experiment arm-pose --out " + (dir_ / "x").string() + " --table " +
+                               (dir_ / "none.csv").string(),
                            dir_),
                      "none.csv");
 }

@@ -32,6 +32,7 @@ enum class ArmExperimentKind { kPosition, kPose, kTime, kRange };
 
 struct ArmExperimentArgs {
   std::string out, detectors, table, arm = "data/seed003/arm.json", hand_eye;
+  std::string origin_table = "data/seed003/table_A1.csv";
   bool quick = false;
   uint64_t seed = 1;
   double start_distance_mm = 300.0;
@@ -39,9 +40,12 @@ struct ArmExperimentArgs {
 
 std::string defaultTable(ArmExperimentKind kind) {
   switch (kind) {
-    case ArmExperimentKind::kPose: return "data/seed003/table_A2.csv";
-    case ArmExperimentKind::kTime: return "data/seed003/table_A3.csv";
-    default: return "data/seed003/table_A1.csv";
+    case ArmExperimentKind::kPose:
+      return "data/seed003/table_A2.csv";
+    case ArmExperimentKind::kTime:
+      return "data/seed003/table_A3.csv";
+    default:
+      return "data/seed003/table_A1.csv";
   }
 }
 
@@ -54,8 +58,8 @@ std::string progressLine(const ArmTrialRow& row) {
     o << std::setprecision(2) << ", position error " << r.position_error_mm << " mm, attitude "
       << std::setprecision(3) << r.attitude_error_deg << " deg";
   if (r.docked())
-    o << std::setprecision(2) << ", lateral " << r.lateral_mm << " mm, dock time "
-      << r.dock_time_s << " s";
+    o << std::setprecision(2) << ", lateral " << r.lateral_mm << " mm, dock time " << r.dock_time_s
+      << " s";
   o << std::setprecision(1) << ", perception " << r.perception_ms << " ms";
   if (!r.docked()) o << " (" << r.failure << ")";
   return o.str();
@@ -73,7 +77,9 @@ void runArmExperiment(ArmExperimentKind kind, const ArmExperimentArgs& a) {
   } else {
     detectors = parseDetectorList(a.detectors);
   }
-  const std::string table = a.table.empty() ? defaultTable(kind) : a.table;
+  const std::string table = kind == ArmExperimentKind::kRange ? a.origin_table
+                            : a.table.empty()                 ? defaultTable(kind)
+                                                              : a.table;
   const std::vector<SeedDockingRow> seed_rows = readSeedDockingTable(table);
   const ArmModel arm_true = readArmModel(a.arm);
   ArmRigOptions rig_options;
@@ -84,8 +90,10 @@ void runArmExperiment(ArmExperimentKind kind, const ArmExperimentArgs& a) {
     rig_options.calibrate_hand_eye = false;
     rig_options.given_T_flange_camera = requirePose(j, "T_flange_camera", a.hand_eye);
   }
-  // The origin (start joint set) is taught on the table's first row, the nominal pose.
-  const ArmRig rig = makeArmRig(arm_true, seed_rows.front().T_base_connector, rig_options);
+  // The origin (start joint set) is taught on the nominal pose: Table A1's first row
+  // (also A3's; A2 starts off it).
+  const ArmRig rig = makeArmRig(
+      arm_true, readSeedDockingTable(a.origin_table).front().T_base_connector, rig_options);
 
   std::vector<ArmTrialSpec> specs;
   std::string name;
@@ -120,8 +128,7 @@ void runArmExperiment(ArmExperimentKind kind, const ArmExperimentArgs& a) {
   std::string detector_text;
   for (const auto& d : detectors) detector_text += (detector_text.empty() ? "" : ", ") + d;
   std::cout << "experiment " << name << ": " << specs.size() << " platform poses x "
-            << detectors.size() << " detector(s) (" << detector_text << "), table " << table
-            << "\n"
+            << detectors.size() << " detector(s) (" << detector_text << "), table " << table << "\n"
             << std::flush;
   if (rig.hand_eye.ok)
     std::cout << std::fixed << std::setprecision(3) << "hand-eye (simulated, "
@@ -134,21 +141,24 @@ void runArmExperiment(ArmExperimentKind kind, const ArmExperimentArgs& a) {
       runArmTrials(rig, specs, detectors, a.seed, [&](const ArmTrialRow& row, int done, int total) {
         const double s =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        std::cout << "[" << done << "/" << total << ", " << std::fixed << std::setprecision(0)
-                  << s << " s] " << std::defaultfloat << progressLine(row) << "\n"
+        std::cout << "[" << done << "/" << total << ", " << std::fixed << std::setprecision(0) << s
+                  << " s] " << std::defaultfloat << progressLine(row) << "\n"
                   << std::flush;
       });
   writeTextFile(out / "results.csv",
                 armResultsCsv(rows, rig.knowledge.connector.slotSymmetryDeg()));
 
   nlohmann::json summary = armDetectorSummary(rows, detectors);
-  if (kind != ArmExperimentKind::kRange) summary["seed_003"] = seedTableSummary(table_rows);
-  else summary["range"] = armRangeSummary(rows, detectors);
+  if (kind != ArmExperimentKind::kRange)
+    summary["seed_003"] = seedTableSummary(table_rows);
+  else
+    summary["range"] = armRangeSummary(rows, detectors);
   const DockingTolerances tol = dockingTolerancesFor(rig.knowledge.connector);
   const Eigen::Vector3d p_nominal = rig.T_base_connector_nominal.translation();
   summary["setup"] = {
       {"experiment", name},
-      {"table", table},
+      {"table", kind == ArmExperimentKind::kRange ? "" : table},
+      {"origin_table", a.origin_table},
       {"arm", a.arm},
       {"seed", a.seed},
       {"quick", a.quick},
@@ -173,10 +183,12 @@ void runArmExperiment(ArmExperimentKind kind, const ArmExperimentArgs& a) {
       {"insertion_tool_speed_mm_s", rig.knowledge.insertion_tool_speed_mm_s},
       {"light_level", rig.world.lighting.level},
       {"camera", "D435i colour 640x480, fx = fy = 613.8, depth aligned"},
-      {"errors", "final estimate (re-detected at the stand-off) against the platform pose; "
-                 "attitude up to the slot symmetry; means over trials with an estimate"},
-      {"dock_time", "approach + insertion trajectory time + perception time; mean over docked "
-                    "trials"}};
+      {"errors",
+       "final estimate (re-detected at the stand-off) against the platform pose; "
+       "attitude up to the slot symmetry; means over trials with an estimate"},
+      {"dock_time",
+       "approach + insertion trajectory time + perception time; mean over docked "
+       "trials"}};
   writeJsonFile(out / "summary.json", summary);
   writeArmFigures(out, figures, rows, detectors,
                   kind == ArmExperimentKind::kRange ? std::vector<SeedDockingRow>{} : table_rows);
@@ -185,8 +197,8 @@ void runArmExperiment(ArmExperimentKind kind, const ArmExperimentArgs& a) {
     const auto& s = summary[d];
     std::cout << d << ": docked " << s["docked"] << "/" << s["trials"] << ", position error mean "
               << s["position_error_mm_mean"] << " mm, attitude error mean "
-              << s["attitude_error_deg_mean"] << " deg, dock time mean "
-              << s["dock_time_s_mean"] << " s\n";
+              << s["attitude_error_deg_mean"] << " deg, dock time mean " << s["dock_time_s_mean"]
+              << " s\n";
   }
 }
 
@@ -201,10 +213,9 @@ void addArmExperiment(CLI::App& experiment, const std::string& name, const std::
   if (kind != ArmExperimentKind::kRange)
     cmd->add_option("--table", a->table,
                     "the seed table of platform poses (default " + defaultTable(kind) + ")");
-  else
-    cmd->add_option("--table", a->table,
-                    "a seed table whose first row is the nominal pose (default " +
-                        defaultTable(kind) + ")");
+  cmd->add_option("--origin-table", a->origin_table,
+                  "the seed table whose first row is the nominal pose: the start joint set "
+                  "and, for arm-range, the centre of the sweep");
   cmd->add_option("--arm", a->arm, "true flange mounts of the simulated arm (JSON)");
   cmd->add_option("--hand-eye", a->hand_eye,
                   "a JSON file with T_flange_camera (e.g. vdock handeye's output) to use instead "

@@ -48,8 +48,7 @@ JointVector stopAt(const JointVector& q_end, double sigma, std::mt19937_64* rng)
 
 void recordEstimateErrors(const ArmDockingWorld& world, const Eigen::Isometry3d& T_estimate,
                           double* position_error_mm, double* attitude_error_deg) {
-  *position_error_mm =
-      (T_estimate.translation() - world.T_base_connector.translation()).norm();
+  *position_error_mm = (T_estimate.translation() - world.T_base_connector.translation()).norm();
   *attitude_error_deg =
       connectorAttitudeError(T_estimate, world.T_base_connector, world.scene.connector) / kDeg;
 }
@@ -110,12 +109,18 @@ ConnectorSighting sightConnector(const ArmDockingKnowledge& knowledge,
 
 const char* outcomeName(DockingOutcome outcome) {
   switch (outcome) {
-    case DockingOutcome::kDocked: return "docked";
-    case DockingOutcome::kNotDetected: return "not_detected";
-    case DockingOutcome::kApproachRefused: return "approach_refused";
-    case DockingOutcome::kInsertionRefused: return "insertion_refused";
-    case DockingOutcome::kLimitViolated: return "limit_violated";
-    case DockingOutcome::kOutOfTolerance: return "out_of_tolerance";
+    case DockingOutcome::kDocked:
+      return "docked";
+    case DockingOutcome::kNotDetected:
+      return "not_detected";
+    case DockingOutcome::kApproachRefused:
+      return "approach_refused";
+    case DockingOutcome::kInsertionRefused:
+      return "insertion_refused";
+    case DockingOutcome::kLimitViolated:
+      return "limit_violated";
+    case DockingOutcome::kOutOfTolerance:
+      return "out_of_tolerance";
   }
   return "unknown";
 }
@@ -172,7 +177,8 @@ ArmDockingResult runArmDockingTrial(const ArmDockingWorld& world,
       s1.T_base_connector * Eigen::Vector3d(0, 0, -knowledge.planner.standoff_mm);
   approach_options.min_duration_s =
       std::max(knowledge.planner.min_duration_s,
-               QuinticTimeScaling::kPeakRate * (toolPose(knowledge.arm, q).translation() - p_standoff).norm() /
+               QuinticTimeScaling::kPeakRate *
+                   (toolPose(knowledge.arm, q).translation() - p_standoff).norm() /
                    knowledge.approach_tool_speed_mm_s);
   const ArmPlan approach = planApproach(knowledge.arm, q, s1.T_base_connector, approach_options);
   if (!approach.ok()) {
@@ -212,10 +218,10 @@ ArmDockingResult runArmDockingTrial(const ArmDockingWorld& world,
   ArmPlannerOptions insertion_options = knowledge.planner;
   const Eigen::Vector3d p_docked =
       T_base_connector * Eigen::Vector3d(0, 0, knowledge.planner.insertion_depth_mm);
-  insertion_options.min_duration_s =
-      std::max(knowledge.planner.min_duration_s,
-               QuinticTimeScaling::kPeakRate * (toolPose(knowledge.arm, q).translation() - p_docked).norm() /
-                   knowledge.insertion_tool_speed_mm_s);
+  insertion_options.min_duration_s = std::max(
+      knowledge.planner.min_duration_s,
+      QuinticTimeScaling::kPeakRate * (toolPose(knowledge.arm, q).translation() - p_docked).norm() /
+          knowledge.insertion_tool_speed_mm_s);
   const ArmPlan insertion = planInsertion(knowledge.arm, q, T_base_connector, insertion_options);
   r.dock_time_s = r.approach_s + 1e-3 * r.perception_ms;
   if (!insertion.ok()) {
@@ -268,8 +274,7 @@ bool armStartJoints(const ArmDockingKnowledge& knowledge,
                     const Eigen::Isometry3d& T_base_connector_nominal, double start_distance_mm,
                     JointVector* q_start) {
   Eigen::Isometry3d T_base_tool = T_base_connector_nominal;
-  T_base_tool.translation() =
-      T_base_connector_nominal * Eigen::Vector3d(0, 0, -start_distance_mm);
+  T_base_tool.translation() = T_base_connector_nominal * Eigen::Vector3d(0, 0, -start_distance_mm);
   std::vector<JointVector> solutions;
   solveAuboI10InverseKinematics(knowledge.arm, T_base_tool * knowledge.arm.T_flange_tool.inverse(),
                                 &solutions);

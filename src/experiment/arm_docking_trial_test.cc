@@ -181,7 +181,8 @@ TEST(SeedTable, ABadCellIsAnInputErrorNamingTheLineAndColumn) {
   std::string header, first;
   std::getline(in, header);
   std::getline(in, first);
-  std::ofstream(dir / "bad.csv") << header << "\n" << first << "\n"
+  std::ofstream(dir / "bad.csv") << header << "\n"
+                                 << first << "\n"
                                  << "2,-0.97,-0.43,0.13,oops,35,-43,True,10.5,True,9.9\n";
   try {
     readSeedDockingTable(dir / "bad.csv");
@@ -197,8 +198,8 @@ TEST(SeedTable, ABadCellIsAnInputErrorNamingTheLineAndColumn) {
 TEST(SimulatedHandEye, RecoversTheMountWithinTheMeasurementNoise) {
   const ArmModel arm = readArmModel(dataPath("arm.json"));
   const JointVector q = (JointVector() << 0.3, 0.4, 1.6, 0.2, 1.4, 0.1).finished();
-  const SimulatedHandEye exact = simulateHandEyeCalibration(
-      arm, q, 7, {15, 0.12, 0.35, 400.0, 0.0, 0.0, 0.0});
+  const SimulatedHandEye exact =
+      simulateHandEyeCalibration(arm, q, 7, {15, 0.12, 0.35, 400.0, 0.0, 0.0, 0.0});
   ASSERT_TRUE(exact.ok);
   EXPECT_LT(exact.position_error_mm, 1e-6);
   EXPECT_LT(exact.rotation_error_deg, 1e-6);
@@ -217,9 +218,8 @@ TEST(ArmRange, ReportsTheContiguousDockedRunAroundTheNominal) {
   const double offsets[] = {-30, -20, -10, 0, 10, 20, 30};
   const bool docked[] = {true, false, true, true, true, false, true};
   for (int i = 0; i < 7; ++i) {
-    ArmTrialRow row{ArmTrialSpec{"x", i, Eigen::Isometry3d::Identity(), "x", offsets[i]},
-                    "classic",
-                    {}};
+    ArmTrialRow row{
+        ArmTrialSpec{"x", i, Eigen::Isometry3d::Identity(), "x", offsets[i]}, "classic", {}};
     row.result.outcome = docked[i] ? DockingOutcome::kDocked : DockingOutcome::kOutOfTolerance;
     rows.push_back(row);
   }

@@ -118,9 +118,9 @@ std::vector<ArmTrialSpec> tableTrials(const std::vector<SeedDockingRow>& rows,
   return specs;
 }
 
-std::vector<ArmTrialSpec> rangeTrials(const Eigen::Isometry3d& T_nominal,
-                                      double max_translation_mm, double translation_step_mm,
-                                      double max_rotation_deg, double rotation_step_deg) {
+std::vector<ArmTrialSpec> rangeTrials(const Eigen::Isometry3d& T_nominal, double max_translation_mm,
+                                      double translation_step_mm, double max_rotation_deg,
+                                      double rotation_step_deg) {
   std::vector<ArmTrialSpec> specs;
   const Eigen::Vector3d rpy0 = rpyDeg(T_nominal.linear());
   const char* axes[] = {"x", "y", "z", "rx", "ry", "rz"};
@@ -153,8 +153,7 @@ std::vector<ArmTrialRow> runArmTrials(const ArmRig& rig, const std::vector<ArmTr
                                       const std::vector<std::string>& detectors, uint64_t seed,
                                       const ArmTrialProgress& progress) {
   std::vector<ConnectorDetectorFn> fns;
-  for (const auto& d : detectors)
-    fns.push_back(makeConnectorDetector(d, rig.knowledge.connector));
+  for (const auto& d : detectors) fns.push_back(makeConnectorDetector(d, rig.knowledge.connector));
   std::vector<ArmTrialRow> rows;
   const int total = static_cast<int>(specs.size() * detectors.size());
   for (size_t i = 0; i < specs.size(); ++i) {
@@ -192,22 +191,22 @@ std::string armResultsCsv(const std::vector<ArmTrialRow>& rows, double symmetry_
       e = r.T_base_connector_final.translation();
       // The estimate's equivalent pose (slot symmetry) nearest the truth, so that the
       // RPY columns compare.
-      re = rpyDeg(nearestEquivalent(r.T_base_connector_final, r.T_base_connector_truth,
-                                    symmetry_deg));
+      re = rpyDeg(
+          nearestEquivalent(r.T_base_connector_final, r.T_base_connector_truth, symmetry_deg));
     }
     std::string failure = r.failure;
     std::replace(failure.begin(), failure.end(), ',', ';');
     std::replace(failure.begin(), failure.end(), '"', '\'');
     o << row.spec.label << "," << row.spec.no << "," << row.spec.axis << "," << row.spec.offset
       << "," << row.detector << "," << outcomeName(r.outcome) << "," << (r.docked() ? 1 : 0)
-      << ",\"" << failure << "\"," << t.x() << "," << t.y() << "," << t.z() << "," << rt.x()
-      << "," << rt.y() << "," << rt.z() << "," << e.x() << "," << e.y() << "," << e.z() << ","
-      << re.x() << "," << re.y() << "," << re.z() << "," << r.first_position_error_mm << ","
+      << ",\"" << failure << "\"," << t.x() << "," << t.y() << "," << t.z() << "," << rt.x() << ","
+      << rt.y() << "," << rt.z() << "," << e.x() << "," << e.y() << "," << e.z() << "," << re.x()
+      << "," << re.y() << "," << re.z() << "," << r.first_position_error_mm << ","
       << r.first_attitude_error_deg << "," << r.position_error_mm << "," << r.attitude_error_deg
       << "," << (r.redetected ? 1 : 0) << "," << r.lateral_mm << "," << r.tilt_deg << ","
-      << r.slot_angle_deg << "," << r.axial_mm << "," << r.approach_s << "," << r.insertion_s
-      << "," << r.perception_ms << "," << r.first_perception_ms << "," << r.standoff_perception_ms
-      << "," << r.dock_time_s << "," << r.max_speed_ratio << "," << (r.arm_moved ? 1 : 0) << "\n";
+      << r.slot_angle_deg << "," << r.axial_mm << "," << r.approach_s << "," << r.insertion_s << ","
+      << r.perception_ms << "," << r.first_perception_ms << "," << r.standoff_perception_ms << ","
+      << r.dock_time_s << "," << r.max_speed_ratio << "," << (r.arm_moved ? 1 : 0) << "\n";
   }
   return o.str();
 }
@@ -272,7 +271,8 @@ nlohmann::json seedTableSummary(const std::vector<SeedDockingRow>& rows) {
       const SeedMethodResult& s = m == "opencv" ? r.opencv : r.yolo;
       docked += s.docked;
       if (s.T_base_connector) {
-        pos.push_back((s.T_base_connector->translation() - r.T_base_connector.translation()).norm());
+        pos.push_back(
+            (s.T_base_connector->translation() - r.T_base_connector.translation()).norm());
         att.push_back(rotationAngleBetween(*s.T_base_connector, r.T_base_connector) / kDeg);
       }
       if (s.time_s) time.push_back(*s.time_s);
@@ -330,10 +330,14 @@ namespace {
 
 std::string plotTitle(ArmFigureKind kind) {
   switch (kind) {
-    case ArmFigureKind::kPosition: return "Table A1 (position changes)";
-    case ArmFigureKind::kPose: return "Table A2 (position and attitude changes)";
-    case ArmFigureKind::kTime: return "Table A3 (docking time)";
-    case ArmFigureKind::kRange: return "platform sweep";
+    case ArmFigureKind::kPosition:
+      return "Table A1 (position changes)";
+    case ArmFigureKind::kPose:
+      return "Table A2 (position and attitude changes)";
+    case ArmFigureKind::kTime:
+      return "Table A3 (docking time)";
+    case ArmFigureKind::kRange:
+      return "platform sweep";
   }
   return "";
 }
@@ -347,19 +351,17 @@ void writeDetectorTables(const std::filesystem::path& out, const std::vector<Arm
       if (row.detector != d) continue;
       const ArmDockingResult& r = row.result;
       const Eigen::Vector3d p = r.T_base_connector_truth.translation();
-      const Eigen::Vector3d e =
-          r.estimated ? Eigen::Vector3d(r.T_base_connector_final.translation())
-                      : Eigen::Vector3d::Constant(kNaN);
-      t.push_back({double(row.spec.no), row.spec.offset, r.position_error_mm,
-                   r.attitude_error_deg, r.docked() ? r.dock_time_s : kNaN,
-                   r.docked() ? kNaN : r.dock_time_s, r.docked() ? 1.0 : 0.0, p.x(), p.y(), p.z(),
-                   e.x(), e.y(), e.z(), r.lateral_mm});
+      const Eigen::Vector3d e = r.estimated
+                                    ? Eigen::Vector3d(r.T_base_connector_final.translation())
+                                    : Eigen::Vector3d::Constant(kNaN);
+      t.push_back({double(row.spec.no), row.spec.offset, r.position_error_mm, r.attitude_error_deg,
+                   r.docked() ? r.dock_time_s : kNaN, r.docked() ? kNaN : r.dock_time_s,
+                   r.docked() ? 1.0 : 0.0, p.x(), p.y(), p.z(), e.x(), e.y(), e.z(), r.lateral_mm});
     }
     writeGnuplotTable(out / ("plot_" + d + ".dat"),
                       {"no", "offset", "position_error_mm", "attitude_error_deg",
-                       "dock_time_s_docked", "time_s_failed", "docked", "truth_x_mm",
-                       "truth_y_mm", "truth_z_mm", "est_x_mm", "est_y_mm", "est_z_mm",
-                       "lateral_mm"},
+                       "dock_time_s_docked", "time_s_failed", "docked", "truth_x_mm", "truth_y_mm",
+                       "truth_z_mm", "est_x_mm", "est_y_mm", "est_z_mm", "lateral_mm"},
                       t);
   }
 }
@@ -377,16 +379,16 @@ void writeSeedTable(const std::filesystem::path& out, const std::vector<SeedDock
         att = rotationAngleBetween(*s->T_base_connector, r.T_base_connector) / kDeg;
       }
       const double time = s->time_s ? *s->time_s : kNaN;
-      line.insert(line.end(), {pos, att, s->docked ? time : kNaN, s->docked ? 1.0 : 0.0, e.x(),
-                               e.y(), e.z()});
+      line.insert(line.end(),
+                  {pos, att, s->docked ? time : kNaN, s->docked ? 1.0 : 0.0, e.x(), e.y(), e.z()});
     }
     t.push_back(line);
   }
   writeGnuplotTable(out / "plot_seed.dat",
-                    {"no", "opencv_position_error_mm", "opencv_attitude_error_deg",
-                     "opencv_time_s", "opencv_docked", "opencv_x_mm", "opencv_y_mm",
-                     "opencv_z_mm", "yolo_position_error_mm", "yolo_attitude_error_deg",
-                     "yolo_time_s", "yolo_docked", "yolo_x_mm", "yolo_y_mm", "yolo_z_mm"},
+                    {"no", "opencv_position_error_mm", "opencv_attitude_error_deg", "opencv_time_s",
+                     "opencv_docked", "opencv_x_mm", "opencv_y_mm", "opencv_z_mm",
+                     "yolo_position_error_mm", "yolo_attitude_error_deg", "yolo_time_s",
+                     "yolo_docked", "yolo_x_mm", "yolo_y_mm", "yolo_z_mm"},
                     t);
 }
 
@@ -404,7 +406,8 @@ void writeArmFigures(const std::filesystem::path& out, ArmFigureKind kind,
   const int n_series = static_cast<int>(detectors.size()) + (seed ? 2 : 0);
   const double width = 0.8 / std::max(1, n_series);
   std::ostringstream gp;
-  gp << "# Written by vdock (arm_experiment.cc); run with: gnuplot " << "arm_figures.gp\n"
+  gp << "# Written by vdock (arm_experiment.cc); run with: gnuplot "
+     << "arm_figures.gp\n"
      << "set datafile missing NaN\nset grid\nset key outside right top\n";
   // Clustered bars per trial: series s is offset by (s - (n-1)/2) * width.
   auto offset = [&](int s) { return (s - 0.5 * (n_series - 1)) * width; };
@@ -413,8 +416,8 @@ void writeArmFigures(const std::filesystem::path& out, ArmFigureKind kind,
     p << "plot ";
     int s = 0;
     for (size_t d = 0; d < detectors.size(); ++d, ++s)
-      p << (s ? ", " : "") << "'plot_" << detectors[d] << ".dat' u ($1+" << offset(s) << "):"
-        << column_ours << " w boxes fs solid 0.8 lc rgb '" << colours[d % colours.size()]
+      p << (s ? ", " : "") << "'plot_" << detectors[d] << ".dat' u ($1+" << offset(s)
+        << "):" << column_ours << " w boxes fs solid 0.8 lc rgb '" << colours[d % colours.size()]
         << "' t 'vdock " << detectors[d] << "'";
     if (seed) {
       p << ", 'plot_seed.dat' u ($1+" << offset(s) << "):" << column_opencv
@@ -430,15 +433,17 @@ void writeArmFigures(const std::filesystem::path& out, ArmFigureKind kind,
   for (const auto& r : rows) max_no = std::max(max_no, r.spec.no);
   for (const auto& r : seed_rows) max_no = std::max(max_no, r.no);
   const std::string xr = "set xlabel 'trial (table row)'\nset xtics 1\nset xrange [0.4:" +
-                         std::to_string(max_no + 0.6) + "]\nset boxwidth " +
-                         std::to_string(width) + "\n";
+                         std::to_string(max_no + 0.6) + "]\nset boxwidth " + std::to_string(width) +
+                         "\n";
   const std::string title = plotTitle(kind);
   if (kind == ArmFigureKind::kPosition) {
     gp << "set terminal pngcairo size 1000,800 font 'Sans,10'\nset output 'fig8_spatial.png'\n"
-       << "set title " << gnuplotQuoted("Fig. 8 style: true and estimated connector positions, " + title)
+       << "set title "
+       << gnuplotQuoted("Fig. 8 style: true and estimated connector positions, " + title)
        << "\nset xlabel 'x (mm, base)'\nset ylabel 'y (mm, base)'\nset zlabel 'z (mm, base)' "
           "rotate parallel\nset ticslevel 0\nset view 60,30\n"
-       << "splot 'plot_" << detectors.front() << ".dat' u 8:9:10 w p pt 6 ps 2.2 lw 2 lc rgb "
+       << "splot 'plot_" << detectors.front()
+       << ".dat' u 8:9:10 w p pt 6 ps 2.2 lw 2 lc rgb "
           "'black' t 'true (platform)'";
     for (size_t d = 0; d < detectors.size(); ++d)
       gp << ", 'plot_" << detectors[d] << ".dat' u 11:12:13 w p pt 7 ps 1.0 lc rgb '"
@@ -463,8 +468,9 @@ void writeArmFigures(const std::filesystem::path& out, ArmFigureKind kind,
   } else if (kind == ArmFigureKind::kTime) {
     gp << "set terminal pngcairo size 1000,500 font 'Sans,10'\nset output 'fig11_dock_time.png'\n"
        << "set title "
-       << gnuplotQuoted("Fig. 11 style: docking time per trial (red: failed, time until it gave up), " +
-                        title)
+       << gnuplotQuoted(
+              "Fig. 11 style: docking time per trial (red: failed, time until it gave up), " +
+              title)
        << "\n"
        << xr << "set ylabel 'dock time (s)'\nset yrange [0:*]\n";
     std::string p = bars(5, 4, 11);
@@ -476,7 +482,8 @@ void writeArmFigures(const std::filesystem::path& out, ArmFigureKind kind,
     if (seed)
       p += ", 'plot_seed.dat' u ($1+" + std::to_string(offset(s)) +
            "):($5 > 0 ? NaN : 0.3) w p pt 2 ps 2 lw 2 lc rgb '#e41a1c' t 'seed failed (no time)'"
-           ", 'plot_seed.dat' u ($1+" + std::to_string(offset(s + 1)) +
+           ", 'plot_seed.dat' u ($1+" +
+           std::to_string(offset(s + 1)) +
            "):($12 > 0 ? NaN : 0.3) w p pt 2 ps 2 lw 2 lc rgb '#e41a1c' notitle";
     gp << p << "\n";
   } else {
@@ -492,10 +499,9 @@ void writeArmFigures(const std::filesystem::path& out, ArmFigureKind kind,
       const char* names[] = {"x", "y", "z", "rx", "ry", "rz"};
       for (size_t d = 0; d < detectors.size(); ++d)
         for (int a = rotation ? 3 : 0; a < (rotation ? 6 : 3); ++a, ++s)
-          gp << (s ? ", " : "") << "'range_" << detectors[d] << "_" << names[a]
-             << ".dat' u 1:($2+" << 0.06 * (a % 3) + 0.02 * d << ") w lp pt " << 5 + 2 * (a % 3)
-             << " lc " << (a % 3 + 1) << " dt " << d + 1 << " t '" << detectors[d] << " "
-             << names[a] << "'";
+          gp << (s ? ", " : "") << "'range_" << detectors[d] << "_" << names[a] << ".dat' u 1:($2+"
+             << 0.06 * (a % 3) + 0.02 * d << ") w lp pt " << 5 + 2 * (a % 3) << " lc "
+             << (a % 3 + 1) << " dt " << d + 1 << " t '" << detectors[d] << " " << names[a] << "'";
       gp << "\n";
     }
     gp << "unset multiplot\nset ytics auto\n"

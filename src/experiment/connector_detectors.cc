@@ -64,9 +64,9 @@ ConnectorDetectorFn makeConnectorDetector(const std::string& name, const Connect
     if (it != r.factories.end()) factory = it->second;
   }
   if (!factory)
-    throw InputError(source, "",
-                     "detector '" + name + "' is not in this build (available: " + joinedNames() +
-                         ")");
+    throw InputError(
+        source, "",
+        "detector '" + name + "' is not in this build (available: " + joinedNames() + ")");
   return factory(model);
 }
 
@@ -75,18 +75,18 @@ std::vector<std::string> parseDetectorList(const std::string& text, const std::s
   std::stringstream ss(text);
   std::string name;
   while (std::getline(ss, name, ',')) {
-    if (name.empty())
-      throw InputError(source, "", "empty detector name in '" + text + "'");
+    if (name.empty()) throw InputError(source, "", "empty detector name in '" + text + "'");
     if (std::find(names.begin(), names.end(), name) != names.end())
       throw InputError(source, "", "detector '" + name + "' given twice");
     if (!hasConnectorDetector(name))
-      throw InputError(source, "",
-                       "detector '" + name + "' is not in this build (available: " +
-                           joinedNames() + ")");
+      throw InputError(
+          source, "",
+          "detector '" + name + "' is not in this build (available: " + joinedNames() + ")");
     names.push_back(name);
   }
   if (names.empty() || text.back() == ',')
-    throw InputError(source, "", "expected a comma-separated list of detectors, got '" + text + "'");
+    throw InputError(source, "",
+                     "expected a comma-separated list of detectors, got '" + text + "'");
   return names;
 }
 

@@ -11,8 +11,7 @@
 namespace vdock::experiment {
 
 SimulatedHandEye simulateHandEyeCalibration(const ArmModel& arm_true, const JointVector& q_centre,
-                                            uint64_t seed,
-                                            const SimulatedHandEyeOptions& options) {
+                                            uint64_t seed, const SimulatedHandEyeOptions& options) {
   constexpr double kDeg = std::numbers::pi / 180.0;
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
