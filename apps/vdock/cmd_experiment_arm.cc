@@ -33,6 +33,7 @@ enum class ArmExperimentKind { kPosition, kPose, kTime, kRange };
 struct ArmExperimentArgs {
   std::string out, detectors, table, arm = "data/seed003/arm.json", hand_eye;
   std::string origin_table = "data/seed003/table_A1.csv";
+  std::string frames;
   bool quick = false;
   uint64_t seed = 1;
   double start_distance_mm = 300.0;
@@ -60,7 +61,8 @@ std::string progressLine(const ArmTrialRow& row) {
   if (r.docked())
     o << std::setprecision(2) << ", lateral " << r.lateral_mm << " mm, dock time " << r.dock_time_s
       << " s";
-  o << std::setprecision(1) << ", perception " << r.perception_ms << " ms";
+  o << std::setprecision(1) << ", perception " << r.perception_ms << " ms ("
+    << r.first_perception_cpu_ms + r.standoff_perception_cpu_ms << " ms CPU)";
   if (!r.docked()) o << " (" << r.failure << ")";
   return o.str();
 }
@@ -137,14 +139,16 @@ void runArmExperiment(ArmExperimentKind kind, const ArmExperimentArgs& a) {
               << " deg\n"
               << std::defaultfloat << std::flush;
   const auto t0 = std::chrono::steady_clock::now();
-  const auto rows =
-      runArmTrials(rig, specs, detectors, a.seed, [&](const ArmTrialRow& row, int done, int total) {
+  const auto rows = runArmTrials(
+      rig, specs, detectors, a.seed,
+      [&](const ArmTrialRow& row, int done, int total) {
         const double s =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         std::cout << "[" << done << "/" << total << ", " << std::fixed << std::setprecision(0) << s
                   << " s] " << std::defaultfloat << progressLine(row) << "\n"
                   << std::flush;
-      });
+      },
+      a.frames);
   writeTextFile(out / "results.csv",
                 armResultsCsv(rows, rig.knowledge.connector.slotSymmetryDeg()));
 
@@ -198,7 +202,8 @@ void runArmExperiment(ArmExperimentKind kind, const ArmExperimentArgs& a) {
     std::cout << d << ": docked " << s["docked"] << "/" << s["trials"] << ", position error mean "
               << s["position_error_mm_mean"] << " mm, attitude error mean "
               << s["attitude_error_deg_mean"] << " deg, dock time mean " << s["dock_time_s_mean"]
-              << " s\n";
+              << " s, perception per frame " << s["perception_ms_per_frame_mean"] << " ms (CPU "
+              << s["perception_cpu_ms_per_frame_mean"] << " ms)\n";
   }
 }
 
@@ -226,6 +231,8 @@ void addArmExperiment(CLI::App& experiment, const std::string& name, const std::
   cmd->add_flag("--quick", a->quick,
                 kind == ArmExperimentKind::kRange ? "coarse sweep (100 mm, 7.5 deg steps)"
                                                   : "the first two table rows only");
+  cmd->add_option("--save-frames", a->frames,
+                  "write every trial's rendered frames and detection overlays to this folder");
   cmd->add_option("--seed", a->seed, "seed of the hand-eye session, render noise and textures");
   cmd->callback([a, kind] { runArmExperiment(kind, *a); });
 }

@@ -7,6 +7,10 @@
 #include <random>
 #include <sstream>
 
+#include <time.h>
+
+#include <opencv2/imgcodecs.hpp>
+
 #include "control/quintic_time_scaling.h"
 #include "geometry/se3.h"
 #include "sim/connector_trials.h"
@@ -53,6 +57,22 @@ void recordEstimateErrors(const ArmDockingWorld& world, const Eigen::Isometry3d&
       connectorAttitudeError(T_estimate, world.T_base_connector, world.scene.connector) / kDeg;
 }
 
+double processCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
+
+void saveFrame(const std::string& prefix, const std::string& name, const RgbdFrame& frame,
+               const ConnectorDetectorFn& detector) {
+  if (prefix.empty()) return;
+  cv::imwrite(prefix + name + "_colour.png", frame.color);
+  cv::imwrite(prefix + name + "_depth.png", frame.depth);
+  cv::Mat overlay = frame.color.clone();
+  drawConnectorDetection(&overlay, detector(frame.color));
+  cv::imwrite(prefix + name + "_overlay.png", overlay);
+}
+
 }  // namespace
 
 DockingTolerances dockingTolerancesFor(const ConnectorModel& model) {
@@ -81,6 +101,7 @@ ConnectorSighting sightConnector(const ArmDockingKnowledge& knowledge,
                                  const ConnectorDetectorFn& detector, const cv::Mat& color,
                                  const cv::Mat& depth, const JointVector& q_reading) {
   ConnectorSighting s;
+  const double c0 = processCpuMs();
   const auto t0 = std::chrono::steady_clock::now();
   const ConnectorDetection detection = detector(color);
   const auto t1 = std::chrono::steady_clock::now();
@@ -89,6 +110,7 @@ ConnectorSighting sightConnector(const ArmDockingKnowledge& knowledge,
     pose = estimateConnectorPose(detection, color, depth, knowledge.camera, knowledge.connector,
                                  knowledge.pose);
   const auto t2 = std::chrono::steady_clock::now();
+  s.perception_cpu_ms = processCpuMs() - c0;
   s.detection_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
   s.perception_ms = std::chrono::duration<double, std::milli>(t2 - t0).count();
   if (!detection.detected) {
@@ -154,8 +176,10 @@ ArmDockingResult runArmDockingTrial(const ArmDockingWorld& world,
 
   // 1. Look from the start.
   const RgbdFrame first = renderAt(world, q, rng());
+  saveFrame(options.frame_prefix, "start", first, detector);
   const ConnectorSighting s1 = sightConnector(knowledge, detector, first.color, first.depth, q);
   r.first_perception_ms = s1.perception_ms;
+  r.first_perception_cpu_ms = s1.perception_cpu_ms;
   r.perception_ms = s1.perception_ms;
   r.dock_time_s = 1e-3 * r.perception_ms;
   if (!s1.found) {
@@ -203,8 +227,10 @@ ArmDockingResult runArmDockingTrial(const ArmDockingWorld& world,
 
   // 4. Look again from the stand-off.
   const RgbdFrame second = renderAt(world, q, rng());
+  saveFrame(options.frame_prefix, "standoff", second, detector);
   const ConnectorSighting s2 = sightConnector(knowledge, detector, second.color, second.depth, q);
   r.standoff_perception_ms = s2.perception_ms;
+  r.standoff_perception_cpu_ms = s2.perception_cpu_ms;
   r.perception_ms += s2.perception_ms;
   Eigen::Isometry3d T_base_connector = s1.T_base_connector;
   if (s2.found) {

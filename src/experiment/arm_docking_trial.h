@@ -97,7 +97,8 @@ struct ConnectorSighting {
   Eigen::Isometry3d T_base_connector = Eigen::Isometry3d::Identity();
   bool depth_used = false;
   double detection_ms = 0.0;
-  double perception_ms = 0.0;  // detection + pose, wall clock
+  double perception_ms = 0.0;      // detection + pose, wall clock
+  double perception_cpu_ms = 0.0;  // the same, CPU time of the process (all threads)
 };
 
 // Perception from one RGB-D frame and the arm's joint reading q (knowledge only).
@@ -134,8 +135,9 @@ struct ArmDockingResult {
   double lateral_mm = NAN, tilt_deg = NAN, slot_angle_deg = NAN, axial_mm = NAN;
   // Times.
   double approach_s = 0.0, insertion_s = 0.0;
-  double perception_ms = 0.0;  // both sightings
+  double perception_ms = 0.0;  // both sightings, wall clock
   double first_perception_ms = 0.0, standoff_perception_ms = 0.0;
+  double first_perception_cpu_ms = 0.0, standoff_perception_cpu_ms = 0.0;  // process CPU
   double dock_time_s = 0.0;  // approach + insertion + perception
   double max_speed_ratio = 0.0;
   JointVector q_start = JointVector::Zero(), q_final = JointVector::Zero();
@@ -144,6 +146,10 @@ struct ArmDockingResult {
 struct ArmDockingTrialOptions {
   DockingTolerances tolerances;
   uint64_t seed = 1;  // render noise of both frames and the arm's stopping error
+  // When set, the rendered frames are written there as <frame_prefix>start_colour.png,
+  // start_depth.png, standoff_colour.png, standoff_depth.png, with the detection drawn
+  // on *_overlay.png.
+  std::string frame_prefix;
 };
 
 ArmDockingResult runArmDockingTrial(const ArmDockingWorld& world,

@@ -151,7 +151,9 @@ std::vector<ArmTrialSpec> rangeTrials(const Eigen::Isometry3d& T_nominal, double
 
 std::vector<ArmTrialRow> runArmTrials(const ArmRig& rig, const std::vector<ArmTrialSpec>& specs,
                                       const std::vector<std::string>& detectors, uint64_t seed,
-                                      const ArmTrialProgress& progress) {
+                                      const ArmTrialProgress& progress,
+                                      const std::filesystem::path& frames_dir) {
+  if (!frames_dir.empty()) std::filesystem::create_directories(frames_dir);
   std::vector<ConnectorDetectorFn> fns;
   for (const auto& d : detectors) fns.push_back(makeConnectorDetector(d, rig.knowledge.connector));
   std::vector<ArmTrialRow> rows;
@@ -164,6 +166,8 @@ std::vector<ArmTrialRow> runArmTrials(const ArmRig& rig, const std::vector<ArmTr
     options.tolerances = dockingTolerancesFor(rig.knowledge.connector);
     options.seed = trialSeed(seed, i);
     for (size_t d = 0; d < detectors.size(); ++d) {
+      if (!frames_dir.empty())
+        options.frame_prefix = (frames_dir / (specs[i].label + "_" + detectors[d] + "_")).string();
       ArmTrialRow row{specs[i], detectors[d],
                       runArmDockingTrial(world, rig.knowledge, fns[d], rig.q_start, options)};
       rows.push_back(row);
@@ -180,7 +184,8 @@ std::string armResultsCsv(const std::vector<ArmTrialRow>& rows, double symmetry_
        "truth_rx_deg,truth_ry_deg,truth_rz_deg,est_x_mm,est_y_mm,est_z_mm,est_rx_deg,est_ry_deg,"
        "est_rz_deg,first_position_error_mm,first_attitude_error_deg,position_error_mm,"
        "attitude_error_deg,redetected,lateral_mm,tilt_deg,slot_angle_deg,axial_mm,approach_s,"
-       "insertion_s,perception_ms,first_perception_ms,standoff_perception_ms,dock_time_s,"
+       "insertion_s,perception_ms,first_perception_ms,standoff_perception_ms,"
+       "first_perception_cpu_ms,standoff_perception_cpu_ms,dock_time_s,"
        "max_speed_ratio,arm_moved\n";
   for (const auto& row : rows) {
     const ArmDockingResult& r = row.result;
@@ -206,7 +211,8 @@ std::string armResultsCsv(const std::vector<ArmTrialRow>& rows, double symmetry_
       << "," << (r.redetected ? 1 : 0) << "," << r.lateral_mm << "," << r.tilt_deg << ","
       << r.slot_angle_deg << "," << r.axial_mm << "," << r.approach_s << "," << r.insertion_s << ","
       << r.perception_ms << "," << r.first_perception_ms << "," << r.standoff_perception_ms << ","
-      << r.dock_time_s << "," << r.max_speed_ratio << "," << (r.arm_moved ? 1 : 0) << "\n";
+      << r.first_perception_cpu_ms << "," << r.standoff_perception_cpu_ms << "," << r.dock_time_s
+      << "," << r.max_speed_ratio << "," << (r.arm_moved ? 1 : 0) << "\n";
   }
   return o.str();
 }
@@ -216,8 +222,7 @@ nlohmann::json armDetectorSummary(const std::vector<ArmTrialRow>& rows,
   nlohmann::json out = nlohmann::json::object();
   for (const auto& d : detectors) {
     int trials = 0, docked = 0, estimated = 0, redetected = 0;
-    std::vector<double> pos, att, first_pos, first_att, time, perception, first_perception,
-        standoff_perception, lateral, tilt;
+    std::vector<double> pos, att, first_pos, first_att, time, frame_ms, frame_cpu_ms, lateral, tilt;
     std::map<std::string, int> outcomes;
     for (const auto& row : rows) {
       if (row.detector != d) continue;
@@ -236,9 +241,12 @@ nlohmann::json armDetectorSummary(const std::vector<ArmTrialRow>& rows,
         first_att.push_back(r.first_attitude_error_deg);
       }
       redetected += r.redetected;
-      perception.push_back(r.perception_ms);
-      first_perception.push_back(r.first_perception_ms);
-      if (r.arm_moved) standoff_perception.push_back(r.standoff_perception_ms);
+      frame_ms.push_back(r.first_perception_ms);
+      frame_cpu_ms.push_back(r.first_perception_cpu_ms);
+      if (r.arm_moved) {
+        frame_ms.push_back(r.standoff_perception_ms);
+        frame_cpu_ms.push_back(r.standoff_perception_cpu_ms);
+      }
       lateral.push_back(r.lateral_mm);
       tilt.push_back(r.tilt_deg);
     }
@@ -255,8 +263,10 @@ nlohmann::json armDetectorSummary(const std::vector<ArmTrialRow>& rows,
               {"first_attitude_error_deg_mean", number(meanOf(first_att))},
               {"lateral_mm_mean", number(meanOf(lateral))},
               {"tilt_deg_mean", number(meanOf(tilt))},
-              {"perception_ms_per_frame_mean_start", number(meanOf(first_perception))},
-              {"perception_ms_per_frame_mean_standoff", number(meanOf(standoff_perception))},
+              {"perception_frames", frame_ms.size()},
+              {"perception_ms_per_frame_mean", number(meanOf(frame_ms))},
+              {"perception_cpu_ms_per_frame_mean", number(meanOf(frame_cpu_ms))},
+              {"perception_cpu_ms_per_frame_max", number(maxOf(frame_cpu_ms))},
               {"outcomes", outcomes}};
   }
   return out;

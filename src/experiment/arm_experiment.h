@@ -82,9 +82,11 @@ std::vector<ArmTrialSpec> rangeTrials(const Eigen::Isometry3d& T_base_connector_
 
 using ArmTrialProgress = std::function<void(const ArmTrialRow& row, int done, int total)>;
 
+// frames_dir, when not empty: each trial's frames as <label>_<detector>_start_colour.png ...
 std::vector<ArmTrialRow> runArmTrials(const ArmRig& rig, const std::vector<ArmTrialSpec>& specs,
                                       const std::vector<std::string>& detectors, uint64_t seed,
-                                      const ArmTrialProgress& progress = {});
+                                      const ArmTrialProgress& progress = {},
+                                      const std::filesystem::path& frames_dir = {});
 
 // results.csv: a row per trial and detector. The estimate's RPY columns show its
 // slot-symmetric equivalent nearest the truth (symmetry_deg: the connector's).
