@@ -15,6 +15,6 @@ target_compile_definitions(cli_test PRIVATE VDOCK_BINARY="$<TARGET_FILE:vdock>"
 add_dependencies(cli_test vdock make_example_pair)
 
 # The connector, hand-eye and arm-experiment commands (issue 5).
-vdock_add_test(cli_arm_test SOURCES cli_arm_test.cc DEPS vdock_core)
+vdock_add_test(cli_arm_test SOURCES cli_arm_test.cc DEPS vdock_core opencv_imgcodecs)
 target_compile_definitions(cli_arm_test PRIVATE VDOCK_BINARY="$<TARGET_FILE:vdock>")
 add_dependencies(cli_arm_test vdock)

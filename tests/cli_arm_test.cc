@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "core/testing.h"
 
@@ -40,11 +41,10 @@ class CliArm : public ::testing::Test {
  protected:
   void SetUp() override { dir_ = vdock::testing::scratchDir(); }
   // A rendered D435i frame of the connector in dir_/name (colour.png, depth.png, ...).
-  std::filesystem::path render(const std::string& name, int width = 640) {
-    const CliRun r =
-        vdock("render-connector --out " + (dir_ / name).string() +
-                  " --position 10,-5,400 --ypr 10,2,-1 --seed 5 --width " + std::to_string(width),
-              dir_);
+  std::filesystem::path render(const std::string& name) {
+    const CliRun r = vdock("render-connector --out " + (dir_ / name).string() +
+                               " --position 10,-5,400 --ypr 10,2,-1 --seed 5",
+                           dir_);
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return dir_ / name;
   }
@@ -90,11 +90,11 @@ TEST_F(CliArm, EstimateConnectorRefusesAnUnreadableDepthImage) {
 
 TEST_F(CliArm, EstimateConnectorRefusesDepthOfAnotherSizeThanTheColourImage) {
   const auto frame = render("frame");
-  const auto big = render("big", 1280);
-  const std::string depth = (big / "depth.png").string();
+  const std::string depth = (dir_ / "depth_320x240.png").string();
+  ASSERT_TRUE(cv::imwrite(depth, cv::Mat(240, 320, CV_16UC1, cv::Scalar(400))));
   const CliRun r = vdock(estimate(frame, depth), dir_);
   expectOneLineError(r, depth);
-  EXPECT_NE(r.err.find("1280x720"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("320x240"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("640x480"), std::string::npos) << r.err;
 }
 
