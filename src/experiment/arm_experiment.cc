@@ -478,9 +478,8 @@ void writeArmFigures(const std::filesystem::path& out, ArmFigureKind kind,
   } else if (kind == ArmFigureKind::kTime) {
     gp << "set terminal pngcairo size 1000,500 font 'Sans,10'\nset output 'fig11_dock_time.png'\n"
        << "set title "
-       << gnuplotQuoted(
-              "Fig. 11 style: docking time per trial (red: failed, time until it gave up), " +
-              title)
+       << gnuplotQuoted("Fig. 11 style: docking time per trial (red crosses: failed, no time), " +
+                        title)
        << "\n"
        << xr << "set ylabel 'dock time (s)'\nset yrange [0:*]\n";
     std::string p = bars(5, 4, 11);
@@ -488,10 +487,11 @@ void writeArmFigures(const std::filesystem::path& out, ArmFigureKind kind,
     int s = 0;
     for (size_t d = 0; d < detectors.size(); ++d, ++s)
       p += ", 'plot_" + detectors[d] + ".dat' u ($1+" + std::to_string(offset(s)) +
-           "):6 w boxes fs solid 0.8 lc rgb '#e41a1c' " + (d ? "notitle" : "t 'failed'");
+           "):($7 > 0 ? NaN : 0.3) w p pt 2 ps 2 lw 2 lc rgb '#e41a1c' " +
+           (d ? "notitle" : "t 'vdock failed'");
     if (seed)
       p += ", 'plot_seed.dat' u ($1+" + std::to_string(offset(s)) +
-           "):($5 > 0 ? NaN : 0.3) w p pt 2 ps 2 lw 2 lc rgb '#e41a1c' t 'seed failed (no time)'"
+           "):($5 > 0 ? NaN : 0.3) w p pt 2 ps 2 lw 2 lc rgb '#e41a1c' t 'seed failed'"
            ", 'plot_seed.dat' u ($1+" +
            std::to_string(offset(s + 1)) +
            "):($12 > 0 ? NaN : 0.3) w p pt 2 ps 2 lw 2 lc rgb '#e41a1c' notitle";
@@ -500,7 +500,10 @@ void writeArmFigures(const std::filesystem::path& out, ArmFigureKind kind,
     // Range: one panel per axis group; docked as 1/0 per offset, and the error.
     gp << "set terminal pngcairo size 1100,900 font 'Sans,10'\nset output 'range_success.png'\n"
        << "set multiplot layout 2,1 title "
-       << gnuplotQuoted("Docking success against platform offset (one axis at a time)") << "\n"
+       << gnuplotQuoted(
+              "Docking success against platform offset, one axis at a time (curves offset "
+              "vertically to stay apart)")
+       << "\n"
        << "set yrange [-0.1:1.3]\nset ytics ('failed' 0, 'docked' 1)\n";
     for (const bool rotation : {false, true}) {
       gp << "set xlabel '" << (rotation ? "rotation offset (deg)" : "translation offset (mm)")

@@ -4,7 +4,7 @@ set grid
 set key outside right top
 set terminal pngcairo size 1100,900 font 'Sans,10'
 set output 'range_success.png'
-set multiplot layout 2,1 title "Docking success against platform offset (one axis at a time)"
+set multiplot layout 2,1 title "Docking success against platform offset, one axis at a time (curves offset vertically to stay apart)"
 set yrange [-0.1:1.3]
 set ytics ('failed' 0, 'docked' 1)
 set xlabel 'translation offset (mm)'
