@@ -23,10 +23,26 @@
 #include "experiment/connector_detectors.h"
 #include "geometry/se3.h"
 
+#if __has_include("learn/learned_connector_detector.h")
+#include "learn/learned_connector_detector.h"
+#define VDOCK_ARM_HAS_LEARNED_DETECTOR 1
+#endif
+
 namespace vdock::app {
 namespace {
 
 using namespace vdock::experiment;
+
+#ifdef VDOCK_ARM_HAS_LEARNED_DETECTOR
+// The learned detector of src/learn (when the build has that layer), with its committed
+// weights (defaultConnectorDetectorPath); loading fails with an InputError naming the file.
+const ConnectorDetectorRegistration kLearnedDetector("learned", [](const ConnectorModel& model) {
+  const LearnedConnectorDetector detector =
+      LearnedConnectorDetector::load(defaultConnectorDetectorPath());
+  return ConnectorDetectorFn(
+      [detector, model](const cv::Mat& bgr) { return detector.detect(bgr, model); });
+});
+#endif
 
 enum class ArmExperimentKind { kPosition, kPose, kTime, kRange };
 
