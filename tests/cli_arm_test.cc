@@ -122,10 +122,11 @@ TEST_F(CliArm, HandEyeRecoversTheShippedSyntheticSession) {
 
 TEST_F(CliArm, ArmExperimentQuickWritesAValidSummary) {
   const std::filesystem::path out = dir_ / "arm_position";
-  const CliRun r = vdock(
-      "experiment arm-position --quick --detectors classic --out " + out.string() + " --table " +
-          kSource + "/data/seed003/table_A1.csv --arm " + kSource + "/data/seed003/arm.json",
-      dir_);
+  const CliRun r =
+      vdock("experiment arm-position --quick --detectors classic --out " + out.string() +
+                " --table " + kSource + "/data/seed003/table_A1.csv --arm " + kSource +
+                "/data/seed003/arm.json --origin-table " + kSource + "/data/seed003/table_A1.csv",
+            dir_);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("[2/2"), std::string::npos) << r.out;  // a progress line per trial
   const auto s = nlohmann::json::parse(slurp(out / "summary.json"));
@@ -143,13 +144,28 @@ TEST_F(CliArm, ArmExperimentQuickWritesAValidSummary) {
 }
 
 TEST_F(CliArm, ArmExperimentRefusesAnUnknownDetectorInOneLine) {
-  const CliRun r =
-      vdock("experiment arm-time --quick --detectors classic,nonesuch --out " +
-                (dir_ / "x").string() + " --table " + kSource +
-                "/data/seed003/table_A3.csv --arm " + kSource + "/data/seed003/arm.json",
-            dir_);
+  const CliRun r = vdock(
+      "experiment arm-time --quick --detectors classic,nonesuch --out " + (dir_ / "x").string() +
+          " --table " + kSource + "/data/seed003/table_A3.csv --arm " + kSource +
+          "/data/seed003/arm.json --origin-table " + kSource + "/data/seed003/table_A1.csv",
+      dir_);
   expectOneLineError(r, "detector 'nonesuch' is not in this build");
   EXPECT_EQ(r.exit_code, 2);
+}
+
+TEST_F(CliArm, ArmExperimentRunsTheLearnedDetectorOrSaysInOneLineThatItIsNotBuilt) {
+  const std::filesystem::path out = dir_ / "learned";
+  const CliRun r =
+      vdock("experiment arm-time --quick --detectors learned --out " + out.string() + " --table " +
+                kSource + "/data/seed003/table_A3.csv --arm " + kSource +
+                "/data/seed003/arm.json --origin-table " + kSource + "/data/seed003/table_A1.csv",
+            dir_);
+  if (r.exit_code == 0) {
+    const auto s = nlohmann::json::parse(slurp(out / "summary.json"));
+    EXPECT_EQ(s["learned"]["trials"], 2);
+  } else {
+    expectOneLineError(r, "detector 'learned' is not in this build");
+  }
 }
 
 TEST_F(CliArm, ArmExperimentRefusesAMissingTable) {
