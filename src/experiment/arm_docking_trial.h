@@ -27,6 +27,7 @@
 // time (detection and pose, wall clock) of both sightings. Peak tool speeds bound the
 // approach and the insertion (collaborative speeds, our choice; see docs/arm_docking.md).
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 
