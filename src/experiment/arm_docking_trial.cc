@@ -176,8 +176,8 @@ ArmDockingResult runArmDockingTrial(const ArmDockingWorld& world,
 
   // 1. Look from the start.
   const RgbdFrame first = renderAt(world, q, rng());
-  saveFrame(options.frame_prefix, "start", first, detector);
   const ConnectorSighting s1 = sightConnector(knowledge, detector, first.color, first.depth, q);
+  saveFrame(options.frame_prefix, "start", first, detector);  // after timing the sighting
   r.first_perception_ms = s1.perception_ms;
   r.first_perception_cpu_ms = s1.perception_cpu_ms;
   r.perception_ms = s1.perception_ms;
@@ -227,8 +227,8 @@ ArmDockingResult runArmDockingTrial(const ArmDockingWorld& world,
 
   // 4. Look again from the stand-off.
   const RgbdFrame second = renderAt(world, q, rng());
-  saveFrame(options.frame_prefix, "standoff", second, detector);
   const ConnectorSighting s2 = sightConnector(knowledge, detector, second.color, second.depth, q);
+  saveFrame(options.frame_prefix, "standoff", second, detector);
   r.standoff_perception_ms = s2.perception_ms;
   r.standoff_perception_cpu_ms = s2.perception_cpu_ms;
   r.perception_ms += s2.perception_ms;
