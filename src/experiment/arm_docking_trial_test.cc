@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <memory>
 #include <numbers>
 
 #include <gtest/gtest.h>
@@ -135,16 +136,17 @@ TEST(ConnectorDetectors, ClassicIsThereAndAnUnknownNameIsAnInputErrorNamingIt) {
   EXPECT_THROW(parseDetectorList("classic,"), InputError);
   EXPECT_THROW(parseDetectorList("classic,classic"), InputError);
   EXPECT_THROW(makeConnectorDetector("nonesuch", seedConnector()), InputError);
-  // A registered detector is found and called.
-  int calls = 0;
-  registerConnectorDetector("test_counting", [&calls](const ConnectorModel&) {
-    return ConnectorDetectorFn([&calls](const cv::Mat&) {
-      ++calls;
+  // A registered detector is found and called (the registry outlives the test, so the
+  // counter is shared, not a reference to a local).
+  auto calls = std::make_shared<int>(0);
+  registerConnectorDetector("test_counting", [calls](const ConnectorModel&) {
+    return ConnectorDetectorFn([calls](const cv::Mat&) {
+      ++*calls;
       return ConnectorDetection{};
     });
   });
   makeConnectorDetector("test_counting", seedConnector())(cv::Mat());
-  EXPECT_EQ(calls, 1);
+  EXPECT_EQ(*calls, 1);
 }
 
 TEST(SeedTable, ReadsEveryRowOfTheThreeTables) {
