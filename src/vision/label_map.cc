@@ -23,6 +23,16 @@ double ramp(double x, double lo, double hi) {
   return (x - lo) / (hi - lo);
 }
 
+double srgbToLinear(double v_0_255) {
+  const double c = v_0_255 / 255.0;
+  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+}
+
+double linearToSrgb(double l) {
+  l = std::clamp(l, 0.0, 1.0);
+  return 255.0 * (l <= 0.0031308 ? 12.92 * l : 1.055 * std::pow(l, 1.0 / 2.4) - 0.055);
+}
+
 // Median of a 256-bin histogram holding n samples.
 int histogramQuantile(const std::array<int, 256>& h, int n, double q) {
   const int target = static_cast<int>(q * n);
@@ -160,6 +170,40 @@ void computeLabelMap(const cv::Mat& bgr, const ColorClassifier& classifier,
       for (int c = 0; c < 3; ++c) out->gain_bgr[c] = std::clamp(grey / med[c], 1.0 / g, g);
     }
   }
+  // Veiling light (dark channel prior with one transmission per frame, He et al. 2009):
+  // the veil's colour is the frame's median, the transmission at the nearest dark
+  // object is 1 - the smallest dark channel min_c(I_c / B_c) over 4x4-pixel blocks.
+  double veil_lin[3] = {0, 0, 0};
+  out->veil_fraction = 0.0;
+  if (options.dehaze && n > 0) {
+    std::array<float, 256> lin;
+    for (int v = 0; v < 256; ++v) lin[v] = static_cast<float>(srgbToLinear(v));
+    double inv_veil[3];
+    bool lit = true;
+    for (int c = 0; c < 3; ++c) {
+      veil_lin[c] = srgbToLinear(histogramQuantile(ch[c], n, 0.5));
+      lit = lit && veil_lin[c] > 1e-3;
+      inv_veil[c] = 1.0 / std::max(veil_lin[c], 1e-6);
+    }
+    // Blocks of 2x2 samples of the 1-in-4 subsample (4x4 pixels) average the noise.
+    double dark_min = 1.0;
+    for (int y = 1; lit && y + 2 < h; y += 4) {
+      const uint8_t* p0 = bgr.ptr<uint8_t>(y);
+      const uint8_t* p1 = bgr.ptr<uint8_t>(y + 2);
+      for (int x = 1; x + 2 < w; x += 4) {
+        double d = 1e9;
+        for (int c = 0; c < 3; ++c) {
+          const double m = lin[p0[3 * x + c]] + lin[p0[3 * x + 6 + c]] + lin[p1[3 * x + c]] +
+                           lin[p1[3 * x + 6 + c]];
+          d = std::min(d, 0.25 * m * inv_veil[c]);
+        }
+        dark_min = std::min(dark_min, d);
+      }
+    }
+    if (lit)
+      out->veil_fraction =
+          std::clamp(options.dehaze_keep * dark_min, 0.0, 1.0 - options.min_transmission);
+  }
   const double bg = n > 0 ? histogramQuantile(luma, n, 0.5) : 0;
   const double pk = n > 0 ? histogramQuantile(luma, n, 0.997) : 0;
   out->background_luma = bg;
@@ -167,9 +211,15 @@ void computeLabelMap(const cv::Mat& bgr, const ColorClassifier& classifier,
 
   std::array<uint8_t, 256> qb, qg, qr, bright;
   for (int v = 0; v < 256; ++v) {
-    qb[v] = static_cast<uint8_t>(ColorClassifier::quantise(v * out->gain_bgr[0]));
-    qg[v] = static_cast<uint8_t>(ColorClassifier::quantise(v * out->gain_bgr[1]));
-    qr[v] = static_cast<uint8_t>(ColorClassifier::quantise(v * out->gain_bgr[2]));
+    double dehazed[3] = {static_cast<double>(v), static_cast<double>(v), static_cast<double>(v)};
+    if (out->veil_fraction > 0.0) {
+      const double a = out->veil_fraction;
+      for (int c = 0; c < 3; ++c)
+        dehazed[c] = linearToSrgb((srgbToLinear(v) - a * veil_lin[c]) / (1.0 - a));
+    }
+    qb[v] = static_cast<uint8_t>(ColorClassifier::quantise(dehazed[0] * out->gain_bgr[0]));
+    qg[v] = static_cast<uint8_t>(ColorClassifier::quantise(dehazed[1] * out->gain_bgr[1]));
+    qr[v] = static_cast<uint8_t>(ColorClassifier::quantise(dehazed[2] * out->gain_bgr[2]));
     double m = 0.0;
     if (pk - bg >= 16.0) m = ramp(v, bg + std::max(8.0, 0.25 * (pk - bg)), bg + 0.6 * (pk - bg));
     bright[v] = static_cast<uint8_t>(std::lround(255.0 * m));

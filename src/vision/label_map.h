@@ -37,6 +37,12 @@ struct LabelMapOptions {
   bool white_balance = true;
   // Grey-world gains are clamped to [1/max_gain, max_gain].
   double max_white_balance_gain = 3.0;
+  // Veil subtraction before the colour labels: I' = (I - a B) / (1 - a) in linear light,
+  // B the veil's colour (the frame's median), a = dehaze_keep * the frame's smallest
+  // dark channel (He et al. 2009: keep 0.95 of the estimate; transmission >= 0.1).
+  bool dehaze = true;
+  double dehaze_keep = 0.95;
+  double min_transmission = 0.1;
 };
 
 // Colour classification table for a set of colour classes (at most 7).
@@ -75,6 +81,7 @@ struct LabelMap {
   // White-balance gains (B, G, R) and the brightness statistics the frame gave.
   double gain_bgr[3] = {1, 1, 1};
   double background_luma = 0;
+  double veil_fraction = 0;  // a of the veil subtraction (0 = none)
   double peak_luma = 0;
 
   uint8_t at(int x, int y, int channel) const {
