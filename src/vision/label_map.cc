@@ -11,6 +11,9 @@ namespace vdock {
 namespace {
 
 constexpr int kLevels = 64;
+// Largest noise of the veil-subtracted background relative to the veil: the default
+// colour classes need a saturation of 0.2 (target/marker_model), so noise must stay below.
+constexpr double kMaxRestoredNoise = 0.2;
 
 double levelValue(int idx) {
   const double t = static_cast<double>(idx) / (kLevels - 1);
@@ -148,14 +151,16 @@ void computeLabelMap(const cv::Mat& bgr, const ColorClassifier& classifier,
   std::array<std::array<int, 256>, 3> ch{};
   std::array<int, 256> luma{};
   int n = 0;
+  long long green_step_sum = 0;  // |G(x) - G(x + 1)|: the frame's pixel noise
   for (int y = 1; y < h; y += 2) {
     const uint8_t* p = bgr.ptr<uint8_t>(y);
-    for (int x = 1; x < w; x += 2) {
+    for (int x = 1; x + 1 < w; x += 2) {
       const uint8_t* q = p + 3 * x;
       ++ch[0][q[0]];
       ++ch[1][q[1]];
       ++ch[2][q[2]];
       ++luma[(29 * q[0] + 150 * q[1] + 77 * q[2]) >> 8];
+      green_step_sum += std::abs(static_cast<int>(q[1]) - static_cast<int>(q[4]));
       ++n;
     }
   }
@@ -167,7 +172,11 @@ void computeLabelMap(const cv::Mat& bgr, const ColorClassifier& classifier,
     if (std::max({med[0], med[1], med[2]}) >= 10.0) {
       const double grey = (med[0] + med[1] + med[2]) / 3.0;
       const double g = options.max_white_balance_gain;
-      for (int c = 0; c < 3; ++c) out->gain_bgr[c] = std::clamp(grey / med[c], 1.0 / g, g);
+      // Half-way (von Kries with a degree of adaptation of 0.5): the grey-world
+      // assumption fails in a pool whose walls are blue, where full gains turn the
+      // grey marker box red.
+      for (int c = 0; c < 3; ++c)
+        out->gain_bgr[c] = std::clamp(std::sqrt(grey / med[c]), 1.0 / g, g);
     }
   }
   // Veiling light (dark channel prior with one transmission per frame, He et al. 2009):
@@ -200,9 +209,17 @@ void computeLabelMap(const cv::Mat& bgr, const ColorClassifier& classifier,
         dark_min = std::min(dark_min, d);
       }
     }
-    if (lit)
-      out->veil_fraction =
-          std::clamp(options.dehaze_keep * dark_min, 0.0, 1.0 - options.min_transmission);
+    // The subtraction divides the noise by the transmission: keep the noise of the
+    // restored background (relative to the veil) below the saturation a colour needs
+    // (kMaxRestoredNoise), with the pixel noise from neighbouring green pixels
+    // (mean |difference| = 2 sigma / sqrt(pi)).
+    const double sigma = green_step_sum / (1.1284 * n);
+    const double g_med = histogramQuantile(ch[1], n, 0.5);
+    const double sigma_lin = srgbToLinear(std::min(255.0, g_med + sigma)) - veil_lin[1];
+    const double t_noise = sigma_lin / (kMaxRestoredNoise * std::max(veil_lin[1], 1e-6));
+    const double t_min = std::max(options.min_transmission, t_noise);
+    if (lit && t_min < 1.0)
+      out->veil_fraction = std::clamp(options.dehaze_keep * dark_min, 0.0, 1.0 - t_min);
   }
   const double bg = n > 0 ? histogramQuantile(luma, n, 0.5) : 0;
   const double pk = n > 0 ? histogramQuantile(luma, n, 0.997) : 0;
