@@ -164,39 +164,26 @@ void computeLabelMap(const cv::Mat& bgr, const ColorClassifier& classifier,
       ++n;
     }
   }
-  out->gain_bgr[0] = out->gain_bgr[1] = out->gain_bgr[2] = 1.0;
-  if (options.white_balance && n > 0) {
-    double med[3];
-    for (int c = 0; c < 3; ++c) med[c] = std::max(1, histogramQuantile(ch[c], n, 0.5));
-    // A frame too dark to show its water colour (night, LEDs only) is left alone.
-    if (std::max({med[0], med[1], med[2]}) >= 10.0) {
-      const double grey = (med[0] + med[1] + med[2]) / 3.0;
-      const double g = options.max_white_balance_gain;
-      // Half-way (von Kries with a degree of adaptation of 0.5): the grey-world
-      // assumption fails in a pool whose walls are blue, where full gains turn the
-      // grey marker box red.
-      for (int c = 0; c < 3; ++c)
-        out->gain_bgr[c] = std::clamp(std::sqrt(grey / med[c]), 1.0 / g, g);
-    }
-  }
   // Veiling light (dark channel prior with one transmission per frame, He et al. 2009):
-  // the veil's colour is the frame's median, the transmission at the nearest dark
-  // object is 1 - the smallest dark channel min_c(I_c / B_c) over 4x4-pixel blocks.
+  // the veil's colour B is the frame's median, and the share of the veil in the
+  // nearest dark object is the smallest dark channel min_c(I_c / B_c) over 4x4-pixel
+  // blocks (1 in a frame of pure veil, ~0 in clear water).
   double veil_lin[3] = {0, 0, 0};
+  double dark_min = 0.0;
   out->veil_fraction = 0.0;
-  if (options.dehaze && n > 0) {
-    std::array<float, 256> lin;
-    for (int v = 0; v < 256; ++v) lin[v] = static_cast<float>(srgbToLinear(v));
-    double inv_veil[3];
-    bool lit = true;
-    for (int c = 0; c < 3; ++c) {
-      veil_lin[c] = srgbToLinear(histogramQuantile(ch[c], n, 0.5));
-      lit = lit && veil_lin[c] > 1e-3;
-      inv_veil[c] = 1.0 / std::max(veil_lin[c], 1e-6);
-    }
+  bool lit = n > 0;
+  std::array<float, 256> lin;
+  for (int v = 0; v < 256; ++v) lin[v] = static_cast<float>(srgbToLinear(v));
+  double inv_veil[3];
+  for (int c = 0; c < 3 && lit; ++c) {
+    veil_lin[c] = srgbToLinear(histogramQuantile(ch[c], n, 0.5));
+    lit = veil_lin[c] > 1e-3;
+    inv_veil[c] = 1.0 / std::max(veil_lin[c], 1e-6);
+  }
+  if (lit) {
     // Blocks of 2x2 samples of the 1-in-4 subsample (4x4 pixels) average the noise.
-    double dark_min = 1.0;
-    for (int y = 1; lit && y + 2 < h; y += 4) {
+    dark_min = 1.0;
+    for (int y = 1; y + 2 < h; y += 4) {
       const uint8_t* p0 = bgr.ptr<uint8_t>(y);
       const uint8_t* p1 = bgr.ptr<uint8_t>(y + 2);
       for (int x = 1; x + 2 < w; x += 4) {
@@ -209,6 +196,25 @@ void computeLabelMap(const cv::Mat& bgr, const ColorClassifier& classifier,
         dark_min = std::min(dark_min, d);
       }
     }
+  }
+  out->gain_bgr[0] = out->gain_bgr[1] = out->gain_bgr[2] = 1.0;
+  if (options.white_balance && n > 0) {
+    double med[3];
+    for (int c = 0; c < 3; ++c) med[c] = std::max(1, histogramQuantile(ch[c], n, 0.5));
+    // A frame too dark to show its water colour (night, LEDs only) is left alone.
+    if (std::max({med[0], med[1], med[2]}) >= 10.0) {
+      const double grey = (med[0] + med[1] + med[2]) / 3.0;
+      const double g = options.max_white_balance_gain;
+      // Grey world with a degree of adaptation D (von Kries): the median is the cast
+      // to remove only as far as it is veil (the water's colour); in clear water it is
+      // the scene (a pool's blue walls), where full gains would turn the grey box red.
+      // D = the veil's share dark_min, at least one half.
+      const double D = std::clamp(dark_min, 0.5, 1.0);
+      for (int c = 0; c < 3; ++c)
+        out->gain_bgr[c] = std::clamp(std::pow(grey / med[c], D), 1.0 / g, g);
+    }
+  }
+  if (options.dehaze && lit) {
     // The subtraction divides the noise by the transmission: keep the noise of the
     // restored background (relative to the veil) below the saturation a colour needs
     // (kMaxRestoredNoise), with the pixel noise from neighbouring green pixels
@@ -216,10 +222,17 @@ void computeLabelMap(const cv::Mat& bgr, const ColorClassifier& classifier,
     const double sigma = green_step_sum / (1.1284 * n);
     const double g_med = histogramQuantile(ch[1], n, 0.5);
     const double sigma_lin = srgbToLinear(std::min(255.0, g_med + sigma)) - veil_lin[1];
-    const double t_noise = sigma_lin / (kMaxRestoredNoise * std::max(veil_lin[1], 1e-6));
-    const double t_min = std::max(options.min_transmission, t_noise);
-    if (lit && t_min < 1.0)
-      out->veil_fraction = std::clamp(options.dehaze_keep * dark_min, 0.0, 1.0 - t_min);
+    double a_max =
+        1.0 - std::max(options.min_transmission, sigma_lin / (kMaxRestoredNoise * veil_lin[1]));
+    // Nor may it clip the frame's highlights (99.7th percentile per channel): light
+    // sources (the LEDs at night) break the prior, which assumes objects lit by the
+    // veil's own light, and stretching them to white would erase the contrast between
+    // a glowing sphere and its halo.
+    for (int c = 0; c < 3; ++c) {
+      const double hi = srgbToLinear(histogramQuantile(ch[c], n, 0.997));
+      a_max = std::min(a_max, (1.0 - hi) / std::max(1.0 - veil_lin[c], 1e-6));
+    }
+    out->veil_fraction = std::clamp(options.dehaze_keep * dark_min, 0.0, std::max(0.0, a_max));
   }
   const double bg = n > 0 ? histogramQuantile(luma, n, 0.5) : 0;
   const double pk = n > 0 ? histogramQuantile(luma, n, 0.997) : 0;
