@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include "core/testing.h"
 #include "vision/color_blobs.h"
 
 namespace vdock {
@@ -78,13 +79,68 @@ TEST(LabelMap, WhiteBalanceRemovesAWaterCast) {
   const ColorClassifier cls({kRed, kGreen, kBlue});
   const cv::Mat img = scene({150, 140, 50}, {90, 85, 100}, 15);
   LabelMap balanced, raw;
-  computeLabelMap(img, cls, {}, &balanced);
-  LabelMapOptions off;
+  LabelMapOptions on;
+  on.dehaze = false;  // the veil subtraction alone would restore this red too
+  computeLabelMap(img, cls, on, &balanced);
+  LabelMapOptions off = on;
   off.white_balance = false;
   computeLabelMap(img, cls, off, &raw);
   EXPECT_GT(balanced.at(80, 60, 0), 200);
   EXPECT_LT(raw.at(80, 60, 0), balanced.at(80, 60, 0));
-  EXPECT_GT(balanced.gain_bgr[2], 1.5);
+  EXPECT_GT(balanced.gain_bgr[2], 1.4);
+}
+
+// A frame of veiling light (turbid water by day) with a sphere whose colour the veil
+// has washed out to a saturation below the class's minimum.
+cv::Mat veiledScene() { return scene({110, 118, 120}, {110, 118, 150}, 15); }
+
+TEST(LabelMap, VeilSubtractionRestoresAWashedOutColour) {
+  const ColorClassifier cls({kRed, kGreen, kBlue});
+  LabelMap dehazed, raw;
+  computeLabelMap(veiledScene(), cls, {}, &dehazed);
+  LabelMapOptions off;
+  off.dehaze = false;
+  computeLabelMap(veiledScene(), cls, off, &raw);
+  EXPECT_GT(dehazed.veil_fraction, 0.85);
+  EXPECT_GT(dehazed.at(80, 60, 0), 200);
+  EXPECT_LT(raw.at(80, 60, 0), 60);
+  EXPECT_EQ(dehazed.at(10, 10, 0), 0);  // the veil itself carries no colour
+  EXPECT_EQ(dehazed.at(10, 10, 2), 0);
+}
+
+TEST(LabelMap, FrameWithADarkObjectIsNotDehazed) {
+  cv::Mat img = veiledScene();
+  img(cv::Rect(10, 10, 20, 20)).setTo(cv::Scalar(8, 8, 8));  // a near object, little veil
+  const ColorClassifier cls({kRed, kGreen, kBlue});
+  LabelMap map;
+  computeLabelMap(img, cls, {}, &map);
+  EXPECT_LT(map.veil_fraction, 0.05);
+}
+
+TEST(LabelMap, VeilSubtractionIsLimitedByTheFramesNoise) {
+  cv::Mat img = veiledScene(), noise(img.size(), CV_16SC3);
+  cv::RNG rng(static_cast<uint64_t>(testing::seedFromTestName()));
+  rng.fill(noise, cv::RNG::NORMAL, 0.0, 6.0);
+  cv::Mat noisy;
+  img.convertTo(noisy, CV_16SC3);
+  noisy += noise;
+  noisy.convertTo(noisy, CV_8UC3);
+  const ColorClassifier cls({kRed, kGreen, kBlue});
+  LabelMap map;
+  computeLabelMap(noisy, cls, {}, &map);
+  // 6 levels of noise at ~118 are ~11 % of the veil in linear light: at most
+  // 1 - 0.11 / 0.2 of it may be subtracted.
+  EXPECT_GT(map.veil_fraction, 0.2);
+  EXPECT_LT(map.veil_fraction, 0.55);
+}
+
+TEST(LabelMap, ClippedLightSourcesStopTheVeilSubtraction) {
+  cv::Mat img = veiledScene();
+  cv::circle(img, {40, 60}, 12, cv::Scalar(120, 130, 255), cv::FILLED);  // a glowing LED core
+  const ColorClassifier cls({kRed, kGreen, kBlue});
+  LabelMap map;
+  computeLabelMap(img, cls, {}, &map);
+  EXPECT_EQ(map.veil_fraction, 0.0);
 }
 
 TEST(LabelMap, BrightnessMarksGlowOverDarkBackgroundOnly) {

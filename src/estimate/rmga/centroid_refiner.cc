@@ -86,7 +86,7 @@ RefineResult CentroidRefiner::refine(const LabelMap& left, const LabelMap& right
         // Centroid over the disk of 1.15 radii; the annulus from 1.15 to 1.3 radii must
         // be nearly free of the colour, else clutter of that colour touches the sphere
         // and would pull the centroid: such a view is left out.
-        double sx = 0, sy = 0, sm = 0, ring = 0;
+        double sx = 0, sy = 0, sm = 0, ring = 0, rx = 0, ry = 0;
         int ring_n = 0;
         const int x0 = static_cast<int>(std::floor(uv.x() - W)),
                   x1 = static_cast<int>(std::ceil(uv.x() + W));
@@ -103,6 +103,8 @@ RefineResult CentroidRefiner::refine(const LabelMap& left, const LabelMap& right
             const double m = map.at(x, y, channel);
             if (d2 > Win2) {
               ring += m;
+              rx += m * dx;
+              ry += m * dy;
               ++ring_n;
               continue;
             }
@@ -111,7 +113,14 @@ RefineResult CentroidRefiner::refine(const LabelMap& left, const LabelMap& right
             sm += m;
           }
         }
-        if (ring_n > 0 && ring / (255.0 * ring_n) > 0.15) continue;
+        // A glow halo (forward scatter of the sphere's own light) fills the annulus
+        // evenly and does not move the centroid; clutter touching the sphere fills one
+        // side of it. So a coloured annulus rejects the view only when lopsided: its
+        // colour's centroid off the centre by more than a quarter of the annulus radius.
+        if (ring_n > 0 && ring / (255.0 * ring_n) > 0.15) {
+          const double offset = std::hypot(rx, ry) / ring;
+          if (!(offset < 0.25 * 1.22 * rad)) continue;
+        }
         // At least 30 % of the disk must carry the colour.
         if (sm < 0.3 * 255.0 * M_PI * rad * rad) continue;
         meas.push_back({s, is_right, {sx / sm, sy / sm}});

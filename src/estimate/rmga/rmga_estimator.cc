@@ -90,7 +90,8 @@ PoseEstimate RmgaEstimator::estimate(const cv::Mat& left_bgr, const cv::Mat& rig
     predictCameraMotion(velocity_);
     last_T_ = velocity_ * last_T_;
   }
-  if (options_.roi_tracking && have_last_) {
+  const bool tracked = options_.roi_tracking && have_last_;
+  if (tracked) {
     const cv::Rect roi_left = regionOfInterest(rig_.left, last_T_);
     const cv::Rect roi_right = regionOfInterest(rig_.right, rig_.T_right_left * last_T_);
     computeLabelMap(left_bgr, classifier_, options_.labels, &left_labels_, &roi_left);
@@ -100,8 +101,23 @@ PoseEstimate RmgaEstimator::estimate(const cv::Mat& left_bgr, const cv::Mat& rig
     computeLabelMap(right_bgr, classifier_, options_.labels, &right_labels_);
   }
   const double label_ms = msSince(t0);
+  const double fitness_before = last_fitness_;
   PoseEstimate e = estimateFromLabels(left_labels_, right_labels_);
   e.time_ms += label_ms;
+  if (tracked && e.fitness < options_.reacquire_below_fraction * fitness_before) {
+    // The fitness fell sharply: the marker may have left the region of interest or the
+    // population (a jump), and a stale pose can still pass the threshold. Search the
+    // whole frame again as if lost (blob seeds, more immigrants), from the population.
+    const auto t1 = std::chrono::steady_clock::now();
+    computeLabelMap(left_bgr, classifier_, options_.labels, &left_labels_);
+    computeLabelMap(right_bgr, classifier_, options_.labels, &right_labels_);
+    have_last_ = false;
+    have_velocity_ = false;
+    frames_lost_ = std::max(frames_lost_, 1);
+    const double first_ms = e.time_ms;
+    e = estimateFromLabels(left_labels_, right_labels_);
+    e.time_ms = first_ms + msSince(t1);
+  }
   return e;
 }
 

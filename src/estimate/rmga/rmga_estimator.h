@@ -61,6 +61,10 @@ struct RmgaOptions {
   // kept fast approaches locked.
   double reseed_below_fitness = 0.0;
   double roi_margin_px = 48.0;
+  // While tracking, a frame whose fitness falls below this fraction of the last
+  // frame's is searched again on the whole frame as if lost (a jump, or a stale pose
+  // still passing the threshold).
+  double reacquire_below_fraction = 0.8;
   LabelMapOptions labels;
   RefineOptions refinement;
   BlobTriangulationOptions blobs;
