@@ -57,7 +57,8 @@ RefineResult CentroidRefiner::refine(const LabelMap& left, const LabelMap& right
   Eigen::Isometry3d T = T_init;
   const int ns = static_cast<int>(model_.spheres.size());
 
-  for (int outer = 0; outer < 2; ++outer) {
+  for (int outer = 0; outer < 6; ++outer) {
+    const Eigen::Isometry3d T_round = T;
     // 1. Centroids in windows around the predicted silhouettes.
     std::vector<Measurement> meas;
     int both = 0;
@@ -188,6 +189,11 @@ RefineResult CentroidRefiner::refine(const LabelMap& left, const LabelMap& right
       if (lu.isInvertible()) result.covariance = Matrix6d(sigma2 * lu.inverse());
     }
     result.converged = true;
+    // Re-centre the windows until they stop moving: a window off the sphere pulls its
+    // centroid toward its own centre wherever a glow halo spreads the colour.
+    if ((T.translation() - T_round.translation()).norm() < 0.05 &&
+        rotationAngleBetween(T, T_round) < 1e-4)
+      break;
   }
   result.T_left_marker = T;
   return result;
