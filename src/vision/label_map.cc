@@ -208,8 +208,10 @@ void computeLabelMap(const cv::Mat& bgr, const ColorClassifier& classifier,
       // Grey world with a degree of adaptation D (von Kries): the median is the cast
       // to remove only as far as it is veil (the water's colour); in clear water it is
       // the scene (a pool's blue walls), where full gains would turn the grey box red.
-      // D = the veil's share dark_min, at least one half.
-      const double D = std::clamp(dark_min, 0.5, 1.0);
+      // The median is the far background, which holds more veil than the nearest dark
+      // object (share dark_min): D = 0.5 + dark_min, at most 1. (At night the LEDs'
+      // halo raises the median above the veil, so dark_min understates the share.)
+      const double D = std::clamp(0.5 + dark_min, 0.5, 1.0);
       for (int c = 0; c < 3; ++c)
         out->gain_bgr[c] = std::clamp(std::pow(grey / med[c], D), 1.0 / g, g);
     }
