@@ -216,7 +216,14 @@ void computeLabelMap(const cv::Mat& bgr, const ColorClassifier& classifier,
         out->gain_bgr[c] = std::clamp(std::pow(grey / med[c], D), 1.0 / g, g);
     }
   }
-  if (options.dehaze && lit) {
+  // Light sources (the LEDs at night) break the prior, which assumes objects lit by
+  // the veil's own light: such a reflector is at most about twice as bright as the veil
+  // (a white surface facing the brighter side of a diffuse light field), so a frame
+  // whose brightest 0.3 % exceed twice the median in linear light holds emitters, and
+  // their colour already stands out of the veil: no subtraction then.
+  const bool emitters = n > 0 && srgbToLinear(histogramQuantile(luma, n, 0.997)) >
+                                     2.0 * srgbToLinear(histogramQuantile(luma, n, 0.5));
+  if (options.dehaze && lit && !emitters) {
     // The subtraction divides the noise by the transmission: keep the noise of the
     // restored background (relative to the veil) below the saturation a colour needs
     // (kMaxRestoredNoise), with the pixel noise from neighbouring green pixels
