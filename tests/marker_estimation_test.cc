@@ -148,6 +148,27 @@ TEST(RmgaEstimator, ReacquiresAfterTheTargetLeavesAndReturns) {
   EXPECT_LE(errors(moved, e).position_mm, 3.0);
 }
 
+TEST(RmgaEstimator, FindsAMarkerThatJumpedWhileTrackingInsteadOfKeepingTheOldPose) {
+  // The example scenes' second frame: 110 mm and 15 degrees away from the tracked pose,
+  // beyond the region of interest; the stale pose must not be reported.
+  const StereoRig rig = testing::exampleRig();
+  const MarkerModel model = seedMarker();
+  RmgaOptions opt;
+  opt.seed = testing::seedFromTestName();
+  RmgaEstimator estimator(rig, model, opt);
+  const Eigen::Isometry3d start = makePose(Eigen::Quaterniond::Identity(), {60, 0, 600});
+  testing::SyntheticOptions o;
+  auto [left, right] = testing::synthesizeStereoPair(rig, model, start, o);
+  ASSERT_TRUE(estimator.estimate(left, right).detected);
+  ASSERT_TRUE(estimator.estimate(left, right).detected);
+  const Eigen::Isometry3d jumped = makePose(
+      Eigen::Quaterniond(rotationFromYawPitchRoll(15 * kDeg, -10 * kDeg, 5 * kDeg)), {20, 30, 700});
+  std::tie(left, right) = testing::synthesizeStereoPair(rig, model, jumped, o);
+  const PoseEstimate e = estimator.estimate(left, right);
+  EXPECT_TRUE(e.detected);
+  EXPECT_LE(errors(jumped, e).position_mm, 5.0);
+}
+
 TEST(RmgaEstimator, SameSeedSameResult) {
   const StereoRig rig = testing::exampleRig();
   const MarkerModel model = seedMarker();
