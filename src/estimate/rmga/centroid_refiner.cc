@@ -101,10 +101,10 @@ RefineResult CentroidRefiner::refine(const LabelMap& left, const LabelMap& right
             const double dx = x - uv.x();
             const double d2 = dx * dx + dy * dy;
             if (d2 > W2) continue;
-            // Silhouette pixels count alike (membership >= 110, the blobs' threshold):
-            // weighting by membership pulls the centroid toward the sphere's more
-            // saturated, daylit top (clear water: 1.3 -> 0.8 mm, 1.4 -> 0.5 deg median).
-            const double m = map.at(x, y, channel) >= 110 ? 255.0 : 0.0;
+            // (Equal weights for pixels >= 110 were tried: better in clear water, but
+            // repeated full-image tracking in the estimator benchmark then drifted to a
+            // wrong pose, F 0.82, 33 mm off.)
+            const double m = map.at(x, y, channel);
             if (d2 > Win2) {
               ring += m;
               rx += m * dx;
