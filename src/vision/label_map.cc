@@ -11,6 +11,9 @@ namespace vdock {
 namespace {
 
 constexpr int kLevels = 64;
+// Largest noise of the veil-subtracted background relative to the veil: the default
+// colour classes need a saturation of 0.2 (target/marker_model), so noise must stay below.
+constexpr double kMaxRestoredNoise = 0.2;
 
 double levelValue(int idx) {
   const double t = static_cast<double>(idx) / (kLevels - 1);
@@ -21,6 +24,16 @@ double ramp(double x, double lo, double hi) {
   if (x <= lo) return 0.0;
   if (x >= hi) return 1.0;
   return (x - lo) / (hi - lo);
+}
+
+double srgbToLinear(double v_0_255) {
+  const double c = v_0_255 / 255.0;
+  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+}
+
+double linearToSrgb(double l) {
+  l = std::clamp(l, 0.0, 1.0);
+  return 255.0 * (l <= 0.0031308 ? 12.92 * l : 1.055 * std::pow(l, 1.0 / 2.4) - 0.055);
 }
 
 // Median of a 256-bin histogram holding n samples.
@@ -138,15 +151,50 @@ void computeLabelMap(const cv::Mat& bgr, const ColorClassifier& classifier,
   std::array<std::array<int, 256>, 3> ch{};
   std::array<int, 256> luma{};
   int n = 0;
+  long long green_step_sum = 0;  // |G(x) - G(x + 1)|: the frame's pixel noise
   for (int y = 1; y < h; y += 2) {
     const uint8_t* p = bgr.ptr<uint8_t>(y);
-    for (int x = 1; x < w; x += 2) {
+    for (int x = 1; x + 1 < w; x += 2) {
       const uint8_t* q = p + 3 * x;
       ++ch[0][q[0]];
       ++ch[1][q[1]];
       ++ch[2][q[2]];
       ++luma[(29 * q[0] + 150 * q[1] + 77 * q[2]) >> 8];
+      green_step_sum += std::abs(static_cast<int>(q[1]) - static_cast<int>(q[4]));
       ++n;
+    }
+  }
+  // Veiling light (dark channel prior with one transmission per frame, He et al. 2009):
+  // the veil's colour B is the frame's median, and the share of the veil in the
+  // nearest dark object is the smallest dark channel min_c(I_c / B_c) over 4x4-pixel
+  // blocks (1 in a frame of pure veil, ~0 in clear water).
+  double veil_lin[3] = {0, 0, 0};
+  double dark_min = 0.0;
+  out->veil_fraction = 0.0;
+  bool lit = n > 0;
+  std::array<float, 256> lin;
+  for (int v = 0; v < 256; ++v) lin[v] = static_cast<float>(srgbToLinear(v));
+  double inv_veil[3];
+  for (int c = 0; c < 3 && lit; ++c) {
+    veil_lin[c] = srgbToLinear(histogramQuantile(ch[c], n, 0.5));
+    lit = veil_lin[c] > 1e-3;
+    inv_veil[c] = 1.0 / std::max(veil_lin[c], 1e-6);
+  }
+  if (lit) {
+    // Blocks of 2x2 samples of the 1-in-4 subsample (4x4 pixels) average the noise.
+    dark_min = 1.0;
+    for (int y = 1; y + 2 < h; y += 4) {
+      const uint8_t* p0 = bgr.ptr<uint8_t>(y);
+      const uint8_t* p1 = bgr.ptr<uint8_t>(y + 2);
+      for (int x = 1; x + 2 < w; x += 4) {
+        double d = 1e9;
+        for (int c = 0; c < 3; ++c) {
+          const double m = lin[p0[3 * x + c]] + lin[p0[3 * x + 6 + c]] + lin[p1[3 * x + c]] +
+                           lin[p1[3 * x + 6 + c]];
+          d = std::min(d, 0.25 * m * inv_veil[c]);
+        }
+        dark_min = std::min(dark_min, d);
+      }
     }
   }
   out->gain_bgr[0] = out->gain_bgr[1] = out->gain_bgr[2] = 1.0;
@@ -157,8 +205,43 @@ void computeLabelMap(const cv::Mat& bgr, const ColorClassifier& classifier,
     if (std::max({med[0], med[1], med[2]}) >= 10.0) {
       const double grey = (med[0] + med[1] + med[2]) / 3.0;
       const double g = options.max_white_balance_gain;
-      for (int c = 0; c < 3; ++c) out->gain_bgr[c] = std::clamp(grey / med[c], 1.0 / g, g);
+      // Grey world with a degree of adaptation D (von Kries): the median is the cast
+      // to remove only as far as it is veil (the water's colour); in clear water it is
+      // the scene (a pool's blue walls), where full gains would turn the grey box red.
+      // The median is the far background, which holds more veil than the nearest dark
+      // object (share dark_min): D = 0.5 + dark_min, at most 1. (At night the LEDs'
+      // halo raises the median above the veil, so dark_min understates the share.)
+      const double D = std::clamp(0.5 + dark_min, 0.5, 1.0);
+      for (int c = 0; c < 3; ++c)
+        out->gain_bgr[c] = std::clamp(std::pow(grey / med[c], D), 1.0 / g, g);
     }
+  }
+  // Light sources (the LEDs at night) break the prior, which assumes objects lit by
+  // the veil's own light: such a reflector is at most about twice as bright as the veil
+  // (a white surface facing the brighter side of a diffuse light field), so a frame
+  // whose brightest 0.3 % exceed twice the median in linear light holds emitters, and
+  // their colour already stands out of the veil: no subtraction then.
+  const bool emitters = n > 0 && srgbToLinear(histogramQuantile(luma, n, 0.997)) >
+                                     2.0 * srgbToLinear(histogramQuantile(luma, n, 0.5));
+  if (options.dehaze && lit && !emitters) {
+    // The subtraction divides the noise by the transmission: keep the noise of the
+    // restored background (relative to the veil) below the saturation a colour needs
+    // (kMaxRestoredNoise), with the pixel noise from neighbouring green pixels
+    // (mean |difference| = 2 sigma / sqrt(pi)).
+    const double sigma = green_step_sum / (1.1284 * n);
+    const double g_med = histogramQuantile(ch[1], n, 0.5);
+    const double sigma_lin = srgbToLinear(std::min(255.0, g_med + sigma)) - veil_lin[1];
+    double a_max =
+        1.0 - std::max(options.min_transmission, sigma_lin / (kMaxRestoredNoise * veil_lin[1]));
+    // Nor may it clip the frame's highlights (99.7th percentile per channel): light
+    // sources (the LEDs at night) break the prior, which assumes objects lit by the
+    // veil's own light, and stretching them to white would erase the contrast between
+    // a glowing sphere and its halo.
+    for (int c = 0; c < 3; ++c) {
+      const double hi = srgbToLinear(histogramQuantile(ch[c], n, 0.997));
+      a_max = std::min(a_max, (1.0 - hi) / std::max(1.0 - veil_lin[c], 1e-6));
+    }
+    out->veil_fraction = std::clamp(options.dehaze_keep * dark_min, 0.0, std::max(0.0, a_max));
   }
   const double bg = n > 0 ? histogramQuantile(luma, n, 0.5) : 0;
   const double pk = n > 0 ? histogramQuantile(luma, n, 0.997) : 0;
@@ -167,9 +250,15 @@ void computeLabelMap(const cv::Mat& bgr, const ColorClassifier& classifier,
 
   std::array<uint8_t, 256> qb, qg, qr, bright;
   for (int v = 0; v < 256; ++v) {
-    qb[v] = static_cast<uint8_t>(ColorClassifier::quantise(v * out->gain_bgr[0]));
-    qg[v] = static_cast<uint8_t>(ColorClassifier::quantise(v * out->gain_bgr[1]));
-    qr[v] = static_cast<uint8_t>(ColorClassifier::quantise(v * out->gain_bgr[2]));
+    double dehazed[3] = {static_cast<double>(v), static_cast<double>(v), static_cast<double>(v)};
+    if (out->veil_fraction > 0.0) {
+      const double a = out->veil_fraction;
+      for (int c = 0; c < 3; ++c)
+        dehazed[c] = linearToSrgb((srgbToLinear(v) - a * veil_lin[c]) / (1.0 - a));
+    }
+    qb[v] = static_cast<uint8_t>(ColorClassifier::quantise(dehazed[0] * out->gain_bgr[0]));
+    qg[v] = static_cast<uint8_t>(ColorClassifier::quantise(dehazed[1] * out->gain_bgr[1]));
+    qr[v] = static_cast<uint8_t>(ColorClassifier::quantise(dehazed[2] * out->gain_bgr[2]));
     double m = 0.0;
     if (pk - bg >= 16.0) m = ramp(v, bg + std::max(8.0, 0.25 * (pk - bg)), bg + 0.6 * (pk - bg));
     bright[v] = static_cast<uint8_t>(std::lround(255.0 * m));

@@ -57,7 +57,8 @@ RefineResult CentroidRefiner::refine(const LabelMap& left, const LabelMap& right
   Eigen::Isometry3d T = T_init;
   const int ns = static_cast<int>(model_.spheres.size());
 
-  for (int outer = 0; outer < 2; ++outer) {
+  for (int outer = 0; outer < 6; ++outer) {
+    const Eigen::Isometry3d T_round = T;
     // 1. Centroids in windows around the predicted silhouettes.
     std::vector<Measurement> meas;
     int both = 0;
@@ -86,7 +87,7 @@ RefineResult CentroidRefiner::refine(const LabelMap& left, const LabelMap& right
         // Centroid over the disk of 1.15 radii; the annulus from 1.15 to 1.3 radii must
         // be nearly free of the colour, else clutter of that colour touches the sphere
         // and would pull the centroid: such a view is left out.
-        double sx = 0, sy = 0, sm = 0, ring = 0;
+        double sx = 0, sy = 0, sm = 0, ring = 0, rx = 0, ry = 0;
         int ring_n = 0;
         const int x0 = static_cast<int>(std::floor(uv.x() - W)),
                   x1 = static_cast<int>(std::ceil(uv.x() + W));
@@ -100,9 +101,14 @@ RefineResult CentroidRefiner::refine(const LabelMap& left, const LabelMap& right
             const double dx = x - uv.x();
             const double d2 = dx * dx + dy * dy;
             if (d2 > W2) continue;
+            // (Equal weights for pixels >= 110 were tried: better in clear water, but
+            // repeated full-image tracking in the estimator benchmark then drifted to a
+            // wrong pose, F 0.82, 33 mm off.)
             const double m = map.at(x, y, channel);
             if (d2 > Win2) {
               ring += m;
+              rx += m * dx;
+              ry += m * dy;
               ++ring_n;
               continue;
             }
@@ -111,7 +117,14 @@ RefineResult CentroidRefiner::refine(const LabelMap& left, const LabelMap& right
             sm += m;
           }
         }
-        if (ring_n > 0 && ring / (255.0 * ring_n) > 0.15) continue;
+        // A glow halo (forward scatter of the sphere's own light) fills the annulus
+        // evenly and does not move the centroid; clutter touching the sphere fills one
+        // side of it. So a coloured annulus rejects the view only when lopsided: its
+        // colour's centroid off the centre by more than a quarter of the annulus radius.
+        if (ring_n > 0 && ring / (255.0 * ring_n) > 0.15) {
+          const double offset = std::hypot(rx, ry) / ring;
+          if (!(offset < 0.25 * 1.22 * rad)) continue;
+        }
         // At least 30 % of the disk must carry the colour.
         if (sm < 0.3 * 255.0 * M_PI * rad * rad) continue;
         meas.push_back({s, is_right, {sx / sm, sy / sm}});
@@ -179,6 +192,11 @@ RefineResult CentroidRefiner::refine(const LabelMap& left, const LabelMap& right
       if (lu.isInvertible()) result.covariance = Matrix6d(sigma2 * lu.inverse());
     }
     result.converged = true;
+    // Re-centre the windows until they stop moving: a window off the sphere pulls its
+    // centroid toward its own centre wherever a glow halo spreads the colour.
+    if ((T.translation() - T_round.translation()).norm() < 0.05 &&
+        rotationAngleBetween(T, T_round) < 1e-4)
+      break;
   }
   result.T_left_marker = T;
   return result;
