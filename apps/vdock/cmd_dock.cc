@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -24,6 +25,8 @@
 #include "experiment/gnuplot_plot.h"
 #include "experiment/rendered_stereo_perception.h"
 
+#include <opencv2/core.hpp>
+
 namespace vdock::app {
 namespace {
 
@@ -31,7 +34,14 @@ struct DockArgs {
   std::string scenario;
   std::string out;
   bool video = false;
+  int threads = 1;
 };
+
+double processCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
 
 void runDock(const DockArgs& args) {
   const DockingScenario scenario = readDockingScenario(args.scenario);
@@ -43,6 +53,9 @@ void runDock(const DockArgs& args) {
     throw DeviceError("gnuplot not found on PATH: install gnuplot-nox (scripts/setup.sh)");
   writeJsonFile(out / "scenario.json", dockingScenarioToJson(scenario));
 
+  // One core by default: the speed target is stated for one core, and on a shared machine
+  // OpenCV's worker threads only compete with each other.
+  cv::setNumThreads(args.threads);
   RenderedStereoPerception perception(scenario);
   std::unique_ptr<DockingVideo> video;
   if (args.video) {
@@ -55,6 +68,7 @@ void runDock(const DockArgs& args) {
             << scenario.illuminanceAt(0) << " lx, " << scenario.generations_per_frame
             << " generations/frame, timeout " << scenario.timeout_s << " s)\n";
   const auto start = std::chrono::steady_clock::now();
+  const double cpu_start = processCpuSeconds();
   auto wallSeconds = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
@@ -80,6 +94,9 @@ void runDock(const DockArgs& args) {
   cost.wall_s = wallSeconds();
   cost.render_ms_total = perception.totalRenderMs();
   cost.estimate_ms_total = perception.totalEstimateMs();
+  cost.cpu_s = processCpuSeconds() - cpu_start;
+  cost.render_cpu_ms_total = perception.totalRenderCpuMs();
+  cost.estimate_cpu_ms_total = perception.totalEstimateCpuMs();
 
   writeDockingLogCsv(out / "log.csv", result.log);
   nlohmann::json summary = dockingSummaryJson(scenario, result, cost);
@@ -90,15 +107,20 @@ void runDock(const DockArgs& args) {
   writeJsonFile(out / "summary.json", summary);
   writeDockingPlots(out, scenario, result.log);
 
-  char line[256];
+  char line[512];
   std::snprintf(
       line, sizeof line,
       "%s at t = %.2f s (final state %s); %.1f s simulated in %.1f s wall: %.2fx "
-      "real time (render %.1f ms, RM-GA %.1f ms per frame)\n",
+      "real time (render %.1f ms, RM-GA %.1f ms per frame, wall)\n"
+      "CPU: %.1f s = %.2fx real time on one core (render %.1f ms, RM-GA %.1f ms per frame, "
+      "CPU)\n",
       result.docked ? "DOCKED" : "NOT docked",
       result.docked ? result.dock_time_s : result.simulated_s, dockingStateName(result.final_state),
       result.simulated_s, cost.wall_s, summary["realtime_ratio"].get<double>(),
-      summary["render_ms_per_frame"].get<double>(), summary["estimate_ms_per_frame"].get<double>());
+      summary["render_ms_per_frame"].get<double>(), summary["estimate_ms_per_frame"].get<double>(),
+      cost.cpu_s, summary["realtime_ratio_cpu"].get<double>(),
+      summary["render_cpu_ms_per_frame"].get<double>(),
+      summary["estimate_cpu_ms_per_frame"].get<double>());
   std::cout << line << "wrote " << out.string()
             << "/{log.csv, summary.json, docking_time_series.png, docking_trajectory_3d.png"
             << (video ? ", " + video->path().filename().string() : std::string()) << "}\n";
@@ -112,6 +134,8 @@ const CommandRegistration kDock("dock", [](CLI::App& root) {
       ->required();
   cmd->add_option("--out", args->out, "output folder")->required();
   cmd->add_flag("--video", args->video, "also write an MP4 of both camera views with overlays");
+  cmd->add_option("--threads", args->threads, "OpenCV threads (default 1: the one-core target)")
+      ->check(CLI::Range(1, 64));
   cmd->callback([args] { runDock(*args); });
 });
 

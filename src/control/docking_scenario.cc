@@ -182,6 +182,20 @@ RovConfig DockingScenario::rovConfig() const {
   config.current_world_mps = current_world_mps;
   config.thrust_noise_fraction = thrust_noise_fraction;
   config.seed = seed;
+  if (pool_limits) {
+    // The pool in ROV world coordinates (see rovWorldInPool): x = x_pool - ox,
+    // y = oy - y_pool, z = depth - z_pool; shrunk by the vehicle's half extent.
+    const Eigen::Vector3d& size = render.pool_size_mm;
+    const Eigen::Vector2d& o = render.surface_origin_mm;
+    const Eigen::Vector3d half = vehicle_half_extent_mm;
+    config.limits.enabled = true;
+    config.limits.min_m = Eigen::Vector3d(-0.5 * size.x() - o.x() + half.x(),
+                                          o.y() - 0.5 * size.y() + half.y(), half.z()) /
+                          1000.0;
+    config.limits.max_m = Eigen::Vector3d(0.5 * size.x() - o.x() - half.x(),
+                                          o.y() + 0.5 * size.y() - half.y(), size.z() - half.z()) /
+                          1000.0;
+  }
   return config;
 }
 
@@ -251,6 +265,10 @@ DockingScenario parseDockingScenario(const nlohmann::json& root, const std::stri
       throw InputError(source, r.field("thruster_deadband_v"), "expected less than 2.5 V");
     s.thrust_noise_fraction = r.nonNegative("thrust_noise_fraction", s.thrust_noise_fraction);
     s.yaw_moment_arm_m = r.positive("yaw_moment_arm_m", s.yaw_moment_arm_m);
+    s.pool_limits = r.boolean("pool_limits", s.pool_limits);
+    s.vehicle_half_extent_mm = r.vector3("half_extent_mm", s.vehicle_half_extent_mm);
+    if ((s.vehicle_half_extent_mm.array() < 0).any())
+      throw InputError(source, r.field("half_extent_mm"), "expected non-negative half extents");
     r.rejectUnknown();
   }
   {
@@ -370,6 +388,7 @@ DockingScenario parseDockingScenario(const nlohmann::json& root, const std::stri
     d.servo_setpoint.yaw = r.number("servo_yaw_deg", d.servo_setpoint.yaw / kDegToRad) * kDegToRad;
     if (std::abs(d.servo_setpoint.yaw) >= M_PI)
       throw InputError(source, r.field("servo_yaw_deg"), "expected within (-180, 180)");
+    d.align_tolerance_x_mm = r.positive("align_tolerance_x_mm", d.align_tolerance_x_mm);
     d.align_tolerance_y_mm = r.positive("align_tolerance_y_mm", d.align_tolerance_y_mm);
     d.align_tolerance_z_mm = r.positive("align_tolerance_z_mm", d.align_tolerance_z_mm);
     d.align_tolerance_yaw =
@@ -391,6 +410,11 @@ DockingScenario parseDockingScenario(const nlohmann::json& root, const std::stri
     d.search_yaw_offset_v = r.number("search_yaw_offset_v", d.search_yaw_offset_v);
     if (std::abs(d.search_yaw_offset_v) > 2.5)
       throw InputError(source, r.field("search_yaw_offset_v"), "expected within +-2.5 V");
+    d.gate_position_mm = r.nonNegative("gate_position_mm", d.gate_position_mm);
+    d.gate_speed_mm_s = r.nonNegative("gate_speed_mm_s", d.gate_speed_mm_s);
+    d.gate_yaw = r.nonNegative("gate_yaw_deg", d.gate_yaw / kDegToRad) * kDegToRad;
+    d.gate_yaw_rate = r.nonNegative("gate_yaw_rate_deg_s", d.gate_yaw_rate / kDegToRad) * kDegToRad;
+    d.estimate_filter_time_s = r.nonNegative("estimate_filter_time_s", d.estimate_filter_time_s);
     r.rejectUnknown();
   }
   top.rejectUnknown();
@@ -418,7 +442,9 @@ nlohmann::json dockingScenarioToJson(const DockingScenario& s) {
       {"thruster_supply_v", s.thruster_supply_v},
       {"thruster_deadband_v", s.thruster_deadband_v},
       {"thrust_noise_fraction", s.thrust_noise_fraction},
-      {"yaw_moment_arm_m", s.yaw_moment_arm_m}};
+      {"yaw_moment_arm_m", s.yaw_moment_arm_m},
+      {"pool_limits", s.pool_limits},
+      {"half_extent_mm", vec(s.vehicle_half_extent_mm)}};
   j["camera"] = {{"R_vehicle_left", rowMajor(s.T_vehicle_left.linear())},
                  {"t_vehicle_left_mm", vec(s.T_vehicle_left.translation())},
                  {"calibration", s.render.calibration},
@@ -462,6 +488,7 @@ nlohmann::json dockingScenarioToJson(const DockingScenario& s) {
                   {"servo_y_mm", d.servo_setpoint.y},
                   {"servo_z_mm", d.servo_setpoint.z},
                   {"servo_yaw_deg", d.servo_setpoint.yaw / kDegToRad},
+                  {"align_tolerance_x_mm", d.align_tolerance_x_mm},
                   {"align_tolerance_y_mm", d.align_tolerance_y_mm},
                   {"align_tolerance_z_mm", d.align_tolerance_z_mm},
                   {"align_tolerance_yaw_deg", d.align_tolerance_yaw / kDegToRad},
@@ -473,7 +500,12 @@ nlohmann::json dockingScenarioToJson(const DockingScenario& s) {
                   {"docked_periods", d.docked_periods},
                   {"missed_periods_to_lose", d.missed_periods_to_lose},
                   {"lost_hold_s", d.lost_hold_s},
-                  {"search_yaw_offset_v", d.search_yaw_offset_v}};
+                  {"search_yaw_offset_v", d.search_yaw_offset_v},
+                  {"gate_position_mm", d.gate_position_mm},
+                  {"gate_speed_mm_s", d.gate_speed_mm_s},
+                  {"gate_yaw_deg", d.gate_yaw / kDegToRad},
+                  {"gate_yaw_rate_deg_s", d.gate_yaw_rate / kDegToRad},
+                  {"estimate_filter_time_s", d.estimate_filter_time_s}};
   return j;
 }
 

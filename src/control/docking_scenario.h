@@ -12,7 +12,8 @@
 //   "vehicle": {"start": {"position_mm": [0, 0, 1000], "yaw_deg": 0},
 //               "water_density_kg_m3": 1000, "thruster_supply_v": 16,
 //               "thruster_deadband_v": 0.1, "thrust_noise_fraction": 0.0,
-//               "yaw_moment_arm_m": 0.2},
+//               "yaw_moment_arm_m": 0.2, "pool_limits": true,
+//               "half_extent_mm": [230, 230, 127]},
 //   "camera":  {"R_vehicle_left": [0,0,1, 1,0,0, 0,1,0], "t_vehicle_left_mm": [250, 0, 0]},
 //   "marker":  {"position_mm": [1450, 15, 980], "facing_yaw_deg": 0},
 //   "water":   {"current_mps": [0.1, 0, 0], "turbidity_ftu": 40, "illuminance_lux": 1280},
@@ -29,7 +30,9 @@
 //               "align_tolerance_z_mm": 40, "align_tolerance_yaw_deg": 7, "align_periods": 5,
 //               "approach_start_x_mm": 550, "approach_end_x_mm": 350,
 //               "approach_speed_mm_s": 20, "docked_tolerance_x_mm": 30, "docked_periods": 5,
-//               "missed_periods_to_lose": 5, "lost_hold_s": 2, "search_yaw_offset_v": 0}
+//               "missed_periods_to_lose": 5, "lost_hold_s": 2, "search_yaw_offset_v": 0,
+//               "align_tolerance_x_mm": 40, "gate_position_mm": 0, "gate_speed_mm_s": 600,
+//               "gate_yaw_deg": 0, "gate_yaw_rate_deg_s": 57.3, "estimate_filter_time_s": 0}
 // }
 //
 // Optional fields for the rendered-image perception (src/experiment); the vehicle and the
@@ -110,6 +113,13 @@ struct DockingScenario {
   double thrust_noise_fraction = 0;
   double yaw_moment_arm_m = 0.2;
   Eigen::Vector3d current_world_mps = Eigen::Vector3d::Zero();
+  // Pool floor, surface and walls as limits on the vehicle origin (rov_dynamics.h), the pool
+  // (pool.size_mm, pool.surface_origin_mm) shrunk by the vehicle's half extent. The default
+  // extent is horizontally about the BlueROV2's half length (457 mm / 2, Blue Robotics'
+  // published size; estimate, used on both horizontal axes since the vehicle turns) and
+  // half its height (254 mm / 2).
+  bool pool_limits = true;
+  Eigen::Vector3d vehicle_half_extent_mm = Eigen::Vector3d(230, 230, 127);
 
   Eigen::Isometry3d T_vehicle_left = Eigen::Isometry3d::Identity();  // mm
   double marker_facing_yaw = 0;                                      // rad

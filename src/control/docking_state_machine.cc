@@ -46,6 +46,21 @@ bool DockingStateMachine::aligned(const RelativePose& p, const ServoSetpoint& s)
          std::abs(std::remainder(p.yaw - s.yaw, 2 * M_PI)) <= thresholds_.align_tolerance_yaw;
 }
 
+bool DockingStateMachine::gate(const RelativePose& m, double time_s) const {
+  if (!have_accepted_) return true;
+  const double dt = std::max(0.0, time_s - accepted_time_s_);
+  if (thresholds_.gate_position_mm > 0) {
+    const double d = std::sqrt((m.x - accepted_.x) * (m.x - accepted_.x) +
+                               (m.y - accepted_.y) * (m.y - accepted_.y) +
+                               (m.z - accepted_.z) * (m.z - accepted_.z));
+    if (d > thresholds_.gate_position_mm + thresholds_.gate_speed_mm_s * dt) return false;
+  }
+  if (thresholds_.gate_yaw > 0 && std::abs(std::remainder(m.yaw - accepted_.yaw, 2 * M_PI)) >
+                                      thresholds_.gate_yaw + thresholds_.gate_yaw_rate * dt)
+    return false;
+  return true;
+}
+
 void DockingStateMachine::enter(DockingState next, double time_s) {
   state_ = next;
   state_entered_s_ = time_s;
@@ -80,11 +95,40 @@ DockingCommand DockingStateMachine::update(const MarkerObservation& observation)
   command.setpoint = thresholds_.servo_setpoint;
   command.voltages_v = neutral();
 
-  const bool usable = observation.detected && observation.fitness >= thresholds_.detect_fitness &&
-                      isValidPose(observation.T_left_marker, 1e-4);
+  bool usable = observation.detected && observation.fitness >= thresholds_.detect_fitness &&
+                isValidPose(observation.T_left_marker, 1e-4);
+  // Tracking: the gate applies; searching or lost: any detection re-acquires.
+  const bool tracking =
+      state_ == DockingState::kVisualServoing || state_ == DockingState::kDockingApproach;
+  if (!tracking) have_accepted_ = false;
+  RelativePose raw;
   if (usable) {
+    raw = relativePoseFromMarker(observation.T_left_marker, axes_);
+    if (tracking && !gate(raw, t)) {
+      usable = false;
+      command.gated = true;
+    }
+  }
+  if (usable) {
+    have_accepted_ = true;
+    accepted_ = raw;
+    accepted_time_s_ = t;
+    // Smoothing (restarted whenever the previous period had no accepted estimate).
+    const double tau = thresholds_.estimate_filter_time_s;
+    if (tau > 0 && have_smoothed_ && have_previous_ && t > smoothed_time_s_) {
+      const double a = (t - smoothed_time_s_) / (tau + t - smoothed_time_s_);
+      smoothed_.x += a * (raw.x - smoothed_.x);
+      smoothed_.y += a * (raw.y - smoothed_.y);
+      smoothed_.z += a * (raw.z - smoothed_.z);
+      smoothed_.yaw += a * std::remainder(raw.yaw - smoothed_.yaw, 2 * M_PI);
+      smoothed_.eps3 += a * (raw.eps3 - smoothed_.eps3);
+    } else {
+      smoothed_ = raw;
+    }
+    have_smoothed_ = true;
+    smoothed_time_s_ = t;
     command.has_measurement = true;
-    command.measured = relativePoseFromMarker(observation.T_left_marker, axes_);
+    command.measured = tau > 0 ? smoothed_ : raw;
     updateRate(command.measured, t);
     command.rate = rate_;
   }
@@ -104,7 +148,9 @@ DockingCommand DockingStateMachine::update(const MarkerObservation& observation)
         enter(DockingState::kVisualServoing, t);
         command.voltages_v =
             seedPControl(command.measured, command.setpoint, controller_, &command.rate);
-        if (aligned(command.measured, command.setpoint)) aligned_count_ = 1;
+        if (aligned(command.measured, command.setpoint) &&
+            std::abs(command.measured.x - command.setpoint.x) <= thresholds_.align_tolerance_x_mm)
+          aligned_count_ = 1;
       } else if (state_ == DockingState::kLostTarget &&
                  t - state_entered_s_ >= thresholds_.lost_hold_s - kTimeSlack_s) {
         enter(DockingState::kSearch, t);
@@ -133,7 +179,9 @@ DockingCommand DockingStateMachine::update(const MarkerObservation& observation)
           seedPControl(command.measured, command.setpoint, controller_, &command.rate);
       const bool is_aligned = aligned(command.measured, command.setpoint);
       if (state_ == DockingState::kVisualServoing) {
-        aligned_count_ = is_aligned ? aligned_count_ + 1 : 0;
+        const bool x_near =
+            std::abs(command.measured.x - command.setpoint.x) <= thresholds_.align_tolerance_x_mm;
+        aligned_count_ = (is_aligned && x_near) ? aligned_count_ + 1 : 0;
         if (aligned_count_ >= thresholds_.align_periods) enter(DockingState::kDockingApproach, t);
       } else {
         const bool at_end =

@@ -6,8 +6,12 @@
 //                   -> VisualServoing when detected and fitness >= detect_fitness.
 //   VisualServoing  P control (seed_p_controller.h) toward servo_setpoint
 //                   (x 600, y 15, z -20 mm, yaw 0). Counts consecutive periods with
-//                   |y - y_d|, |z - z_d| <= align tolerance and |yaw - yaw_d| <= yaw tolerance;
+//                   |x - x_d|, |y - y_d|, |z - z_d| <= align tolerance and
+//                   |yaw - yaw_d| <= yaw tolerance;
 //                   -> DockingApproach after align_periods of them (5 periods = 165 ms).
+//                   The x test is ours: seed 000 §3.2 names +-40 mm of the desired pose for
+//                   x too, but notes that its criterion used y, z and yaw only, so its
+//                   approach began near x = 500 mm. A huge align_tolerance_x_mm gives that.
 //   DockingApproach x_d steps to approach_start_x (550 mm) and ramps at approach_speed down
 //                   to approach_end_x (350 mm), y, z, yaw as in servoing;
 //                   -> Docked when x_d has reached the end and x <= end + docked_tolerance_x
@@ -18,6 +22,15 @@
 //                   -> VisualServoing on re-acquisition, -> Search after lost_hold_s.
 //   Aborted         terminal, from any non-terminal state once timeout_s has passed since
 //                   the first update; neutral thrust.
+// Outlier gate (ours, off when gate_position_mm = 0): a detection whose position moved more
+// than gate_position_mm + gate_speed_mm_s * dt, or whose yaw moved more than gate_yaw +
+// gate_yaw_rate * dt, from the last accepted estimate (dt since it) counts as a missed
+// period (neutral thrust). The gate holds only while tracking: once the target is lost
+// (missed_periods_to_lose periods, gated ones included) the next detection re-acquires
+// without it, so a real jump is followed after a short neutral pause.
+// Estimate smoothing (ours, off when estimate_filter_time_s = 0): the controller sees a
+// first-order low-pass of the accepted estimates (x, y, z, yaw, eps3; restarted on every
+// (re-)acquisition); the alignment and docking tests use the same smoothed estimate.
 // The estimate's rate (for the optional derivative term) is a first-order filtered
 // difference of consecutive usable estimates; it restarts from zero after any missed period.
 // A missed period that does not (yet) lose the target gives neutral thrust and breaks any
@@ -47,6 +60,7 @@ const char* dockingStateName(DockingState state);
 struct DockingThresholds {
   double detect_fitness = 0.4;
   ServoSetpoint servo_setpoint{600, 15, -20, 0};
+  double align_tolerance_x_mm = 40;  // about servo x, for entering the approach (ours)
   double align_tolerance_y_mm = 40;
   double align_tolerance_z_mm = 40;
   double align_tolerance_yaw = 7.0 * M_PI / 180.0;  // rad
@@ -60,12 +74,19 @@ struct DockingThresholds {
   double lost_hold_s = 2.0;
   double timeout_s = 60.0;
   double search_yaw_offset_v = 0.0;  // added to neutral on the yaw channel while searching
+  // Outlier gate on consecutive estimates (0 = off), see above.
+  double gate_position_mm = 0;
+  double gate_speed_mm_s = 600;       // the vehicle's and estimate's plausible speed
+  double gate_yaw = 0;                // rad; 0 = no yaw gate
+  double gate_yaw_rate = 1.0;         // rad/s
+  double estimate_filter_time_s = 0;  // low-pass of the estimate the controller sees
 };
 
 struct DockingCommand {
   ThrusterVoltages voltages_v{2.5, 2.5, 2.5, 2.5};
   DockingState state = DockingState::kSearch;
-  bool has_measurement = false;  // a usable detection this period
+  bool has_measurement = false;  // a usable detection this period (gated ones are not)
+  bool gated = false;            // detected but rejected by the outlier gate
   RelativePose measured;         // valid when has_measurement
   RelativePoseRate rate;         // filtered rate of the estimate (zero on a fresh detection)
   ServoSetpoint setpoint;        // the setpoint in force (servoing / approach)
@@ -100,6 +121,14 @@ class DockingStateMachine {
   double state_entered_s_ = 0;
   double docked_time_s_ = 0;
   void updateRate(const RelativePose& measured, double time_s);
+
+  bool gate(const RelativePose& m, double time_s) const;
+  bool have_accepted_ = false;  // an accepted estimate while tracking (for the gate)
+  RelativePose accepted_;       // the last accepted (raw) estimate
+  double accepted_time_s_ = 0;
+  bool have_smoothed_ = false;
+  RelativePose smoothed_;
+  double smoothed_time_s_ = 0;
 
   bool have_previous_ = false;  // a usable estimate in the previous period
   RelativePose previous_;

@@ -60,16 +60,68 @@ TEST_F(DockingStateMachineTest, SearchesWithNeutralThrustUntilFitnessReachesThre
 
 TEST_F(DockingStateMachineTest, StartsApproachAfterFiveAlignedPeriodsOnly) {
   DockingStateMachine m(thresholds, controller);
-  // Aligned in y, z, yaw (x need not be at 600: the seed starts at about 500 mm).
-  EXPECT_EQ(feed(m, seen(t, 500, 15 + 39, -20 - 39, 6.9 * M_PI / 180)).state,
+  // Aligned in x, y, z, yaw (all just inside their tolerances).
+  EXPECT_EQ(feed(m, seen(t, 600 - 39, 15 + 39, -20 - 39, 6.9 * M_PI / 180)).state,
             DockingState::kVisualServoing);  // aligned period 1
   for (int i = 2; i <= 4; ++i)
-    EXPECT_EQ(feed(m, seen(t, 500, 15, -20)).state, DockingState::kVisualServoing) << i;
+    EXPECT_EQ(feed(m, seen(t, 600, 15, -20)).state, DockingState::kVisualServoing) << i;
   // A period out of tolerance (yaw 7.1 deg) restarts the count.
-  EXPECT_EQ(feed(m, seen(t, 500, 15, -20, 7.1 * M_PI / 180)).state, DockingState::kVisualServoing);
+  EXPECT_EQ(feed(m, seen(t, 600, 15, -20, 7.1 * M_PI / 180)).state, DockingState::kVisualServoing);
   for (int i = 1; i <= 4; ++i)
+    EXPECT_EQ(feed(m, seen(t, 600, 15, -20)).state, DockingState::kVisualServoing) << i;
+  EXPECT_EQ(feed(m, seen(t, 600, 15, -20)).state, DockingState::kDockingApproach);
+}
+
+TEST_F(DockingStateMachineTest, ApproachWaitsForXNearTheServoTarget) {
+  DockingStateMachine m(thresholds, controller);
+  // y, z, yaw aligned but still 300 mm too far (x = 900) or 100 mm too close: no approach.
+  for (int i = 0; i < 20; ++i)
+    EXPECT_EQ(feed(m, seen(t, 900, 15, -20)).state, DockingState::kVisualServoing) << i;
+  for (int i = 0; i < 20; ++i)
     EXPECT_EQ(feed(m, seen(t, 500, 15, -20)).state, DockingState::kVisualServoing) << i;
-  EXPECT_EQ(feed(m, seen(t, 500, 15, -20)).state, DockingState::kDockingApproach);
+  EXPECT_EQ(feed(m, seen(t, 600 + 41, 15, -20)).state, DockingState::kVisualServoing);
+  // The seed's own criterion (y, z, yaw only) with an unbounded x tolerance.
+  thresholds.align_tolerance_x_mm = 1e9;
+  DockingStateMachine seed(thresholds, controller);
+  for (int i = 0; i < 4; ++i) feed(seed, seen(t, 500, 15, -20));
+  EXPECT_EQ(feed(seed, seen(t, 500, 15, -20)).state, DockingState::kDockingApproach);
+}
+
+TEST_F(DockingStateMachineTest, JumpingEstimateIsGatedToNeutralThenReacquired) {
+  thresholds.gate_position_mm = 40;
+  thresholds.gate_speed_mm_s = 300;  // 40 + 10 mm allowed per period
+  thresholds.gate_yaw = 5 * M_PI / 180;
+  thresholds.gate_yaw_rate = 0;
+  DockingStateMachine m(thresholds, controller);
+  feed(m, seen(t, 700, 100, 0));
+  ASSERT_EQ(m.state(), DockingState::kVisualServoing);
+  // A plausible move passes, a 200 mm jump is gated: neutral thrust, no measurement.
+  EXPECT_TRUE(feed(m, seen(t, 730, 100, 0)).has_measurement);
+  DockingCommand c = feed(m, seen(t, 930, 100, 0));
+  EXPECT_TRUE(c.gated);
+  EXPECT_FALSE(c.has_measurement);
+  EXPECT_EQ(c.state, DockingState::kVisualServoing);
+  for (double v : c.voltages_v) EXPECT_DOUBLE_EQ(v, 2.5);
+  // A yaw flip of 10 deg is gated too.
+  EXPECT_TRUE(feed(m, seen(t, 730, 100, 0, 10 * M_PI / 180)).gated);
+  // The jump persists: after missed_periods_to_lose gated periods the target is lost, and
+  // the next detection re-acquires at the new place without the gate.
+  for (int i = 2; i < thresholds.missed_periods_to_lose; ++i)
+    EXPECT_TRUE(feed(m, seen(t, 930, 100, 0)).gated);
+  c = feed(m, seen(t, 930, 100, 0));
+  EXPECT_EQ(c.state, DockingState::kLostTarget);
+  c = feed(m, seen(t, 930, 100, 0));
+  EXPECT_EQ(c.state, DockingState::kVisualServoing);
+  EXPECT_TRUE(c.has_measurement);
+  EXPECT_NEAR(c.measured.x, 930, 1e-6);
+}
+
+TEST_F(DockingStateMachineTest, SmoothedEstimateFollowsAStepGradually) {
+  thresholds.estimate_filter_time_s = 0.1;
+  DockingStateMachine m(thresholds, controller);
+  EXPECT_NEAR(feed(m, seen(t, 700, 100, 0)).measured.x, 700, 1e-9);  // starts at the estimate
+  const double a = kPeriod / (0.1 + kPeriod);
+  EXPECT_NEAR(feed(m, seen(t, 760, 100, 0)).measured.x, 700 + a * 60, 1e-6);
 }
 
 TEST_F(DockingStateMachineTest, OutOfToleranceInYOrZKeepsServoing) {

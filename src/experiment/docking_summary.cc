@@ -41,6 +41,11 @@ nlohmann::json dockingSummaryJson(const DockingScenario& scenario, const Docking
   j["realtime_ratio"] = cost.wall_s > 0 ? result.simulated_s / cost.wall_s : 0.0;
   j["render_ms_per_frame"] = cost.render_ms_total / frames;
   j["estimate_ms_per_frame"] = cost.estimate_ms_total / frames;
+  // CPU figures: what the run costs on one core, whatever else the machine is doing.
+  j["cpu_s"] = cost.cpu_s;
+  j["realtime_ratio_cpu"] = cost.cpu_s > 0 ? result.simulated_s / cost.cpu_s : 0.0;
+  j["render_cpu_ms_per_frame"] = cost.render_cpu_ms_total / frames;
+  j["estimate_cpu_ms_per_frame"] = cost.estimate_cpu_ms_total / frames;
   j["generations_per_frame"] = scenario.generations_per_frame;
   return j;
 }

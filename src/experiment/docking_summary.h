@@ -13,8 +13,11 @@ namespace vdock {
 
 struct DockingRunCost {
   double wall_s = 0;
-  double render_ms_total = 0;    // wall time spent rendering
-  double estimate_ms_total = 0;  // wall time spent in the RM-GA
+  double render_ms_total = 0;        // wall time spent rendering
+  double estimate_ms_total = 0;      // wall time spent in the RM-GA
+  double cpu_s = 0;                  // CPU time of the whole process over the run
+  double render_cpu_ms_total = 0;    // CPU time spent rendering (calling thread)
+  double estimate_cpu_ms_total = 0;  // CPU time spent in the RM-GA (calling thread)
 };
 
 nlohmann::json dockingSummaryJson(const DockingScenario& scenario, const DockingRunResult& result,

@@ -1,6 +1,7 @@
 #include "experiment/rendered_stereo_perception.h"
 
 #include <chrono>
+#include <ctime>
 #include <string>
 
 #include "core/error.h"
@@ -13,6 +14,13 @@ namespace {
 double msSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
       .count();
+}
+
+// CPU time of the calling thread, ms.
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
 bool insidePool(const Eigen::Vector3d& p_pool, const Eigen::Vector3d& size_mm) {
@@ -90,6 +98,7 @@ MarkerObservation RenderedStereoPerception::observe(double time_s,
                                                     const VehicleState& truth_for_rendering_only) {
   // Rendering: the only use of the true state.
   const auto t0 = std::chrono::steady_clock::now();
+  const double c0 = threadCpuMs();
   sim::Light light = scene_.light;
   light.ambient_lux = scenario_.illuminanceAt(time_s);
   renderer_->setLight(light);
@@ -99,11 +108,13 @@ MarkerObservation RenderedStereoPerception::observe(double time_s,
   poses.T_world_marker = T_pool_marker_;
   sim::RenderedPair pair = renderer_->render(poses, frames_);
   const double render_ms = msSince(t0);
+  const double c1 = threadCpuMs();
 
   // Estimation: pixels, calibration and marker model only.
   const auto t1 = std::chrono::steady_clock::now();
   const PoseEstimate estimate = estimator_->estimate(pair.left, pair.right);
   const double estimate_ms = msSince(t1);
+  const double c2 = threadCpuMs();
 
   last_.time_s = time_s;
   last_.index = frames_;
@@ -112,6 +123,10 @@ MarkerObservation RenderedStereoPerception::observe(double time_s,
   last_.estimate = estimate;
   last_.render_ms = render_ms;
   last_.estimate_ms = estimate_ms;
+  last_.render_cpu_ms = c1 - c0;
+  last_.estimate_cpu_ms = c2 - c1;
+  total_render_cpu_ms_ += c1 - c0;
+  total_estimate_cpu_ms_ += c2 - c1;
   total_render_ms_ += render_ms;
   total_estimate_ms_ += estimate_ms;
   ++frames_;

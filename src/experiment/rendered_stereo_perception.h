@@ -42,6 +42,9 @@ struct PerceivedFrame {
   cv::Mat left_bgr, right_bgr;  // the rendered images (owned by the perception, reused)
   PoseEstimate estimate;
   double render_ms = 0, estimate_ms = 0;  // wall time of this frame's two stages
+  // CPU time of the calling thread in the two stages (equal to the stage's whole CPU
+  // cost when OpenCV runs single-threaded, cv::setNumThreads(1)).
+  double render_cpu_ms = 0, estimate_cpu_ms = 0;
 };
 
 // The simulator scene for a docking scenario: pool, marker model, calibration, water,
@@ -64,6 +67,8 @@ class RenderedStereoPerception : public Perception {
   // Accumulated wall time of all frames so far, ms.
   double totalRenderMs() const { return total_render_ms_; }
   double totalEstimateMs() const { return total_estimate_ms_; }
+  double totalRenderCpuMs() const { return total_render_cpu_ms_; }
+  double totalEstimateCpuMs() const { return total_estimate_cpu_ms_; }
 
  private:
   DockingScenario scenario_;
@@ -75,6 +80,7 @@ class RenderedStereoPerception : public Perception {
   PerceivedFrame last_;
   uint64_t frames_ = 0;
   double total_render_ms_ = 0, total_estimate_ms_ = 0;
+  double total_render_cpu_ms_ = 0, total_estimate_cpu_ms_ = 0;
 };
 
 }  // namespace vdock

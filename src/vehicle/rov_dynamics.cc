@@ -93,6 +93,28 @@ void RovDynamics::step(const ThrusterVoltages& voltages_v, double dt_s) {
   state_.velocity_mps = x.segment<3>(4);
   state_.yaw_rate_radps = x[7];
   state_.time_s += dt_s;
+  if (config_.limits.enabled) {
+    const double c = std::cos(state_.yaw), s = std::sin(state_.yaw);
+    const Eigen::Vector3d& b = state_.velocity_mps;
+    Eigen::Vector3d v_world(c * b.x() - s * b.y(), s * b.x() + c * b.y(), b.z());
+    bool contact = false;
+    for (int i = 0; i < 3; ++i) {
+      if (state_.p_world_m[i] < config_.limits.min_m[i]) {
+        state_.p_world_m[i] = config_.limits.min_m[i];
+        v_world[i] = std::max(0.0, v_world[i]);
+        contact = true;
+      } else if (state_.p_world_m[i] > config_.limits.max_m[i]) {
+        state_.p_world_m[i] = config_.limits.max_m[i];
+        v_world[i] = std::min(0.0, v_world[i]);
+        contact = true;
+      }
+    }
+    if (contact) {
+      ++contact_steps_;
+      state_.velocity_mps = Eigen::Vector3d(c * v_world.x() + s * v_world.y(),
+                                            -s * v_world.x() + c * v_world.y(), v_world.z());
+    }
+  }
 }
 
 }  // namespace vdock

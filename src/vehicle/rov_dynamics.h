@@ -21,6 +21,12 @@
 // model with the rigid and added mass lumped, exact for zero current), so a vehicle with
 // no thrust drifts with the current.
 //
+// Pool limits (optional, RovConfig::limits): the vehicle origin is kept inside an
+// axis-aligned world box (the pool's water volume shrunk by the vehicle's half extent:
+// floor, surface and walls). A step that ends outside is clamped back onto the box and the
+// velocity component pointing out of it (in the world) is zeroed: an inelastic contact,
+// no friction, no bounce. Cheap and enough to stop a run from flying out of the pool.
+//
 // Thruster noise: each thrust is multiplied by (1 + thrust_noise_fraction * n), n ~ N(0,1)
 // drawn per thruster per physics step from a generator seeded by `seed`.
 
@@ -64,6 +70,12 @@ struct VehicleState {
 // Vehicle state from a world pose in mm and yaw (rad), at rest.
 VehicleState vehicleStateAt(const Eigen::Vector3d& p_world_mm, double yaw, double time_s = 0.0);
 
+struct WorldLimits {
+  bool enabled = false;
+  Eigen::Vector3d min_m = Eigen::Vector3d::Constant(-1e9);  // vehicle origin, world, m
+  Eigen::Vector3d max_m = Eigen::Vector3d::Constant(1e9);
+};
+
 struct RovConfig {
   RovParameters body = bluerov2Heavy();
   ThrusterCurve thruster = t200Curve();
@@ -71,6 +83,7 @@ struct RovConfig {
   Eigen::Vector3d current_world_mps = Eigen::Vector3d::Zero();
   double thrust_noise_fraction = 0.0;
   uint64_t seed = 1;
+  WorldLimits limits;  // off by default
 
   // One thruster per axis in the seed's channel order, yaw couple arm 0.2 m.
   static Eigen::Matrix4d defaultAllocation();
@@ -85,6 +98,8 @@ class RovDynamics {
   void step(const ThrusterVoltages& voltages_v, double dt_s);
 
   const VehicleState& state() const { return state_; }
+  // Physics steps so far that ended in contact with the limits.
+  int64_t contactSteps() const { return contact_steps_; }
   void setState(const VehicleState& state) { state_ = state; }
   const RovConfig& config() const { return config_; }
 
@@ -98,6 +113,7 @@ class RovDynamics {
   RovConfig config_;
   Eigen::Vector4d total_mass_;
   VehicleState state_;
+  int64_t contact_steps_ = 0;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
 };

@@ -159,5 +159,30 @@ TEST(RovDynamics, ThrusterNoiseIsSeededAndReproducible) {
   EXPECT_GT((runWith(seed) - runWith(seed + 1)).norm(), 1e-3);
 }
 
+TEST(RovDynamics, PoolLimitsStopTheVehicleAtTheFloorAndAWall) {
+  RovConfig config = neutrallyBuoyant();
+  config.limits.enabled = true;
+  config.limits.min_m = {-1.0, -1.0, 0.1};
+  config.limits.max_m = {2.0, 1.0, 1.3};
+  RovDynamics rov(config, vehicleStateAt({0, 0, 1000}, M_PI / 4));
+  ThrusterVoltages v = neutralVoltages();
+  v[kHeaveChannel] = 5.0;  // full thrust down
+  v[kSurgeChannel] = 5.0;  // and forward, heading 45 deg between +x and +y
+  run(rov, v, 20.0);
+  const VehicleState& s = rov.state();
+  EXPECT_DOUBLE_EQ(s.p_world_m.z(), 1.3);  // on the floor
+  EXPECT_DOUBLE_EQ(s.p_world_m.y(), 1.0);  // against the +y wall
+  EXPECT_DOUBLE_EQ(s.velocity_mps.z(), 0.0);
+  // Sliding along the wall toward +x: the world velocity has no +y component.
+  const double c = std::cos(s.yaw), sn = std::sin(s.yaw);
+  EXPECT_NEAR(sn * s.velocity_mps.x() + c * s.velocity_mps.y(), 0.0, 1e-12);
+  EXPECT_GT(c * s.velocity_mps.x() - sn * s.velocity_mps.y(), 0.0);
+  EXPECT_GT(rov.contactSteps(), 0);
+  // Without limits the same run ends well below the floor.
+  RovDynamics free(neutrallyBuoyant(), vehicleStateAt({0, 0, 1000}, M_PI / 4));
+  run(free, v, 20.0);
+  EXPECT_GT(free.state().p_world_m.z(), 2.0);
+}
+
 }  // namespace
 }  // namespace vdock

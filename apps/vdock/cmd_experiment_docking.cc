@@ -1,0 +1,133 @@
+// `vdock experiment docking-lighting --out DIR [--quick] [--scenario FILE]` (seed 000 Figs.
+// 10-12: 17 consecutive dockings at 40 FTU, 1280 -> 80 lx) and
+// `vdock experiment docking-sweep --out DIR [--runs N] [--seed S] [--quick]` (beyond the seed:
+// random starts +-150 mm / +-20 deg, a 0.1 m/s current, 0-50 FTU).
+// See src/experiment/docking_trials.h.
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include <opencv2/core.hpp>
+
+#include "apps/vdock/command.h"
+#include "core/error.h"
+#include "experiment/docking_trials.h"
+#include "experiment/gnuplot_plot.h"
+
+namespace vdock::app {
+namespace {
+
+void requireGnuplot() {
+  if (!gnuplotAvailable())
+    throw DeviceError("gnuplot not found on PATH: install gnuplot-nox (scripts/setup.sh)");
+  cv::setNumThreads(1);  // one core: the speed figures are per core
+}
+
+void printTrial(const DockingTrialOutcome& t, int total, double elapsed_s) {
+  std::printf(
+      "[%3d/%3d] %4.1f FTU %6.0f lx  %-10s %s  (%.1f s sim in %.1f s wall, %.2fx; total %.0f "
+      "s)%s%s\n",
+      t.index + 1, total, t.scenario.turbidity_ftu, t.scenario.illuminanceAt(0),
+      t.docked ? "DOCKED" : "NOT docked",
+      t.docked ? ("at " + std::to_string(t.dock_time_s).substr(0, 5) + " s").c_str() : "",
+      t.simulated_s, t.wall_s, t.simulated_s / std::max(1e-9, t.wall_s), elapsed_s,
+      t.failure.empty() ? "" : ": ", t.failure.c_str());
+  std::fflush(stdout);
+}
+
+struct LightingArgs {
+  std::string out, scenario = "data/scenarios/pool_40ftu_1280lx.json";
+  bool quick = false;
+};
+
+void runLighting(const LightingArgs& a) {
+  requireGnuplot();
+  DockingLightingOptions o;
+  o.base_scenario = a.scenario;
+  if (a.quick) {
+    o.trials = 2;
+    o.timeout_s = 6;
+  }
+  const auto scenarios = dockingLightingTrials(o);
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<DockingTrialOutcome> trials;
+  for (size_t i = 0; i < scenarios.size(); ++i) {
+    const bool keep = i == 0 || i + 1 == scenarios.size();
+    trials.push_back(runDockingTrial(static_cast<int>(i), scenarios[i], keep));
+    printTrial(trials.back(), static_cast<int>(scenarios.size()),
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  const auto j = writeDockingLighting(a.out, o, trials);
+  std::cout << j["docked"].get<int>() << " of " << j["trials"].get<int>()
+            << " docked (seed 000: 17 of 17); dock times " << j["dock_time_s"].dump()
+            << " s\nwrote " << a.out
+            << "/{trials.csv, summary.json, docking_lighting.png, trial_*/}\n";
+}
+
+struct SweepArgs {
+  std::string out, scenario = "data/scenarios/pool_40ftu_1280lx.json";
+  int runs = 100;
+  uint64_t seed = 1;
+  bool quick = false;
+  double timeout_s = 0;
+};
+
+void runSweep(const SweepArgs& a) {
+  requireGnuplot();
+  DockingSweepOptions o;
+  o.base_scenario = a.scenario;
+  o.runs = a.runs;
+  o.seed = a.seed;
+  o.timeout_s = a.timeout_s;
+  if (a.quick) {
+    o.runs = 2;
+    o.timeout_s = 6;
+  }
+  const auto scenarios = dockingSweepRuns(o);
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<DockingTrialOutcome> runs;
+  int docked = 0;
+  for (size_t i = 0; i < scenarios.size(); ++i) {
+    runs.push_back(runDockingTrial(static_cast<int>(i), scenarios[i], false));
+    docked += runs.back().docked;
+    printTrial(runs.back(), static_cast<int>(scenarios.size()),
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    // Results so far, so a long sweep can be stopped and still reported.
+    if ((i + 1) % 10 == 0 && i + 1 < scenarios.size()) writeDockingSweep(a.out, o, runs);
+  }
+  const auto j = writeDockingSweep(a.out, o, runs);
+  std::printf(
+      "%d of %zu docked (%.1f %%; target >= 95 %%)\nwrote %s/{runs.csv, summary.json, "
+      "docking_sweep.png}\n",
+      docked, runs.size(), j["docked_percent"].get<double>(), a.out.c_str());
+}
+
+const ExperimentRegistration kLighting("docking-lighting", [](CLI::App& experiment) {
+  auto* cmd = experiment.add_subcommand(
+      "docking-lighting", "Seed 000 Figs. 10-12: 17 dockings at 40 FTU, 1280 -> 80 lx");
+  auto a = std::make_shared<LightingArgs>();
+  cmd->add_option("--out", a->out, "output folder")->required();
+  cmd->add_option("--scenario", a->scenario, "base docking scenario (start, marker, controller)");
+  cmd->add_flag("--quick", a->quick, "2 trials (1280 and 80 lx) of 6 s (seconds)");
+  cmd->callback([a] { runLighting(*a); });
+});
+
+const ExperimentRegistration kSweep("docking-sweep", [](CLI::App& experiment) {
+  auto* cmd = experiment.add_subcommand(
+      "docking-sweep",
+      "Seeded dockings from random starts (+-150 mm, +-20 deg), 0.1 m/s current, 0-50 FTU");
+  auto a = std::make_shared<SweepArgs>();
+  cmd->add_option("--out", a->out, "output folder")->required();
+  cmd->add_option("--scenario", a->scenario, "base docking scenario (start, marker, controller)");
+  cmd->add_option("--runs", a->runs, "number of runs (default 100)")->check(CLI::Range(1, 100000));
+  cmd->add_option("--seed", a->seed, "seed of the random starts, currents and waters");
+  cmd->add_option("--timeout", a->timeout_s, "per-run timeout in s (default: the scenario's)")
+      ->check(CLI::Range(0.1, 3600.0));
+  cmd->add_flag("--quick", a->quick, "2 runs of 6 s (seconds)");
+  cmd->callback([a] { runSweep(*a); });
+});
+
+}  // namespace
+}  // namespace vdock::app

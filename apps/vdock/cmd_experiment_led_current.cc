@@ -1,0 +1,66 @@
+// `vdock experiment led-current --out DIR [--quick] [--frames N] [--seed S]`: seed 002's LED
+// current sweep (Figs. 9-11) and its Table III combinations (src/experiment/led_current.h).
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include <opencv2/core.hpp>
+
+#include "apps/vdock/command.h"
+#include "core/error.h"
+#include "experiment/gnuplot_plot.h"
+#include "experiment/led_current.h"
+
+namespace vdock::app {
+namespace {
+
+struct Args {
+  std::string out;
+  bool quick = false;
+  int frames = 6;
+  uint64_t seed = 1;
+};
+
+void run(const Args& a) {
+  if (!gnuplotAvailable())
+    throw DeviceError("gnuplot not found on PATH: install gnuplot-nox (scripts/setup.sh)");
+  cv::setNumThreads(1);  // one core: the speed figures are per core
+  LedCurrentOptions o;
+  o.recognition.frames = a.frames;
+  o.recognition.seed = a.seed;
+  if (a.quick) {
+    o.step_ma = 4;
+    o.recognition.frames = 1;
+    o.recognition.warmup_frames = 2;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  int n = 0;
+  const int total = 3 * (static_cast<int>(o.max_current_ma / o.step_ma + 1e-9) + 1) + 9;
+  const LedCurrentResult res = runLedCurrent(o, [&](const std::string& line) {
+    std::printf("[%2d/%2d] %s  (%.1f s)\n", ++n, total, line.c_str(),
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    std::fflush(stdout);
+  });
+  const auto j = writeLedCurrent(a.out, o, res);
+  std::cout << "best currents (ours): " << j["ours_best_ma"].dump()
+            << "\nseed 002: red 7, green 9-11, blue 2-4 mA; Table III best G (7/11/2), ours best "
+            << j["table_iii"]["ours_best"].get<std::string>() << "\nwrote " << a.out
+            << "/{results_sweep.csv, results_table3.csv, summary.json, "
+               "led_current_{red,green,blue}.png, led_table3.png}\n";
+}
+
+const ExperimentRegistration kReg("led-current", [](CLI::App& experiment) {
+  auto* cmd = experiment.add_subcommand(
+      "led-current", "Seed 002 Figs. 9-11 and Table III: fitness against each LED's current");
+  auto a = std::make_shared<Args>();
+  cmd->add_option("--out", a->out, "output folder")->required();
+  cmd->add_flag("--quick", a->quick, "4 mA steps, 1 frame each (seconds)");
+  cmd->add_option("--frames", a->frames, "scored frames per current")->check(CLI::Range(1, 1000));
+  cmd->add_option("--seed", a->seed, "camera noise and RM-GA seed");
+  cmd->callback([a] { run(*a); });
+});
+
+}  // namespace
+}  // namespace vdock::app

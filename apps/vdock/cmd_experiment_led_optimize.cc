@@ -1,0 +1,77 @@
+// `vdock experiment led-optimize --out DIR [--quick] [--ftu F --lux L] [--seed S]`: chooses
+// the three LED currents automatically for each water and light and compares the
+// recognition with seed 002's hand-picked currents (src/experiment/led_optimize.h).
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include <opencv2/core.hpp>
+
+#include "apps/vdock/command.h"
+#include "core/error.h"
+#include "experiment/gnuplot_plot.h"
+#include "experiment/led_optimize.h"
+
+namespace vdock::app {
+namespace {
+
+struct Args {
+  std::string out;
+  bool quick = false;
+  double ftu = -1, lux = -1;
+  uint64_t seed = 1;
+};
+
+void run(const Args& a) {
+  if (!gnuplotAvailable())
+    throw DeviceError("gnuplot not found on PATH: install gnuplot-nox (scripts/setup.sh)");
+  cv::setNumThreads(1);  // one core: the speed figures are per core
+  if ((a.ftu < 0) != (a.lux < 0))
+    throw InputError("vdock experiment led-optimize", a.ftu < 0 ? "--ftu" : "--lux",
+                     "give both --ftu and --lux (or neither for the default waters)");
+  LedOptimizeOptions o;
+  o.seed = a.seed;
+  o.search.frames = 2;
+  o.search.warmup_frames = 2;
+  o.evaluation.frames = 4;
+  o.evaluation.warmup_frames = 2;
+  if (a.ftu >= 0) o.waters = {{a.ftu, a.lux}};
+  if (a.quick) {
+    if (a.ftu < 0) o.waters = {{8.6, 0}};
+    o.step_ma = 8;
+    o.rounds = 1;
+    o.search_poses = 1;
+    o.search.frames = 1;
+    o.evaluation_poses = 2;
+    o.evaluation.frames = 1;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const auto results = runLedOptimize(o, [&](const std::string& line) {
+    std::printf("%s  (%.1f s)\n", line.c_str(),
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    std::fflush(stdout);
+  });
+  writeLedOptimize(a.out, o, results);
+  std::cout << "wrote " << a.out
+            << "/{search.csv, evaluation.csv, summary.json, led_optimize.png}\n";
+}
+
+const ExperimentRegistration kReg("led-optimize", [](CLI::App& experiment) {
+  auto* cmd = experiment.add_subcommand(
+      "led-optimize",
+      "Choose the LED currents automatically for a water and light (beyond seed 002)");
+  auto a = std::make_shared<Args>();
+  cmd->add_option("--out", a->out, "output folder")->required();
+  cmd->add_flag("--quick", a->quick, "one water, 8 mA grid, one round (seconds)");
+  cmd->add_option("--ftu", a->ftu, "turbidity (with --lux; default: 8.6/0, 40/80, 40/1280)")
+      ->check(CLI::Range(0.0, 200.0));
+  cmd->add_option("--lux", a->lux, "ambient illuminance (with --ftu)")
+      ->check(CLI::Range(0.0, 5000.0));
+  cmd->add_option("--seed", a->seed, "camera noise and RM-GA seed");
+  cmd->callback([a] { run(*a); });
+});
+
+}  // namespace
+}  // namespace vdock::app

@@ -1,0 +1,221 @@
+#include "experiment/led_current.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "core/json_file.h"
+#include "experiment/gnuplot_plot.h"
+
+namespace vdock {
+
+namespace {
+const char* const kLeds[3] = {"red", "green", "blue"};
+const char* const kLedRgb[3] = {"#c02020", "#20a020", "#2040c0"};
+
+nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+std::string csvNumber(double v) {
+  if (!std::isfinite(v)) return "";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.5g", v);
+  return b;
+}
+}  // namespace
+
+std::vector<std::pair<std::string, double>> ledCurrents(const std::array<double, 3>& ma) {
+  return {{"red", ma[0]}, {"green", ma[1]}, {"blue", ma[2]}};
+}
+
+const std::vector<SeedTable3Row>& seed002TableIII() {
+  static const std::vector<SeedTable3Row> rows = {
+      {'A', 7, 9, 2, 0.5361, 499, -4},  {'B', 7, 9, 3, 0.5028, 512, -4},
+      {'C', 7, 9, 4, 0.5192, 498, -2},  {'D', 7, 10, 2, 0.5194, 498, -2},
+      {'E', 7, 10, 3, 0.4778, 499, -5}, {'F', 7, 10, 4, 0.5, 523, -1},
+      {'G', 7, 11, 2, 0.5472, 499, -4}, {'H', 7, 11, 3, 0.5306, 497, -4},
+      {'I', 7, 11, 4, 0.5139, 499, -4}};
+  return rows;
+}
+
+LedCurrentResult runLedCurrent(const LedCurrentOptions& o,
+                               const std::function<void(const std::string&)>& progress) {
+  MarkerRecognitionProbe probe;
+  LedCurrentResult res;
+  char line[256];
+  for (int led = 0; led < 3; ++led)
+    for (double ma = 0; ma <= o.max_current_ma + 1e-9; ma += o.step_ma) {
+      LedSweepRow row;
+      row.led = kLeds[led];
+      row.current_ma = o.initial_ma;
+      row.current_ma[led] = ma;
+      RecognitionCondition c;
+      c.ftu = o.sweep_ftu;
+      c.lux = o.lux;
+      c.led_current_ma = ledCurrents(row.current_ma);
+      c.T_left_marker = RecognitionCondition::defaultMarkerPose(o.distance_mm);
+      row.result = probe.measure(c, o.recognition);
+      res.sweep.push_back(row);
+      if (progress) {
+        std::snprintf(line, sizeof line,
+                      "sweep %-5s %4.1f mA: seed-faithful F %.3f (hue %.3f, Bd %.3f)  RM-GA F "
+                      "%.3f (hue %.3f, Bd %.3f) detected %3.0f %%",
+                      kLeds[led], ma, row.result.seed_fitness, row.result.seed_fitness_hue,
+                      row.result.seed_fitness_bd, row.result.fitness, row.result.fitness_hue,
+                      row.result.fitness_bd, 100 * row.result.detection_rate);
+        progress(line);
+      }
+    }
+  for (const SeedTable3Row& s : seed002TableIII()) {
+    RecognitionCondition c;
+    c.ftu = o.table_ftu;
+    c.lux = o.lux;
+    c.led_current_ma = ledCurrents({s.red_ma, s.green_ma, s.blue_ma});
+    c.T_left_marker = RecognitionCondition::defaultMarkerPose(o.distance_mm);
+    LedTableRow row{s, probe.measure(c, o.recognition)};
+    res.table.push_back(row);
+    if (progress) {
+      std::snprintf(line, sizeof line,
+                    "Table III %c (%g/%g/%g mA): RM-GA F %.3f x %.1f y %.1f mm   seed F %.4f x "
+                    "%.0f y %.0f",
+                    s.combination, s.red_ma, s.green_ma, s.blue_ma, row.result.fitness,
+                    row.result.mean_estimate.x, row.result.mean_estimate.y, s.fitness, s.x_mm,
+                    s.y_mm);
+      progress(line);
+    }
+  }
+  return res;
+}
+
+nlohmann::json writeLedCurrent(const std::filesystem::path& out, const LedCurrentOptions& o,
+                               const LedCurrentResult& res) {
+  std::filesystem::create_directories(out);
+  std::ostringstream csv;
+  csv << "led,red_ma,green_ma,blue_ma,seed_fitness,seed_fitness_hue,seed_fitness_bd,"
+         "rmga_fitness,rmga_fitness_hue,rmga_fitness_bd,rmga_detection_rate,est_x_mm,est_y_mm\n";
+  for (const auto& r : res.sweep) {
+    const RecognitionResult& x = r.result;
+    csv << r.led << "," << r.current_ma[0] << "," << r.current_ma[1] << "," << r.current_ma[2]
+        << "," << csvNumber(x.seed_fitness) << "," << csvNumber(x.seed_fitness_hue) << ","
+        << csvNumber(x.seed_fitness_bd) << "," << csvNumber(x.fitness) << ","
+        << csvNumber(x.fitness_hue) << "," << csvNumber(x.fitness_bd) << ","
+        << csvNumber(x.detection_rate) << "," << csvNumber(x.mean_estimate.x) << ","
+        << csvNumber(x.mean_estimate.y) << "\n";
+  }
+  writeTextFile(out / "results_sweep.csv", csv.str());
+  std::ostringstream t3;
+  t3 << "combination,red_ma,green_ma,blue_ma,seed_fitness,seed_x_mm,seed_y_mm,"
+        "ours_seed_faithful_fitness,ours_rmga_fitness,ours_est_x_mm,ours_est_y_mm,"
+        "ours_true_x_mm,ours_true_y_mm,ours_detection_rate\n";
+  for (const auto& r : res.table)
+    t3 << r.seed.combination << "," << r.seed.red_ma << "," << r.seed.green_ma << ","
+       << r.seed.blue_ma << "," << r.seed.fitness << "," << r.seed.x_mm << "," << r.seed.y_mm << ","
+       << csvNumber(r.result.seed_fitness) << "," << csvNumber(r.result.fitness) << ","
+       << csvNumber(r.result.mean_estimate.x) << "," << csvNumber(r.result.mean_estimate.y) << ","
+       << csvNumber(r.result.truth.x) << "," << csvNumber(r.result.truth.y) << ","
+       << csvNumber(r.result.detection_rate) << "\n";
+  writeTextFile(out / "results_table3.csv", t3.str());
+
+  // Figures: per LED, F, F_hue, F_Bd (seed-faithful solid, RM-GA dashed) against current.
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size 1500,480 font 'Sans,10'\nset grid\n"
+     << "set xlabel 'LED current [mA]'\nset xrange [-0.5:" << o.max_current_ma + 0.5 << "]\n"
+     << "set yrange [0:1.05]\nset key bottom right box opaque font 'Sans,9'\n";
+  nlohmann::json best = nlohmann::json::object();
+  for (int led = 0; led < 3; ++led) {
+    std::vector<std::vector<double>> table;
+    double best_f = -1, best_ma = 0, best_seed_f = -1, best_seed_ma = 0;
+    for (const auto& r : res.sweep)
+      if (r.led == kLeds[led]) {
+        const RecognitionResult& x = r.result;
+        table.push_back({r.current_ma[led], x.seed_fitness, x.seed_fitness_hue, x.seed_fitness_bd,
+                         x.fitness, x.fitness_hue, x.fitness_bd});
+        if (x.fitness > best_f) best_f = x.fitness, best_ma = r.current_ma[led];
+        if (x.seed_fitness > best_seed_f)
+          best_seed_f = x.seed_fitness, best_seed_ma = r.current_ma[led];
+      }
+    best[kLeds[led]] = {{"rmga_best_ma", best_ma},
+                        {"rmga_best_fitness", best_f},
+                        {"seed_faithful_best_ma", best_seed_ma},
+                        {"seed_faithful_best_fitness", best_seed_f}};
+    const std::string name = std::string("led_current_") + kLeds[led];
+    writeGnuplotTable(out / (name + ".dat"),
+                      {"ma", "seed_F", "seed_hue", "seed_bd", "rmga_F", "rmga_hue", "rmga_bd"},
+                      table);
+    const std::string others =
+        led == 0 ? "green 6, blue 1 mA" : (led == 1 ? "red 6, blue 1 mA" : "red 6, green 6 mA");
+    gp << "set output '" << name << ".png'\nset multiplot layout 1,3 title '" << kLeds[led]
+       << " LED swept (" << others << "), " << o.sweep_ftu << " FTU, " << o.lux << " lx, "
+       << o.distance_mm << " mm (seed 002 Fig. " << 9 + led << ")'\n";
+    const char* plain[3] = {"(a) F", "(b) F hue", "(c) F Bd"};
+    for (int k = 0; k < 3; ++k)
+      gp << "set title '" << plain[k] << "'\nset ylabel 'fitness'\n"
+         << "plot '" << name << ".dat' u 1:" << 2 + k << " w lp lw 2 pt 7 lc rgb '" << kLedRgb[led]
+         << "' t 'seed-faithful (true pose)', '' u 1:" << 5 + k
+         << " w lp lw 2 pt 5 dt 2 lc rgb '#404040' t 'vdock RM-GA'\n";
+    gp << "unset multiplot\n";
+  }
+  // Table III: fitness per combination, seed and ours.
+  std::vector<std::vector<double>> tt;
+  for (size_t i = 0; i < res.table.size(); ++i)
+    tt.push_back({static_cast<double>(i), res.table[i].seed.fitness, res.table[i].result.fitness,
+                  res.table[i].result.seed_fitness});
+  writeGnuplotTable(out / "led_table3.dat", {"i", "seed", "rmga", "seed_faithful"}, tt);
+  gp << "set terminal pngcairo size 900,500 font 'Sans,11'\nset output 'led_table3.png'\n"
+     << "set title 'Seed 002 Table III combinations (red 7 mA; green 9-11, blue 2-4 mA), "
+     << o.table_ftu << " FTU, " << o.lux << " lx'\n"
+     << "set xlabel 'combination'\nset ylabel 'fitness'\nset yrange [0:1.05]\nset xrange "
+        "[-0.6:8.6]\n"
+     << "set xtics (";
+  for (size_t i = 0; i < res.table.size(); ++i) {
+    const auto& s = res.table[i].seed;
+    gp << (i ? ", " : "") << "'" << s.combination << " " << s.green_ma << "/" << s.blue_ma << "' "
+       << i;
+  }
+  gp << ")\nset key top right box opaque\nset style fill solid 0.6\n"
+     << "plot 'led_table3.dat' u ($1-0.27):2:(0.25) w boxes lc rgb '#909090' t 'seed 002 Table "
+        "III',\\\n"
+     << " '' u 1:3:(0.25) w boxes lc rgb '#2060c0' t 'vdock RM-GA',\\\n"
+     << " '' u ($1+0.27):4:(0.25) w boxes lc rgb '#d08000' t 'seed-faithful (true pose)'\n";
+  writeTextFile(out / "led_current.gp", gp.str());
+  runGnuplotScript(out / "led_current.gp");
+
+  nlohmann::json j;
+  j["experiment"] = "led-current";
+  j["sweep"] = {{"ftu", o.sweep_ftu},
+                {"lux", o.lux},
+                {"distance_mm", o.distance_mm},
+                {"initial_ma",
+                 {{"red", o.initial_ma[0]}, {"green", o.initial_ma[1]}, {"blue", o.initial_ma[2]}}},
+                {"frames_per_current", o.recognition.frames}};
+  j["seed002_suitable_ma"] = {{"red", {7, 7}},
+                              {"green", {9, 11}},
+                              {"blue", {2, 4}},
+                              {"chosen", {{"red", 7}, {"green", 11}, {"blue", 2}}},
+                              {"source", "seed 002 §III.A-B text (Figs. 9-11, Table III)"}};
+  j["ours_best_ma"] = best;
+  nlohmann::json table = nlohmann::json::array();
+  double best_ours = -1;
+  char best_comb = '?';
+  for (const auto& r : res.table) {
+    table.push_back(
+        {{"combination", std::string(1, r.seed.combination)},
+         {"current_ma", {r.seed.red_ma, r.seed.green_ma, r.seed.blue_ma}},
+         {"seed", {{"fitness", r.seed.fitness}, {"x_mm", r.seed.x_mm}, {"y_mm", r.seed.y_mm}}},
+         {"ours",
+          {{"rmga_fitness", r.result.fitness},
+           {"seed_faithful_fitness", r.result.seed_fitness},
+           {"est_x_mm", number(r.result.mean_estimate.x)},
+           {"est_y_mm", number(r.result.mean_estimate.y)},
+           {"true_x_mm", r.result.truth.x},
+           {"true_y_mm", r.result.truth.y},
+           {"detection_rate", r.result.detection_rate}}}});
+    if (r.result.fitness > best_ours) best_ours = r.result.fitness, best_comb = r.seed.combination;
+  }
+  j["table_iii"] = {{"ftu", o.table_ftu},
+                    {"rows", table},
+                    {"seed_best", "G"},
+                    {"ours_best", std::string(1, best_comb)}};
+  writeJsonFile(out / "summary.json", j);
+  return j;
+}
+
+}  // namespace vdock

@@ -1,0 +1,85 @@
+#pragma once
+// `vdock experiment led-optimize` (beyond the seeds): choose the three LED currents for a
+// given water and light automatically, as seed 002 did by hand, and show what it buys.
+//
+// Score of a current triple (the objective): over a few rendered poses of the still marker
+// (search_poses: 600 mm straight ahead, 450 mm, 900 mm, and 600 mm off to the side and
+// turned), the mean of detection_rate x RM-GA fitness (marker_recognition.h), i.e. the
+// estimator's own fitness where it found the marker within 20 mm of the truth and 0
+// where it did not: a margin over the detection threshold that a failed frame cannot
+// earn. The truth enters only this offline scoring, as the seeds' pool did (a known
+// distance), never the estimator.
+//
+// Search: coordinate ascent on the integer grid 0..16 mA from seed 002's initial currents
+// (6/6/1): each round sweeps one LED at a time over the grid with the other two fixed and
+// keeps the best, until a round changes nothing or `rounds` rounds have run.
+//
+// Evaluation: the chosen currents, seed 002's hand-picked 7/11/2 mA and its initial 6/6/1
+// mA on evaluation poses and noise the search never saw (another seed, more frames):
+// detection rate, RM-GA fitness, seed-faithful fitness and median position error.
+//
+// Writes search.csv (every triple scored), evaluation.csv, led_optimize.png and
+// summary.json.
+
+#include <array>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
+#include "experiment/marker_recognition.h"
+
+namespace vdock {
+
+struct LedWater {
+  double ftu = 8.6;
+  double lux = 0;
+};
+
+struct LedOptimizeOptions {
+  std::vector<LedWater> waters = {{8.6, 0}, {40, 80}, {40, 1280}};
+  double max_current_ma = 16, step_ma = 1;
+  std::array<double, 3> start_ma = {6, 6, 1};  // seed 002 Table I
+  std::array<double, 3> seed_choice_ma = {7, 11, 2};
+  int rounds = 2;
+  int search_poses = 4;       // of searchPoses()
+  RecognitionOptions search;  // frames per pose while searching
+  int evaluation_poses = 8;   // seeded random poses 450..900 mm, +-80 mm, +-20 deg
+  RecognitionOptions evaluation;
+  uint64_t seed = 1;
+};
+
+// 600 mm ahead, 450 mm, 900 mm, 600 mm with 80 mm lateral offset and 20 deg yaw.
+std::vector<Eigen::Isometry3d> ledSearchPoses();
+std::vector<Eigen::Isometry3d> ledEvaluationPoses(int count, uint64_t seed);
+
+struct LedScore {
+  std::array<double, 3> current_ma{};
+  double score = 0;  // mean detection_rate x fitness
+  double detection_rate = 0, fitness = 0, seed_fitness = 0, position_error_mm = NAN;
+};
+
+struct LedOptimizeWaterResult {
+  LedWater water;
+  std::vector<LedScore> searched;  // every triple scored, in order
+  std::array<double, 3> chosen_ma{};
+  LedScore chosen_eval, seed_choice_eval, start_eval;
+};
+
+// Scores currents on poses (mean over poses; position error: median of per-pose medians).
+LedScore scoreLedCurrents(MarkerRecognitionProbe& probe, const LedWater& water,
+                          const std::array<double, 3>& current_ma,
+                          const std::vector<Eigen::Isometry3d>& poses,
+                          const RecognitionOptions& options);
+
+std::vector<LedOptimizeWaterResult> runLedOptimize(
+    const LedOptimizeOptions& options,
+    const std::function<void(const std::string&)>& progress = {});
+
+nlohmann::json writeLedOptimize(const std::filesystem::path& out, const LedOptimizeOptions& options,
+                                const std::vector<LedOptimizeWaterResult>& results);
+
+}  // namespace vdock
