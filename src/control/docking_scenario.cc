@@ -93,6 +93,20 @@ class ObjectReader {
     return out;
   }
 
+  // Exactly n finite numbers.
+  std::vector<double> numbers(const std::string& key, size_t n) {
+    const auto& v = object_.at(key);
+    if (!v.is_array() || v.size() != n)
+      throw InputError(source_, field(key), "expected " + std::to_string(n) + " numbers");
+    std::vector<double> out;
+    for (const auto& e : v) {
+      if (!e.is_number() || !std::isfinite(e.get<double>()))
+        throw InputError(source_, field(key), "expected finite numbers");
+      out.push_back(e.get<double>());
+    }
+    return out;
+  }
+
   bool boolean(const std::string& key, bool fallback) {
     if (!has(key)) return fallback;
     const auto& v = object_.at(key);
@@ -333,6 +347,7 @@ DockingScenario parseDockingScenario(const nlohmann::json& root, const std::stri
     s.generations_per_frame =
         static_cast<int>(r.integer("generations_per_frame", s.generations_per_frame, 1));
     s.render.population = static_cast<int>(r.integer("population", s.render.population, 4));
+    s.render.predict_motion = r.boolean("predict_motion", s.render.predict_motion);
     r.rejectUnknown();
   }
   {
@@ -375,6 +390,16 @@ DockingScenario parseDockingScenario(const nlohmann::json& root, const std::stri
     }
     s.controller.rate_filter_time_s =
         r.nonNegative("rate_filter_time_s", s.controller.rate_filter_time_s);
+    if (r.has("command_limit_v")) {
+      const std::vector<double> l = r.numbers("command_limit_v", 4);
+      for (int i = 0; i < 4; ++i) {
+        if (!(l[i] > 0 && l[i] <= 2.5))
+          throw InputError(source, r.field("command_limit_v"),
+                           "expected four offsets from neutral in (0, 2.5] V (surge, yaw, heave, "
+                           "sway)");
+        s.controller.command_limit_v[i] = l[i];
+      }
+    }
     s.R_marker_dock = r.rotation("R_marker_dock", s.R_marker_dock);
     r.rejectUnknown();
   }
@@ -415,6 +440,7 @@ DockingScenario parseDockingScenario(const nlohmann::json& root, const std::stri
     d.gate_yaw = r.nonNegative("gate_yaw_deg", d.gate_yaw / kDegToRad) * kDegToRad;
     d.gate_yaw_rate = r.nonNegative("gate_yaw_rate_deg_s", d.gate_yaw_rate / kDegToRad) * kDegToRad;
     d.estimate_filter_time_s = r.nonNegative("estimate_filter_time_s", d.estimate_filter_time_s);
+    d.yaw_filter_time_s = r.nonNegative("yaw_filter_time_s", d.yaw_filter_time_s);
     r.rejectUnknown();
   }
   top.rejectUnknown();
@@ -465,7 +491,8 @@ nlohmann::json dockingScenarioToJson(const DockingScenario& s) {
     j["water"]["illuminance_schedule"] = schedule;
   }
   j["estimator"] = {{"generations_per_frame", s.generations_per_frame},
-                    {"population", s.render.population}};
+                    {"population", s.render.population},
+                    {"predict_motion", s.render.predict_motion}};
   j["pool"] = {
       {"size_mm", vec(s.render.pool_size_mm)},
       {"surface_origin_mm", {s.render.surface_origin_mm.x(), s.render.surface_origin_mm.y()}}};
@@ -482,6 +509,9 @@ nlohmann::json dockingScenarioToJson(const DockingScenario& s) {
         {"z_v_s_per_mm", s.controller.derivative_gains.z_v_s_per_mm},
         {"y_v_s_per_mm", s.controller.derivative_gains.y_v_s_per_mm}}},
       {"rate_filter_time_s", s.controller.rate_filter_time_s},
+      {"command_limit_v",
+       {s.controller.command_limit_v[0], s.controller.command_limit_v[1],
+        s.controller.command_limit_v[2], s.controller.command_limit_v[3]}},
       {"R_marker_dock", rowMajor(s.R_marker_dock)}};
   j["docking"] = {{"detect_fitness", d.detect_fitness},
                   {"servo_x_mm", d.servo_setpoint.x},
@@ -505,7 +535,8 @@ nlohmann::json dockingScenarioToJson(const DockingScenario& s) {
                   {"gate_speed_mm_s", d.gate_speed_mm_s},
                   {"gate_yaw_deg", d.gate_yaw / kDegToRad},
                   {"gate_yaw_rate_deg_s", d.gate_yaw_rate / kDegToRad},
-                  {"estimate_filter_time_s", d.estimate_filter_time_s}};
+                  {"estimate_filter_time_s", d.estimate_filter_time_s},
+                  {"yaw_filter_time_s", d.yaw_filter_time_s}};
   return j;
 }
 

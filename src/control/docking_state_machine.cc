@@ -114,21 +114,22 @@ DockingCommand DockingStateMachine::update(const MarkerObservation& observation)
     accepted_ = raw;
     accepted_time_s_ = t;
     // Smoothing (restarted whenever the previous period had no accepted estimate).
-    const double tau = thresholds_.estimate_filter_time_s;
-    if (tau > 0 && have_smoothed_ && have_previous_ && t > smoothed_time_s_) {
-      const double a = (t - smoothed_time_s_) / (tau + t - smoothed_time_s_);
+    if (have_smoothed_ && have_previous_ && t > smoothed_time_s_) {
+      const double dt = t - smoothed_time_s_;
+      const double a = dt / (thresholds_.estimate_filter_time_s + dt);
+      const double b = dt / (thresholds_.yaw_filter_time_s + dt);
       smoothed_.x += a * (raw.x - smoothed_.x);
       smoothed_.y += a * (raw.y - smoothed_.y);
       smoothed_.z += a * (raw.z - smoothed_.z);
-      smoothed_.yaw += a * std::remainder(raw.yaw - smoothed_.yaw, 2 * M_PI);
-      smoothed_.eps3 += a * (raw.eps3 - smoothed_.eps3);
+      smoothed_.yaw += b * std::remainder(raw.yaw - smoothed_.yaw, 2 * M_PI);
+      smoothed_.eps3 += b * (raw.eps3 - smoothed_.eps3);
     } else {
       smoothed_ = raw;
     }
     have_smoothed_ = true;
     smoothed_time_s_ = t;
     command.has_measurement = true;
-    command.measured = tau > 0 ? smoothed_ : raw;
+    command.measured = smoothed_;
     updateRate(command.measured, t);
     command.rate = rate_;
   }

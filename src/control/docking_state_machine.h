@@ -28,9 +28,11 @@
 // period (neutral thrust). The gate holds only while tracking: once the target is lost
 // (missed_periods_to_lose periods, gated ones included) the next detection re-acquires
 // without it, so a real jump is followed after a short neutral pause.
-// Estimate smoothing (ours, off when estimate_filter_time_s = 0): the controller sees a
-// first-order low-pass of the accepted estimates (x, y, z, yaw, eps3; restarted on every
-// (re-)acquisition); the alignment and docking tests use the same smoothed estimate.
+// Estimate smoothing (ours, off when the time constants are 0): the controller sees a
+// first-order low-pass of the accepted estimates, estimate_filter_time_s for x, y, z and
+// yaw_filter_time_s for yaw and eps3 (the RM-GA's yaw is its noisiest output at range),
+// restarted on every (re-)acquisition; the alignment and docking tests use the same
+// smoothed estimate.
 // The estimate's rate (for the optional derivative term) is a first-order filtered
 // difference of consecutive usable estimates; it restarts from zero after any missed period.
 // A missed period that does not (yet) lose the target gives neutral thrust and breaks any
@@ -79,7 +81,8 @@ struct DockingThresholds {
   double gate_speed_mm_s = 600;       // the vehicle's and estimate's plausible speed
   double gate_yaw = 0;                // rad; 0 = no yaw gate
   double gate_yaw_rate = 1.0;         // rad/s
-  double estimate_filter_time_s = 0;  // low-pass of the estimate the controller sees
+  double estimate_filter_time_s = 0;  // low-pass of x, y, z the controller sees
+  double yaw_filter_time_s = 0;       // low-pass of yaw and eps3 the controller sees
 };
 
 struct DockingCommand {

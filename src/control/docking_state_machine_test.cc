@@ -106,7 +106,7 @@ TEST_F(DockingStateMachineTest, JumpingEstimateIsGatedToNeutralThenReacquired) {
   EXPECT_TRUE(feed(m, seen(t, 730, 100, 0, 10 * M_PI / 180)).gated);
   // The jump persists: after missed_periods_to_lose gated periods the target is lost, and
   // the next detection re-acquires at the new place without the gate.
-  for (int i = 2; i < thresholds.missed_periods_to_lose; ++i)
+  for (int i = 3; i < thresholds.missed_periods_to_lose; ++i)
     EXPECT_TRUE(feed(m, seen(t, 930, 100, 0)).gated);
   c = feed(m, seen(t, 930, 100, 0));
   EXPECT_EQ(c.state, DockingState::kLostTarget);

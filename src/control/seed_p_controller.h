@@ -24,6 +24,8 @@
 // With YawMeasure::kEps3 (the seed's choice) the yaw error is sin(yaw_d / 2) - eps3 and
 // kp2 is in volts per unit eps3; with kYawAngle it is yaw_d - yaw in radians.
 
+#include <array>
+
 #include "control/relative_pose.h"
 #include "vehicle/rov_dynamics.h"
 
@@ -60,6 +62,9 @@ struct SeedPControllerConfig {
   double neutral_v = 2.5;
   double min_v = 0.0;
   double max_v = 5.0;
+  // Ours: the largest command offset from neutral per channel (surge, yaw, heave, sway;
+  // V), a limit on thrust beyond the 0..5 V range. 2.5 V everywhere = the seed's range.
+  std::array<double, 4> command_limit_v = {2.5, 2.5, 2.5, 2.5};
 };
 
 // Desired relative pose (mm, rad).

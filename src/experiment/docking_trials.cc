@@ -220,7 +220,7 @@ nlohmann::json writeDockingLighting(const std::filesystem::path& out,
         "docked at',\\\n"
      << " '' u 1:4 w p pt 2 ps 2.5 lw 2 lc rgb '#c02020' t 'vdock: not docked (timeout)',\\\n"
      << " 25 w l dt 2 lw 2 lc rgb '#404040' t 'seed 000: 25 s (80 lx, Fig. 12)',\\\n"
-     << " 20 w l dt 3 lw 2 lc rgb '#808080' t 'seed 000: ~20 s (1280 lx, Fig. 11)'\n"
+     << " 20 w l dt 3 lw 2 lc rgb '#808080' t 'seed 000: about 20 s (1280 lx, Fig. 11)'\n"
      << "unset multiplot\n";
   writeTextFile(out / "docking_lighting.gp", gp.str());
   runGnuplotScript(out / "docking_lighting.gp");
