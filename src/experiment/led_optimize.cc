@@ -194,12 +194,12 @@ nlohmann::json writeLedOptimize(const std::filesystem::path& out, const LedOptim
                     bars);
   std::ostringstream gp;
   gp << "set terminal pngcairo size 1200,500 font 'Sans,10'\nset output 'led_optimize.png'\n"
-     << "set grid ytics\nset style fill solid 0.7\nset yrange [0:1.1]\n"
+     << "set grid ytics\nset style fill solid 0.7\nset yrange [0:1.1]\nset bmargin 4\n"
      << "set xrange [-0.6:" << results.size() - 0.4 << "]\nset xtics (";
   for (size_t i = 0; i < results.size(); ++i) {
     const auto& r = results[i];
-    gp << (i ? ", " : "") << "'" << waterName(r.water) << "\\nchosen " << r.chosen_ma[0] << "/"
-       << r.chosen_ma[1] << "/" << r.chosen_ma[2] << " mA' " << i;
+    gp << (i ? ", " : "") << "\"" << waterName(r.water) << "\\nchosen " << r.chosen_ma[0] << "/"
+       << r.chosen_ma[1] << "/" << r.chosen_ma[2] << " mA\" " << i;
   }
   gp << ")\nset key top right box opaque font 'Sans,9'\n"
      << "set multiplot layout 1,2 title 'LED currents chosen automatically vs seed 002 ("

@@ -109,6 +109,13 @@ MarkerObservation RenderedStereoPerception::observe(double time_s,
   poses.T_world_marker = T_pool_marker_;
   sim::RenderedPair pair = renderer_->render(poses, frames_);
   const double render_ms = msSince(t0);
+  const sim::RenderTimings& st = renderer_->lastTimings();
+  total_stages_.setup_ms += st.setup_ms;
+  total_stages_.background_ms += st.background_ms;
+  total_stages_.objects_ms += st.objects_ms;
+  total_stages_.scatter_ms += st.scatter_ms;
+  total_stages_.compose_ms += st.compose_ms;
+  total_stages_.sensor_ms += st.sensor_ms;
   const double c1 = threadCpuMs();
 
   // Estimation: pixels, calibration and marker model only.

@@ -68,6 +68,8 @@ class RenderedStereoPerception : public Perception {
   double totalRenderMs() const { return total_render_ms_; }
   double totalEstimateMs() const { return total_estimate_ms_; }
   double totalRenderCpuMs() const { return total_render_cpu_ms_; }
+  // The renderer's own stage timings (sim::RenderTimings, wall ms) summed over all frames.
+  const sim::RenderTimings& totalRenderStages() const { return total_stages_; }
   double totalEstimateCpuMs() const { return total_estimate_cpu_ms_; }
 
  private:
@@ -81,6 +83,7 @@ class RenderedStereoPerception : public Perception {
   uint64_t frames_ = 0;
   double total_render_ms_ = 0, total_estimate_ms_ = 0;
   double total_render_cpu_ms_ = 0, total_estimate_cpu_ms_ = 0;
+  sim::RenderTimings total_stages_;
 };
 
 }  // namespace vdock
