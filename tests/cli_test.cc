@@ -181,4 +181,23 @@ TEST_F(Cli, DockWritesLogSummaryAndPlotsAndEndsAtItsTimeout) {
               std::filesystem::exists(out / "video.avi"));
 }
 
+TEST_F(Cli, ExperimentFitnessTurbidityQuickWritesTheSeedBesideOurs) {
+  const std::filesystem::path out = dir_ / "ft";
+  const CliRun r = vdock("experiment fitness-turbidity --quick --out " + out.string(), dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json s = nlohmann::json::parse(slurp(out / "summary.json"));
+  EXPECT_DOUBLE_EQ(s["seed000"]["day_F_at_0_ftu"].get<double>(), 1.3);
+  EXPECT_EQ(s["rows"].size(), 8u);  // 4 turbidities, day and night
+  // Clear water at 600 mm: both scores high, mud at 50.2 FTU: the seed-faithful one low.
+  EXPECT_GT(s["ours_seed_faithful"]["day_F_at_0_ftu"].get<double>(), 0.5);
+  EXPECT_LT(s["ours_seed_faithful"]["day_F_at_50.2_ftu"].get<double>(), 0.3);
+  for (const char* f : {"results.csv", "fitness_turbidity.png", "fitness_turbidity_ratio.png"})
+    EXPECT_GT(std::filesystem::file_size(out / f), 500u) << f;
+}
+
+TEST_F(Cli, LedOptimizeNeedsBothWaterAndLight) {
+  const CliRun r = vdock("experiment led-optimize --ftu 40 --out " + (dir_ / "lo").string(), dir_);
+  expectOneLineError(r, "--lux");
+}
+
 }  // namespace
