@@ -152,6 +152,8 @@ std::vector<DockingScenario> dockingLightingTrials(const DockingLightingOptions&
     s.illuminance_schedule.clear();
     s.turbidity_ftu = o.ftu;
     s.seed = base.seed + static_cast<uint64_t>(i);
+    s.source = base.source + " [trial " + std::to_string(i + 1) + ", " +
+               std::to_string(static_cast<int>(std::lround(s.illuminance_lux))) + " lx]";
     setTimeout(s, o.timeout_s);
     trials.push_back(s);
   }
@@ -166,6 +168,7 @@ std::vector<DockingScenario> dockingSweepRuns(const DockingSweepOptions& o) {
     std::uniform_real_distribution<double> u(-1.0, 1.0), u01(0.0, 1.0);
     DockingScenario s = base;
     s.seed = o.seed * 1000 + static_cast<uint64_t>(i);
+    s.source = base.source + " [sweep run " + std::to_string(i + 1) + "]";
     const Eigen::Vector3d p_mm =
         base.start.p_world_m * 1000.0 + o.start_offset_mm * Eigen::Vector3d(u(rng), u(rng), u(rng));
     s.start = vehicleStateAt(p_mm, base.start.yaw + o.start_yaw_deg / kDeg * u(rng));
