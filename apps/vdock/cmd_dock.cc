@@ -104,9 +104,9 @@ void runDock(const DockArgs& args) {
     const sim::RenderTimings& st = perception.totalRenderStages();
     const double n = std::max<size_t>(1, result.log.size());
     summary["render_stages_ms_per_frame"] = {
-        {"setup", st.setup_ms / n},       {"background", st.background_ms / n},
-        {"objects", st.objects_ms / n},   {"scatter", st.scatter_ms / n},
-        {"compose", st.compose_ms / n},   {"sensor", st.sensor_ms / n}};
+        {"setup", st.setup_ms / n},     {"background", st.background_ms / n},
+        {"objects", st.objects_ms / n}, {"scatter", st.scatter_ms / n},
+        {"compose", st.compose_ms / n}, {"sensor", st.sensor_ms / n}};
     std::cout << "render stages (wall ms per frame): "
               << summary["render_stages_ms_per_frame"].dump() << "\n";
   }
