@@ -14,6 +14,9 @@
 // start moved by uniform offsets in +-start_offset_mm on each axis and +-start_yaw_deg in
 // yaw, a water current of current_mps in a uniform random horizontal direction,
 // turbidity uniform in [0, max_ftu] and illuminance log-uniform in [80, 1280] lx.
+// Seeding (kept so that committed results reproduce): run i of seed s draws its start,
+// current and water from a generator seeded by s + i, so run i + 1 of seed s and run i
+// of seed s + 1 share start, current and water; their noise seeds (s * 1000 + i) differ.
 //
 // Each run's failure is classified from its log (dockingFailureReason).
 
