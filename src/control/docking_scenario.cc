@@ -93,6 +93,20 @@ class ObjectReader {
     return out;
   }
 
+  // Exactly n finite numbers.
+  std::vector<double> numbers(const std::string& key, size_t n) {
+    const auto& v = object_.at(key);
+    if (!v.is_array() || v.size() != n)
+      throw InputError(source_, field(key), "expected " + std::to_string(n) + " numbers");
+    std::vector<double> out;
+    for (const auto& e : v) {
+      if (!e.is_number() || !std::isfinite(e.get<double>()))
+        throw InputError(source_, field(key), "expected finite numbers");
+      out.push_back(e.get<double>());
+    }
+    return out;
+  }
+
   bool boolean(const std::string& key, bool fallback) {
     if (!has(key)) return fallback;
     const auto& v = object_.at(key);
@@ -182,6 +196,20 @@ RovConfig DockingScenario::rovConfig() const {
   config.current_world_mps = current_world_mps;
   config.thrust_noise_fraction = thrust_noise_fraction;
   config.seed = seed;
+  if (pool_limits) {
+    // The pool in ROV world coordinates (see rovWorldInPool): x = x_pool - ox,
+    // y = oy - y_pool, z = depth - z_pool; shrunk by the vehicle's half extent.
+    const Eigen::Vector3d& size = render.pool_size_mm;
+    const Eigen::Vector2d& o = render.surface_origin_mm;
+    const Eigen::Vector3d half = vehicle_half_extent_mm;
+    config.limits.enabled = true;
+    config.limits.min_m = Eigen::Vector3d(-0.5 * size.x() - o.x() + half.x(),
+                                          o.y() - 0.5 * size.y() + half.y(), half.z()) /
+                          1000.0;
+    config.limits.max_m = Eigen::Vector3d(0.5 * size.x() - o.x() - half.x(),
+                                          o.y() + 0.5 * size.y() - half.y(), size.z() - half.z()) /
+                          1000.0;
+  }
   return config;
 }
 
@@ -251,6 +279,10 @@ DockingScenario parseDockingScenario(const nlohmann::json& root, const std::stri
       throw InputError(source, r.field("thruster_deadband_v"), "expected less than 2.5 V");
     s.thrust_noise_fraction = r.nonNegative("thrust_noise_fraction", s.thrust_noise_fraction);
     s.yaw_moment_arm_m = r.positive("yaw_moment_arm_m", s.yaw_moment_arm_m);
+    s.pool_limits = r.boolean("pool_limits", s.pool_limits);
+    s.vehicle_half_extent_mm = r.vector3("half_extent_mm", s.vehicle_half_extent_mm);
+    if ((s.vehicle_half_extent_mm.array() < 0).any())
+      throw InputError(source, r.field("half_extent_mm"), "expected non-negative half extents");
     r.rejectUnknown();
   }
   {
@@ -315,6 +347,7 @@ DockingScenario parseDockingScenario(const nlohmann::json& root, const std::stri
     s.generations_per_frame =
         static_cast<int>(r.integer("generations_per_frame", s.generations_per_frame, 1));
     s.render.population = static_cast<int>(r.integer("population", s.render.population, 4));
+    s.render.predict_motion = r.boolean("predict_motion", s.render.predict_motion);
     r.rejectUnknown();
   }
   {
@@ -357,6 +390,16 @@ DockingScenario parseDockingScenario(const nlohmann::json& root, const std::stri
     }
     s.controller.rate_filter_time_s =
         r.nonNegative("rate_filter_time_s", s.controller.rate_filter_time_s);
+    if (r.has("command_limit_v")) {
+      const std::vector<double> l = r.numbers("command_limit_v", 4);
+      for (int i = 0; i < 4; ++i) {
+        if (!(l[i] > 0 && l[i] <= 2.5))
+          throw InputError(source, r.field("command_limit_v"),
+                           "expected four offsets from neutral in (0, 2.5] V (surge, yaw, heave, "
+                           "sway)");
+        s.controller.command_limit_v[i] = l[i];
+      }
+    }
     s.R_marker_dock = r.rotation("R_marker_dock", s.R_marker_dock);
     r.rejectUnknown();
   }
@@ -370,6 +413,7 @@ DockingScenario parseDockingScenario(const nlohmann::json& root, const std::stri
     d.servo_setpoint.yaw = r.number("servo_yaw_deg", d.servo_setpoint.yaw / kDegToRad) * kDegToRad;
     if (std::abs(d.servo_setpoint.yaw) >= M_PI)
       throw InputError(source, r.field("servo_yaw_deg"), "expected within (-180, 180)");
+    d.align_tolerance_x_mm = r.positive("align_tolerance_x_mm", d.align_tolerance_x_mm);
     d.align_tolerance_y_mm = r.positive("align_tolerance_y_mm", d.align_tolerance_y_mm);
     d.align_tolerance_z_mm = r.positive("align_tolerance_z_mm", d.align_tolerance_z_mm);
     d.align_tolerance_yaw =
@@ -391,6 +435,12 @@ DockingScenario parseDockingScenario(const nlohmann::json& root, const std::stri
     d.search_yaw_offset_v = r.number("search_yaw_offset_v", d.search_yaw_offset_v);
     if (std::abs(d.search_yaw_offset_v) > 2.5)
       throw InputError(source, r.field("search_yaw_offset_v"), "expected within +-2.5 V");
+    d.gate_position_mm = r.nonNegative("gate_position_mm", d.gate_position_mm);
+    d.gate_speed_mm_s = r.nonNegative("gate_speed_mm_s", d.gate_speed_mm_s);
+    d.gate_yaw = r.nonNegative("gate_yaw_deg", d.gate_yaw / kDegToRad) * kDegToRad;
+    d.gate_yaw_rate = r.nonNegative("gate_yaw_rate_deg_s", d.gate_yaw_rate / kDegToRad) * kDegToRad;
+    d.estimate_filter_time_s = r.nonNegative("estimate_filter_time_s", d.estimate_filter_time_s);
+    d.yaw_filter_time_s = r.nonNegative("yaw_filter_time_s", d.yaw_filter_time_s);
     r.rejectUnknown();
   }
   top.rejectUnknown();
@@ -418,7 +468,9 @@ nlohmann::json dockingScenarioToJson(const DockingScenario& s) {
       {"thruster_supply_v", s.thruster_supply_v},
       {"thruster_deadband_v", s.thruster_deadband_v},
       {"thrust_noise_fraction", s.thrust_noise_fraction},
-      {"yaw_moment_arm_m", s.yaw_moment_arm_m}};
+      {"yaw_moment_arm_m", s.yaw_moment_arm_m},
+      {"pool_limits", s.pool_limits},
+      {"half_extent_mm", vec(s.vehicle_half_extent_mm)}};
   j["camera"] = {{"R_vehicle_left", rowMajor(s.T_vehicle_left.linear())},
                  {"t_vehicle_left_mm", vec(s.T_vehicle_left.translation())},
                  {"calibration", s.render.calibration},
@@ -439,7 +491,8 @@ nlohmann::json dockingScenarioToJson(const DockingScenario& s) {
     j["water"]["illuminance_schedule"] = schedule;
   }
   j["estimator"] = {{"generations_per_frame", s.generations_per_frame},
-                    {"population", s.render.population}};
+                    {"population", s.render.population},
+                    {"predict_motion", s.render.predict_motion}};
   j["pool"] = {
       {"size_mm", vec(s.render.pool_size_mm)},
       {"surface_origin_mm", {s.render.surface_origin_mm.x(), s.render.surface_origin_mm.y()}}};
@@ -456,12 +509,16 @@ nlohmann::json dockingScenarioToJson(const DockingScenario& s) {
         {"z_v_s_per_mm", s.controller.derivative_gains.z_v_s_per_mm},
         {"y_v_s_per_mm", s.controller.derivative_gains.y_v_s_per_mm}}},
       {"rate_filter_time_s", s.controller.rate_filter_time_s},
+      {"command_limit_v",
+       {s.controller.command_limit_v[0], s.controller.command_limit_v[1],
+        s.controller.command_limit_v[2], s.controller.command_limit_v[3]}},
       {"R_marker_dock", rowMajor(s.R_marker_dock)}};
   j["docking"] = {{"detect_fitness", d.detect_fitness},
                   {"servo_x_mm", d.servo_setpoint.x},
                   {"servo_y_mm", d.servo_setpoint.y},
                   {"servo_z_mm", d.servo_setpoint.z},
                   {"servo_yaw_deg", d.servo_setpoint.yaw / kDegToRad},
+                  {"align_tolerance_x_mm", d.align_tolerance_x_mm},
                   {"align_tolerance_y_mm", d.align_tolerance_y_mm},
                   {"align_tolerance_z_mm", d.align_tolerance_z_mm},
                   {"align_tolerance_yaw_deg", d.align_tolerance_yaw / kDegToRad},
@@ -473,7 +530,13 @@ nlohmann::json dockingScenarioToJson(const DockingScenario& s) {
                   {"docked_periods", d.docked_periods},
                   {"missed_periods_to_lose", d.missed_periods_to_lose},
                   {"lost_hold_s", d.lost_hold_s},
-                  {"search_yaw_offset_v", d.search_yaw_offset_v}};
+                  {"search_yaw_offset_v", d.search_yaw_offset_v},
+                  {"gate_position_mm", d.gate_position_mm},
+                  {"gate_speed_mm_s", d.gate_speed_mm_s},
+                  {"gate_yaw_deg", d.gate_yaw / kDegToRad},
+                  {"gate_yaw_rate_deg_s", d.gate_yaw_rate / kDegToRad},
+                  {"estimate_filter_time_s", d.estimate_filter_time_s},
+                  {"yaw_filter_time_s", d.yaw_filter_time_s}};
   return j;
 }
 
