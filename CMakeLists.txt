@@ -42,7 +42,7 @@ endif()
 include(cmake/vdock.cmake)
 
 # Layers, in dependency order: a layer depends only on the layers listed before it.
-foreach(layer core geometry camera target io vision estimate sim vehicle control experiment)
+foreach(layer core geometry camera target io vision learn estimate sim vehicle control experiment)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${layer}/CMakeLists.txt)
     add_subdirectory(src/${layer})
   endif()

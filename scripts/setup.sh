@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   libapriltag-dev
   gnuplot-nox ffmpeg
+  libtorch-dev
   clang-format
 )
 

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iostream>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -20,6 +21,7 @@
 #include "core/json_file.h"
 #include "estimate/connector_pose.h"
 #include "geometry/se3.h"
+#include "learn/learned_connector_detector.h"
 #include "sim/rgbd_renderer.h"
 #include "target/connector_model.h"
 #include "vision/connector_detector.h"
@@ -70,8 +72,9 @@ Eigen::Vector3d parseTriple(const std::string& text, const std::string& option) 
 }
 
 struct EstimateArgs {
-  std::string rgbd, connector, color, depth, detector = "classic", overlay;
+  std::string rgbd, connector, color, depth, detector = "classic", overlay, model;
   int repeat = 1;
+  int threads = 1;
 };
 
 const CommandRegistration kEstimate("estimate-connector", [](CLI::App& root) {
@@ -90,6 +93,11 @@ const CommandRegistration kEstimate("estimate-connector", [](CLI::App& root) {
                   "(without it the pose is from the colour image only)");
   cmd->add_option("--detector", a->detector, "classic (OpenCV rim and slot detector) or learned")
       ->check(CLI::IsMember({"classic", "learned"}));
+  cmd->add_option("--model", a->model,
+                  "weights of the learned detector (default: data/models/connector_detector.pt, "
+                  "see vdock train-detector)");
+  cmd->add_option("--threads", a->threads, "torch threads of the learned detector")
+      ->check(CLI::Range(1, 64));
   cmd->add_option("--overlay", a->overlay, "write the detection drawn on the colour image here");
   cmd->add_option("--repeat", a->repeat,
                   "process the frame this many times; time_ms and cpu_ms are the last run's "
@@ -98,9 +106,12 @@ const CommandRegistration kEstimate("estimate-connector", [](CLI::App& root) {
   cmd->callback([a] {
     const PinholeCamera cam = readCamera(a->rgbd);
     const ConnectorModel model = readConnectorModel(a->connector);
-    if (a->detector == "learned")
-      throw InputError("--detector", "",
-                       "the learned detector is not in this build yet; use --detector classic");
+    std::optional<LearnedConnectorDetector> learned;
+    if (a->detector == "learned") {
+      setTorchThreads(a->threads);
+      learned = LearnedConnectorDetector::load(a->model.empty() ? defaultConnectorDetectorPath()
+                                                                : std::filesystem::path(a->model));
+    }
     const cv::Mat color = readColor(a->color);
     if (color.cols != cam.width() || color.rows != cam.height())
       throw InputError(a->color, "",
@@ -124,7 +135,7 @@ const CommandRegistration kEstimate("estimate-connector", [](CLI::App& root) {
       timespec c0{}, c1{};
       clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
       const auto t0 = std::chrono::steady_clock::now();
-      det = detectConnectorClassic(color, model);
+      det = learned ? learned->detect(color, model) : detectConnectorClassic(color, model);
       pose = estimateConnectorPose(det, color, depth, cam, model);
       time_ms =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

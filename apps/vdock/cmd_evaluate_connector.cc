@@ -7,6 +7,7 @@
 #include <cmath>
 #include <iostream>
 #include <numbers>
+#include <optional>
 #include <vector>
 
 #include <filesystem>
@@ -16,6 +17,7 @@
 
 #include "apps/vdock/command.h"
 #include "estimate/connector_pose.h"
+#include "learn/learned_connector_detector.h"
 #include "sim/connector_trials.h"
 #include "sim/rgbd_renderer.h"
 #include "vision/connector_detector.h"
@@ -29,6 +31,8 @@ struct EvaluateArgs {
   int width = 640;
   ConnectorTrialRange range;
   std::string failures_dir;
+  std::string detector = "classic", model;
+  int threads = 1;
 };
 
 nlohmann::json stats(std::vector<double> v) {
@@ -45,7 +49,8 @@ nlohmann::json stats(std::vector<double> v) {
 const CommandRegistration kEvaluate("evaluate-connector", [](CLI::App& root) {
   auto* cmd = root.add_subcommand(
       "evaluate-connector",
-      "Classic connector detection and pose on seeded rendered RGB-D frames: recall, errors, time");
+      "Connector detection (classic or learned) and pose on seeded rendered RGB-D frames: recall, "
+      "errors, time");
   auto a = std::make_shared<EvaluateArgs>();
   cmd->add_option("--trials", a->trials, "number of frames")->check(CLI::Range(1, 100000));
   cmd->add_option("--seed", a->seed, "seed of the poses, light, texture and noise");
@@ -61,6 +66,12 @@ const CommandRegistration kEvaluate("evaluate-connector", [](CLI::App& root) {
       ->check(CLI::Range(0.01, 10.0));
   cmd->add_option("--light-max", a->range.light_max, "brightest light level")
       ->check(CLI::Range(0.01, 10.0));
+  cmd->add_option("--detector", a->detector, "classic or learned")
+      ->check(CLI::IsMember({"classic", "learned"}));
+  cmd->add_option("--model", a->model,
+                  "weights of the learned detector (default: data/models/connector_detector.pt)");
+  cmd->add_option("--threads", a->threads, "torch threads of the learned detector")
+      ->check(CLI::Range(1, 64));
   cmd->add_option("--failures", a->failures_dir,
                   "write the overlay of every missed frame, or of a fused pose off by more than "
                   "1 mm or 1 deg, into this directory");
@@ -68,15 +79,30 @@ const CommandRegistration kEvaluate("evaluate-connector", [](CLI::App& root) {
     const ConnectorModel model = seedConnector();
     const RgbdRenderer renderer(d435iSensor(a->width));
     const auto trials = seedRangeConnectorTrials(a->trials, a->seed, a->range, model);
-    int detected = 0, fused = 0;
-    std::vector<double> pos, att, axis, pnp_pos, pnp_att, ms;
+    std::optional<LearnedConnectorDetector> learned;
+    if (a->detector == "learned") {
+      setTorchThreads(a->threads);
+      learned = LearnedConnectorDetector::load(a->model.empty() ? defaultConnectorDetectorPath()
+                                                                : std::filesystem::path(a->model));
+    }
+    int detected = 0, fused = 0, refined = 0;
+    std::vector<double> pos, att, axis, pnp_pos, pnp_att, ms, detect_ms;
     if (!a->failures_dir.empty()) std::filesystem::create_directories(a->failures_dir);
     nlohmann::json failures = nlohmann::json::array();
     for (size_t i = 0; i < trials.size(); ++i) {
       const ConnectorTrial& t = trials[i];
       const RgbdFrame f = renderer.render(t.scene, t.lighting, t.noise_seed);
       const auto t0 = std::chrono::steady_clock::now();
-      const ConnectorDetection d = detectConnectorClassic(f.color, model);
+      ConnectorDetection d;
+      if (learned) {
+        const LearnedConnectorResult r = learned->detectWithDetails(f.color, model);
+        d = r.detection;
+        refined += r.refined;
+      } else {
+        d = detectConnectorClassic(f.color, model);
+      }
+      detect_ms.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       const ConnectorPose p =
           estimateConnectorPose(d, f.color, f.depth, renderer.sensor().color, model);
       ms.push_back(
@@ -110,23 +136,30 @@ const CommandRegistration kEvaluate("evaluate-connector", [](CLI::App& root) {
         fail("pose off by " + std::to_string(pos.back()) + " mm, " + std::to_string(att.back()) +
              " deg");
     }
-    const nlohmann::json out = {{"trials", a->trials},
-                                {"detected", detected},
-                                {"recall", static_cast<double>(detected) / a->trials},
-                                {"depth_fused", fused},
-                                {"position_error_mm", stats(pos)},
-                                {"attitude_error_deg", stats(att)},
-                                {"axis_error_deg", stats(axis)},
-                                {"pnp_only_position_error_mm", stats(pnp_pos)},
-                                {"pnp_only_attitude_error_deg", stats(pnp_att)},
-                                {"time_ms", stats(ms)},
-                                {"failures", failures},
-                                {"range",
-                                 {{"standoff_mm", a->range.standoff_mm},
-                                  {"translation_mm", a->range.translation_mm},
-                                  {"tilt_deg", a->range.tilt_deg},
-                                  {"light", {a->range.light_min, a->range.light_max}},
-                                  {"width", a->width}}}};
+    nlohmann::json out = {{"detector", a->detector},
+                          {"trials", a->trials},
+                          {"detected", detected},
+                          {"recall", static_cast<double>(detected) / a->trials},
+                          {"depth_fused", fused},
+                          {"position_error_mm", stats(pos)},
+                          {"attitude_error_deg", stats(att)},
+                          {"axis_error_deg", stats(axis)},
+                          {"pnp_only_position_error_mm", stats(pnp_pos)},
+                          {"pnp_only_attitude_error_deg", stats(pnp_att)},
+                          {"time_ms", stats(ms)},
+                          {"detect_time_ms", stats(detect_ms)},
+                          {"failures", failures},
+                          {"range",
+                           {{"standoff_mm", a->range.standoff_mm},
+                            {"translation_mm", a->range.translation_mm},
+                            {"tilt_deg", a->range.tilt_deg},
+                            {"light", {a->range.light_min, a->range.light_max}},
+                            {"width", a->width}}}};
+    if (learned) {
+      out["model"] = learned->path().string();
+      out["refined"] = refined;  // detections from the sub-pixel edges (else the network's)
+      out["torch_threads"] = a->threads;
+    }
     std::cout << out.dump() << "\n";
   });
 });

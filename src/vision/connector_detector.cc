@@ -291,6 +291,128 @@ bool fitRobustEllipse(const std::vector<Eigen::Vector2d>& pts, const ConnectorDe
   return true;
 }
 
+// Step 4 from one seed of the bore's edge: the bore edge (searched twice, the second
+// time from the first fit), then the rim's outer edge near r_bore / ratio, with the
+// coverage, ratio and concentricity checks. Coverages are stored in the candidates.
+bool rimAndBoreFromBoreSeed(const cv::Mat& gray, const Ellipse& seed, double ratio,
+                            const ConnectorDetectorOptions& o, std::mt19937_64& rng,
+                            Candidate* inner, Candidate* outer) {
+  Candidate in, out;
+  double cov_in = 0, cov_out = 0;
+  if (!fitRobustEllipse(radialEdges(gray, seed.c, seed, 1.0, 0.8, 1.2, o.rays), o, rng, &in,
+                        &cov_in))
+    return false;
+  const Ellipse first = in.e;
+  if (!fitRobustEllipse(radialEdges(gray, first.c, first, 1.0, 0.9, 1.1, o.rays), o, rng, &in,
+                        &cov_in))
+    return false;
+  const auto rim_pts = radialEdges(gray, in.e.c, in.e, 1.0 / ratio, 0.9, 1.12, o.rays);
+  if (!fitRobustEllipse(rim_pts, o, rng, &out, &cov_out)) return false;
+  cov_in /= o.rays;
+  cov_out /= o.rays;
+  if (cov_in < o.min_coverage || cov_out < o.min_coverage) return false;
+  if (std::fabs(in.e.meanRadius() / out.e.meanRadius() - ratio) > o.ratio_tolerance) return false;
+  if ((in.e.c - out.e.c).norm() > o.max_center_offset_px + 0.02 * out.e.meanRadius()) return false;
+  in.coverage = cov_in;
+  out.coverage = cov_out;
+  *inner = std::move(in);
+  *outer = std::move(out);
+  return true;
+}
+
+// Step 5: the slots as the darkest notches of the rim's grey profile between the two
+// ellipses, and the detection. With a hint (image angles of the model's slots, from a
+// learned detector), notches farther than a third of the slot spacing from every
+// hinted slot are dropped and slots without a notch (off the image, too dim) are
+// placed at their hinted angle turned by the found notches' mean offset.
+ConnectorDetection slotsBetween(const cv::Mat& gray, const Candidate& outer, const Candidate& inner,
+                                const ConnectorModel& model, const ConnectorDetectorOptions& o,
+                                const std::vector<double>* hint) {
+  ConnectorDetection det;
+  const Eigen::Vector2d c = outer.e.c;
+  const int n = o.profile_samples;
+  std::vector<double> profile(n);
+  for (int k = 0; k < n; ++k) {
+    const double phi = 2 * std::numbers::pi * k / n - std::numbers::pi;
+    const Eigen::Vector2d u(std::cos(phi), std::sin(phi));
+    const double ro = outer.e.rayHit(c, u), ri = inner.e.rayHit(c, u);
+    double s = 0;
+    for (double f : {0.3, 0.5, 0.7}) {
+      const Eigen::Vector2d p = c + (ri + f * (ro - ri)) * u;
+      if (p.x() < 1 || p.y() < 1 || p.x() > gray.cols - 2 || p.y() > gray.rows - 2)
+        s = std::numeric_limits<double>::quiet_NaN();
+      else
+        s += bilinear(gray, p.x(), p.y());
+    }
+    profile[k] = s / 3;
+  }
+  const double r_mid = 0.5 * (model.outerRadiusMm() + model.boreRadiusMm());
+  const int half = std::max(2, static_cast<int>(std::ceil(0.5 * model.slot_width_mm / r_mid * n /
+                                                          (2 * std::numbers::pi))));
+  const size_t n_slots = model.slot_angles_deg.size();
+  const std::vector<DarkNotch> notches = findDarkNotches(profile, static_cast<int>(n_slots), half);
+  std::vector<double> slots;
+  std::vector<double> contrast;
+  for (const auto& notch : notches) {
+    const double phi = 2 * std::numbers::pi * notch.index / n - std::numbers::pi;
+    slots.push_back(std::remainder(phi, 2 * std::numbers::pi));
+    contrast.push_back(notch.contrast);
+  }
+  if (hint && hint->size() == n_slots) {
+    // Smallest gap between model slots: the tolerance of a notch against the hint.
+    double gap = 2 * std::numbers::pi;
+    for (size_t i = 0; i < n_slots; ++i) {
+      const double d =
+          std::remainder((model.slot_angles_deg[(i + 1) % n_slots] - model.slot_angles_deg[i]) *
+                             std::numbers::pi / 180.0,
+                         2 * std::numbers::pi);
+      if (n_slots > 1) gap = std::min(gap, std::fabs(d) > 0 ? std::fabs(d) : gap);
+    }
+    double sx = 0, sy = 0;
+    std::vector<bool> matched(n_slots, false);
+    std::vector<double> found(n_slots, 0.0);
+    for (double phi : slots) {
+      size_t best = 0;
+      double best_d = 1e9;
+      for (size_t k = 0; k < n_slots; ++k) {
+        const double d = std::fabs(std::remainder(phi - (*hint)[k], 2 * std::numbers::pi));
+        if (d < best_d) best_d = d, best = k;
+      }
+      if (best_d > gap / 3 || matched[best]) continue;
+      matched[best] = true;
+      found[best] = phi;
+      const double diff = std::remainder(phi - (*hint)[best], 2 * std::numbers::pi);
+      sx += std::cos(diff);
+      sy += std::sin(diff);
+    }
+    const double turn = (sx == 0 && sy == 0) ? 0.0 : std::atan2(sy, sx);
+    slots.clear();
+    for (size_t k = 0; k < n_slots; ++k)
+      slots.push_back(matched[k] ? found[k]
+                                 : std::remainder((*hint)[k] + turn, 2 * std::numbers::pi));
+    while (contrast.size() < n_slots) contrast.push_back(0.0);
+  }
+  if (slots.size() != n_slots) return det;
+  std::sort(slots.begin(), slots.end());
+
+  det.detected = true;
+  det.rim_ellipse = outer.rect;
+  det.bore_ellipse = inner.rect;
+  det.center_px = c;
+  for (const double phi : slots) {
+    const Eigen::Vector2d u(std::cos(phi), std::sin(phi));
+    det.slot_px.push_back(c + outer.e.rayHit(c, u) * u);
+    det.slot_inner_px.push_back(c + inner.e.rayHit(c, u) * u);
+    det.slot_angle_rad.push_back(phi);
+  }
+  det.rim_edge_px = outer.support;
+  det.bore_edge_px = inner.support;
+  const double min_contrast = *std::min_element(contrast.begin(), contrast.end());
+  det.score = 0.5 * (std::min(1.0, outer.coverage) + std::min(1.0, inner.coverage)) *
+              std::min(1.0, 2.0 * min_contrast);
+  return det;
+}
+
 }  // namespace
 
 ConnectorDetection detectConnectorClassic(const cv::Mat& image, const ConnectorModel& model,
@@ -410,85 +532,57 @@ ConnectorDetection detectConnectorClassic(const cv::Mat& image, const ConnectorM
       seed.a *= ratio;
       seed.b *= ratio;
     }
-    double cov_in = 0, cov_out = 0;
-    // Twice: the second search starts from the first fit, not the rough candidate.
-    if (!fitRobustEllipse(radialEdges(gray, seed.c, seed, 1.0, 0.8, 1.2, o.rays), o, rng, &in,
-                          &cov_in))
-      continue;
-    const Ellipse first = in.e;
-    if (!fitRobustEllipse(radialEdges(gray, first.c, first, 1.0, 0.9, 1.1, o.rays), o, rng, &in,
-                          &cov_in))
-      continue;
-    const auto rim_pts = radialEdges(gray, in.e.c, in.e, 1.0 / ratio, 0.9, 1.12, o.rays);
-    if (!fitRobustEllipse(rim_pts, o, rng, &out, &cov_out)) continue;
-    cov_in /= o.rays;
-    cov_out /= o.rays;
-    if (cov_in < o.min_coverage || cov_out < o.min_coverage) continue;
-    if (std::fabs(in.e.meanRadius() / out.e.meanRadius() - ratio) > o.ratio_tolerance) continue;
-    if ((in.e.c - out.e.c).norm() > o.max_center_offset_px + 0.02 * out.e.meanRadius()) continue;
-    if (cov_in + cov_out > best_cov) {
-      best_cov = cov_in + cov_out;
+    if (!rimAndBoreFromBoreSeed(gray, seed, ratio, o, rng, &in, &out)) continue;
+    if (in.coverage + out.coverage > best_cov) {
+      best_cov = in.coverage + out.coverage;
       outer = out;
       inner = in;
-      outer.coverage = cov_out;
-      inner.coverage = cov_in;
     }
-    if (cov_in > 0.8 && cov_out > 0.8) break;  // no other seed will do better
+    if (in.coverage > 0.8 && out.coverage > 0.8) break;  // no other seed will do better
   }
   if (best_cov == 0) return det;
+  return slotsBetween(gray, outer, inner, model, o, nullptr);
+}
 
-  // 5. Slots: darkest notches of the rim's grey profile.
-  const Eigen::Vector2d c = outer.e.c;
-  const int n = o.profile_samples;
-  std::vector<double> profile(n);
-  for (int k = 0; k < n; ++k) {
-    const double phi = 2 * std::numbers::pi * k / n - std::numbers::pi;
-    const Eigen::Vector2d u(std::cos(phi), std::sin(phi));
-    const double ro = outer.e.rayHit(c, u), ri = inner.e.rayHit(c, u);
-    double s = 0;
-    for (double f : {0.3, 0.5, 0.7}) {
-      const Eigen::Vector2d p = c + (ri + f * (ro - ri)) * u;
-      if (p.x() < 1 || p.y() < 1 || p.x() > gray.cols - 2 || p.y() > gray.rows - 2)
-        s = std::numeric_limits<double>::quiet_NaN();
-      else
-        s += bilinear(gray, p.x(), p.y());
+ConnectorDetection refineConnectorDetection(const cv::Mat& image, const ConnectorModel& model,
+                                            const cv::RotatedRect& rim_seed,
+                                            const std::vector<double>& slot_angle_hint_rad,
+                                            const ConnectorDetectorOptions& o) {
+  cv::Mat gray8;
+  if (image.channels() == 3)
+    cv::cvtColor(image, gray8, cv::COLOR_BGR2GRAY);
+  else
+    gray8 = image;
+  cv::Mat blur8, gray;
+  cv::GaussianBlur(gray8, blur8, cv::Size(5, 5), 1.0);
+  blur8.convertTo(gray, CV_32F);
+  const double ratio = model.boreRadiusMm() / model.outerRadiusMm();
+  std::mt19937_64 rng(o.seed);
+  const Ellipse rim = Ellipse::from(rim_seed);
+  if (!std::isfinite(rim.a) || !std::isfinite(rim.b) || rim.a <= 0 || rim.b <= 0) return {};
+  Candidate outer, inner;
+  double best_cov = 0;
+  // The seed as the rim's outer edge, then (a seed that caught the bore) as the bore's.
+  for (const double scale : {ratio, 1.0}) {
+    Ellipse seed = rim;
+    seed.a *= scale;
+    seed.b *= scale;
+    Candidate in, out;
+    if (!rimAndBoreFromBoreSeed(gray, seed, ratio, o, rng, &in, &out)) continue;
+    // The refined rim must stay near the seed: edges of the wrong object are refused.
+    if ((out.e.c - rim.c).norm() > 0.5 * rim.meanRadius() ||
+        std::fabs(out.e.meanRadius() / rim.meanRadius() - 1) > 0.35)
+      continue;
+    if (in.coverage + out.coverage > best_cov) {
+      best_cov = in.coverage + out.coverage;
+      outer = out;
+      inner = in;
     }
-    profile[k] = s / 3;
+    if (in.coverage > 0.8 && out.coverage > 0.8) break;
   }
-  const double r_mid = 0.5 * (model.outerRadiusMm() + model.boreRadiusMm());
-  const int half = std::max(2, static_cast<int>(std::ceil(0.5 * model.slot_width_mm / r_mid * n /
-                                                          (2 * std::numbers::pi))));
-  const std::vector<DarkNotch> notches =
-      findDarkNotches(profile, static_cast<int>(model.slot_angles_deg.size()), half);
-  struct Slot {
-    double phi;
-  };
-  std::vector<Slot> slots;
-  std::vector<double> contrast;
-  for (const auto& notch : notches) {
-    const double phi = 2 * std::numbers::pi * notch.index / n - std::numbers::pi;
-    slots.push_back({std::remainder(phi, 2 * std::numbers::pi)});
-    contrast.push_back(notch.contrast);
-  }
-  if (slots.size() != model.slot_angles_deg.size()) return det;
-  std::sort(slots.begin(), slots.end(), [](const Slot& a, const Slot& b) { return a.phi < b.phi; });
-
-  det.detected = true;
-  det.rim_ellipse = outer.rect;
-  det.bore_ellipse = inner.rect;
-  det.center_px = c;
-  for (const auto& s : slots) {
-    const Eigen::Vector2d u(std::cos(s.phi), std::sin(s.phi));
-    det.slot_px.push_back(c + outer.e.rayHit(c, u) * u);
-    det.slot_inner_px.push_back(c + inner.e.rayHit(c, u) * u);
-    det.slot_angle_rad.push_back(s.phi);
-  }
-  det.rim_edge_px = outer.support;
-  det.bore_edge_px = inner.support;
-  const double min_contrast = *std::min_element(contrast.begin(), contrast.end());
-  det.score = 0.5 * (std::min(1.0, outer.coverage) + std::min(1.0, inner.coverage)) *
-              std::min(1.0, 2.0 * min_contrast);
-  return det;
+  if (best_cov == 0) return {};
+  return slotsBetween(gray, outer, inner, model, o,
+                      slot_angle_hint_rad.empty() ? nullptr : &slot_angle_hint_rad);
 }
 
 void drawConnectorDetection(cv::Mat* bgr, const ConnectorDetection& d) {

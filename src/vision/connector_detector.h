@@ -67,6 +67,22 @@ struct ConnectorDetection {
 ConnectorDetection detectConnectorClassic(const cv::Mat& image, const ConnectorModel& model,
                                           const ConnectorDetectorOptions& options = {});
 
+// Steps 4 and 5 alone, seeded by a rough ellipse of the rim's outer edge (a learned
+// detector's output) instead of steps 1-3: the seed scaled by the model's bore ratio
+// starts the bore's radial edge search (then the seed itself, in case it caught the
+// bore), with the same fits and checks as the classic detector; a refined rim whose
+// centre is more than half a radius from the seed's, or whose radius differs by more
+// than 35 %, is refused. `slot_angle_hint_rad` (optional, one image angle per model
+// slot, in model order): notches farther than a third of the slot spacing from every
+// hinted slot are dropped, and slots without a notch (off the image, too dim) are put
+// at their hinted angle turned by the mean offset of the notches found (their
+// contrast counts as 0 in the score). Returns detected = false when the edges do not
+// fit (or, without a hint, when not every slot is found).
+ConnectorDetection refineConnectorDetection(const cv::Mat& image, const ConnectorModel& model,
+                                            const cv::RotatedRect& rim_seed,
+                                            const std::vector<double>& slot_angle_hint_rad = {},
+                                            const ConnectorDetectorOptions& options = {});
+
 // Draws the ellipses, the edge points and the numbered slot points onto a BGR image.
 void drawConnectorDetection(cv::Mat* bgr, const ConnectorDetection& detection);
 
