@@ -130,7 +130,9 @@ Batch makeBatch(const std::vector<ConnectorTrainingImage>& images, const std::ve
         cv::flip(f, f, 1);
       else if (vflip)
         cv::flip(f, f, 0);
-      f.convertTo(img, CV_8U);
+      cv::Mat augmented;  // never into `img`, which shares the caller's pixels
+      f.convertTo(augmented, CV_8U);
+      img = augmented;
       if (hflip) {
         l.gx = w - l.gx;
         l.e2 = -l.e2;

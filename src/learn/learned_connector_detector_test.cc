@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <numbers>
 
@@ -84,6 +86,11 @@ TEST(LearnedConnectorDetector, FindsTheConnectorOverTheSeedRangeWithSubPixelKeyp
     att_err.push_back(connectorAttitudeError(p.T_camera_connector, f.T_camera_connector, model) *
                       180.0 / std::numbers::pi);
   }
+  std::printf(
+      "detected %d refined %d fused %d of %d; median coarse centre %.2f px radius %.3f; "
+      "centre %.3f px slot %.3f px; position %.3f mm attitude %.3f deg\n",
+      detected, refined, fused, kFrames, median(coarse_centre_err), median(coarse_radius_err),
+      median(centre_err), median(slot_err), median(pos_err), median(att_err));
   EXPECT_GE(detected, std::ceil(0.95 * kFrames));
   EXPECT_GE(refined, std::ceil(0.9 * kFrames));
   // The network alone: within a few pixels and ~10 % of the radius.
@@ -179,7 +186,11 @@ TEST(ConnectorDetectorTraining, ShortRunLowersTheLossIsDeterministicAndWritesALo
   EXPECT_LT(a.epochs.back().loss, 0.7 * a.epochs.front().loss);
   EXPECT_LT(a.parameters, 500000);
   const auto b = trainConnectorDetector(images, seedConnector(), o, dir / "b.pt");
-  for (size_t i = 0; i < a.epochs.size(); ++i) EXPECT_EQ(a.epochs[i].loss, b.epochs[i].loss) << i;
+  for (size_t i = 0; i < a.epochs.size(); ++i) {
+    std::printf("epoch %zu loss %.5f (heat %.5f) rerun %.5f\n", i + 1, a.epochs[i].loss,
+                a.epochs[i].heat_loss, b.epochs[i].loss);
+    EXPECT_EQ(a.epochs[i].loss, b.epochs[i].loss) << i;
+  }
   EXPECT_FALSE(std::filesystem::exists(dir / "a.pt.tmp"));
   const LearnedConnectorDetector d = LearnedConnectorDetector::load(dir / "a.pt");
   EXPECT_NO_THROW(d.detect(cv::Mat(480, 640, CV_8UC3, cv::Scalar(90, 90, 90)), seedConnector()));
