@@ -21,6 +21,7 @@
 #include "sim/connector_trials.h"
 #include "sim/rgbd_renderer.h"
 #include "vision/connector_detector.h"
+#include "vision/connector_projection.h"
 
 namespace vdock::app {
 namespace {
@@ -85,13 +86,17 @@ const CommandRegistration kEvaluate("evaluate-connector", [](CLI::App& root) {
       learned = LearnedConnectorDetector::load(a->model.empty() ? defaultConnectorDetectorPath()
                                                                 : std::filesystem::path(a->model));
     }
-    int detected = 0, fused = 0, refined = 0;
+    int detected = 0, fused = 0, refined = 0, in_view = 0;
     std::vector<double> pos, att, axis, pnp_pos, pnp_att, ms, detect_ms;
     if (!a->failures_dir.empty()) std::filesystem::create_directories(a->failures_dir);
     nlohmann::json failures = nlohmann::json::array();
     for (size_t i = 0; i < trials.size(); ++i) {
       const ConnectorTrial& t = trials[i];
       const RgbdFrame f = renderer.render(t.scene, t.lighting, t.noise_seed);
+      // Scoring only: is the front face's centre in the image at all?
+      const bool visible =
+          projectConnector(model, f.T_camera_connector, renderer.sensor().color).detected;
+      in_view += visible;
       const auto t0 = std::chrono::steady_clock::now();
       ConnectorDetection d;
       if (learned) {
@@ -108,7 +113,7 @@ const CommandRegistration kEvaluate("evaluate-connector", [](CLI::App& root) {
       ms.push_back(
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       auto fail = [&](const std::string& why) {
-        failures.push_back({{"trial", i}, {"why", why}});
+        failures.push_back({{"trial", i}, {"why", why}, {"centre_in_view", visible}});
         if (a->failures_dir.empty()) return;
         cv::Mat overlay = f.color.clone();
         drawConnectorDetection(&overlay, d);
@@ -138,6 +143,7 @@ const CommandRegistration kEvaluate("evaluate-connector", [](CLI::App& root) {
     }
     nlohmann::json out = {{"detector", a->detector},
                           {"trials", a->trials},
+                          {"centre_in_view", in_view},
                           {"detected", detected},
                           {"recall", static_cast<double>(detected) / a->trials},
                           {"depth_fused", fused},
