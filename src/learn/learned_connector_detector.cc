@@ -143,55 +143,94 @@ LearnedConnectorDetector LearnedConnectorDetector::load(const std::filesystem::p
   return d;
 }
 
-CoarseConnector LearnedConnectorDetector::coarse(const cv::Mat& image,
-                                                 const ConnectorModel& model) const {
-  CoarseConnector c;
+std::vector<CoarseConnector> LearnedConnectorDetector::candidates(const cv::Mat& image,
+                                                                  const ConnectorModel& model,
+                                                                  int max_count) const {
   const cv::Mat input = connectorNetInput(image);
   torch::InferenceMode guard;
   const torch::Tensor out = net_->forward(learn::netInputTensor(input)).contiguous();
   const int h = static_cast<int>(out.size(2)), w = static_cast<int>(out.size(3));
   const float* p = out.data_ptr<float>();
   auto at = [&](int ch, int i, int j) { return p[(ch * h + i) * w + j]; };
-  int bi = 0, bj = 0;
+  // Local maxima of the heat map (3x3), strongest first.
+  struct Peak {
+    float logit;
+    int i, j;
+  };
+  std::vector<Peak> peaks;
   for (int i = 0; i < h; ++i)
-    for (int j = 0; j < w; ++j)
-      if (at(0, i, j) > at(0, bi, bj)) bi = i, bj = j;
-  c.score = 1.0 / (1.0 + std::exp(-at(0, bi, bj)));
+    for (int j = 0; j < w; ++j) {
+      bool is_max = true;
+      for (int di = -1; di <= 1 && is_max; ++di)
+        for (int dj = -1; dj <= 1; ++dj) {
+          const int y = i + di, x = j + dj;
+          if ((di || dj) && y >= 0 && y < h && x >= 0 && x < w && at(0, y, x) > at(0, i, j)) {
+            is_max = false;
+            break;
+          }
+        }
+      if (is_max) peaks.push_back({at(0, i, j), i, j});
+    }
+  std::sort(peaks.begin(), peaks.end(),
+            [](const Peak& a, const Peak& b) { return a.logit > b.logit; });
+  if (peaks.size() > static_cast<size_t>(std::max(1, max_count)))
+    peaks.resize(std::max(1, max_count));
   const double s = connectorNetScale(image.size());
-  // Grid coordinate g = (p_input + 0.5) / stride = (p_frame + 0.5) s / stride.
-  const double gx = bj + at(1, bi, bj), gy = bi + at(2, bi, bj);
-  c.center_px = Eigen::Vector2d(gx * learn::kNetOutputStride / s - 0.5,
-                                gy * learn::kNetOutputStride / s - 0.5);
-  const double r = std::exp(std::clamp<double>(at(3, bi, bj), -2.0, 6.0)) / s;
-  const double e1 = at(4, bi, bj), e2 = at(5, bi, bj);
-  const double e = std::min(0.6, std::hypot(e1, e2));
-  const double theta = 0.5 * std::atan2(e2, e1);
-  const double a = r * std::sqrt((1 + e) / (1 - e)), b = r * std::sqrt((1 - e) / (1 + e));
-  c.rim_ellipse = cv::RotatedRect(
-      cv::Point2f(static_cast<float>(c.center_px.x()), static_cast<float>(c.center_px.y())),
-      cv::Size2f(static_cast<float>(2 * a), static_cast<float>(2 * b)),
-      static_cast<float>(theta * 180.0 / std::numbers::pi));
   const int n = symmetryOrder(model);
-  const double psi = std::atan2(at(7, bi, bj), at(6, bi, bj)) / n;
-  for (const double a_deg : model.slot_angles_deg)
-    c.slot_angle_rad.push_back(
-        std::remainder(psi + a_deg * std::numbers::pi / 180.0, 2 * std::numbers::pi));
-  c.found = c.score >= options_.min_score;
-  return c;
+  std::vector<CoarseConnector> result;
+  for (const Peak& pk : peaks) {
+    const int bi = pk.i, bj = pk.j;
+    CoarseConnector c;
+    c.score = 1.0 / (1.0 + std::exp(-at(0, bi, bj)));
+    // Grid coordinate g = (p_input + 0.5) / stride = (p_frame + 0.5) s / stride.
+    const double gx = bj + at(1, bi, bj), gy = bi + at(2, bi, bj);
+    c.center_px = Eigen::Vector2d(gx * learn::kNetOutputStride / s - 0.5,
+                                  gy * learn::kNetOutputStride / s - 0.5);
+    const double r = std::exp(std::clamp<double>(at(3, bi, bj), -2.0, 6.0)) / s;
+    const double e1 = at(4, bi, bj), e2 = at(5, bi, bj);
+    const double e = std::min(0.6, std::hypot(e1, e2));
+    const double theta = 0.5 * std::atan2(e2, e1);
+    const double a = r * std::sqrt((1 + e) / (1 - e)), b = r * std::sqrt((1 - e) / (1 + e));
+    c.rim_ellipse = cv::RotatedRect(
+        cv::Point2f(static_cast<float>(c.center_px.x()), static_cast<float>(c.center_px.y())),
+        cv::Size2f(static_cast<float>(2 * a), static_cast<float>(2 * b)),
+        static_cast<float>(theta * 180.0 / std::numbers::pi));
+    const double psi = std::atan2(at(7, bi, bj), at(6, bi, bj)) / n;
+    for (const double a_deg : model.slot_angles_deg)
+      c.slot_angle_rad.push_back(
+          std::remainder(psi + a_deg * std::numbers::pi / 180.0, 2 * std::numbers::pi));
+    c.found = c.score >= options_.min_score;
+    result.push_back(std::move(c));
+  }
+  return result;
+}
+
+CoarseConnector LearnedConnectorDetector::coarse(const cv::Mat& image,
+                                                 const ConnectorModel& model) const {
+  return candidates(image, model, 1).front();
 }
 
 LearnedConnectorResult LearnedConnectorDetector::detectWithDetails(
     const cv::Mat& image, const ConnectorModel& model) const {
   LearnedConnectorResult r;
-  r.coarse = coarse(image, model);
+  const std::vector<CoarseConnector> found = candidates(image, model, options_.max_candidates);
+  r.coarse = found.front();
   if (!r.coarse.found) return r;
   if (options_.refine) {
-    r.detection = refineConnectorDetection(image, model, r.coarse.rim_ellipse,
-                                           r.coarse.slot_angle_rad, options_.refinement);
-    if (r.detection.detected) {
-      r.refined = true;
-      return r;
+    // Every peak above min_score is refined; the best refined score (edge coverage
+    // times slot contrast) wins, so a slot-less ring that drew the strongest peak loses
+    // to the connector.
+    for (const CoarseConnector& c : found) {
+      if (!c.found) break;
+      ConnectorDetection d = refineConnectorDetection(image, model, c.rim_ellipse, c.slot_angle_rad,
+                                                      options_.refinement);
+      if (d.detected && (!r.refined || d.score > r.detection.score)) {
+        r.detection = std::move(d);
+        r.coarse = c;
+        r.refined = true;
+      }
     }
+    if (r.refined) return r;
   }
   if (!options_.refine || options_.fallback_to_coarse) {
     // The network's own ellipses (bore = rim scaled by the model's ratio) and slots.

@@ -5,7 +5,7 @@
 // frame; the classic detector's sub-pixel edge machinery, seeded by it
 // (refineConnectorDetection), then gives rim and bore ellipses, edge points and slots
 // as accurate as the classic detector's. When the refinement fails (edges too weak or
-// cut off), the detection is the network's own ellipses and slots (coarse: a few
+// cut off), the detection is the strongest peak's own ellipses and slots (coarse: a few
 // pixels), with edge points sampled on them.
 //
 // The network is trained by `vdock train-detector` on simulated frames (see
@@ -51,6 +51,7 @@ struct CoarseConnector {
 
 struct LearnedConnectorOptions {
   double min_score = 0.3;  // heat-map peak below which nothing is reported
+  int max_candidates = 3;  // heat-map peaks (3x3 local maxima) refined, strongest first
   bool refine = true;      // false: the network's coarse detection only
   bool fallback_to_coarse = true;
   ConnectorDetectorOptions refinement;  // the edge search's settings
@@ -72,7 +73,10 @@ class LearnedConnectorDetector {
   // trained at the field of view of).
   ConnectorDetection detect(const cv::Mat& image, const ConnectorModel& model) const;
   LearnedConnectorResult detectWithDetails(const cv::Mat& image, const ConnectorModel& model) const;
+  // The strongest heat-map peak, and the up to max_count strongest local maxima.
   CoarseConnector coarse(const cv::Mat& image, const ConnectorModel& model) const;
+  std::vector<CoarseConnector> candidates(const cv::Mat& image, const ConnectorModel& model,
+                                          int max_count) const;
 
   LearnedConnectorOptions& options() { return options_; }
   const LearnedConnectorOptions& options() const { return options_; }

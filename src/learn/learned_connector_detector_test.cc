@@ -11,6 +11,7 @@
 #include <numbers>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
 #include "core/testing.h"
@@ -125,6 +126,33 @@ TEST(LearnedConnectorDetector, FindsTheConnectorInDimLight) {
     detected += d.detected && (d.center_px - truth.center_px).norm() < 2.0;
   }
   EXPECT_GE(detected, n - 1);
+}
+
+// Distractors drawn beside the connector: a bright ring of the rim's size without
+// slots, a dark disc and a few lines. The detection must stay on the connector.
+TEST(LearnedConnectorDetector, KeepsToTheConnectorAmongRingsAndLines) {
+  const RgbdRenderer renderer(d435iSensor());
+  const ConnectorModel model = seedConnector();
+  ConnectorScene scene;
+  scene.T_camera_connector.translation() = Eigen::Vector3d(-60, 10, 400);
+  scene.T_camera_connector.linear() =
+      Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  RgbdFrame f = renderer.render(scene, Lighting{}, testing::seedFromTestName());
+  const ConnectorDetection truth =
+      projectConnector(model, f.T_camera_connector, renderer.sensor().color);
+  const double r = 0.25 * (truth.rim_ellipse.size.width + truth.rim_ellipse.size.height);
+  const cv::Point ring(cvRound(truth.center_px.x() + 4 * r), cvRound(truth.center_px.y()));
+  cv::circle(f.color, ring, cvRound(r), cv::Scalar(30, 30, 30), -1, cv::LINE_AA);
+  cv::circle(f.color, ring, cvRound(r), cv::Scalar(200, 200, 200), cvRound(r / 3), cv::LINE_AA);
+  cv::circle(f.color, cv::Point(ring.x, ring.y - cvRound(2.5 * r)), cvRound(0.6 * r),
+             cv::Scalar(20, 20, 20), -1, cv::LINE_AA);
+  for (int k = 0; k < 4; ++k)
+    cv::line(f.color, cv::Point(20 + 150 * k, 470), cv::Point(60 + 150 * k, 300),
+             cv::Scalar(220, 220, 220), 3, cv::LINE_AA);
+  const ConnectorDetection d = committed().detect(f.color, model);
+  ASSERT_TRUE(d.detected);
+  EXPECT_LT((d.center_px - truth.center_px).norm(), 0.5);
+  EXPECT_LT(worstSlotError(d, truth), 1.5);
 }
 
 TEST(LearnedConnectorDetector, ReportsNothingWhenTheConnectorIsOutOfView) {
