@@ -2,16 +2,34 @@
 set datafile missing NaN
 set terminal pngcairo size 1000,1400 font 'Sans,10'
 set output 'docking_time_series.png'
-set arrow 1 from 58.535, graph 0 to 58.535, graph 1 nohead dt 2 lc rgb '#808080'
-set arrow 2 from 60, graph 0 to 60, graph 1 nohead dt 2 lc rgb '#808080'
-set multiplot layout 5,1 title "Docking run: pool_40ftu_1280lx.json  (40 FTU)" noenhanced
+set arrow 1 from 11.9, graph 0 to 11.9, graph 1 nohead dt 2 lc rgb '#808080'
+set arrow 2 from 12.2675, graph 0 to 12.2675, graph 1 nohead dt 2 lc rgb '#808080'
+set arrow 3 from 12.4675, graph 0 to 12.4675, graph 1 nohead dt 2 lc rgb '#808080'
+set arrow 4 from 13.035, graph 0 to 13.035, graph 1 nohead dt 2 lc rgb '#808080'
+set arrow 5 from 15.035, graph 0 to 15.035, graph 1 nohead dt 2 lc rgb '#808080'
+set arrow 6 from 38.7, graph 0 to 38.7, graph 1 nohead dt 2 lc rgb '#808080'
+set arrow 7 from 41.535, graph 0 to 41.535, graph 1 nohead dt 2 lc rgb '#808080'
+set arrow 8 from 43.535, graph 0 to 43.535, graph 1 nohead dt 2 lc rgb '#808080'
+set arrow 9 from 56.435, graph 0 to 56.435, graph 1 nohead dt 2 lc rgb '#808080'
+set arrow 10 from 58.2675, graph 0 to 58.2675, graph 1 nohead dt 2 lc rgb '#808080'
+set arrow 11 from 60, graph 0 to 60, graph 1 nohead dt 2 lc rgb '#808080'
+set multiplot layout 5,1 title "Docking run: pool_40ftu_1280lx.json [trial 1, 1280 lx]  (40 FTU)" noenhanced
 set grid
 set xrange [0:60]
 set key outside right top
 set lmargin 12
 set rmargin 22
-set label 1 "VisualServoing" at 58.535, graph 1.03 rotate by 15 font 'Sans,8'
-set label 2 "Aborted" at 60, graph 1.1 rotate by 15 font 'Sans,8'
+set label 1 "VisualServoing" at 11.9, graph 1.03 rotate by 15 font 'Sans,8'
+set label 2 "LostTarget" at 12.2675, graph 1.1 rotate by 15 font 'Sans,8'
+set label 3 "VisualServoing" at 12.4675, graph 1.17 rotate by 15 font 'Sans,8'
+set label 4 "LostTarget" at 13.035, graph 1.03 rotate by 15 font 'Sans,8'
+set label 5 "Search" at 15.035, graph 1.1 rotate by 15 font 'Sans,8'
+set label 6 "VisualServoing" at 38.7, graph 1.17 rotate by 15 font 'Sans,8'
+set label 7 "LostTarget" at 41.535, graph 1.03 rotate by 15 font 'Sans,8'
+set label 8 "Search" at 43.535, graph 1.1 rotate by 15 font 'Sans,8'
+set label 9 "VisualServoing" at 56.435, graph 1.17 rotate by 15 font 'Sans,8'
+set label 10 "LostTarget" at 58.2675, graph 1.03 rotate by 15 font 'Sans,8'
+set label 11 "Aborted" at 60, graph 1.1 rotate by 15 font 'Sans,8'
 set tmargin 4
 set ylabel 'fitness F'
 set yrange [0:1.4]
