@@ -13,8 +13,10 @@ vdock_add_test(cli_test SOURCES cli_test.cc DEPS vdock_core)
 target_compile_definitions(cli_test PRIVATE VDOCK_BINARY="$<TARGET_FILE:vdock>"
   VDOCK_MAKE_EXAMPLE="$<TARGET_FILE:make_example_pair>")
 add_dependencies(cli_test vdock make_example_pair)
+target_include_directories(cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 # The connector, hand-eye and arm-experiment commands (issue 5).
 vdock_add_test(cli_arm_test SOURCES cli_arm_test.cc DEPS vdock_core opencv_imgcodecs)
 target_compile_definitions(cli_arm_test PRIVATE VDOCK_BINARY="$<TARGET_FILE:vdock>")
 add_dependencies(cli_arm_test vdock)
+target_include_directories(cli_arm_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -13,27 +13,13 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/testing.h"
+#include "support/cli_run.h"
 
 namespace {
 
-struct CliRun {
-  int exit_code;
-  std::string out, err;
-};
-
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-CliRun vdock(const std::string& args, const std::filesystem::path& dir) {
-  const std::string cmd = std::string(VDOCK_BINARY) + " " + args + " > " +
-                          (dir / "out.txt").string() + " 2> " + (dir / "err.txt").string();
-  const int status = std::system(cmd.c_str());
-  return {WEXITSTATUS(status), slurp(dir / "out.txt"), slurp(dir / "err.txt")};
-}
+using vdock::testing::CliRun;
+using vdock::testing::slurp;
+using vdock::testing::vdock;
 
 const std::string kSource = VDOCK_SOURCE_DIR;
 

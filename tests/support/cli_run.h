@@ -1,0 +1,34 @@
+#pragma once
+// Runs the vdock binary of this build (VDOCK_BINARY) as a user would, for the
+// command-line tests: stdout and stderr are captured through files in `dir`.
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <sys/wait.h>
+
+namespace vdock::testing {
+
+struct CliRun {
+  int exit_code;
+  std::string out, err;
+};
+
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+inline CliRun vdock(const std::string& args, const std::filesystem::path& dir) {
+  const std::string cmd = std::string(VDOCK_BINARY) + " " + args + " > " +
+                          (dir / "out.txt").string() + " 2> " + (dir / "err.txt").string();
+  const int status = std::system(cmd.c_str());
+  return {WEXITSTATUS(status), slurp(dir / "out.txt"), slurp(dir / "err.txt")};
+}
+
+}  // namespace vdock::testing
