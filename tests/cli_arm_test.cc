@@ -18,6 +18,7 @@
 namespace {
 
 using vdock::testing::CliRun;
+using vdock::testing::expectOneLineError;
 using vdock::testing::slurp;
 using vdock::testing::vdock;
 
@@ -38,13 +39,6 @@ class CliArm : public ::testing::Test {
     return "estimate-connector --rgbd " + (frame / "camera.yaml").string() + " --connector " +
            (frame / "connector.json").string() + " --color " + (frame / "colour.png").string() +
            " --depth " + depth;
-  }
-  void expectOneLineError(const CliRun& r, const std::string& mentions) {
-    EXPECT_NE(r.exit_code, 0);
-    EXPECT_LT(r.exit_code, 128) << "crashed";
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-    EXPECT_NE(r.err.find(mentions), std::string::npos) << r.err;
-    EXPECT_TRUE(r.out.empty()) << r.out;
   }
   void write(const std::string& name, const std::string& text) {
     std::ofstream(dir_ / name) << text;

@@ -15,6 +15,7 @@
 namespace {
 
 using vdock::testing::CliRun;
+using vdock::testing::expectOneLineError;
 using vdock::testing::slurp;
 using vdock::testing::vdock;
 
@@ -28,13 +29,6 @@ class Cli : public ::testing::Test {
                    const std::string& marker = "marker.json", const std::string& left = "L.png") {
     return "estimate --calib " + (dir_ / calib).string() + " --marker " + (dir_ / marker).string() +
            " --left " + (dir_ / left).string() + " --right " + (dir_ / "R.png").string();
-  }
-  void expectOneLineError(const CliRun& r, const std::string& mentions) {
-    EXPECT_NE(r.exit_code, 0);
-    EXPECT_LT(r.exit_code, 128) << "crashed";
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-    EXPECT_NE(r.err.find(mentions), std::string::npos) << r.err;
-    EXPECT_TRUE(r.out.empty()) << r.out;
   }
   void write(const std::string& name, const std::string& text) {
     std::ofstream(dir_ / name) << text;
