@@ -4,8 +4,10 @@
 // random starts +-150 mm / +-20 deg, a 0.1 m/s current, 0-50 FTU).
 // See src/experiment/docking_trials.h.
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <functional>
 #include <iostream>
 #include <memory>
 
@@ -37,6 +39,22 @@ void printTrial(const DockingTrialOutcome& t, int total, double elapsed_s) {
   std::fflush(stdout);
 }
 
+// Runs the scenarios in order, a progress line each; `keep_log(i)` says which trials keep
+// their log and plots, `after(i, done)` (optional) runs after trial i.
+std::vector<DockingTrialOutcome> runTrials(
+    const std::vector<DockingScenario>& scenarios, const std::function<bool(size_t)>& keep_log,
+    const std::function<void(size_t, const std::vector<DockingTrialOutcome>&)>& after = {}) {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<DockingTrialOutcome> done;
+  for (size_t i = 0; i < scenarios.size(); ++i) {
+    done.push_back(runDockingTrial(static_cast<int>(i), scenarios[i], keep_log(i)));
+    printTrial(done.back(), static_cast<int>(scenarios.size()),
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    if (after) after(i, done);
+  }
+  return done;
+}
+
 struct LightingArgs {
   std::string out, scenario = "data/scenarios/pool_40ftu_1280lx.json";
   bool quick = false;
@@ -51,14 +69,9 @@ void runLighting(const LightingArgs& a) {
     o.timeout_s = 6;
   }
   const auto scenarios = dockingLightingTrials(o);
-  const auto start = std::chrono::steady_clock::now();
-  std::vector<DockingTrialOutcome> trials;
-  for (size_t i = 0; i < scenarios.size(); ++i) {
-    const bool keep = i == 0 || i + 1 == scenarios.size();
-    trials.push_back(runDockingTrial(static_cast<int>(i), scenarios[i], keep));
-    printTrial(trials.back(), static_cast<int>(scenarios.size()),
-               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  }
+  // The first and last trials keep their logs and plots (brightest and darkest).
+  const auto trials =
+      runTrials(scenarios, [&](size_t i) { return i == 0 || i + 1 == scenarios.size(); });
   const auto j = writeDockingLighting(a.out, o, trials);
   std::cout << j["docked"].get<int>() << " of " << j["trials"].get<int>()
             << " docked (seed 000: 17 of 17); dock times " << j["dock_time_s"].dump()
@@ -86,22 +99,19 @@ void runSweep(const SweepArgs& a) {
     o.timeout_s = 6;
   }
   const auto scenarios = dockingSweepRuns(o);
-  const auto start = std::chrono::steady_clock::now();
-  std::vector<DockingTrialOutcome> runs;
-  int docked = 0;
-  for (size_t i = 0; i < scenarios.size(); ++i) {
-    runs.push_back(runDockingTrial(static_cast<int>(i), scenarios[i], false));
-    docked += runs.back().docked;
-    printTrial(runs.back(), static_cast<int>(scenarios.size()),
-               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-    // Results so far, so a long sweep can be stopped and still reported.
-    if ((i + 1) % 10 == 0 && i + 1 < scenarios.size()) writeDockingSweep(a.out, o, runs);
-  }
+  const auto runs = runTrials(
+      scenarios, [](size_t) { return false; },
+      [&](size_t i, const std::vector<DockingTrialOutcome>& done) {
+        // Results so far, so a long sweep can be stopped and still reported.
+        if ((i + 1) % 10 == 0 && i + 1 < scenarios.size()) writeDockingSweep(a.out, o, done);
+      });
+  const auto docked =
+      std::count_if(runs.begin(), runs.end(), [](const auto& t) { return t.docked; });
   const auto j = writeDockingSweep(a.out, o, runs);
   std::printf(
-      "%d of %zu docked (%.1f %%; target >= 95 %%)\nwrote %s/{runs.csv, summary.json, "
+      "%ld of %zu docked (%.1f %%; target >= 95 %%)\nwrote %s/{runs.csv, summary.json, "
       "docking_sweep.png}\n",
-      docked, runs.size(), j["docked_percent"].get<double>(), a.out.c_str());
+      static_cast<long>(docked), runs.size(), j["docked_percent"].get<double>(), a.out.c_str());
 }
 
 const ExperimentRegistration kLighting("docking-lighting", [](CLI::App& experiment) {

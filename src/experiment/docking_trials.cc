@@ -32,6 +32,15 @@ double processCpuSeconds() {
   return ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
+// Wall time of all trials and the simulated time per wall and per CPU second.
+void addTimeTotals(const std::vector<DockingTrialOutcome>& trials, nlohmann::json* j) {
+  double wall = 0, sim = 0, cpu = 0;
+  for (const auto& t : trials) wall += t.wall_s, sim += t.simulated_s, cpu += t.cpu_s;
+  (*j)["wall_s"] = wall;
+  (*j)["realtime_ratio"] = wall > 0 ? sim / wall : 0.0;
+  (*j)["realtime_ratio_cpu"] = cpu > 0 ? sim / cpu : 0.0;
+}
+
 void setTimeout(DockingScenario& s, double timeout_s) {
   if (timeout_s <= 0) return;
   s.timeout_s = timeout_s;
@@ -256,11 +265,7 @@ nlohmann::json writeDockingLighting(const std::filesystem::path& out,
                   {"dock_time_s_at_1280_lx", 20},
                   {"dock_time_s_at_80_lx", 25},
                   {"source", "seed 000 §3.2 (Figs. 10-12; 'approximately 20 s', '25 s')"}};
-  double wall = 0, sim = 0, cpu = 0;
-  for (const auto& t : trials) wall += t.wall_s, sim += t.simulated_s, cpu += t.cpu_s;
-  j["wall_s"] = wall;
-  j["realtime_ratio"] = wall > 0 ? sim / wall : 0.0;
-  j["realtime_ratio_cpu"] = cpu > 0 ? sim / cpu : 0.0;
+  addTimeTotals(trials, &j);
   writeJsonFile(out / "summary.json", j);
   return j;
 }
@@ -351,11 +356,7 @@ nlohmann::json writeDockingSweep(const std::filesystem::path& out, const Docking
                   {"docked", band_docked[b]}});
   j["by_turbidity"] = by;
   j["failures"] = failures;
-  double wall = 0, sim = 0, cpu = 0;
-  for (const auto& t : runs) wall += t.wall_s, sim += t.simulated_s, cpu += t.cpu_s;
-  j["wall_s"] = wall;
-  j["realtime_ratio"] = wall > 0 ? sim / wall : 0.0;
-  j["realtime_ratio_cpu"] = cpu > 0 ? sim / cpu : 0.0;
+  addTimeTotals(runs, &j);
   writeJsonFile(out / "summary.json", j);
   return j;
 }
