@@ -34,6 +34,8 @@ DockingRunResult DockingLoop::run(const std::function<void(const DockingLogRow&)
   ThrusterVoltages voltages = neutralVoltages(scenario_.controller.neutral_v);
   // Commands waiting for the estimation latency to pass: (time they take effect, voltages).
   std::deque<std::pair<double, ThrusterVoltages>> pending;
+  // The vehicle's pressure sensor, if the scenario gives it one (its own noise stream).
+  NavigationSensors sensors(scenario_.navigation, scenario_.seed * 0x2545F4914F6CDD1DULL + 0xD3);
   int64_t next_period = 0;
   for (int64_t step = 0; step <= max_steps; ++step) {
     const double t = static_cast<double>(step) * dt;
@@ -42,7 +44,10 @@ DockingRunResult DockingLoop::run(const std::function<void(const DockingLogRow&)
       VehicleState truth = rov.state();
       truth.time_s = t;
       const MarkerObservation observation = perception_.observe(t, truth);
-      const DockingCommand command = machine.update(observation);
+      NavigationReading navigation;
+      if (sensors.any()) navigation = sensors.read(truth);
+      const DockingCommand command =
+          machine.update(observation, sensors.any() ? &navigation : nullptr);
       pending.emplace_back(t + scenario_.control_latency_s, command.voltages_v);
 
       DockingLogRow row;
@@ -53,7 +58,10 @@ DockingRunResult DockingLoop::run(const std::function<void(const DockingLogRow&)
       row.true_relative = relativePoseFromMarker(trueLeftMarkerPose(scenario_, truth), axes);
       row.detected = observation.detected;
       row.fitness = observation.fitness;
-      row.has_estimate = command.has_measurement;
+      if (observation.detected) row.raw = relativePoseFromMarker(observation.T_left_marker, axes);
+      row.has_estimate = command.has_measurement || command.coasting;
+      row.coasting = command.coasting;
+      row.track = command.track;
       row.estimated = command.measured;
       row.setpoint = command.setpoint;
       row.voltages_v = command.voltages_v;
@@ -80,7 +88,8 @@ void writeDockingLogCsv(const std::filesystem::path& path, const std::vector<Doc
       "time_s,state,true_world_x_mm,true_world_y_mm,true_world_z_mm,true_world_yaw_deg,"
       "true_x_mm,true_y_mm,true_z_mm,true_yaw_deg,detected,fitness,"
       "est_x_mm,est_y_mm,est_z_mm,est_yaw_deg,est_eps3,desired_x_mm,"
-      "v1_surge_v,v2_yaw_v,v3_heave_v,v4_sway_v\n";
+      "v1_surge_v,v2_yaw_v,v3_heave_v,v4_sway_v,"
+      "raw_x_mm,raw_y_mm,raw_z_mm,raw_yaw_deg,raw_tilt_deg,track\n";
   char buffer[512];
   for (const DockingLogRow& r : log) {
     std::snprintf(buffer, sizeof buffer, "%.4f,%s,%.2f,%.2f,%.2f,%.3f,%.2f,%.2f,%.2f,%.3f,%d,%.4f,",
@@ -96,9 +105,18 @@ void writeDockingLogCsv(const std::filesystem::path& path, const std::vector<Doc
     } else {
       out += ",,,,,";
     }
-    std::snprintf(buffer, sizeof buffer, "%.2f,%.4f,%.4f,%.4f,%.4f\n", r.setpoint.x,
-                  r.voltages_v[0], r.voltages_v[1], r.voltages_v[2], r.voltages_v[3]);
+    std::snprintf(buffer, sizeof buffer, "%.2f,%.4f,%.4f,%.4f,%.4f,", r.setpoint.x, r.voltages_v[0],
+                  r.voltages_v[1], r.voltages_v[2], r.voltages_v[3]);
     out += buffer;
+    if (r.detected) {
+      std::snprintf(buffer, sizeof buffer, "%.2f,%.2f,%.2f,%.3f,%.3f,", r.raw.x, r.raw.y, r.raw.z,
+                    r.raw.yaw * kDeg, r.raw.tilt * kDeg);
+      out += buffer;
+    } else {
+      out += ",,,,,";
+    }
+    out += trackUpdateName(r.track);
+    out += '\n';
   }
   writeTextFile(path, out);
 }

@@ -30,8 +30,11 @@ struct DockingLogRow {
   RelativePose true_relative;  // truth, the seed's axes (what a perfect estimator would give)
   bool detected = false;       // the observation's flag
   double fitness = 0;
-  bool has_estimate = false;  // the machine accepted the observation
-  RelativePose estimated;     // valid when has_estimate
+  bool has_estimate = false;  // the machine accepted the observation (or coasted on its track)
+  RelativePose estimated;     // valid when has_estimate: what the controller acted on
+  bool coasting = false;      // the controller acted on the tracker's prediction
+  TrackUpdate track = TrackUpdate::kNone;
+  RelativePose raw;  // the estimator's pose, valid when detected
   ServoSetpoint setpoint;
   ThrusterVoltages voltages_v{2.5, 2.5, 2.5, 2.5};
 };

@@ -283,6 +283,26 @@ DockingScenario parseDockingScenario(const nlohmann::json& root, const std::stri
     s.vehicle_half_extent_mm = r.vector3("half_extent_mm", s.vehicle_half_extent_mm);
     if ((s.vehicle_half_extent_mm.array() < 0).any())
       throw InputError(source, r.field("half_extent_mm"), "expected non-negative half extents");
+    if (r.has("depth_sensor")) {
+      ObjectReader ds = r.child("depth_sensor");
+      s.navigation.depth.enabled = ds.boolean("enabled", true);
+      s.navigation.depth.noise_mm = ds.nonNegative("noise_mm", s.navigation.depth.noise_mm);
+      s.navigation.depth.bias_mm = ds.number("bias_mm", s.navigation.depth.bias_mm);
+      s.navigation.depth.resolution_mm =
+          ds.nonNegative("resolution_mm", s.navigation.depth.resolution_mm);
+      ds.rejectUnknown();
+    }
+    if (r.has("heading_sensor")) {
+      ObjectReader hs = r.child("heading_sensor");
+      HeadingSensorConfig& h = s.navigation.heading;
+      h.enabled = hs.boolean("enabled", true);
+      h.noise_rad = hs.nonNegative("noise_deg", h.noise_rad / kDegToRad) * kDegToRad;
+      h.drift_rad_per_sqrt_s =
+          hs.nonNegative("drift_deg_per_sqrt_s", h.drift_rad_per_sqrt_s / kDegToRad) * kDegToRad;
+      h.rate_noise_radps =
+          hs.nonNegative("rate_noise_deg_s", h.rate_noise_radps / kDegToRad) * kDegToRad;
+      hs.rejectUnknown();
+    }
     r.rejectUnknown();
   }
   {
@@ -441,10 +461,38 @@ DockingScenario parseDockingScenario(const nlohmann::json& root, const std::stri
     d.gate_yaw_rate = r.nonNegative("gate_yaw_rate_deg_s", d.gate_yaw_rate / kDegToRad) * kDegToRad;
     d.estimate_filter_time_s = r.nonNegative("estimate_filter_time_s", d.estimate_filter_time_s);
     d.yaw_filter_time_s = r.nonNegative("yaw_filter_time_s", d.yaw_filter_time_s);
+    d.coast_on_prediction = r.boolean("coast_on_prediction", d.coast_on_prediction);
+    d.depth_hold_v_per_mm = r.nonNegative("depth_hold_v_per_mm", d.depth_hold_v_per_mm);
+    if (d.depth_hold_v_per_mm > 1)
+      throw InputError(source, r.field("depth_hold_v_per_mm"), "expected at most 1 V/mm");
+    r.rejectUnknown();
+  }
+  if (top.has("tracker")) {
+    ObjectReader r = top.child("tracker");
+    RelativePoseTrackerConfig& c = s.thresholds.tracker;
+    c.enabled = r.boolean("enabled", true);
+    c.reference_range_mm = r.positive("reference_range_mm", c.reference_range_mm);
+    c.sigma_x_mm = r.positive("sigma_x_mm", c.sigma_x_mm);
+    c.sigma_y_mm = r.positive("sigma_y_mm", c.sigma_y_mm);
+    c.sigma_z_mm = r.positive("sigma_z_mm", c.sigma_z_mm);
+    c.sigma_yaw = r.positive("sigma_yaw_deg", c.sigma_yaw / kDegToRad) * kDegToRad;
+    c.accel_mm_s2 = r.positive("accel_mm_s2", c.accel_mm_s2);
+    c.yaw_accel_rad_s2 = r.positive("yaw_accel_deg_s2", c.yaw_accel_rad_s2 / kDegToRad) * kDegToRad;
+    c.heading_yaw_accel_rad_s2 =
+        r.positive("heading_yaw_accel_deg_s2", c.heading_yaw_accel_rad_s2 / kDegToRad) * kDegToRad;
+    c.gate_chi2 = r.positive("gate_chi2", c.gate_chi2);
+    c.confirm_updates = static_cast<int>(r.integer("confirm_updates", c.confirm_updates, 1));
+    c.reinit_after_rejects =
+        static_cast<int>(r.integer("reinit_after_rejects", c.reinit_after_rejects, 1));
+    c.max_tilt = r.nonNegative("max_tilt_deg", c.max_tilt / kDegToRad) * kDegToRad;
+    if (c.max_tilt >= M_PI)
+      throw InputError(source, r.field("max_tilt_deg"), "expected below 180 (0 = off)");
     r.rejectUnknown();
   }
   top.rejectUnknown();
   s.thresholds.timeout_s = s.timeout_s;
+  s.thresholds.tracker.camera_x_mm = s.T_vehicle_left.translation().x();
+  s.thresholds.tracker.camera_y_mm = s.T_vehicle_left.translation().y();
   return s;
 }
 
@@ -471,6 +519,18 @@ nlohmann::json dockingScenarioToJson(const DockingScenario& s) {
       {"yaw_moment_arm_m", s.yaw_moment_arm_m},
       {"pool_limits", s.pool_limits},
       {"half_extent_mm", vec(s.vehicle_half_extent_mm)}};
+  if (s.navigation.depth.enabled)
+    j["vehicle"]["depth_sensor"] = {{"enabled", true},
+                                    {"noise_mm", s.navigation.depth.noise_mm},
+                                    {"bias_mm", s.navigation.depth.bias_mm},
+                                    {"resolution_mm", s.navigation.depth.resolution_mm}};
+  if (s.navigation.heading.enabled) {
+    const HeadingSensorConfig& h = s.navigation.heading;
+    j["vehicle"]["heading_sensor"] = {{"enabled", true},
+                                      {"noise_deg", h.noise_rad / kDegToRad},
+                                      {"drift_deg_per_sqrt_s", h.drift_rad_per_sqrt_s / kDegToRad},
+                                      {"rate_noise_deg_s", h.rate_noise_radps / kDegToRad}};
+  }
   j["camera"] = {{"R_vehicle_left", rowMajor(s.T_vehicle_left.linear())},
                  {"t_vehicle_left_mm", vec(s.T_vehicle_left.translation())},
                  {"calibration", s.render.calibration},
@@ -536,7 +596,25 @@ nlohmann::json dockingScenarioToJson(const DockingScenario& s) {
                   {"gate_yaw_deg", d.gate_yaw / kDegToRad},
                   {"gate_yaw_rate_deg_s", d.gate_yaw_rate / kDegToRad},
                   {"estimate_filter_time_s", d.estimate_filter_time_s},
-                  {"yaw_filter_time_s", d.yaw_filter_time_s}};
+                  {"yaw_filter_time_s", d.yaw_filter_time_s},
+                  {"coast_on_prediction", d.coast_on_prediction},
+                  {"depth_hold_v_per_mm", d.depth_hold_v_per_mm}};
+  if (d.tracker.enabled) {
+    const RelativePoseTrackerConfig& c = d.tracker;
+    j["tracker"] = {{"enabled", true},
+                    {"reference_range_mm", c.reference_range_mm},
+                    {"sigma_x_mm", c.sigma_x_mm},
+                    {"sigma_y_mm", c.sigma_y_mm},
+                    {"sigma_z_mm", c.sigma_z_mm},
+                    {"sigma_yaw_deg", c.sigma_yaw / kDegToRad},
+                    {"accel_mm_s2", c.accel_mm_s2},
+                    {"yaw_accel_deg_s2", c.yaw_accel_rad_s2 / kDegToRad},
+                    {"heading_yaw_accel_deg_s2", c.heading_yaw_accel_rad_s2 / kDegToRad},
+                    {"gate_chi2", c.gate_chi2},
+                    {"confirm_updates", c.confirm_updates},
+                    {"reinit_after_rejects", c.reinit_after_rejects},
+                    {"max_tilt_deg", c.max_tilt / kDegToRad}};
+  }
   return j;
 }
 

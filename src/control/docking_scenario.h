@@ -70,6 +70,7 @@
 #include "control/docking_state_machine.h"
 #include "control/relative_pose.h"
 #include "control/seed_p_controller.h"
+#include "vehicle/navigation_sensors.h"
 #include "vehicle/rov_dynamics.h"
 
 namespace vdock {
@@ -121,6 +122,7 @@ struct DockingScenario {
   // half its height (254 mm / 2).
   bool pool_limits = true;
   Eigen::Vector3d vehicle_half_extent_mm = Eigen::Vector3d(230, 230, 127);
+  NavigationSensorsConfig navigation;  // vehicle.depth_sensor, vehicle.heading_sensor; off unless given
 
   Eigen::Isometry3d T_vehicle_left = Eigen::Isometry3d::Identity();  // mm
   double marker_facing_yaw = 0;                                      // rad

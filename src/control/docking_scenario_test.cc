@@ -103,6 +103,55 @@ TEST(DockingScenario, RoundTripsThroughJson) {
   EXPECT_TRUE(a.T_world_marker().isApprox(b.T_world_marker(), 1e-12));
 }
 
+TEST(DockingScenario, ReadsTheTrackerAndNavigationSensorsAndRoundTrips) {
+  nlohmann::json j = minimal();
+  j["tracker"] = {{"sigma_yaw_deg", 6}, {"max_tilt_deg", 20}, {"confirm_updates", 4}};
+  j["vehicle"]["depth_sensor"] = {{"noise_mm", 2}};
+  j["vehicle"]["heading_sensor"] = {{"drift_deg_per_sqrt_s", 0.1}};
+  j["docking"] = {{"depth_hold_v_per_mm", 0.01}, {"coast_on_prediction", false}};
+  const DockingScenario a = parseDockingScenario(j, "a");
+  EXPECT_TRUE(a.thresholds.tracker.enabled);
+  EXPECT_NEAR(a.thresholds.tracker.sigma_yaw, 6 * M_PI / 180, 1e-12);
+  EXPECT_NEAR(a.thresholds.tracker.max_tilt, 20 * M_PI / 180, 1e-12);
+  EXPECT_EQ(a.thresholds.tracker.confirm_updates, 4);
+  // The camera's lever arm comes from the camera mounting, not from the tracker section.
+  EXPECT_EQ(a.thresholds.tracker.camera_x_mm, 250);
+  EXPECT_TRUE(a.navigation.depth.enabled);
+  EXPECT_EQ(a.navigation.depth.noise_mm, 2);
+  EXPECT_TRUE(a.navigation.heading.enabled);
+  EXPECT_NEAR(a.navigation.heading.drift_rad_per_sqrt_s, 0.1 * M_PI / 180, 1e-12);
+  EXPECT_EQ(a.thresholds.depth_hold_v_per_mm, 0.01);
+  EXPECT_FALSE(a.thresholds.coast_on_prediction);
+  const nlohmann::json written = dockingScenarioToJson(a);
+  EXPECT_EQ(dockingScenarioToJson(parseDockingScenario(written, "b")), written);
+  // Off unless given.
+  const DockingScenario plain = parseDockingScenario(minimal(), "c");
+  EXPECT_FALSE(plain.thresholds.tracker.enabled);
+  EXPECT_FALSE(plain.navigation.depth.enabled);
+  EXPECT_FALSE(plain.navigation.heading.enabled);
+}
+
+TEST(DockingScenario, RejectsBadTrackerAndSensorFields) {
+  nlohmann::json j = minimal();
+  j["tracker"] = {{"gate", 3}};
+  EXPECT_EQ(rejectedField(j), "tracker.gate");
+  j = minimal();
+  j["tracker"] = {{"sigma_x_mm", -1}};
+  EXPECT_EQ(rejectedField(j), "tracker.sigma_x_mm");
+  j = minimal();
+  j["tracker"] = {{"max_tilt_deg", 200}};
+  EXPECT_EQ(rejectedField(j), "tracker.max_tilt_deg");
+  j = minimal();
+  j["vehicle"]["depth_sensor"] = {{"noise_mm", -2}};
+  EXPECT_EQ(rejectedField(j), "vehicle.depth_sensor.noise_mm");
+  j = minimal();
+  j["vehicle"]["heading_sensor"] = {{"bias", 1}};
+  EXPECT_EQ(rejectedField(j), "vehicle.heading_sensor.bias");
+  j = minimal();
+  j["docking"] = {{"depth_hold_v_per_mm", 5}};
+  EXPECT_EQ(rejectedField(j), "docking.depth_hold_v_per_mm");
+}
+
 TEST(DockingScenario, MarkerIsSeenSquareFromItsFacingYaw) {
   nlohmann::json j = minimal();
   j["marker"]["facing_yaw_deg"] = 40;

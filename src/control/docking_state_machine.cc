@@ -34,7 +34,7 @@ const char* dockingStateName(DockingState state) {
 DockingStateMachine::DockingStateMachine(const DockingThresholds& thresholds,
                                          const SeedPControllerConfig& controller,
                                          const RelativePoseAxes& axes)
-    : thresholds_(thresholds), controller_(controller), axes_(axes) {}
+    : thresholds_(thresholds), controller_(controller), axes_(axes), tracker_(thresholds.tracker) {}
 
 ThrusterVoltages DockingStateMachine::neutral() const {
   return neutralVoltages(controller_.neutral_v);
@@ -64,6 +64,7 @@ bool DockingStateMachine::gate(const RelativePose& m, double time_s) const {
 void DockingStateMachine::enter(DockingState next, double time_s) {
   state_ = next;
   state_entered_s_ = time_s;
+  if (next == DockingState::kLostTarget) tracker_.reset();
   aligned_count_ = 0;
   missed_count_ = 0;
 }
@@ -84,7 +85,9 @@ void DockingStateMachine::updateRate(const RelativePose& m, double time_s) {
   previous_time_s_ = time_s;
 }
 
-DockingCommand DockingStateMachine::update(const MarkerObservation& observation) {
+DockingCommand DockingStateMachine::update(const MarkerObservation& observation,
+                                           const NavigationReading* navigation) {
+  const NavigationReading* depth = navigation && navigation->has_depth ? navigation : nullptr;
   const double t = observation.time_s;
   if (!started_) {
     started_ = true;
@@ -102,38 +105,58 @@ DockingCommand DockingStateMachine::update(const MarkerObservation& observation)
       state_ == DockingState::kVisualServoing || state_ == DockingState::kDockingApproach;
   if (!tracking) have_accepted_ = false;
   RelativePose raw;
-  if (usable) {
-    raw = relativePoseFromMarker(observation.T_left_marker, axes_);
-    if (tracking && !gate(raw, t)) {
+  if (usable) raw = relativePoseFromMarker(observation.T_left_marker, axes_);
+  if (thresholds_.tracker.enabled) {
+    command.track = tracker_.update(t, usable ? &raw : nullptr, raw.tilt, navigation);
+    const bool accepted =
+        command.track == TrackUpdate::kAccepted || command.track == TrackUpdate::kReplaced;
+    command.gated = usable && !accepted;
+    usable = accepted;
+    if (usable) {
+      command.has_measurement = true;
+      command.measured = tracker_.pose();
+      command.rate = tracker_.rate();
+    } else if (tracking && tracker_.confirmed() && thresholds_.coast_on_prediction) {
+      command.coasting = true;
+      command.measured = tracker_.pose();
+      command.rate = tracker_.rate();
+    }
+  } else {
+    if (usable && tracking && !gate(raw, t)) {
       usable = false;
       command.gated = true;
     }
-  }
-  if (usable) {
-    have_accepted_ = true;
-    accepted_ = raw;
-    accepted_time_s_ = t;
-    // Smoothing (restarted whenever the previous period had no accepted estimate).
-    if (have_smoothed_ && have_previous_ && t > smoothed_time_s_) {
-      const double dt = t - smoothed_time_s_;
-      const double a = dt / (thresholds_.estimate_filter_time_s + dt);
-      const double b = dt / (thresholds_.yaw_filter_time_s + dt);
-      smoothed_.x += a * (raw.x - smoothed_.x);
-      smoothed_.y += a * (raw.y - smoothed_.y);
-      smoothed_.z += a * (raw.z - smoothed_.z);
-      smoothed_.yaw += b * std::remainder(raw.yaw - smoothed_.yaw, 2 * M_PI);
-      smoothed_.eps3 += b * (raw.eps3 - smoothed_.eps3);
-    } else {
-      smoothed_ = raw;
+    if (usable) {
+      have_accepted_ = true;
+      accepted_ = raw;
+      accepted_time_s_ = t;
+      // Smoothing (restarted whenever the previous period had no accepted estimate).
+      if (have_smoothed_ && have_previous_ && t > smoothed_time_s_) {
+        const double dt = t - smoothed_time_s_;
+        const double a = dt / (thresholds_.estimate_filter_time_s + dt);
+        const double b = dt / (thresholds_.yaw_filter_time_s + dt);
+        smoothed_.x += a * (raw.x - smoothed_.x);
+        smoothed_.y += a * (raw.y - smoothed_.y);
+        smoothed_.z += a * (raw.z - smoothed_.z);
+        smoothed_.yaw += b * std::remainder(raw.yaw - smoothed_.yaw, 2 * M_PI);
+        smoothed_.eps3 += b * (raw.eps3 - smoothed_.eps3);
+      } else {
+        smoothed_ = raw;
+      }
+      have_smoothed_ = true;
+      smoothed_time_s_ = t;
+      command.has_measurement = true;
+      command.measured = smoothed_;
+      updateRate(command.measured, t);
+      command.rate = rate_;
     }
-    have_smoothed_ = true;
-    smoothed_time_s_ = t;
-    command.has_measurement = true;
-    command.measured = smoothed_;
-    updateRate(command.measured, t);
-    command.rate = rate_;
   }
   have_previous_ = usable;
+  if (usable && depth) {
+    // The depth to hold if the target is lost: where the vehicle last saw it.
+    have_hold_depth_ = true;
+    hold_depth_mm_ = depth->depth_mm;
+  }
 
   if (!finished() && t - start_time_s_ >= thresholds_.timeout_s - kTimeSlack_s)
     enter(DockingState::kAborted, t);
@@ -160,6 +183,17 @@ DockingCommand DockingStateMachine::update(const MarkerObservation& observation)
         command.voltages_v[kYawChannel] =
             std::clamp(controller_.neutral_v + thresholds_.search_yaw_offset_v, controller_.min_v,
                        controller_.max_v);
+      if (!usable && depth && thresholds_.depth_hold_v_per_mm > 0) {
+        if (!have_hold_depth_) {
+          have_hold_depth_ = true;
+          hold_depth_mm_ = depth->depth_mm;
+        }
+        // Heave + pushes down: too deep (depth > hold) needs a voltage below neutral.
+        command.voltages_v[kHeaveChannel] =
+            std::clamp(controller_.neutral_v +
+                           thresholds_.depth_hold_v_per_mm * (hold_depth_mm_ - depth->depth_mm),
+                       controller_.min_v, controller_.max_v);
+      }
       break;
 
     case DockingState::kVisualServoing:
@@ -171,8 +205,13 @@ DockingCommand DockingStateMachine::update(const MarkerObservation& observation)
       }
       if (!usable) {
         aligned_count_ = 0;
-        if (++missed_count_ >= thresholds_.missed_periods_to_lose)
+        if (++missed_count_ >= thresholds_.missed_periods_to_lose) {
           enter(DockingState::kLostTarget, t);
+          command.coasting = false;
+        } else if (command.coasting) {
+          command.voltages_v =
+              seedPControl(command.measured, command.setpoint, controller_, &command.rate);
+        }
         break;
       }
       missed_count_ = 0;

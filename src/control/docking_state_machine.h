@@ -33,6 +33,17 @@
 // yaw_filter_time_s for yaw and eps3 (the RM-GA's yaw is its noisiest output at range),
 // restarted on every (re-)acquisition; the alignment and docking tests use the same
 // smoothed estimate.
+// Pose tracker (ours, off unless tracker.enabled; relative_pose_tracker.h): replaces the gate
+// and the smoothing. Only measurements the confirmed track accepts are usable; a new track
+// (searching, lost) needs tracker.confirm_updates consistent detections before servoing
+// starts; the controller sees the filtered pose and the filter's rate. A period whose
+// measurement the track rejects, or that has none, counts as missed (toward
+// missed_periods_to_lose); with coast_on_prediction the controller then acts on the
+// track's prediction instead of giving neutral thrust. The track restarts on LostTarget.
+// Depth hold (ours, off when depth_hold_v_per_mm = 0): in Search and LostTarget, when the
+// caller passes a depth reading (a pressure sensor, vehicle/navigation_sensors.h), the heave
+// channel holds the depth of the last usable estimate (or the first reading) by P control,
+// instead of neutral thrust under which a slightly heavy vehicle sinks.
 // The estimate's rate (for the optional derivative term) is a first-order filtered
 // difference of consecutive usable estimates; it restarts from zero after any missed period.
 // A missed period that does not (yet) lose the target gives neutral thrust and breaks any
@@ -42,7 +53,9 @@
 
 #include "control/marker_observation.h"
 #include "control/relative_pose.h"
+#include "control/relative_pose_tracker.h"
 #include "control/seed_p_controller.h"
+#include "vehicle/navigation_sensors.h"
 #include "vehicle/rov_dynamics.h"
 
 namespace vdock {
@@ -83,6 +96,9 @@ struct DockingThresholds {
   double gate_yaw_rate = 1.0;         // rad/s
   double estimate_filter_time_s = 0;  // low-pass of x, y, z the controller sees
   double yaw_filter_time_s = 0;       // low-pass of yaw and eps3 the controller sees
+  RelativePoseTrackerConfig tracker;  // replaces gate and smoothing when enabled
+  bool coast_on_prediction = true;    // with the tracker: control on the prediction when missed
+  double depth_hold_v_per_mm = 0;     // > 0: heave P gain holding depth in Search/LostTarget
 };
 
 struct DockingCommand {
@@ -90,9 +106,11 @@ struct DockingCommand {
   DockingState state = DockingState::kSearch;
   bool has_measurement = false;  // a usable detection this period (gated ones are not)
   bool gated = false;            // detected but rejected by the outlier gate
-  RelativePose measured;         // valid when has_measurement
-  RelativePoseRate rate;         // filtered rate of the estimate (zero on a fresh detection)
-  ServoSetpoint setpoint;        // the setpoint in force (servoing / approach)
+  bool coasting = false;         // no usable measurement, control acted on the track's prediction
+  TrackUpdate track = TrackUpdate::kNone;  // what the tracker did (kNone when it is off)
+  RelativePose measured;                   // valid when has_measurement or coasting
+  RelativePoseRate rate;   // filtered rate of the estimate (zero on a fresh detection)
+  ServoSetpoint setpoint;  // the setpoint in force (servoing / approach)
 };
 
 class DockingStateMachine {
@@ -101,7 +119,10 @@ class DockingStateMachine {
                       const RelativePoseAxes& axes = RelativePoseAxes{});
 
   // One control period. Observations must come in non-decreasing time.
-  DockingCommand update(const MarkerObservation& observation);
+  // `navigation` (optional): the vehicle's depth (for the depth hold in Search and
+  // LostTarget) and heading and yaw rate (for the tracker, relative_pose_tracker.h).
+  DockingCommand update(const MarkerObservation& observation,
+                        const NavigationReading* navigation = nullptr);
 
   DockingState state() const { return state_; }
   bool finished() const {
@@ -139,6 +160,9 @@ class DockingStateMachine {
   RelativePoseRate rate_;
   int aligned_count_ = 0;
   int missed_count_ = 0;
+  RelativePoseTracker tracker_;
+  bool have_hold_depth_ = false;
+  double hold_depth_mm_ = 0;
 };
 
 }  // namespace vdock

@@ -251,6 +251,76 @@ TEST_F(DockingStateMachineTest, EstimateRateIsFilteredAndRestartsAfterAMiss) {
   EXPECT_NEAR(first, a * -300.0, 1e-6);
 }
 
+TEST_F(DockingStateMachineTest, TrackerNeedsConsistentDetectionsBeforeServoing) {
+  thresholds.tracker.enabled = true;  // confirm_updates 3
+  DockingStateMachine m(thresholds, controller);
+  EXPECT_EQ(feed(m, seen(t, 800, 20, -10)).state, DockingState::kSearch);
+  EXPECT_EQ(feed(m, seen(t, 800, 20, -10)).state, DockingState::kSearch);
+  const DockingCommand c = feed(m, seen(t, 800, 20, -10));
+  EXPECT_EQ(c.state, DockingState::kVisualServoing);
+  EXPECT_EQ(c.track, TrackUpdate::kAccepted);
+  EXPECT_NEAR(c.measured.x, 800, 1e-6);
+}
+
+TEST_F(DockingStateMachineTest, TrackerRejectsAFlippedYawAndControlsOnThePrediction) {
+  thresholds.tracker.enabled = true;
+  controller.derivative_gains = DerivativeGains{};  // pure P: the command is the pose error
+  DockingStateMachine m(thresholds, controller);
+  for (int k = 0; k < 6; ++k) feed(m, seen(t, 700, 15, -20, 0.02));
+  ASSERT_EQ(m.state(), DockingState::kVisualServoing);
+  const DockingCommand c = feed(m, seen(t, 700, 15, -20, 183 * M_PI / 180));
+  EXPECT_EQ(c.track, TrackUpdate::kRejected);
+  EXPECT_TRUE(c.gated);
+  EXPECT_TRUE(c.coasting);
+  EXPECT_FALSE(c.has_measurement);
+  EXPECT_EQ(c.state, DockingState::kVisualServoing);
+  // The yaw command is the one for the tracked 0.02 rad, not a full-scale turn.
+  EXPECT_NEAR(c.voltages_v[kYawChannel], 2.5 + controller.gains.yaw_v * (0 - std::sin(0.01)), 0.01);
+  EXPECT_NEAR(c.voltages_v[kSurgeChannel], 2.5 + controller.gains.x_v_per_mm * (600 - 700), 0.01);
+  // Coasting still counts toward losing the target: neutral thrust once lost.
+  DockingCommand last;
+  for (int k = 1; k < thresholds.missed_periods_to_lose; ++k) last = feed(m, unseen(t));
+  EXPECT_EQ(last.state, DockingState::kLostTarget);
+  for (double v : last.voltages_v) EXPECT_DOUBLE_EQ(v, 2.5);
+  // The track restarted: re-acquisition needs fresh consistent detections.
+  EXPECT_EQ(feed(m, seen(t, 650, 15, -20)).state, DockingState::kLostTarget);
+  feed(m, seen(t, 650, 15, -20));
+  EXPECT_EQ(feed(m, seen(t, 650, 15, -20)).state, DockingState::kVisualServoing);
+}
+
+TEST_F(DockingStateMachineTest, DepthHoldKeepsTheLastSeenDepthWhileSearching) {
+  thresholds.depth_hold_v_per_mm = 0.01;
+  DockingStateMachine m(thresholds, controller);
+  NavigationReading depth;
+  depth.has_depth = true;
+  depth.depth_mm = 1000;
+  // Searching from the start: holds the first reading.
+  DockingCommand c = m.update(unseen(t), &depth);
+  EXPECT_DOUBLE_EQ(c.voltages_v[kHeaveChannel], 2.5);
+  t += kPeriod;
+  depth.depth_mm = 1030;  // sank 30 mm: push up (heave below neutral)
+  c = m.update(unseen(t), &depth);
+  EXPECT_NEAR(c.voltages_v[kHeaveChannel], 2.5 - 0.3, 1e-9);
+  t += kPeriod;
+  // Seen at 1010 mm, then lost: holds 1010 mm.
+  depth.depth_mm = 1010;
+  c = m.update(seen(t, 700, 15, -20), &depth);
+  ASSERT_EQ(c.state, DockingState::kVisualServoing);
+  t += kPeriod;
+  depth.depth_mm = 990;
+  for (int k = 0; k < thresholds.missed_periods_to_lose; ++k) {
+    c = m.update(unseen(t), &depth);
+    t += kPeriod;
+  }
+  ASSERT_EQ(c.state, DockingState::kLostTarget);
+  c = m.update(unseen(t), &depth);
+  EXPECT_NEAR(c.voltages_v[kHeaveChannel], 2.5 + 0.2, 1e-9);
+  // Without a depth reading the heave channel stays neutral.
+  t += kPeriod;
+  c = m.update(unseen(t));
+  EXPECT_DOUBLE_EQ(c.voltages_v[kHeaveChannel], 2.5);
+}
+
 TEST(DockingStateName, NamesEveryState) {
   EXPECT_STREQ(dockingStateName(DockingState::kSearch), "Search");
   EXPECT_STREQ(dockingStateName(DockingState::kVisualServoing), "VisualServoing");

@@ -1,5 +1,8 @@
 #include "control/relative_pose.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "geometry/se3.h"
 
 namespace vdock {
@@ -25,6 +28,7 @@ RelativePose relativePoseFromMarker(const Eigen::Isometry3d& T_left_marker,
   if (q.w() < 0) q.coeffs() = -q.coeffs();
   pose.eps3 = q.z();
   pose.yaw = yawPitchRoll(R_vehicle_dock)[0];
+  pose.tilt = std::acos(std::clamp(R_vehicle_dock(2, 2), -1.0, 1.0));
   return pose;
 }
 

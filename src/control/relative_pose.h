@@ -37,6 +37,7 @@ struct RelativePose {
   double z = 0;     // mm, vertical
   double yaw = 0;   // rad
   double eps3 = 0;  // quaternion z component of R_vehicle_dock
+  double tilt = 0;  // rad, angle between the dock's z axis and the vehicle's (roll and pitch)
 };
 
 RelativePose relativePoseFromMarker(const Eigen::Isometry3d& T_left_marker,

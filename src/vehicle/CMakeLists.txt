@@ -1,6 +1,6 @@
 # ROV (seed 000): BlueROV2 Heavy 4-DOF dynamics and thrusters.
-set(VDOCK_ROV_SOURCES rov_dynamics.cc thruster_curve.cc)
-set(VDOCK_ROV_TESTS rov_dynamics_test.cc thruster_curve_test.cc)
+set(VDOCK_ROV_SOURCES rov_dynamics.cc thruster_curve.cc navigation_sensors.cc)
+set(VDOCK_ROV_TESTS rov_dynamics_test.cc thruster_curve_test.cc navigation_sensors_test.cc)
 # Arm (seed 003): Aubo-i10 kinematics, inverse kinematics, flange mounts.
 set(VDOCK_ARM_SOURCES
   arm_kinematics.cc

@@ -1,0 +1,132 @@
+#pragma once
+// A track of the relative pose (x, y, z, yaw) between the estimator and the docking
+// controller (ours; the seeds feed the raw estimate to the P controller).
+//
+// Why: at 650-900 mm in turbid water the RM-GA's estimate is noisy and on some frames
+// wrong by far more than its noise (yaw flipped by 120-360 deg, x off by 100 mm); a P
+// controller turns each such frame into a full-scale command. The tracker
+//   - filters each axis with a constant-velocity Kalman filter (white acceleration
+//     process noise; measurement noise growing with range, the stereo depth error
+//     as x^2 and the lateral and yaw errors as x, from the figures at reference_range_mm),
+//     which also gives the controller a rate for its derivative term;
+//   - gates every measurement on its innovation: the squared Mahalanobis distance of the
+//     4-D innovation must be <= gate_chi2 (default 18.5, the 99.9 % point of chi-square
+//     with 4 degrees of freedom); a rejected measurement is reported as such and the
+//     track coasts on its prediction;
+//   - confirms a new track only after confirm_updates consecutive consistent
+//     measurements (a tentative track is not usable), so a single wrong detection while
+//     searching cannot start the servoing;
+//   - replaces a confirmed track by a rival when reinit_after_rejects consecutive
+//     measurements were rejected by the track but agree with each other (the track, not
+//     the measurements, was wrong: e.g. it was confirmed on a stale pose);
+//   - with a heading sensor (the vehicle's AHRS yaw and gyro rate), filters in
+//     heading-stabilised axes: the measurement is moved to the vehicle origin (the camera's
+//     lever arm camera_x_mm, camera_y_mm) and turned by the heading, so that a turn of the
+//     vehicle, which sweeps the marker across the image at range times the turn rate, is no
+//     longer motion the filter has to follow; only the vehicle's translation and the
+//     heading's drift are. The output is turned back with the latest heading, and the rate
+//     the controller sees is the translation rate in vehicle axes and, for yaw, the stabilised
+//     yaw's rate minus the gyro's yaw rate. (The measurement covariance is rotated per axis,
+//     its cross term neglected: fine for the +-30 deg headings of an approach.)
+//   - optionally rejects any measurement whose tilt (the angle between the dock's
+//     vertical axis and the vehicle's) exceeds max_tilt: for a vehicle that is passively
+//     stable in roll and pitch looking at an upright marker, a large tilt is a wrong pose.
+// It sees only the estimator's relative poses and their times, never ground truth.
+
+#include "control/relative_pose.h"
+#include "control/seed_p_controller.h"
+#include "vehicle/navigation_sensors.h"
+
+namespace vdock {
+
+struct RelativePoseTrackerConfig {
+  bool enabled = false;
+  double reference_range_mm = 600;
+  // Measurement standard deviations at reference_range_mm (x as range^2, y, z, yaw as range).
+  double sigma_x_mm = 8;
+  double sigma_y_mm = 4;
+  double sigma_z_mm = 4;
+  double sigma_yaw = 3.0 * M_PI / 180.0;  // rad
+  // White-acceleration process noise (standard deviation of the acceleration).
+  double accel_mm_s2 = 1000;
+  double yaw_accel_rad_s2 = 3.0;          // without a heading: the vehicle's yaw acceleration
+  double heading_yaw_accel_rad_s2 = 0.2;  // with one: drift and bias changes only
+  // The left camera's horizontal position on the vehicle (vehicle axes, mm), from the
+  // scenario's camera mounting (for the heading-stabilised filter).
+  double camera_x_mm = 0;
+  double camera_y_mm = 0;
+  double gate_chi2 = 18.5;
+  int confirm_updates = 3;
+  int reinit_after_rejects = 4;
+  double max_tilt = 0;  // rad; 0 = no tilt test
+};
+
+enum class TrackUpdate {
+  kNone,       // no track (nothing detected yet, or reset)
+  kTentative,  // measurement taken into a track that is not yet confirmed
+  kAccepted,   // confirmed track updated with the measurement
+  kRejected,   // confirmed track; measurement rejected (gate or tilt), coasting
+  kCoasting,   // confirmed track; no measurement this period
+  kReplaced,   // the confirmed track was replaced by a consistent rival
+};
+
+const char* trackUpdateName(TrackUpdate update);
+
+class RelativePoseTracker {
+ public:
+  explicit RelativePoseTracker(const RelativePoseTrackerConfig& config);
+
+  // One period. measurement == nullptr: no detection this period. Times non-decreasing.
+  // navigation: its heading and yaw rate are used when has_heading (see above).
+  TrackUpdate update(double time_s, const RelativePose* measurement, double tilt_rad,
+                     const NavigationReading* navigation = nullptr);
+
+  bool confirmed() const { return confirmed_; }
+  // Filtered pose and rate at the last update time (eps3 = sin(yaw / 2)).
+  RelativePose pose() const;
+  RelativePoseRate rate() const;
+  // Squared Mahalanobis distance of the last measurement's innovation (0 if none).
+  double lastInnovationChi2() const { return last_chi2_; }
+
+  void reset();
+
+ private:
+  // Constant-velocity filter of one axis: state (p, v), covariance [[a, b], [b, c]].
+  struct Axis {
+    double p = 0, v = 0;
+    double a = 0, b = 0, c = 0;
+    void init(double z, double r, double rate_variance);
+    void predict(double dt, double q);
+    double innovation(double z) const { return z - p; }
+    void correct(double z, double r);
+  };
+  struct Track {
+    Axis x, y, z, yaw;
+    double time_s = 0;
+    int updates = 0;
+  };
+  // A measurement in the filter's axes with its variances.
+  struct Measurement {
+    double x = 0, y = 0, z = 0, yaw = 0;
+    double r[4] = {0, 0, 0, 0};
+  };
+  Measurement toFilterAxes(const RelativePose& m) const;
+  void init(Track& track, double time_s, const Measurement& m) const;
+  void predict(Track& track, double time_s) const;
+  double chi2(const Track& track, const Measurement& m) const;
+  void correct(Track& track, const Measurement& m) const;
+  TrackUpdate updateTrack(double time_s, const RelativePose* measurement, double tilt_rad);
+
+  RelativePoseTrackerConfig config_;
+  bool have_track_ = false;
+  bool confirmed_ = false;
+  Track track_;
+  bool have_rival_ = false;
+  Track rival_;
+  double last_chi2_ = 0;
+  double heading_ = 0;   // rad, latest heading (0 without a sensor)
+  double yaw_rate_ = 0;  // rad/s, latest gyro rate
+  bool has_heading_ = false;
+};
+
+}  // namespace vdock
