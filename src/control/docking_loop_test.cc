@@ -22,8 +22,12 @@ TEST(DockingLoop, DocksInThePoolWithANoisyPerception) {
   const DockingRunResult run = DockingLoop(scenario, perception).run();
   ASSERT_TRUE(run.docked) << dockingStateName(run.final_state) << " at " << run.simulated_s;
   EXPECT_LT(run.dock_time_s, 40.0);
-  // The seed's order of states: search -> servoing -> approach -> docked.
-  EXPECT_EQ(run.log.front().state, DockingState::kVisualServoing);
+  // The seed's order of states: search -> servoing -> approach -> docked; the shipped
+  // scenarios' tracker confirms the marker on the third consistent detection.
+  const int confirm = scenario.thresholds.tracker.confirm_updates;
+  ASSERT_TRUE(scenario.thresholds.tracker.enabled);
+  EXPECT_EQ(run.log[confirm - 2].state, DockingState::kSearch);
+  EXPECT_EQ(run.log[confirm - 1].state, DockingState::kVisualServoing);
   EXPECT_EQ(run.log.back().state, DockingState::kDocked);
   // Where the vehicle truly is at the end (truth checked here, in the test only).
   const RelativePose& end = run.log.back().true_relative;
@@ -84,8 +88,21 @@ TEST(DockingLoop, NeverSeenTargetEndsAtTimeoutUndocked) {
   EXPECT_FALSE(run.docked);
   EXPECT_EQ(run.final_state, DockingState::kAborted);
   EXPECT_NEAR(run.simulated_s, 5.0, 1.0 / 30 + 1e-6);
-  for (const DockingLogRow& row : run.log)
-    for (double v : row.voltages_v) EXPECT_DOUBLE_EQ(v, 2.5);
+  // Neutral thrust but for the depth hold: the slightly heavy vehicle (W - B = 0.98 N)
+  // would sink 26 mm/s at neutral; the pressure sensor keeps it near its start depth.
+  ASSERT_GT(scenario.thresholds.depth_hold_v_per_mm, 0);
+  for (const DockingLogRow& row : run.log) {
+    EXPECT_DOUBLE_EQ(row.voltages_v[kSurgeChannel], 2.5);
+    EXPECT_DOUBLE_EQ(row.voltages_v[kYawChannel], 2.5);
+    EXPECT_DOUBLE_EQ(row.voltages_v[kSwayChannel], 2.5);
+    EXPECT_NEAR(row.voltages_v[kHeaveChannel], 2.5, 0.3);
+  }
+  EXPECT_NEAR(run.log.back().p_world_vehicle_mm.z(), scenario.start.p_world_m.z() * 1000, 25);
+  // Without the depth hold it sinks (the seed's neutral thrust).
+  scenario.thresholds.depth_hold_v_per_mm = 0;
+  testing::TruthProjectionPerceptionForTests blind_again(scenario, blind, 1);
+  const DockingRunResult sinking = DockingLoop(scenario, blind_again).run();
+  EXPECT_GT(sinking.log.back().p_world_vehicle_mm.z() - scenario.start.p_world_m.z() * 1000, 80);
 }
 
 // Largest |true y - y_d| after the first 3 s. The seed's pure P control lets the BlueROV2
@@ -165,6 +182,7 @@ class FixedViewPerception : public Perception {
 TEST(DockingLoop, CommandsReachTheThrustersAfterTheControlLatency) {
   DockingScenario scenario = poolScenario();
   scenario.thresholds.timeout_s = 0.5;
+  scenario.thresholds.tracker.enabled = false;  // act on the first detection
   scenario.control_latency_s = 0.1;
   FixedViewPerception perception;
   const DockingRunResult run = DockingLoop(scenario, perception).run();
@@ -190,7 +208,9 @@ TEST(DockingLoop, WritesTheLogAsCsv) {
   std::getline(in, first);
   EXPECT_EQ(header.substr(0, 19), "time_s,state,true_w");
   EXPECT_NE(header.find("v4_sway_v"), std::string::npos);
-  EXPECT_NE(first.find(",VisualServoing,"), std::string::npos) << first;
+  EXPECT_NE(header.find("raw_yaw_deg,raw_tilt_deg,track"), std::string::npos);
+  EXPECT_NE(first.find(",Search,"), std::string::npos) << first;
+  EXPECT_NE(first.find(",tentative"), std::string::npos) << first;
   size_t lines = 2;
   for (std::string line; std::getline(in, line);) ++lines;
   EXPECT_EQ(lines, run.log.size() + 1);

@@ -455,6 +455,12 @@ DockingScenario parseDockingScenario(const nlohmann::json& root, const std::stri
     d.search_yaw_offset_v = r.number("search_yaw_offset_v", d.search_yaw_offset_v);
     if (std::abs(d.search_yaw_offset_v) > 2.5)
       throw InputError(source, r.field("search_yaw_offset_v"), "expected within +-2.5 V");
+    d.search_surge_offset_v = r.number("search_surge_offset_v", d.search_surge_offset_v);
+    if (std::abs(d.search_surge_offset_v) > 2.5)
+      throw InputError(source, r.field("search_surge_offset_v"), "expected within +-2.5 V");
+    d.search_creep_s = r.nonNegative("search_creep_s", d.search_creep_s);
+    d.search_heading_hold_v_per_rad =
+        r.nonNegative("search_heading_hold_v_per_rad", d.search_heading_hold_v_per_rad);
     d.gate_position_mm = r.nonNegative("gate_position_mm", d.gate_position_mm);
     d.gate_speed_mm_s = r.nonNegative("gate_speed_mm_s", d.gate_speed_mm_s);
     d.gate_yaw = r.nonNegative("gate_yaw_deg", d.gate_yaw / kDegToRad) * kDegToRad;
@@ -591,6 +597,9 @@ nlohmann::json dockingScenarioToJson(const DockingScenario& s) {
                   {"missed_periods_to_lose", d.missed_periods_to_lose},
                   {"lost_hold_s", d.lost_hold_s},
                   {"search_yaw_offset_v", d.search_yaw_offset_v},
+                  {"search_surge_offset_v", d.search_surge_offset_v},
+                  {"search_creep_s", d.search_creep_s},
+                  {"search_heading_hold_v_per_rad", d.search_heading_hold_v_per_rad},
                   {"gate_position_mm", d.gate_position_mm},
                   {"gate_speed_mm_s", d.gate_speed_mm_s},
                   {"gate_yaw_deg", d.gate_yaw / kDegToRad},

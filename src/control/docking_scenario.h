@@ -122,7 +122,8 @@ struct DockingScenario {
   // half its height (254 mm / 2).
   bool pool_limits = true;
   Eigen::Vector3d vehicle_half_extent_mm = Eigen::Vector3d(230, 230, 127);
-  NavigationSensorsConfig navigation;  // vehicle.depth_sensor, vehicle.heading_sensor; off unless given
+  NavigationSensorsConfig
+      navigation;  // vehicle.depth_sensor, vehicle.heading_sensor; off unless given
 
   Eigen::Isometry3d T_vehicle_left = Eigen::Isometry3d::Identity();  // mm
   double marker_facing_yaw = 0;                                      // rad

@@ -152,6 +152,7 @@ DockingCommand DockingStateMachine::update(const MarkerObservation& observation,
     }
   }
   have_previous_ = usable;
+  if (usable) ever_detected_ = true;
   if (usable && depth) {
     // The depth to hold if the target is lost: where the vehicle last saw it.
     have_hold_depth_ = true;
@@ -179,10 +180,27 @@ DockingCommand DockingStateMachine::update(const MarkerObservation& observation,
                  t - state_entered_s_ >= thresholds_.lost_hold_s - kTimeSlack_s) {
         enter(DockingState::kSearch, t);
       }
-      if (state_ == DockingState::kSearch)
-        command.voltages_v[kYawChannel] =
-            std::clamp(controller_.neutral_v + thresholds_.search_yaw_offset_v, controller_.min_v,
-                       controller_.max_v);
+      if (state_ == DockingState::kSearch) {
+        double yaw_v = controller_.neutral_v + thresholds_.search_yaw_offset_v;
+        if (!ever_detected_) {
+          if (thresholds_.search_surge_offset_v != 0 &&
+              t - start_time_s_ < thresholds_.search_creep_s - kTimeSlack_s)
+            command.voltages_v[kSurgeChannel] =
+                std::clamp(controller_.neutral_v + thresholds_.search_surge_offset_v,
+                           controller_.min_v, controller_.max_v);
+          if (navigation && navigation->has_heading &&
+              thresholds_.search_heading_hold_v_per_rad > 0) {
+            if (!have_search_heading_) {
+              have_search_heading_ = true;
+              search_heading_ = navigation->heading;
+            }
+            // A heading to the right of the held one (larger) needs a left turn (below neutral).
+            yaw_v += thresholds_.search_heading_hold_v_per_rad *
+                     std::remainder(search_heading_ - navigation->heading, 2 * M_PI);
+          }
+        }
+        command.voltages_v[kYawChannel] = std::clamp(yaw_v, controller_.min_v, controller_.max_v);
+      }
       if (!usable && depth && thresholds_.depth_hold_v_per_mm > 0) {
         if (!have_hold_depth_) {
           have_hold_depth_ = true;

@@ -44,6 +44,9 @@
 // caller passes a depth reading (a pressure sensor, vehicle/navigation_sensors.h), the heave
 // channel holds the depth of the last usable estimate (or the first reading) by P control,
 // instead of neutral thrust under which a slightly heavy vehicle sinks.
+// Creeping search (ours, off when search_surge_offset_v = 0): before the marker was ever
+// detected the vehicle, pointed at the station by whatever brought it there, creeps forward
+// for search_creep_s while holding depth and heading; after a loss, Search does not creep.
 // The estimate's rate (for the optional derivative term) is a first-order filtered
 // difference of consecutive usable estimates; it restarts from zero after any missed period.
 // A missed period that does not (yet) lose the target gives neutral thrust and breaks any
@@ -89,6 +92,12 @@ struct DockingThresholds {
   double lost_hold_s = 2.0;
   double timeout_s = 60.0;
   double search_yaw_offset_v = 0.0;  // added to neutral on the yaw channel while searching
+  // Initial search (before the first usable detection; ours, off when 0): creep forward at
+  // search_surge_offset_v for at most search_creep_s, holding the heading the search began
+  // with by P control on the AHRS heading (search_heading_hold_v_per_rad; needs a heading).
+  double search_surge_offset_v = 0.0;
+  double search_creep_s = 20.0;
+  double search_heading_hold_v_per_rad = 0.0;
   // Outlier gate on consecutive estimates (0 = off), see above.
   double gate_position_mm = 0;
   double gate_speed_mm_s = 600;       // the vehicle's and estimate's plausible speed
@@ -161,6 +170,9 @@ class DockingStateMachine {
   int aligned_count_ = 0;
   int missed_count_ = 0;
   RelativePoseTracker tracker_;
+  bool ever_detected_ = false;
+  bool have_search_heading_ = false;
+  double search_heading_ = 0;
   bool have_hold_depth_ = false;
   double hold_depth_mm_ = 0;
 };

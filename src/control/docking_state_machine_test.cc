@@ -217,6 +217,38 @@ TEST_F(DockingStateMachineTest, SearchTurnOffsetIsAppliedOnlyWhileSearching) {
   EXPECT_DOUBLE_EQ(feed(m, unseen(t)).voltages_v[kYawChannel], 2.5);
 }
 
+TEST_F(DockingStateMachineTest, InitialSearchCreepsHoldingHeadingButNotAfterALoss) {
+  thresholds.search_surge_offset_v = 0.2;
+  thresholds.search_creep_s = 0.5;
+  thresholds.search_heading_hold_v_per_rad = 2.0;
+  DockingStateMachine m(thresholds, controller);
+  NavigationReading nav;
+  nav.has_heading = true;
+  nav.heading = 0.1;
+  DockingCommand c = m.update(unseen(t), &nav);
+  EXPECT_DOUBLE_EQ(c.voltages_v[kSurgeChannel], 2.7);
+  EXPECT_DOUBLE_EQ(c.voltages_v[kYawChannel], 2.5);
+  t += kPeriod;
+  nav.heading = 0.15;  // drifted right: turn left
+  c = m.update(unseen(t), &nav);
+  EXPECT_NEAR(c.voltages_v[kYawChannel], 2.5 - 2.0 * 0.05, 1e-9);
+  // The creep ends after search_creep_s.
+  t = 0.6;
+  c = m.update(unseen(t), &nav);
+  EXPECT_DOUBLE_EQ(c.voltages_v[kSurgeChannel], 2.5);
+  // Seen, then lost and back in Search: no creep, no heading hold.
+  DockingStateMachine n(thresholds, controller);
+  t = 0;
+  n.update(seen(t, 700, 15, -20), &nav);
+  for (int k = 0; k < thresholds.missed_periods_to_lose; ++k) n.update(unseen(t += kPeriod), &nav);
+  ASSERT_EQ(n.state(), DockingState::kLostTarget);
+  t += thresholds.lost_hold_s + kPeriod;
+  c = n.update(unseen(t), &nav);
+  ASSERT_EQ(c.state, DockingState::kSearch);
+  EXPECT_DOUBLE_EQ(c.voltages_v[kSurgeChannel], 2.5);
+  EXPECT_DOUBLE_EQ(c.voltages_v[kYawChannel], 2.5);
+}
+
 TEST_F(DockingStateMachineTest, AbortsAtTimeoutFromAnyState) {
   thresholds.timeout_s = 1.0;
   for (int scenario = 0; scenario < 3; ++scenario) {

@@ -43,14 +43,16 @@ struct RelativePoseTrackerConfig {
   bool enabled = false;
   double reference_range_mm = 600;
   // Measurement standard deviations at reference_range_mm (x as range^2, y, z, yaw as range).
-  double sigma_x_mm = 8;
-  double sigma_y_mm = 4;
-  double sigma_z_mm = 4;
-  double sigma_yaw = 3.0 * M_PI / 180.0;  // rad
+  // The defaults are the RM-GA's errors at 600 mm in 40 FTU (docs/accuracy.md: median
+  // 5-10 mm, 6-8 deg), generous for clearer water: the gate then only catches blunders.
+  double sigma_x_mm = 10;
+  double sigma_y_mm = 5;
+  double sigma_z_mm = 5;
+  double sigma_yaw = 6.0 * M_PI / 180.0;  // rad
   // White-acceleration process noise (standard deviation of the acceleration).
   double accel_mm_s2 = 1000;
-  double yaw_accel_rad_s2 = 3.0;          // without a heading: the vehicle's yaw acceleration
-  double heading_yaw_accel_rad_s2 = 0.2;  // with one: drift and bias changes only
+  double yaw_accel_rad_s2 = 3.0;  // without a heading: the vehicle's yaw acceleration
+  double heading_yaw_accel_rad_s2 = 1.0 * M_PI / 180.0;  // with one: drift, bias changes
   // The left camera's horizontal position on the vehicle (vehicle axes, mm), from the
   // scenario's camera mounting (for the heading-stabilised filter).
   double camera_x_mm = 0;

@@ -137,6 +137,8 @@ TEST(RelativePoseTracker, FilteringReducesNoiseAndFollowsAConstantVelocity) {
 TEST(RelativePoseTracker, AHeadingStabilisesTheTrackDuringATurn) {
   RelativePoseTrackerConfig config = enabledConfig();
   config.camera_x_mm = 250;
+  config.sigma_y_mm = 2;  // clear water
+  config.sigma_yaw = 2 * kDeg;
   const double rate = 40 * kDeg;
   const Eigen::Vector2d p_world_marker(950, 0);  // from the vehicle origin at heading 0
   auto measured = [&](double heading) {
