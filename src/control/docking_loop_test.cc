@@ -81,6 +81,9 @@ TEST(DockingLoop, DocksFrom95PercentOfRandomStartsAgainstACurrent) {
 TEST(DockingLoop, NeverSeenTargetEndsAtTimeoutUndocked) {
   DockingScenario scenario = poolScenario();
   scenario.thresholds.timeout_s = 5.0;
+  // The seed's search: no creep, no heading sweep (tested below).
+  scenario.thresholds.search_surge_offset_v = 0;
+  scenario.thresholds.search_heading_hold_v_per_rad = 0;
   testing::TruthProjectionNoise blind;
   blind.dropout_probability = 1.0;
   testing::TruthProjectionPerceptionForTests perception(scenario, blind, 1);
@@ -103,6 +106,38 @@ TEST(DockingLoop, NeverSeenTargetEndsAtTimeoutUndocked) {
   testing::TruthProjectionPerceptionForTests blind_again(scenario, blind, 1);
   const DockingRunResult sinking = DockingLoop(scenario, blind_again).run();
   EXPECT_GT(sinking.log.back().p_world_vehicle_mm.z() - scenario.start.p_world_m.z() * 1000, 80);
+}
+
+TEST(DockingLoop, BlindSearchCreepsThenStopsAndSweepsTheHeading) {
+  DockingScenario scenario = poolScenario();
+  scenario.thresholds.timeout_s = 26.0;
+  ASSERT_GT(scenario.thresholds.search_sweep, 0);
+  ASSERT_GT(scenario.thresholds.search_surge_offset_v, 0);
+  scenario.pool_limits = false;  // see the creep's full length
+  testing::TruthProjectionNoise blind;
+  blind.dropout_probability = 1.0;
+  testing::TruthProjectionPerceptionForTests perception(scenario, blind, 1);
+  const DockingRunResult run = DockingLoop(scenario, perception).run();
+  EXPECT_EQ(run.final_state, DockingState::kAborted);
+  double min_yaw = 1e9, max_yaw = -1e9;
+  Eigen::Vector3d at_creep_end = Eigen::Vector3d::Zero();
+  for (const DockingLogRow& row : run.log) {
+    min_yaw = std::min(min_yaw, row.yaw_world);
+    max_yaw = std::max(max_yaw, row.yaw_world);
+    if (row.time_s <= scenario.thresholds.search_creep_s + 1e-9)
+      at_creep_end = row.p_world_vehicle_mm;
+  }
+  // The heading swept about +-search_sweep around the start (truth checked in the test only).
+  const double start = scenario.start.yaw, sweep = scenario.thresholds.search_sweep;
+  EXPECT_LT(min_yaw, start - 0.7 * sweep);
+  EXPECT_GT(max_yaw, start + 0.7 * sweep);
+  EXPECT_GT(min_yaw, start - 1.5 * sweep);
+  EXPECT_LT(max_yaw, start + 1.5 * sweep);
+  // It crept forward, then (after search_creep_s) slowed to a stop.
+  const Eigen::Vector3d p0 = scenario.start.p_world_m * 1000;
+  EXPECT_GT((at_creep_end - p0).head<2>().norm(), 200);
+  EXPECT_LT((run.log.back().p_world_vehicle_mm - at_creep_end).head<2>().norm(), 250);
+  EXPECT_NEAR(run.log.back().p_world_vehicle_mm.z(), p0.z(), 30);
 }
 
 // Largest |true y - y_d| after the first 3 s. The seed's pure P control lets the BlueROV2

@@ -447,6 +447,7 @@ DockingScenario parseDockingScenario(const nlohmann::json& root, const std::stri
       throw InputError(source, r.field("approach_end_x_mm"),
                        "expected less than approach_start_x_mm (the approach closes in)");
     d.approach_speed_mm_s = r.positive("approach_speed_mm_s", d.approach_speed_mm_s);
+    d.servo_ramp_mm_s = r.nonNegative("servo_ramp_mm_s", d.servo_ramp_mm_s);
     d.docked_tolerance_x_mm = r.nonNegative("docked_tolerance_x_mm", d.docked_tolerance_x_mm);
     d.docked_periods = static_cast<int>(r.integer("docked_periods", d.docked_periods, 1));
     d.missed_periods_to_lose =
@@ -461,6 +462,10 @@ DockingScenario parseDockingScenario(const nlohmann::json& root, const std::stri
     d.search_creep_s = r.nonNegative("search_creep_s", d.search_creep_s);
     d.search_heading_hold_v_per_rad =
         r.nonNegative("search_heading_hold_v_per_rad", d.search_heading_hold_v_per_rad);
+    d.search_sweep = r.nonNegative("search_sweep_deg", d.search_sweep / kDegToRad) * kDegToRad;
+    if (d.search_sweep > M_PI)
+      throw InputError(source, r.field("search_sweep_deg"), "expected at most 180");
+    d.search_sweep_period_s = r.positive("search_sweep_period_s", d.search_sweep_period_s);
     d.gate_position_mm = r.nonNegative("gate_position_mm", d.gate_position_mm);
     d.gate_speed_mm_s = r.nonNegative("gate_speed_mm_s", d.gate_speed_mm_s);
     d.gate_yaw = r.nonNegative("gate_yaw_deg", d.gate_yaw / kDegToRad) * kDegToRad;
@@ -592,6 +597,7 @@ nlohmann::json dockingScenarioToJson(const DockingScenario& s) {
                   {"approach_start_x_mm", d.approach_start_x_mm},
                   {"approach_end_x_mm", d.approach_end_x_mm},
                   {"approach_speed_mm_s", d.approach_speed_mm_s},
+                  {"servo_ramp_mm_s", d.servo_ramp_mm_s},
                   {"docked_tolerance_x_mm", d.docked_tolerance_x_mm},
                   {"docked_periods", d.docked_periods},
                   {"missed_periods_to_lose", d.missed_periods_to_lose},
@@ -600,6 +606,8 @@ nlohmann::json dockingScenarioToJson(const DockingScenario& s) {
                   {"search_surge_offset_v", d.search_surge_offset_v},
                   {"search_creep_s", d.search_creep_s},
                   {"search_heading_hold_v_per_rad", d.search_heading_hold_v_per_rad},
+                  {"search_sweep_deg", d.search_sweep / kDegToRad},
+                  {"search_sweep_period_s", d.search_sweep_period_s},
                   {"gate_position_mm", d.gate_position_mm},
                   {"gate_speed_mm_s", d.gate_speed_mm_s},
                   {"gate_yaw_deg", d.gate_yaw / kDegToRad},

@@ -29,11 +29,25 @@
 //               "servo_z_mm": -20, "servo_yaw_deg": 0, "align_tolerance_y_mm": 40,
 //               "align_tolerance_z_mm": 40, "align_tolerance_yaw_deg": 7, "align_periods": 5,
 //               "approach_start_x_mm": 550, "approach_end_x_mm": 350,
-//               "approach_speed_mm_s": 20, "docked_tolerance_x_mm": 30, "docked_periods": 5,
-//               "missed_periods_to_lose": 5, "lost_hold_s": 2, "search_yaw_offset_v": 0,
-//               "align_tolerance_x_mm": 40, "gate_position_mm": 0, "gate_speed_mm_s": 600,
-//               "gate_yaw_deg": 0, "gate_yaw_rate_deg_s": 57.3, "estimate_filter_time_s": 0}
+//               "approach_speed_mm_s": 20, "servo_ramp_mm_s": 0, "docked_tolerance_x_mm": 30,
+//               "docked_periods": 5, "missed_periods_to_lose": 5, "lost_hold_s": 2,
+//               "search_yaw_offset_v": 0, "align_tolerance_x_mm": 40, "gate_position_mm": 0,
+//               "gate_speed_mm_s": 600, "gate_yaw_deg": 0, "gate_yaw_rate_deg_s": 57.3,
+//               "estimate_filter_time_s": 0, "yaw_filter_time_s": 0, "coast_on_prediction": true,
+//               "depth_hold_v_per_mm": 0, "search_surge_offset_v": 0, "search_creep_s": 20,
+//               "search_heading_hold_v_per_rad": 0}
 // }
+//
+// Optional (off unless present; the shipped pool scenarios have them, see docs/docking.md):
+//
+//   "vehicle": {..., "depth_sensor": {"noise_mm": 3, "bias_mm": 0, "resolution_mm": 2},
+//               "heading_sensor": {"noise_deg": 0.2, "drift_deg_per_sqrt_s": 0.05,
+//                                  "rate_noise_deg_s": 0.5}}     // vehicle/navigation_sensors.h
+//   "tracker": {"enabled": true, "reference_range_mm": 600, "sigma_x_mm": 10,
+//               "sigma_y_mm": 5, "sigma_z_mm": 5, "sigma_yaw_deg": 6, "accel_mm_s2": 1000,
+//               "yaw_accel_deg_s2": 171.9, "heading_yaw_accel_deg_s2": 1, "gate_chi2": 18.5,
+//               "confirm_updates": 3, "reinit_after_rejects": 4, "max_tilt_deg": 0}
+//                                                      // control/relative_pose_tracker.h
 //
 // Optional fields for the rendered-image perception (src/experiment); the vehicle and the
 // controller ignore them:

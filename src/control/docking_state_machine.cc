@@ -64,6 +64,7 @@ bool DockingStateMachine::gate(const RelativePose& m, double time_s) const {
 void DockingStateMachine::enter(DockingState next, double time_s) {
   state_ = next;
   state_entered_s_ = time_s;
+  if (next == DockingState::kSearch) have_search_heading_ = false;
   if (next == DockingState::kLostTarget) tracker_.reset();
   aligned_count_ = 0;
   missed_count_ = 0;
@@ -171,10 +172,13 @@ DockingCommand DockingStateMachine::update(const MarkerObservation& observation,
     case DockingState::kLostTarget:
       if (usable) {
         enter(DockingState::kVisualServoing, t);
+        servo_x_mm_ = command.measured.x;  // the x setpoint ramp starts where the vehicle is
+        command.setpoint.x = servoX(command.measured.x, 0);
         command.voltages_v =
             seedPControl(command.measured, command.setpoint, controller_, &command.rate);
         if (aligned(command.measured, command.setpoint) &&
-            std::abs(command.measured.x - command.setpoint.x) <= thresholds_.align_tolerance_x_mm)
+            std::abs(command.measured.x - thresholds_.servo_setpoint.x) <=
+                thresholds_.align_tolerance_x_mm)
           aligned_count_ = 1;
       } else if (state_ == DockingState::kLostTarget &&
                  t - state_entered_s_ >= thresholds_.lost_hold_s - kTimeSlack_s) {
@@ -182,22 +186,24 @@ DockingCommand DockingStateMachine::update(const MarkerObservation& observation,
       }
       if (state_ == DockingState::kSearch) {
         double yaw_v = controller_.neutral_v + thresholds_.search_yaw_offset_v;
-        if (!ever_detected_) {
-          if (thresholds_.search_surge_offset_v != 0 &&
-              t - start_time_s_ < thresholds_.search_creep_s - kTimeSlack_s)
-            command.voltages_v[kSurgeChannel] =
-                std::clamp(controller_.neutral_v + thresholds_.search_surge_offset_v,
-                           controller_.min_v, controller_.max_v);
-          if (navigation && navigation->has_heading &&
-              thresholds_.search_heading_hold_v_per_rad > 0) {
-            if (!have_search_heading_) {
-              have_search_heading_ = true;
-              search_heading_ = navigation->heading;
-            }
-            // A heading to the right of the held one (larger) needs a left turn (below neutral).
-            yaw_v += thresholds_.search_heading_hold_v_per_rad *
-                     std::remainder(search_heading_ - navigation->heading, 2 * M_PI);
+        if (!ever_detected_ && thresholds_.search_surge_offset_v != 0 &&
+            t - start_time_s_ < thresholds_.search_creep_s - kTimeSlack_s)
+          command.voltages_v[kSurgeChannel] =
+              std::clamp(controller_.neutral_v + thresholds_.search_surge_offset_v,
+                         controller_.min_v, controller_.max_v);
+        if (navigation && navigation->has_heading &&
+            thresholds_.search_heading_hold_v_per_rad > 0) {
+          if (!have_search_heading_) {  // reset on entering Search
+            have_search_heading_ = true;
+            search_heading_ = navigation->heading;
           }
+          double wanted = search_heading_;
+          if (thresholds_.search_sweep > 0 && thresholds_.search_sweep_period_s > 0)
+            wanted += thresholds_.search_sweep * std::sin(2 * M_PI * (t - state_entered_s_) /
+                                                          thresholds_.search_sweep_period_s);
+          // A heading to the right of the wanted one (larger) needs a left turn (below neutral).
+          yaw_v += thresholds_.search_heading_hold_v_per_rad *
+                   std::remainder(wanted - navigation->heading, 2 * M_PI);
         }
         command.voltages_v[kYawChannel] = std::clamp(yaw_v, controller_.min_v, controller_.max_v);
       }
@@ -220,6 +226,8 @@ DockingCommand DockingStateMachine::update(const MarkerObservation& observation,
         const double ramp = thresholds_.approach_start_x_mm -
                             thresholds_.approach_speed_mm_s * (t - state_entered_s_);
         command.setpoint.x = std::max(thresholds_.approach_end_x_mm, ramp);
+      } else {
+        command.setpoint.x = servoX(servo_x_mm_, t - last_update_s_);
       }
       if (!usable) {
         aligned_count_ = 0;
@@ -237,8 +245,8 @@ DockingCommand DockingStateMachine::update(const MarkerObservation& observation,
           seedPControl(command.measured, command.setpoint, controller_, &command.rate);
       const bool is_aligned = aligned(command.measured, command.setpoint);
       if (state_ == DockingState::kVisualServoing) {
-        const bool x_near =
-            std::abs(command.measured.x - command.setpoint.x) <= thresholds_.align_tolerance_x_mm;
+        const bool x_near = std::abs(command.measured.x - thresholds_.servo_setpoint.x) <=
+                            thresholds_.align_tolerance_x_mm;
         aligned_count_ = (is_aligned && x_near) ? aligned_count_ + 1 : 0;
         if (aligned_count_ >= thresholds_.align_periods) enter(DockingState::kDockingApproach, t);
       } else {
@@ -256,7 +264,16 @@ DockingCommand DockingStateMachine::update(const MarkerObservation& observation,
     }
   }
   command.state = state_;
+  last_update_s_ = t;
   return command;
+}
+
+double DockingStateMachine::servoX(double from_mm, double dt_s) {
+  const double target = thresholds_.servo_setpoint.x;
+  if (thresholds_.servo_ramp_mm_s <= 0) return servo_x_mm_ = target;
+  const double step = thresholds_.servo_ramp_mm_s * std::max(0.0, dt_s);
+  servo_x_mm_ = from_mm + std::clamp(target - from_mm, -step, step);
+  return servo_x_mm_;
 }
 
 }  // namespace vdock

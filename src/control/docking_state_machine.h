@@ -44,9 +44,13 @@
 // caller passes a depth reading (a pressure sensor, vehicle/navigation_sensors.h), the heave
 // channel holds the depth of the last usable estimate (or the first reading) by P control,
 // instead of neutral thrust under which a slightly heavy vehicle sinks.
-// Creeping search (ours, off when search_surge_offset_v = 0): before the marker was ever
-// detected the vehicle, pointed at the station by whatever brought it there, creeps forward
-// for search_creep_s while holding depth and heading; after a loss, Search does not creep.
+// Search aids (ours, each off when its gain or offset is 0):
+//   - heading hold (search_heading_hold_v_per_rad, needs the AHRS heading): the yaw channel
+//     holds the heading Search was entered with, plus a sweep of +-search_sweep
+//     (sinusoidal, period search_sweep_period_s) that scans the cameras' view across it;
+//   - creep: before the marker was ever detected the vehicle, pointed at the station by
+//     whatever brought it there, creeps forward at search_surge_offset_v for at most
+//     search_creep_s from the start; after a loss it does not creep.
 // The estimate's rate (for the optional derivative term) is a first-order filtered
 // difference of consecutive usable estimates; it restarts from zero after any missed period.
 // A missed period that does not (yet) lose the target gives neutral thrust and breaks any
@@ -86,18 +90,22 @@ struct DockingThresholds {
   double approach_start_x_mm = 550;
   double approach_end_x_mm = 350;
   double approach_speed_mm_s = 20;  // ours: the seed took ~13 s from 550 to 350 mm
+  // Ours (0 = off, the seed's step to x = 600 mm): in VisualServoing the x setpoint starts at
+  // the estimate and moves toward servo x at this speed, so a far start is not a full-thrust
+  // charge (at 900 mm the seed's gains saturate the surge thruster).
+  double servo_ramp_mm_s = 0;
   double docked_tolerance_x_mm = 30;
   int docked_periods = 5;
   int missed_periods_to_lose = 5;  // ours: as long as the seed's 165 ms alignment window
   double lost_hold_s = 2.0;
   double timeout_s = 60.0;
   double search_yaw_offset_v = 0.0;  // added to neutral on the yaw channel while searching
-  // Initial search (before the first usable detection; ours, off when 0): creep forward at
-  // search_surge_offset_v for at most search_creep_s, holding the heading the search began
-  // with by P control on the AHRS heading (search_heading_hold_v_per_rad; needs a heading).
+  // Search aids (ours, off when 0, see above).
   double search_surge_offset_v = 0.0;
   double search_creep_s = 20.0;
   double search_heading_hold_v_per_rad = 0.0;
+  double search_sweep = 0.0;  // rad, amplitude of the heading sweep
+  double search_sweep_period_s = 8.0;
   // Outlier gate on consecutive estimates (0 = off), see above.
   double gate_position_mm = 0;
   double gate_speed_mm_s = 600;       // the vehicle's and estimate's plausible speed
@@ -170,6 +178,9 @@ class DockingStateMachine {
   int aligned_count_ = 0;
   int missed_count_ = 0;
   RelativePoseTracker tracker_;
+  double servoX(double from_mm, double dt_s);
+  double servo_x_mm_ = 600;  // the ramped servo x setpoint
+  double last_update_s_ = 0;
   bool ever_detected_ = false;
   bool have_search_heading_ = false;
   double search_heading_ = 0;

@@ -246,7 +246,40 @@ TEST_F(DockingStateMachineTest, InitialSearchCreepsHoldingHeadingButNotAfterALos
   c = n.update(unseen(t), &nav);
   ASSERT_EQ(c.state, DockingState::kSearch);
   EXPECT_DOUBLE_EQ(c.voltages_v[kSurgeChannel], 2.5);
+  // The heading hold restarts from the heading Search was entered with.
   EXPECT_DOUBLE_EQ(c.voltages_v[kYawChannel], 2.5);
+  nav.heading = 0.05;
+  c = n.update(unseen(t += kPeriod), &nav);
+  EXPECT_NEAR(c.voltages_v[kYawChannel], 2.5 + 2.0 * 0.1, 1e-9);
+}
+
+TEST_F(DockingStateMachineTest, SearchSweepsTheHeadingAroundItsStart) {
+  thresholds.search_heading_hold_v_per_rad = 2.0;
+  thresholds.search_sweep = 0.5;
+  thresholds.search_sweep_period_s = 4.0;
+  DockingStateMachine m(thresholds, controller);
+  NavigationReading nav;
+  nav.has_heading = true;
+  nav.heading = 0.2;
+  EXPECT_DOUBLE_EQ(m.update(unseen(0.0), &nav).voltages_v[kYawChannel], 2.5);
+  // A quarter period later the wanted heading is 0.2 + 0.5: turn right.
+  EXPECT_NEAR(m.update(unseen(1.0), &nav).voltages_v[kYawChannel], 2.5 + 2.0 * 0.5, 1e-9);
+  EXPECT_NEAR(m.update(unseen(3.0), &nav).voltages_v[kYawChannel], 2.5 - 2.0 * 0.5, 1e-9);
+}
+
+TEST_F(DockingStateMachineTest, ServoRampMovesTheXSetpointFromTheEstimateAtItsSpeed) {
+  thresholds.servo_ramp_mm_s = 60;
+  DockingStateMachine m(thresholds, controller);
+  DockingCommand c = feed(m, seen(t, 900, 15, -20));
+  ASSERT_EQ(c.state, DockingState::kVisualServoing);
+  EXPECT_NEAR(c.setpoint.x, 900, 1e-9);
+  for (int k = 1; k <= 30; ++k) c = feed(m, seen(t, 900, 15, -20));
+  EXPECT_NEAR(c.setpoint.x, 900 - 60, 1e-6);  // one second later
+  // Aligned in y, z and yaw but far in x: no approach yet, even with the setpoint near.
+  EXPECT_EQ(c.state, DockingState::kVisualServoing);
+  for (int k = 0; k < 200; ++k) c = feed(m, seen(t, 700, 15, -20));
+  EXPECT_NEAR(c.setpoint.x, 600, 1e-9);  // reaches and stays at servo x
+  EXPECT_EQ(c.state, DockingState::kVisualServoing);
 }
 
 TEST_F(DockingStateMachineTest, AbortsAtTimeoutFromAnyState) {
