@@ -1,26 +1,29 @@
 #include "estimate/rmga/centroid_refiner.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 
 #include "camera/sphere_silhouette.h"
+#include "estimate/rmga/sphere_image_centre.h"
 #include "geometry/se3.h"
 
 namespace vdock {
 
 namespace {
 
-struct Measurement {
+struct RimPoint {
   int sphere;
   bool right;
-  Eigen::Vector2d uv;
+  Eigen::Vector2d xy;  // normalised coordinates (distortion removed)
 };
 
-// Outline points per silhouette: their mean is the outline's centre to well under
-// 0.01 px for the near-elliptic outlines of a sphere (checked against 64 points).
+// Outline points per silhouette, for its mean radius.
 constexpr int kOutline = 8;
 
 }  // namespace
@@ -36,22 +39,211 @@ bool CentroidRefiner::predictCentre(const Eigen::Isometry3d& T, int s, bool righ
   SphereSilhouette sil;
   if (c.z() <= 1.2 * sphere.radius_mm || !sphereSilhouette(c, sphere.radius_mm, &sil)) return false;
   const PinholeCamera& cam = right ? rig_.right : rig_.left;
-  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  Eigen::Vector2d centre_n;
+  if (!sphereImageEllipseCentre(c, sphere.radius_mm, &centre_n)) return false;
+  *uv = cam.normalizedToPixel(centre_n);
   double rsum = 0.0;
-  std::array<Eigen::Vector2d, kOutline> pts;
   for (int i = 0; i < kOutline; ++i) {
     const double ang = 2.0 * M_PI * i / kOutline;
-    pts[i] = cam.project(sil.point(1.0, ang));
-    sum += pts[i];
+    rsum += (cam.project(sil.point(1.0, ang)) - *uv).norm();
   }
-  *uv = sum / kOutline;
-  for (const auto& p : pts) rsum += (p - *uv).norm();
   *radius_px = rsum / kOutline;
   return true;
 }
 
+namespace {
+
+// Ray from the camera centre along d (camera frame, unit length) against the marker
+// box: true when it meets the box at a distance below max_t.
+bool rayMeetsBox(const MarkerBox& box, const Eigen::Isometry3d& T_marker_cam,
+                 const Eigen::Vector3d& d_cam, double max_t) {
+  const Eigen::Vector3d o = T_marker_cam.translation();
+  const Eigen::Vector3d d = T_marker_cam.linear() * d_cam;
+  const Eigen::Vector3d lo = box.center_mm - 0.5 * box.size_mm;
+  const Eigen::Vector3d hi = box.center_mm + 0.5 * box.size_mm;
+  double t_near = 0.0, t_far = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < 3; ++a) {
+    if (std::abs(d[a]) < 1e-12) {
+      if (o[a] < lo[a] || o[a] > hi[a]) return false;
+      continue;
+    }
+    double t0 = (lo[a] - o[a]) / d[a], t1 = (hi[a] - o[a]) / d[a];
+    if (t0 > t1) std::swap(t0, t1);
+    t_near = std::max(t_near, t0);
+    t_far = std::min(t_far, t1);
+    if (t_near > t_far) return false;
+  }
+  return t_near < max_t;
+}
+
+// Signed distance (normalised units, positive inside) of x from the outline of the
+// sphere's image: the conic q(x) = (X.c)^2 - (|c|^2 - r^2)|X|^2, X = (x, 1), to first
+// order (Sampson): q / |grad q|.
+double outlineDistance(const Eigen::Vector2d& x, const Eigen::Vector3d& c, double r) {
+  const Eigen::Vector3d X(x.x(), x.y(), 1.0);
+  const double k = c.squaredNorm() - r * r;
+  const double xc = X.dot(c);
+  const double q = xc * xc - k * X.squaredNorm();
+  const Eigen::Vector2d grad = 2.0 * xc * c.head<2>() - 2.0 * k * x;
+  return q / std::max(grad.norm(), 1e-12);
+}
+
+constexpr int kSpokes = 32;
+
+// sRGB decoding (IEC 61966-2-1), 8-bit code to linear 0..1.
+const std::array<float, 256>& srgbToLinear() {
+  static const std::array<float, 256> table = [] {
+    std::array<float, 256> t{};
+    for (int i = 0; i < 256; ++i) {
+      const double v = i / 255.0;
+      t[i] = static_cast<float>(v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4));
+    }
+    return t;
+  }();
+  return table;
+}
+
+// Bilinear sample of a BGR 8-bit image in linear light (the caller keeps (u, v) at
+// least a pixel inside the image).
+Eigen::Vector3d sampleLinear(const cv::Mat& bgr, double u, double v) {
+  const auto& lin = srgbToLinear();
+  const int x0 = static_cast<int>(std::floor(u)), y0 = static_cast<int>(std::floor(v));
+  const double fx = u - x0, fy = v - y0;
+  Eigen::Vector3d out = Eigen::Vector3d::Zero();
+  for (int dy = 0; dy < 2; ++dy) {
+    const uint8_t* row = bgr.ptr<uint8_t>(y0 + dy) + 3 * x0;
+    const double wy = dy ? fy : 1.0 - fy;
+    for (int dx = 0; dx < 2; ++dx) {
+      const double w = wy * (dx ? fx : 1.0 - fx);
+      const uint8_t* px = row + 3 * dx;
+      out += w * Eigen::Vector3d(lin[px[0]], lin[px[1]], lin[px[2]]);
+    }
+  }
+  return out;
+}
+
+// Where a profile p(t), t = t0 + i * step, falls through the level half-way between
+// its mean over [in0, in1] and over [out0, out1] (distances along the spoke), searched
+// from in1 outward; false when it does not, or rises back above the level before out0.
+bool halfLevelCrossing(const std::vector<double>& p, double t0, double step, double in0, double in1,
+                       double out0, double out1, double* t_edge) {
+  double in = 0, out = 0;
+  int n_in = 0, n_out = 0;
+  const int n = static_cast<int>(p.size());
+  for (int i = 0; i < n; ++i) {
+    const double t = t0 + i * step;
+    if (t >= in0 && t <= in1) in += p[i], ++n_in;
+    if (t >= out0 && t <= out1) out += p[i], ++n_out;
+  }
+  if (n_in == 0 || n_out == 0) return false;
+  in /= n_in;
+  out /= n_out;
+  const double mid = 0.5 * (in + out), band = 0.1 * (in - out);
+  int cross = -1;
+  for (int i = 1; i < n; ++i) {
+    const double t = t0 + i * step;
+    if (t <= in1) continue;
+    if (p[i] < mid && p[i - 1] >= mid) {
+      cross = i;
+      break;
+    }
+  }
+  if (cross < 0) return false;
+  for (int i = cross; i < n && t0 + i * step < out0; ++i)
+    if (p[i] > mid + band) return false;
+  const double a = p[cross - 1], b = p[cross];
+  *t_edge = t0 + (cross - 1 + (a - mid) / (a - b)) * step;
+  return true;
+}
+
+// The rim along a spoke from uv (direction dir, predicted rim at rim_r pixels) on the
+// image in linear light: the colour is projected on the difference between the
+// sphere's colour just inside the rim (0.7-0.85 radii) and the background just outside
+// it (1.2-1.35 radii), whatever the background is (water or the marker box). A
+// symmetric blur (forward scatter) of an edge crosses the half level at the edge in
+// linear light; an additive veil or a slowly varying glow shifts both levels alike.
+bool rimOnImage(const cv::Mat& bgr, const Eigen::Vector2d& uv, const Eigen::Vector2d& dir,
+                double rim_r, double* t_edge) {
+  const double step = 0.25, t0 = 0.6 * rim_r, t1 = 1.45 * rim_r;
+  const int n = static_cast<int>((t1 - t0) / step) + 1;
+  std::vector<Eigen::Vector3d> c(n);
+  Eigen::Vector3d in = Eigen::Vector3d::Zero(), out = Eigen::Vector3d::Zero();
+  int n_in = 0, n_out = 0;
+  for (int i = 0; i < n; ++i) {
+    const double t = t0 + i * step;
+    const Eigen::Vector2d p = uv + t * dir;
+    c[i] = sampleLinear(bgr, p.x(), p.y());
+    if (t >= 0.7 * rim_r && t <= 0.85 * rim_r) in += c[i], ++n_in;
+    if (t >= 1.2 * rim_r && t <= 1.35 * rim_r) out += c[i], ++n_out;
+  }
+  if (n_in == 0 || n_out == 0) return false;
+  in /= n_in;
+  out /= n_out;
+  const Eigen::Vector3d d = in - out;
+  // Contrast at least ~3 sRGB levels at mid-grey.
+  if (d.norm() < 0.006) return false;
+  std::vector<double> p(n);
+  for (int i = 0; i < n; ++i) p[i] = (c[i] - out).dot(d) / d.squaredNorm();
+  // The edge is where the profile falls fastest: the fall over a pixel (+-0.5 px); the
+  // first peak of it outward from 0.8 radii that reaches half the largest fall in
+  // 0.8-1.25 radii (a face of the box just outside the rim can make a second, larger
+  // step further out), located by the centroid of the fall above 30 % of the peak
+  // within a pixel of it. (Not the half level between the two sides: that moves with
+  // every change of the background beyond the rim and with the sphere's shading.)
+  const int h = static_cast<int>(std::lround(0.5 / step));
+  std::vector<double> g(n, 0.0);
+  double g_max = 0.0;
+  for (int i = h; i + h < n; ++i) {
+    g[i] = p[i - h] - p[i + h];
+    const double t = t0 + i * step;
+    if (t >= 0.8 * rim_r && t <= 1.25 * rim_r) g_max = std::max(g_max, g[i]);
+  }
+  if (g_max < 0.3) return false;  // a fall of at least 0.3 of the contrast per pixel
+  int best = -1;
+  for (int i = h + 1; i + h + 1 < n; ++i) {
+    const double t = t0 + i * step;
+    if (t < 0.8 * rim_r || t > 1.25 * rim_r) continue;
+    if (g[i] >= 0.5 * g_max && g[i] >= g[i - 1] && g[i] >= g[i + 1]) {
+      best = i;
+      break;
+    }
+  }
+  if (best < 0) return false;
+  const int w = static_cast<int>(std::lround(1.0 / step));
+  double sw = 0, st = 0;
+  for (int i = std::max(h, best - w); i <= std::min(n - 1 - h, best + w); ++i) {
+    const double gi = g[i] - 0.3 * g[best];
+    if (gi <= 0) continue;
+    sw += gi;
+    st += gi * (t0 + i * step);
+  }
+  if (sw <= 0) return false;
+  // The profile must not rise again outside the edge (clutter, another blob).
+  for (int i = best + w; i < n; ++i)
+    if (p[i] > 0.8) return false;
+  *t_edge = st / sw;
+  return true;
+}
+
+// The same on the colour membership (no image at hand): inside 0.4-0.7 radii, outside
+// 1.4-1.6 radii.
+bool rimOnMembership(const LabelMap& map, int channel, const Eigen::Vector2d& uv,
+                     const Eigen::Vector2d& dir, double rim_r, double* t_edge) {
+  const double step = 0.25, t0 = 0.4 * rim_r, t1 = 1.6 * rim_r;
+  const int n = static_cast<int>((t1 - t0) / step) + 1;
+  std::vector<double> p(n);
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector2d q = uv + (t0 + i * step) * dir;
+    p[i] = map.sample(q.x(), q.y(), channel);
+  }
+  return halfLevelCrossing(p, t0, step, 0.4 * rim_r, 0.7 * rim_r, 1.4 * rim_r, 1.6 * rim_r, t_edge);
+}
+
+}  // namespace
+
 RefineResult CentroidRefiner::refine(const LabelMap& left, const LabelMap& right,
-                                     const Eigen::Isometry3d& T_init) const {
+                                     const Eigen::Isometry3d& T_init, const cv::Mat* left_bgr,
+                                     const cv::Mat* right_bgr) const {
   RefineResult result;
   result.T_left_marker = T_init;
   Eigen::Isometry3d T = T_init;
@@ -59,90 +251,122 @@ RefineResult CentroidRefiner::refine(const LabelMap& left, const LabelMap& right
 
   for (int outer = 0; outer < 6; ++outer) {
     const Eigen::Isometry3d T_round = T;
-    // 1. Centroids in windows around the predicted silhouettes.
-    std::vector<Measurement> meas;
+    // 1. Rim points of each sphere-view: along spokes from the predicted centre, the
+    //    sphere's edge in the image (rimOnImage; rimOnMembership without images).
+    //    Spokes whose rim the marker box hides (it stands in front of the lower part
+    //    of the blue sphere of the seed marker), that near another sphere, or whose
+    //    inside does not carry the sphere's colour are left out.
+    std::vector<RimPoint> rims;
+    std::vector<int> spheres_per_view(2, 0);
     int both = 0;
     for (int s = 0; s < ns; ++s) {
       int views = 0;
       for (int v = 0; v < 2; ++v) {
         const bool is_right = v == 1;
         const LabelMap& map = is_right ? right : left;
+        const PinholeCamera& cam = is_right ? rig_.right : rig_.left;
+        const Eigen::Isometry3d T_cam_marker =
+            is_right ? Eigen::Isometry3d(rig_.T_right_left * T) : T;
+        const Eigen::Isometry3d T_marker_cam = T_cam_marker.inverse();
         Eigen::Vector2d uv;
         double rad;
         if (!predictCentre(T, s, is_right, &uv, &rad)) continue;
-        const double W = 1.3 * rad + 2.0;  // window: the annulus test reaches this far
-        if (uv.x() - W < 0 || uv.y() - W < 0 || uv.x() + W > map.width - 1 ||
-            uv.y() + W > map.height - 1)
+        const double reach = 1.6 * rad + 2.0;
+        if (uv.x() - reach < 0 || uv.y() - reach < 0 || uv.x() + reach > map.width - 1 ||
+            uv.y() + reach > map.height - 1)
           continue;
-        bool overlaps = false;
-        for (int o = 0; o < ns && !overlaps; ++o) {
+        const auto& sphere = model_.spheres[s];
+        const Eigen::Vector3d c = T_cam_marker * sphere.center_mm;
+        SphereSilhouette sil;
+        if (!sphereSilhouette(c, sphere.radius_mm, &sil)) continue;
+        // Other spheres' predicted images, grown by their own halo reach.
+        std::vector<std::pair<Eigen::Vector2d, double>> others;
+        for (int o = 0; o < ns; ++o) {
           if (o == s) continue;
           Eigen::Vector2d uvo;
           double rado;
-          if (predictCentre(T, o, is_right, &uvo, &rado) && (uvo - uv).norm() < W + rado)
-            overlaps = true;
+          if (predictCentre(T, o, is_right, &uvo, &rado)) others.push_back({uvo, 1.3 * rado + 2.0});
         }
-        if (overlaps) continue;
-        const int channel = model_.spheres[s].color;
-        // Centroid over the disk of 1.15 radii; the annulus from 1.15 to 1.3 radii must
-        // be nearly free of the colour, else clutter of that colour touches the sphere
-        // and would pull the centroid: such a view is left out.
-        double sx = 0, sy = 0, sm = 0, ring = 0, rx = 0, ry = 0;
-        int ring_n = 0;
-        const int x0 = static_cast<int>(std::floor(uv.x() - W)),
-                  x1 = static_cast<int>(std::ceil(uv.x() + W));
-        const int y0 = static_cast<int>(std::floor(uv.y() - W)),
-                  y1 = static_cast<int>(std::ceil(uv.y() + W));
-        const double Win = 1.15 * rad + 1.0;
-        const double W2 = W * W, Win2 = Win * Win;
-        for (int y = y0; y <= y1; ++y) {
-          const double dy = y - uv.y();
-          for (int x = x0; x <= x1; ++x) {
-            const double dx = x - uv.x();
-            const double d2 = dx * dx + dy * dy;
-            if (d2 > W2) continue;
-            // (Equal weights for pixels >= 110 were tried: better in clear water, but
-            // repeated full-image tracking in the estimator benchmark then drifted to a
-            // wrong pose, F 0.82, 33 mm off.)
-            const double m = map.at(x, y, channel);
-            if (d2 > Win2) {
-              ring += m;
-              rx += m * dx;
-              ry += m * dy;
-              ++ring_n;
-              continue;
+        const int channel = sphere.color;
+        const size_t first = rims.size();
+        for (int k = 0; k < kSpokes; ++k) {
+          const double ang = 2.0 * M_PI * k / kSpokes;
+          bool clean = true;
+          // The box in front of the sphere's rim hides it; behind the sphere, where
+          // the rim borders the box instead of water, it is only a background.
+          for (double rho : {0.8, 0.9, 1.0}) {
+            const Eigen::Vector3d d = sil.point(rho, ang).normalized();
+            const double b = d.dot(c);
+            const double disc = b * b - (c.squaredNorm() - sphere.radius_mm * sphere.radius_mm);
+            const double t_sphere = b - std::sqrt(std::max(disc, 0.0));
+            if (model_.box && rayMeetsBox(*model_.box, T_marker_cam, d, t_sphere)) {
+              clean = false;
+              break;
             }
-            sx += m * x;
-            sy += m * y;
-            sm += m;
           }
+          if (!clean) continue;
+          const Eigen::Vector2d rim = cam.project(sil.point(1.0, ang));
+          Eigen::Vector2d dir = rim - uv;
+          const double rim_r = dir.norm();
+          if (rim_r < 1.0) continue;
+          dir /= rim_r;
+          for (const auto& [uvo, ro] : others)
+            if ((uv + 1.6 * rim_r * dir - uvo).norm() < ro || (rim - uvo).norm() < ro)
+              clean = false;
+          if (!clean) continue;
+          // The sphere's colour must fill the inside of the spoke.
+          double member_in = 0;
+          for (double f : {0.4, 0.5, 0.6, 0.7}) {
+            const Eigen::Vector2d p = uv + f * rim_r * dir;
+            member_in += 0.25 * map.sample(p.x(), p.y(), channel);
+          }
+          if (member_in < 0.4) continue;
+          double t_edge = 0;
+          const cv::Mat* image = is_right ? right_bgr : left_bgr;
+          if (image &&
+              (image->type() != CV_8UC3 || image->cols != map.width || image->rows != map.height))
+            image = nullptr;
+          if (!(image ? rimOnImage(*image, uv, dir, rim_r, &t_edge)
+                      : rimOnMembership(map, channel, uv, dir, rim_r, &t_edge))) {
+            continue;
+          }
+          const Eigen::Vector2d edge = uv + t_edge * dir;
+          rims.push_back({s, is_right, cam.pixelToNormalized(edge)});
         }
-        // A glow halo (forward scatter of the sphere's own light) fills the annulus
-        // evenly and does not move the centroid; clutter touching the sphere fills one
-        // side of it. So a coloured annulus rejects the view only when lopsided: its
-        // colour's centroid off the centre by more than a quarter of the annulus radius.
-        if (ring_n > 0 && ring / (255.0 * ring_n) > 0.15) {
-          const double offset = std::hypot(rx, ry) / ring;
-          if (!(offset < 0.25 * 1.22 * rad)) continue;
+        // At least half of the rim, else the apparent-size offset and the centre are
+        // not separable.
+        if (rims.size() - first < kSpokes / 2) {
+          rims.resize(first);
+          continue;
         }
-        // At least 30 % of the disk must carry the colour.
-        if (sm < 0.3 * 255.0 * M_PI * rad * rad) continue;
-        meas.push_back({s, is_right, {sx / sm, sy / sm}});
         ++views;
+        ++spheres_per_view[v];
       }
       both += views == 2;
     }
-    if (both < 2 || meas.size() < 5) break;
+    if (both < 2 || spheres_per_view[0] + spheres_per_view[1] < 5) break;
 
-    // 2. Levenberg-Marquardt on centroid reprojection, numeric Jacobian.
+    // 2. Levenberg-Marquardt on the rim points' distances from the predicted outlines,
+    //    numeric Jacobian. Blur, glow and the label thresholds dilate a sphere's image
+    //    evenly; that offset, one per sphere (both views), is removed from its
+    //    distances (eliminated in closed form: its least-squares value is their mean).
+    const double f_px = 0.5 * (rig_.left.fx() + rig_.right.fx());
     auto residuals = [&](const Eigen::Isometry3d& P, Eigen::VectorXd* r) {
-      r->resize(2 * static_cast<Eigen::Index>(meas.size()));
-      for (size_t i = 0; i < meas.size(); ++i) {
-        Eigen::Vector2d uv;
-        double rad;
-        if (!predictCentre(P, meas[i].sphere, meas[i].right, &uv, &rad)) return false;
-        r->segment<2>(2 * i) = uv - meas[i].uv;
+      r->resize(static_cast<Eigen::Index>(rims.size()));
+      std::vector<double> sum(ns, 0.0);
+      std::vector<int> cnt(ns, 0);
+      const Eigen::Isometry3d P_right = rig_.T_right_left * P;
+      for (size_t i = 0; i < rims.size(); ++i) {
+        const auto& sphere = model_.spheres[rims[i].sphere];
+        const Eigen::Vector3d c = (rims[i].right ? P_right : P) * sphere.center_mm;
+        if (c.z() <= 1.2 * sphere.radius_mm) return false;
+        const double d = f_px * outlineDistance(rims[i].xy, c, sphere.radius_mm);
+        (*r)[static_cast<Eigen::Index>(i)] = d;
+        sum[rims[i].sphere] += d;
+        ++cnt[rims[i].sphere];
       }
+      for (size_t i = 0; i < rims.size(); ++i)
+        (*r)[static_cast<Eigen::Index>(i)] -= sum[rims[i].sphere] / cnt[rims[i].sphere];
       return true;
     };
     Eigen::VectorXd r;
@@ -184,16 +408,16 @@ RefineResult CentroidRefiner::refine(const LabelMap& left, const LabelMap& right
     }
     result.cost_after = r.squaredNorm();
     result.residuals = static_cast<int>(r.size());
-    if (result.residuals > 6) {
+    const int dof = result.residuals - 6 - ns;
+    if (dof > 0) {
       // Pixel residual variance from the fit, propagated through the Gauss-Newton
       // normal equations: covariance of (translation mm, rotation rad).
-      const double sigma2 = result.cost_after / (result.residuals - 6);
+      const double sigma2 = result.cost_after / dof;
       Eigen::FullPivLU<Matrix6d> lu(last_H);
       if (lu.isInvertible()) result.covariance = Matrix6d(sigma2 * lu.inverse());
     }
     result.converged = true;
-    // Re-centre the windows until they stop moving: a window off the sphere pulls its
-    // centroid toward its own centre wherever a glow halo spreads the colour.
+    // Re-centre the spokes until they stop moving.
     if ((T.translation() - T_round.translation()).norm() < 0.05 &&
         rotationAngleBetween(T, T_round) < 1e-4)
       break;

@@ -1,24 +1,39 @@
 #pragma once
-// Sub-pixel refinement of the GA's pose by windowed centroids (vdock's default
+// Sub-pixel refinement of the GA's pose on the spheres' rims (vdock's default
 // refinement, beyond the seeds).
 //
 // The GA's fitness is flat near its optimum (nearest-pixel samples score F = 1 over a
 // plateau a fraction of a radius wide), and the required accuracy (1 degree over a
-// 100 mm marker is 0.4 px of disparity at 600 mm) is far finer. A sphere's image is a
-// nearly symmetric blob, whose membership-weighted centroid averages a thousand pixels
-// and is located to a small fraction of a pixel. So, starting from the GA's pose:
-//   1. for each sphere and view, the centroid of the colour membership inside a disk of
-//      1.3 projected radii around the predicted silhouette (skipped when the disk leaves
-//      the image, overlaps another sphere's disk, or holds too little of the colour);
-//   2. the pose minimising the distance between those centroids and the predicted
-//      silhouette centres (mean of the exact silhouette outline projected through the
-//      full camera model, which is where a blob's centroid lies for an off-axis sphere)
-//      by Levenberg-Marquardt over the 6 pose parameters, numeric Jacobian;
-//   3. steps 1-2 once more with windows re-centred on the new pose.
+// 100 mm marker is 0.4 px of disparity at 600 mm) is far finer. Starting from the GA's
+// pose:
+//   1. for each sphere and view, 32 spokes from the predicted image centre; on each,
+//      the rim: where the frame's colour (sRGB decoded to linear light, projected on
+//      the difference between the sphere just inside its predicted rim and the
+//      background just outside) falls fastest, the first such step outward (a face of
+//      the box beyond the rim makes a second one). A symmetric blur (forward scatter)
+//      leaves a step's steepest point in place, an additive veil or a slowly varying
+//      glow do not move it, and a grey box behind the rim or the sphere's own shading
+//      do not either, unlike a centroid or a threshold of the colour membership, which
+//      the glow halo spreads over dark water but not over the bright box (at 15-20 FTU
+//      by day that pushed the red and green spheres' centroids apart by 1-2 px and the
+//      pose 3-8 mm too close). Spokes whose rim the marker box hides (the box's front
+//      edge covers the lower rim of the seed marker's blue sphere, which moved its
+//      centroid up by 1-2 px: the clear-water rotation error of ~1.2 degrees), near
+//      another sphere, or without the sphere's colour inside are left out; a view needs
+//      half of its spokes;
+//   2. the pose minimising the rim points' distances from the predicted outlines (the
+//      exact image conic of each sphere, first-order distance, in normalised
+//      coordinates) less one offset per sphere (blur and glow dilate its image evenly;
+//      eliminated in closed form), by Levenberg-Marquardt over the 6 pose parameters,
+//      numeric Jacobian;
+//   3. steps 1-2 again with the spokes re-centred on the new pose, until it stops moving.
+// Without the frames (refine() on label maps alone) the rim is where the colour
+// membership crosses half-way between inside and outside, which the glow biases.
 // Requires at least two spheres measured in both views and five views in all;
-// otherwise the pose is returned unchanged.
+// otherwise the pose is returned unchanged (iterations = 0).
 
 #include <Eigen/Geometry>
+#include <opencv2/core.hpp>
 
 #include "camera/stereo_rig.h"
 #include "estimate/rmga/pose_refiner.h"
@@ -31,8 +46,10 @@ class CentroidRefiner {
  public:
   CentroidRefiner(const StereoRig& rig, const MarkerModel& model);
 
-  RefineResult refine(const LabelMap& left, const LabelMap& right,
-                      const Eigen::Isometry3d& T_init) const;
+  // left_bgr / right_bgr: the frames the label maps were computed from (8-bit BGR,
+  // sRGB); without them the rim is located on the colour membership instead.
+  RefineResult refine(const LabelMap& left, const LabelMap& right, const Eigen::Isometry3d& T_init,
+                      const cv::Mat* left_bgr = nullptr, const cv::Mat* right_bgr = nullptr) const;
 
   // Predicted silhouette centre of sphere `s` seen by the left (right = false) or
   // right camera; false when the sphere is behind the camera.

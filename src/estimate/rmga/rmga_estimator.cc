@@ -102,6 +102,8 @@ PoseEstimate RmgaEstimator::estimate(const cv::Mat& left_bgr, const cv::Mat& rig
   }
   const double label_ms = msSince(t0);
   const double fitness_before = last_fitness_;
+  frame_left_ = &left_bgr;
+  frame_right_ = &right_bgr;
   PoseEstimate e = estimateFromLabels(left_labels_, right_labels_);
   e.time_ms += label_ms;
   if (tracked && e.fitness < options_.reacquire_below_fraction * fitness_before) {
@@ -118,6 +120,7 @@ PoseEstimate RmgaEstimator::estimate(const cv::Mat& left_bgr, const cv::Mat& rig
     e = estimateFromLabels(left_labels_, right_labels_);
     e.time_ms = first_ms + msSince(t1);
   }
+  frame_left_ = frame_right_ = nullptr;
   return e;
 }
 
@@ -155,7 +158,7 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
   if (options_.refine && f.total > 0.05) {
     RefineResult r;
     if (options_.refinement_method == RmgaOptions::Refinement::kCentroid)
-      r = centroid_refiner_.refine(left, right, T);
+      r = centroid_refiner_.refine(left, right, T, frame_left_, frame_right_);
     // The silhouette refiner also serves when too few clean centroids could be measured
     // (a sphere touching clutter of its colour, or leaving the image).
     if (r.iterations == 0) {

@@ -108,6 +108,9 @@ class RmgaEstimator : public MarkerPoseEstimator {
   BlobTriangulation blobs_;
   GeneticSearch ga_;
   LabelMap left_labels_, right_labels_;
+  // The frames being estimated (set by estimate() for the refiner's rim profiles).
+  const cv::Mat* frame_left_ = nullptr;
+  const cv::Mat* frame_right_ = nullptr;
   int frames_lost_ = 0;
   bool cold_ = true;
   bool have_last_ = false;  // last frame detected: track in a region of interest
