@@ -157,8 +157,11 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
   e.fitness_before_refine = f.total;
   if (options_.refine && f.total > 0.05) {
     RefineResult r;
-    if (options_.refinement_method == RmgaOptions::Refinement::kCentroid)
+    bool on_rims = false;
+    if (options_.refinement_method == RmgaOptions::Refinement::kCentroid) {
       r = centroid_refiner_.refine(left, right, T, frame_left_, frame_right_);
+      on_rims = r.iterations > 0;
+    }
     // The silhouette refiner also serves when too few clean centroids could be measured
     // (a sphere touching clutter of its colour, or leaving the image).
     if (r.iterations == 0) {
@@ -168,8 +171,12 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
     }
     const FitnessValue fr = fitness_.evaluate(r.T_left_marker);
     // The refined pose is kept unless the (nearest-pixel) fitness says it is clearly
-    // worse, which happens only when the refinement slid off onto clutter.
-    if (r.iterations > 0 && fr.total >= f.total - 0.05 &&
+    // worse, which happens only when the refinement slid off onto clutter. The rim
+    // fit checks each rim point itself, and in turbid water the fitness is itself
+    // biased (it scores the glow-dilated colour blobs: higher a few mm too close than
+    // at the truth), so it is allowed a larger drop there.
+    const double max_drop = on_rims ? 0.15 : 0.05;
+    if (r.iterations > 0 && fr.total >= f.total - max_drop &&
         (r.T_left_marker.translation() - T.translation()).norm() < 50.0) {
       T = r.T_left_marker;
       f = fr;
