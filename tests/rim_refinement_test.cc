@@ -1,0 +1,151 @@
+// The RM-GA's final refinement on rendered turbid frames (CentroidRefiner's rim fit)
+// and the image-centre geometry it relies on. Renders with the simulator (the truth is
+// used only to place the marker and to score).
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "camera/sphere_silhouette.h"
+#include "core/testing.h"
+#include "estimate/rmga/centroid_refiner.h"
+#include "estimate/rmga/rmga_estimator.h"
+#include "estimate/rmga/sphere_image_centre.h"
+#include "geometry/se3.h"
+#include "sim/scene.h"
+#include "sim/stereo_renderer.h"
+
+namespace vdock {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+TEST(SphereImageEllipseCentre, IsTheCentroidOfTheFilledImageNotTheProjectedCentre) {
+  // A sphere well off-axis: fill its image (the rays inside the tangent cone) on a fine
+  // grid of normalised coordinates and take the centroid.
+  const Eigen::Vector3d c(150.0, -100.0, 600.0);
+  const double r = 20.0;
+  Eigen::Vector2d centre;
+  ASSERT_TRUE(sphereImageEllipseCentre(c, r, &centre));
+  const double k = c.squaredNorm() - r * r;
+  const Eigen::Vector2d proj = c.head<2>() / c.z();
+  double sx = 0, sy = 0, n = 0;
+  const double h = 2e-5;  // 0.014 px at f = 700
+  for (double y = proj.y() - 0.05; y <= proj.y() + 0.05; y += h)
+    for (double x = proj.x() - 0.05; x <= proj.x() + 0.05; x += h) {
+      const Eigen::Vector3d X(x, y, 1.0);
+      const double xc = X.dot(c);
+      if (xc > 0 && xc * xc >= k * X.squaredNorm()) sx += x, sy += y, ++n;
+    }
+  const Eigen::Vector2d centroid(sx / n, sy / n);
+  const double f = 700.0;
+  EXPECT_LT(f * (centroid - centre).norm(), 0.01);
+  // The projected centre and the mean of the tangent circle's outline (the refiner's
+  // former prediction) are 0.2 and 0.1 px off: the test would see either.
+  EXPECT_GT(f * (centroid - proj).norm(), 0.15);
+  SphereSilhouette sil;
+  ASSERT_TRUE(sphereSilhouette(c, r, &sil));
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Vector3d p = sil.point(1.0, 2.0 * M_PI * i / 8);
+    mean += p.head<2>() / p.z() / 8.0;
+  }
+  EXPECT_GT(f * (centroid - mean).norm(), 0.08);
+}
+
+TEST(SphereImageEllipseCentre, RefusesASphereReachingBehindTheCamera) {
+  Eigen::Vector2d centre;
+  EXPECT_FALSE(sphereImageEllipseCentre({0, 0, 10}, 20, &centre));
+  EXPECT_FALSE(sphereImageEllipseCentre({0, 0, 0}, 20, &centre));
+}
+
+// The accuracy sweep's scene (seed marker with its tag, built-in rig) and 600 mm poses
+// like the sweep's: marker centred between the cameras, tilted.
+struct RenderedCase {
+  sim::Scene scene;
+  Eigen::Isometry3d T_world_left;
+  std::unique_ptr<sim::StereoRenderer> renderer;
+  RenderedCase(double ftu, double lux) {
+    scene = sim::parseScene("marker: {apriltag: {id: 0, size_mm: 50}}\n", "test", ".");
+    T_world_left = scene.frames[0].T_world_left;
+    renderer = std::make_unique<sim::StereoRenderer>(scene);
+    renderer->setWater(sim::Water{ftu});
+    sim::Light light = scene.light;
+    light.ambient_lux = lux;
+    renderer->setLight(light);
+  }
+};
+
+std::vector<Eigen::Isometry3d> posesAt600mm() {
+  std::vector<Eigen::Isometry3d> poses;
+  const double yaw_pitch_roll[3][3] = {{12, -15, 4}, {-20, 8, -6}, {5, 20, 9}};
+  const double xy[3][2] = {{40, 20}, {110, -30}, {70, 35}};
+  for (int i = 0; i < 3; ++i) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = rotationFromYawPitchRoll(yaw_pitch_roll[i][0] * kDeg, yaw_pitch_roll[i][1] * kDeg,
+                                          yaw_pitch_roll[i][2] * kDeg);
+    T.translation() = Eigen::Vector3d(xy[i][0], xy[i][1], 590.0 + 15.0 * i);
+    poses.push_back(T);
+  }
+  return poses;
+}
+
+// From the truth, the rim fit must stay at the truth: any bias of the measurement
+// model shows here (the former windowed centroids moved 3-6 mm toward the camera at
+// 15 FTU by day and ~1.3 degrees in clear water, where the box hides the blue sphere's
+// lower rim).
+void expectRefinedAtTruth(double ftu, double lux, double max_mm, double max_deg) {
+  RenderedCase rc(ftu, lux);
+  const ColorClassifier classifier(rc.scene.marker.colors);
+  const CentroidRefiner refiner(rc.scene.rig, rc.scene.marker);
+  int frame = 0;
+  for (const auto& T : posesAt600mm()) {
+    const sim::RenderedPair pair = rc.renderer->render(rc.T_world_left, T, frame++);
+    LabelMap L, R;
+    computeLabelMap(pair.left, classifier, {}, &L);
+    computeLabelMap(pair.right, classifier, {}, &R);
+    const RefineResult r = refiner.refine(L, R, T, &pair.left, &pair.right);
+    ASSERT_GT(r.iterations, 0) << "pose " << frame - 1;
+    EXPECT_LE((r.T_left_marker.translation() - T.translation()).norm(), max_mm)
+        << "pose " << frame - 1;
+    EXPECT_LE(rotationAngleBetween(r.T_left_marker, T) / kDeg, max_deg) << "pose " << frame - 1;
+  }
+}
+
+TEST(CentroidRefiner, StaysAtTheTruthInClearWaterWhereTheBoxHidesTheBlueSpheresRim) {
+  expectRefinedAtTruth(0.0, 1280.0, 1.0, 0.5);
+}
+
+TEST(CentroidRefiner, StaysAtTheTruthAt15FtuByDayDespiteTheGlowHalo) {
+  expectRefinedAtTruth(15.0, 1280.0, 1.5, 0.6);
+}
+
+TEST(CentroidRefiner, StaysAtTheTruthAt20FtuByNightWithTheLedsOn) {
+  expectRefinedAtTruth(20.0, 80.0, 1.5, 0.6);
+}
+
+// The whole estimator with the sweep's protocol (cold start, two tracking frames):
+// issue 3's figure at 600 mm and <= 20 FTU is a median within 3 mm and 1 degree; here
+// every pose must be.
+TEST(RmgaEstimator, RenderedAt600mmAnd20FtuByDayIsWithinThreeMillimetresAndOneDegree) {
+  RenderedCase rc(20.0, 1280.0);
+  RmgaOptions options;
+  options.seed = testing::seedFromTestName();
+  RmgaEstimator estimator(rc.scene.rig, rc.scene.marker, options);
+  uint64_t frame = 0;
+  for (const auto& T : posesAt600mm()) {
+    estimator.reset();
+    PoseEstimate e;
+    for (int f = 0; f < 3; ++f) {
+      const sim::RenderedPair pair = rc.renderer->render(rc.T_world_left, T, frame++);
+      e = estimator.estimate(pair.left, pair.right);
+    }
+    EXPECT_TRUE(e.detected);
+    EXPECT_TRUE(e.refined);
+    EXPECT_LE((e.T_left_marker.translation() - T.translation()).norm(), 3.0);
+    EXPECT_LE(rotationAngleBetween(e.T_left_marker, T) / kDeg, 1.0);
+  }
+}
+
+}  // namespace
+}  // namespace vdock
