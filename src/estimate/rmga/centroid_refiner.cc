@@ -103,11 +103,11 @@ const std::array<float, 256>& srgbToLinear() {
   return table;
 }
 
-// Bilinear sample of a BGR 8-bit image in linear light (the caller keeps (u, v) at
-// least a pixel inside the image).
+// Bilinear sample of a BGR 8-bit image in linear light ((u, v) clamped into the image).
 Eigen::Vector3d sampleLinear(const cv::Mat& bgr, double u, double v) {
   const auto& lin = srgbToLinear();
-  const int x0 = static_cast<int>(std::floor(u)), y0 = static_cast<int>(std::floor(v));
+  const int x0 = std::clamp(static_cast<int>(std::floor(u)), 0, bgr.cols - 2);
+  const int y0 = std::clamp(static_cast<int>(std::floor(v)), 0, bgr.rows - 2);
   const double fx = u - x0, fy = v - y0;
   Eigen::Vector3d out = Eigen::Vector3d::Zero();
   for (int dy = 0; dy < 2; ++dy) {
