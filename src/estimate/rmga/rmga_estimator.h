@@ -40,7 +40,8 @@ struct RmgaOptions {
   double budget_ms = 0.0;  // wall-time budget per frame (overrides generations)
   double threshold = 0.4;  // detected when F >= threshold
   bool refine = true;
-  // centroid: windowed-centroid reprojection (CentroidRefiner, default);
+  // centroid: the spheres' rims fitted to their image conics (CentroidRefiner, default;
+  // the name is from its former windowed centroids);
   // silhouette: Levenberg-Marquardt on bilinear label samples (PoseRefiner), which is
   // also the fallback when the centroid refiner has too few clean views.
   enum class Refinement { kCentroid, kSilhouette } refinement_method = Refinement::kCentroid;
