@@ -40,7 +40,8 @@ struct RmgaOptions {
   double budget_ms = 0.0;  // wall-time budget per frame (overrides generations)
   double threshold = 0.4;  // detected when F >= threshold
   bool refine = true;
-  // centroid: windowed-centroid reprojection (CentroidRefiner, default);
+  // centroid: the spheres' rims fitted to their image conics (CentroidRefiner, default;
+  // the name is from its former windowed centroids);
   // silhouette: Levenberg-Marquardt on bilinear label samples (PoseRefiner), which is
   // also the fallback when the centroid refiner has too few clean views.
   enum class Refinement { kCentroid, kSilhouette } refinement_method = Refinement::kCentroid;
@@ -108,6 +109,9 @@ class RmgaEstimator : public MarkerPoseEstimator {
   BlobTriangulation blobs_;
   GeneticSearch ga_;
   LabelMap left_labels_, right_labels_;
+  // The frames being estimated (set by estimate() for the refiner's rim profiles).
+  const cv::Mat* frame_left_ = nullptr;
+  const cv::Mat* frame_right_ = nullptr;
   int frames_lost_ = 0;
   bool cold_ = true;
   bool have_last_ = false;  // last frame detected: track in a region of interest
