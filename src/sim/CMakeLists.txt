@@ -3,7 +3,7 @@
 set(VDOCK_UNDERWATER_SOURCES scene.cc water_optics.cc led_model.cc camera_sensor.cc
   forward_scatter.cc stereo_renderer.cc seed_fitness.cc water_calibration.cc apriltag_bitmap.cc)
 set(VDOCK_UNDERWATER_TESTS scene_test.cc stereo_renderer_test.cc seed_fitness_test.cc
-  marker_tag_test.cc stereo_renderer_reference_test.cc)
+  marker_tag_test.cc stereo_renderer_reference_test.cc camera_sensor_test.cc)
 # RGB-D simulation of the refuelling connector (seed 003).
 set(VDOCK_RGBD_SOURCES rgbd_renderer.cc connector_trials.cc)
 set(VDOCK_RGBD_TESTS rgbd_renderer_test.cc)

@@ -19,4 +19,13 @@ namespace vdock::sim {
 void forwardScatter(const cv::Mat& narrow_src, const cv::Mat& wide_src, double sigma_narrow_px,
                     double sigma_wide_px, cv::Mat* out);
 
+// The same from sources already reduced (box means) by narrow_factor and wide_factor,
+// as the renderer accumulates them: blurs them (sigma_*_px in pixels of the full
+// `size`) and returns each scattered part upsampled (bilinear) to `size`, separately.
+// forwardScatter is this after reducing its inputs with INTER_AREA (factors 2 and 4).
+void forwardScatterReduced(const cv::Mat& narrow_reduced, const cv::Mat& wide_reduced,
+                           int narrow_factor, int wide_factor, double sigma_narrow_px,
+                           double sigma_wide_px, cv::Size size, cv::Mat* narrow_out,
+                           cv::Mat* wide_out);
+
 }  // namespace vdock::sim

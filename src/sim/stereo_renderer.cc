@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include <time.h>
+
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -20,6 +22,8 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr int kRangeTableSize = 2048;
 constexpr int kDepthTableSize = 256;
+// The forward-scatter blurs' resolutions relative to the renderer's half resolution.
+constexpr int kNarrowReduction = 2, kWideReduction = 4;  // accumulateReducedRow: 2 or 4
 // The lamp's backscatter integral starts where its beam enters the camera's view.
 constexpr double kLampOverlapStartMm = 100.0;
 // Radiance of the water surface seen from below: the sky through Snell's window, the
@@ -28,8 +32,10 @@ constexpr double kSnellWindowCos = 0.661;
 constexpr double kSkyTransmission = 0.9;
 
 using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+double threadCpuMs() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
 // Channel order inside the renderer is B, G, R (OpenCV's); model arrays are R, G, B.
@@ -69,6 +75,30 @@ inline Bgr finishAlbedo(const SurfaceFinish& f, const Bgr& albedo, const Bgr& gr
   return Bgr(albedo[0] * k, albedo[1] * k, albedo[2] * k);
 }
 
+// Adds k x the values of a row of n BGR pixels to the reduced row `out` (n_out pixels),
+// each reduced pixel taking `factor` consecutive ones; pixels past n_out * factor go to
+// the last.
+template <int kFactor>
+void accumulateReducedRowT(const float* row, int n, float k, float* out, int n_out) {
+  const int full = std::min(n_out, n / kFactor);
+  for (int xo = 0; xo < full; ++xo) {
+    const float* r = row + 3 * kFactor * xo;
+    for (int c = 0; c < 3; ++c) {
+      float sum = 0;
+      for (int j = 0; j < kFactor; ++j) sum += r[3 * j + c];
+      out[3 * xo + c] += k * sum;
+    }
+  }
+  for (int x = full * kFactor; x < n; ++x)
+    for (int c = 0; c < 3; ++c) out[3 * (n_out - 1) + c] += k * row[3 * x + c];
+}
+void accumulateReducedRow(const float* row, int n, int factor, float k, float* out, int n_out) {
+  if (factor == 2)
+    accumulateReducedRowT<2>(row, n, k, out, n_out);
+  else
+    accumulateReducedRowT<4>(row, n, k, out, n_out);
+}
+
 // Unit rays (camera frame) through the pixels (scale * x + offset, scale * y + offset)
 // of a w x h grid: the inverse of the camera's distortion, by OpenCV's iterative
 // undistortion run to convergence (the same model PinholeCamera::project applies).
@@ -101,8 +131,11 @@ struct StereoRenderer::View {
   int w = 0, h = 0, hw = 0, hh = 0;
   std::vector<float> ray_full;  // unit ray per pixel, camera frame (x, y, z)
   std::vector<float> ray_half;  // unit ray per half-resolution pixel
-  // Per-frame buffers.
-  cv::Mat u_half, n_half, w_half, s_half, composed_half;
+  // Per-frame buffers. The scattered sources are accumulated straight at the blurs'
+  // resolutions: narrow at 1/2 of half resolution, wide at 1/4 (box means, as INTER_AREA).
+  cv::Mat u_half, n_reduced, w_reduced, n_up, w_up, composed_half;
+  cv::Mat n_bg, w_bg;               // the background's sources (half res) under the objects
+  std::vector<float> n_row, w_row;  // one half-resolution row of them
   std::vector<float> zbuf;
   std::vector<uint8_t> row_has_hit;
   std::vector<int> hits;
@@ -194,6 +227,13 @@ StereoRenderer::StereoRenderer(const Scene& scene) : scene_(scene) {
 
 StereoRenderer::~StereoRenderer() = default;
 
+StereoRenderer::StageStart StereoRenderer::stageStart() { return {Clock::now(), threadCpuMs()}; }
+
+void StereoRenderer::addStage(double RenderTimings::*stage, const StageStart& start) {
+  timings_.*stage += std::chrono::duration<double, std::milli>(Clock::now() - start.wall).count();
+  cpu_timings_.*stage += threadCpuMs() - start.cpu_ms;
+}
+
 void StereoRenderer::setWater(const Water& water) {
   scene_.water = water;
   optics_ = waterOpticsForTurbidity(water.turbidity_ftu);
@@ -208,7 +248,8 @@ RenderedPair StereoRenderer::render(const Eigen::Isometry3d& T_world_left,
 
 RenderedPair StereoRenderer::render(const FramePoses& poses, uint64_t frame_index) {
   timings_ = {};
-  auto t0 = Clock::now();
+  cpu_timings_ = {};
+  StageStart t0 = stageStart();
   const WaterOptics& w = optics_;
   const Pool& pool = scene_.pool;
   FrameLight light;
@@ -323,13 +364,13 @@ RenderedPair StereoRenderer::render(const FramePoses& poses, uint64_t frame_inde
     b.center = T_rl * b.center;
     b.R_cam_box = T_rl.linear() * b.R_cam_box;
   }
-  timings_.setup_ms += msSince(t0);
+  addStage(&RenderTimings::setup_ms, t0);
 
   RenderedPair out;
   renderView(0, poses.T_world_left, objects_left, light);
   renderView(1, poses.T_world_left * scene_.rig.T_right_left.inverse(), objects_right, light);
 
-  t0 = Clock::now();
+  t0 = stageStart();
   Exposure e{scene_.camera.exposure_ms, scene_.camera.gain};
   if (scene_.camera.auto_exposure) {
     // Meter the left image's green channel (its half-resolution composite, a 1/2
@@ -348,7 +389,7 @@ RenderedPair StereoRenderer::render(const FramePoses& poses, uint64_t frame_inde
   const bool keep = switches_.keep_radiance;
   composeAndExpose(0, e, seed, &out.left, keep ? &out.left_radiance : nullptr);
   composeAndExpose(1, e, seed + 1, &out.right, keep ? &out.right_radiance : nullptr);
-  timings_.sensor_ms += msSince(t0);
+  addStage(&RenderTimings::sensor_ms, t0);
   return out;
 }
 
@@ -356,10 +397,16 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
                                 const Objects& objects, const FrameLight& L) {
   View& v = *views_[vi];
   const Pool& pool = scene_.pool;
-  auto t0 = Clock::now();
+  StageStart t0 = stageStart();
   v.u_half.create(v.hh, v.hw, CV_32FC3);
-  v.n_half.create(v.hh, v.hw, CV_32FC3);
-  v.w_half.create(v.hh, v.hw, CV_32FC3);
+  const int qw = std::max(v.hw / kNarrowReduction, 1), qh = std::max(v.hh / kNarrowReduction, 1);
+  const int ew = std::max(v.hw / kWideReduction, 1), eh = std::max(v.hh / kWideReduction, 1);
+  v.n_reduced.create(qh, qw, CV_32FC3);
+  v.w_reduced.create(eh, ew, CV_32FC3);
+  v.n_reduced.setTo(0);
+  v.w_reduced.setTo(0);
+  v.n_row.resize(3 * v.hw);
+  v.w_row.resize(3 * v.hw);
   const Eigen::Matrix3f R = T_world_cam.linear().cast<float>();
   const Eigen::Vector3f o = T_world_cam.translation().cast<float>();
   const Eigen::Vector3f lo(-0.5f * pool.size_mm.x(), -0.5f * pool.size_mm.y(), 0.0f);
@@ -391,11 +438,71 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
     for (int c = 0; c < 3; ++c) (*e)[c] += k * tr[c];
   };
 
+  // The objects' projected bounding rectangles (full resolution).
+  const PinholeCamera& cam = v.camera;
+  const cv::Rect image_rect(0, 0, v.w, v.h);
+  const auto rectOf = [&](const std::vector<Eigen::Vector3f>& pts) {
+    double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
+    for (const auto& p : pts) {
+      if (p.z() < 1.0f) return image_rect;
+      const Eigen::Vector2d uv = cam.project(p.cast<double>());
+      x0 = std::min(x0, uv.x()), y0 = std::min(y0, uv.y());
+      x1 = std::max(x1, uv.x()), y1 = std::max(y1, uv.y());
+    }
+    const int m = 3;
+    x0 = std::clamp(x0, -1.0 * m, v.w + 1.0 * m), x1 = std::clamp(x1, -1.0 * m, v.w + 1.0 * m);
+    y0 = std::clamp(y0, -1.0 * m, v.h + 1.0 * m), y1 = std::clamp(y1, -1.0 * m, v.h + 1.0 * m);
+    const cv::Rect r(static_cast<int>(std::floor(x0)) - m, static_cast<int>(std::floor(y0)) - m,
+                     static_cast<int>(std::ceil(x1 - x0)) + 2 * m + 1,
+                     static_cast<int>(std::ceil(y1 - y0)) + 2 * m + 1);
+    return r & image_rect;
+  };
+  cv::Rect hit_rect;
+  std::vector<cv::Rect> sphere_rects, box_rects;
+  for (const auto& s : objects.spheres) {
+    const float dist = s.c.norm();
+    if (dist <= s.r) {
+      sphere_rects.emplace_back();
+      continue;
+    }
+    // Silhouette: the circle where the tangent cone touches the sphere.
+    const Eigen::Vector3f axis = s.c / dist;
+    const Eigen::Vector3f e1 = axis.unitOrthogonal(), e2 = axis.cross(e1);
+    const float k = 1.0f - s.r * s.r / (dist * dist);
+    const float rad = s.r * std::sqrt(k);
+    std::vector<Eigen::Vector3f> pts;
+    for (int i = 0; i < 24; ++i) {
+      const float a = static_cast<float>(2 * kPi * i / 24);
+      pts.push_back(s.c * k + rad * 1.02f * (std::cos(a) * e1 + std::sin(a) * e2));
+    }
+    sphere_rects.push_back(rectOf(pts));
+    hit_rect |= sphere_rects.back();
+  }
+  for (const auto& b : objects.boxes) {
+    std::vector<Eigen::Vector3f> pts;
+    for (int i = 0; i < 8; ++i) {
+      const Eigen::Vector3f corner((i & 1 ? 1 : -1) * b.half.x(), (i & 2 ? 1 : -1) * b.half.y(),
+                                   (i & 4 ? 1 : -1) * b.half.z());
+      pts.push_back(b.center + b.R_cam_box * corner);
+    }
+    box_rects.push_back(rectOf(pts));
+    hit_rect |= box_rects.back();
+  }
+  // Where hits may replace the background's scattered sources: the union of the
+  // objects' rectangles at half resolution; the background keeps its sources there.
+  const cv::Rect half_rect =
+      cv::Rect(hit_rect.x / 2, hit_rect.y / 2, hit_rect.width / 2 + 2, hit_rect.height / 2 + 2) &
+      cv::Rect(0, 0, v.hw, v.hh);
+  v.n_bg.create(std::max(half_rect.height, 1), std::max(half_rect.width, 1), CV_32FC3);
+  v.w_bg.create(v.n_bg.size(), CV_32FC3);
+
   // Background: the pool, analytically, at half resolution.
+  const float k_narrow = 1.0f / (kNarrowReduction * kNarrowReduction);
+  const float k_wide = 1.0f / (kWideReduction * kWideReduction);
   for (int y = 0; y < v.hh; ++y) {
     float* u_row = v.u_half.ptr<float>(y);
-    float* n_row = v.n_half.ptr<float>(y);
-    float* w_row = v.w_half.ptr<float>(y);
+    float* n_row = v.n_row.data();
+    float* w_row = v.w_row.data();
     const float* ray = &v.ray_half[static_cast<size_t>(y) * v.hw * 3];
     for (int x = 0; x < v.hw; ++x, ray += 3) {
       const Eigen::Vector3f dc(ray[0], ray[1], ray[2]);
@@ -448,30 +555,23 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
         w_row[3 * x + c] = j[c] * tr[6 + c];
       }
     }
+    // The row's share of the reduced sources (box means; a last partial block, if the
+    // size does not divide, goes to the last reduced pixel).
+    accumulateReducedRow(n_row, v.hw, kNarrowReduction, k_narrow,
+                         v.n_reduced.ptr<float>(std::min(y / kNarrowReduction, qh - 1)), qw);
+    accumulateReducedRow(w_row, v.hw, kWideReduction, k_wide,
+                         v.w_reduced.ptr<float>(std::min(y / kWideReduction, eh - 1)), ew);
+    if (y >= half_rect.y && y < half_rect.y + half_rect.height) {
+      const int r = y - half_rect.y, n = 3 * half_rect.width, x0 = 3 * half_rect.x;
+      std::copy(n_row + x0, n_row + x0 + n, v.n_bg.ptr<float>(r));
+      std::copy(w_row + x0, w_row + x0 + n, v.w_bg.ptr<float>(r));
+    }
   }
-  timings_.background_ms += msSince(t0);
+  addStage(&RenderTimings::background_ms, t0);
 
   // Objects: ray-cast at full resolution inside their projected bounding rectangles.
-  t0 = Clock::now();
+  t0 = stageStart();
   v.hits.clear();
-  const PinholeCamera& cam = v.camera;
-  const cv::Rect image_rect(0, 0, v.w, v.h);
-  const auto rectOf = [&](const std::vector<Eigen::Vector3f>& pts) {
-    double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
-    for (const auto& p : pts) {
-      if (p.z() < 1.0f) return image_rect;
-      const Eigen::Vector2d uv = cam.project(p.cast<double>());
-      x0 = std::min(x0, uv.x()), y0 = std::min(y0, uv.y());
-      x1 = std::max(x1, uv.x()), y1 = std::max(y1, uv.y());
-    }
-    const int m = 3;
-    x0 = std::clamp(x0, -1.0 * m, v.w + 1.0 * m), x1 = std::clamp(x1, -1.0 * m, v.w + 1.0 * m);
-    y0 = std::clamp(y0, -1.0 * m, v.h + 1.0 * m), y1 = std::clamp(y1, -1.0 * m, v.h + 1.0 * m);
-    const cv::Rect r(static_cast<int>(std::floor(x0)) - m, static_cast<int>(std::floor(y0)) - m,
-                     static_cast<int>(std::ceil(x1 - x0)) + 2 * m + 1,
-                     static_cast<int>(std::ceil(y1 - y0)) + 2 * m + 1);
-    return r & image_rect;
-  };
   const Eigen::Vector3f world_up_cam = R.transpose() * Eigen::Vector3f::UnitZ();
   const float cam_z = o.z();
   // Shade a hit at p (camera frame) with normal n: emission + albedo * irradiance / pi.
@@ -486,22 +586,9 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
     Bgr& j = v.hit_j[idx];
     for (int c = 0; c < 3; ++c) j[c] = emitted[c] + albedo[c] * e[c] * inv_pi;
   };
-  cv::Rect hit_rect;
-  for (const auto& s : objects.spheres) {
-    const float dist = s.c.norm();
-    if (dist <= s.r) continue;
-    // Silhouette: the circle where the tangent cone touches the sphere.
-    const Eigen::Vector3f axis = s.c / dist;
-    const Eigen::Vector3f e1 = axis.unitOrthogonal(), e2 = axis.cross(e1);
-    const float k = 1.0f - s.r * s.r / (dist * dist);
-    const float rad = s.r * std::sqrt(k);
-    std::vector<Eigen::Vector3f> pts;
-    for (int i = 0; i < 24; ++i) {
-      const float a = static_cast<float>(2 * kPi * i / 24);
-      pts.push_back(s.c * k + rad * 1.02f * (std::cos(a) * e1 + std::sin(a) * e2));
-    }
-    const cv::Rect r = rectOf(pts);
-    hit_rect |= r;
+  for (size_t si = 0; si < objects.spheres.size(); ++si) {
+    const auto& s = objects.spheres[si];
+    const cv::Rect& r = sphere_rects[si];
     const float cc = s.c.squaredNorm() - s.r * s.r;
     for (int y = r.y; y < r.y + r.height; ++y)
       for (int x = r.x; x < r.x + r.width; ++x) {
@@ -517,15 +604,9 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
         shade(idx, t, p, (p - s.c) / s.r, s.albedo, s.emitted);
       }
   }
-  for (const auto& b : objects.boxes) {
-    std::vector<Eigen::Vector3f> pts;
-    for (int i = 0; i < 8; ++i) {
-      const Eigen::Vector3f corner((i & 1 ? 1 : -1) * b.half.x(), (i & 2 ? 1 : -1) * b.half.y(),
-                                   (i & 4 ? 1 : -1) * b.half.z());
-      pts.push_back(b.center + b.R_cam_box * corner);
-    }
-    const cv::Rect r = rectOf(pts);
-    hit_rect |= r;
+  for (size_t bi = 0; bi < objects.boxes.size(); ++bi) {
+    const auto& b = objects.boxes[bi];
+    const cv::Rect& r = box_rects[bi];
     const Eigen::Matrix3f Rt = b.R_cam_box.transpose();
     const Eigen::Vector3f ob = -(Rt * b.center);  // camera origin in the box frame
     for (int y = r.y; y < r.y + r.height; ++y)
@@ -564,13 +645,9 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
       }
   }
   // Hits: their direct signal and backscatter at full resolution; their scattered
-  // parts replace the background's share of the half-resolution sources.
-  // The background's scattered sources where hits may replace them (the union of
-  // the objects' rectangles, at half resolution).
-  const cv::Rect half_rect =
-      cv::Rect(hit_rect.x / 2, hit_rect.y / 2, hit_rect.width / 2 + 2, hit_rect.height / 2 + 2) &
-      cv::Rect(0, 0, v.hw, v.hh);
-  const cv::Mat n_bg = v.n_half(half_rect).clone(), w_bg = v.w_half(half_rect).clone();
+  // parts replace the background's share of the reduced sources (a full-resolution
+  // pixel is 1/4 of a half-resolution one, which is 1/4 or 1/16 of a reduced one).
+  const float k_hit_narrow = 0.25f * k_narrow, k_hit_wide = 0.25f * k_wide;
   std::vector<Bgr> hit_u(v.hits.size());
   for (size_t i = 0; i < v.hits.size(); ++i) {
     const int idx = v.hits[i];
@@ -582,36 +659,48 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
         L.lamp ? L.lampProfile(Eigen::Vector3f(ray[0], ray[1], ray[2]).dot(lamp_axis)) : 0.0f;
     const Bgr& j = v.hit_j[idx];
     const int hx = std::min(x / 2, v.hw - 1), hy = std::min(y / 2, v.hh - 1);
-    float* nq = v.n_half.ptr<float>(hy) + 3 * hx;
-    float* wq = v.w_half.ptr<float>(hy) + 3 * hx;
-    const float* nb = n_bg.ptr<float>(hy - half_rect.y) + 3 * (hx - half_rect.x);
-    const float* wb = w_bg.ptr<float>(hy - half_rect.y) + 3 * (hx - half_rect.x);
+    float* nq = v.n_reduced.ptr<float>(std::min(hy / kNarrowReduction, qh - 1)) +
+                3 * std::min(hx / kNarrowReduction, qw - 1);
+    float* we = v.w_reduced.ptr<float>(std::min(hy / kWideReduction, eh - 1)) +
+                3 * std::min(hx / kWideReduction, ew - 1);
+    const float* nb = v.n_bg.ptr<float>(hy - half_rect.y) + 3 * (hx - half_rect.x);
+    const float* wb = v.w_bg.ptr<float>(hy - half_rect.y) + 3 * (hx - half_rect.x);
     for (int c = 0; c < 3; ++c) {
       hit_u[i][c] = j[c] * tr[c] + tr[9 + c] + lamp_i * tr[12 + c];
-      nq[c] += 0.25f * (j[c] * tr[3 + c] - nb[c]);
-      wq[c] += 0.25f * (j[c] * tr[6 + c] - wb[c]);
+      nq[c] += k_hit_narrow * (j[c] * tr[3 + c] - nb[c]);
+      we[c] += k_hit_wide * (j[c] * tr[6 + c] - wb[c]);
     }
   }
-  timings_.objects_ms += msSince(t0);
+  addStage(&RenderTimings::objects_ms, t0);
 
-  t0 = Clock::now();
+  t0 = stageStart();
   const double f_half = 0.25 * (cam.fx() + cam.fy());
   if (switches_.forward_scatter) {
     const double b_mm = optics_.scattering_per_mm[1];
     const double n_narrow = optics_.narrow_fraction * b_mm * objects.reference_range_mm;
     const double n_wide = optics_.wide_fraction * b_mm * objects.reference_range_mm;
-    forwardScatter(v.n_half, v.w_half,
-                   optics_.narrow_sigma_rad * std::sqrt(1.0 + n_narrow / 3.0) * f_half,
-                   optics_.wide_sigma_rad * std::sqrt(1.0 + n_wide / 3.0) * f_half, &v.s_half);
+    forwardScatterReduced(v.n_reduced, v.w_reduced, kNarrowReduction, kWideReduction,
+                          optics_.narrow_sigma_rad * std::sqrt(1.0 + n_narrow / 3.0) * f_half,
+                          optics_.wide_sigma_rad * std::sqrt(1.0 + n_wide / 3.0) * f_half,
+                          v.u_half.size(), &v.n_up, &v.w_up);
   } else {
     // Without forward scatter its light is dropped (the image is J T0 + B).
-    v.s_half.create(v.hh, v.hw, CV_32FC3);
-    v.s_half.setTo(0);
+    v.n_up.create(v.hh, v.hw, CV_32FC3);
+    v.n_up.setTo(0);
+    v.w_up.create(v.hh, v.hw, CV_32FC3);
+    v.w_up.setTo(0);
   }
-  timings_.scatter_ms += msSince(t0);
+  addStage(&RenderTimings::scatter_ms, t0);
 
-  t0 = Clock::now();
-  cv::add(v.u_half, v.s_half, v.composed_half);
+  t0 = stageStart();
+  v.composed_half.create(v.hh, v.hw, CV_32FC3);
+  for (int y = 0; y < v.hh; ++y) {
+    const float* u = v.u_half.ptr<float>(y);
+    const float* n = v.n_up.ptr<float>(y);
+    const float* w = v.w_up.ptr<float>(y);
+    float* out = v.composed_half.ptr<float>(y);
+    for (int i = 0; i < 3 * v.hw; ++i) out[i] = u[i] + n[i] + w[i];
+  }
   // Hits keep their full-resolution direct signal plus the scattered light sampled
   // bilinearly (the mapping of the 2x upsampling in composeAndExpose).
   std::fill(v.row_has_hit.begin(), v.row_has_hit.end(), 0);
@@ -623,17 +712,20 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
     const int x0 = static_cast<int>(sx), y0 = static_cast<int>(sy);
     const int x1 = std::min(x0 + 1, v.hw - 1), y1 = std::min(y0 + 1, v.hh - 1);
     const float fx = sx - x0, fy = sy - y0;
-    const float* a = v.s_half.ptr<float>(y0);
-    const float* b = v.s_half.ptr<float>(y1);
+    const float* na = v.n_up.ptr<float>(y0);
+    const float* nb = v.n_up.ptr<float>(y1);
+    const float* wa = v.w_up.ptr<float>(y0);
+    const float* wb = v.w_up.ptr<float>(y1);
     Bgr& dst = v.hit_j[idx];
     for (int c = 0; c < 3; ++c) {
-      const float s = (1 - fy) * ((1 - fx) * a[3 * x0 + c] + fx * a[3 * x1 + c]) +
-                      fy * ((1 - fx) * b[3 * x0 + c] + fx * b[3 * x1 + c]);
+      const float a0 = na[3 * x0 + c] + wa[3 * x0 + c], a1 = na[3 * x1 + c] + wa[3 * x1 + c];
+      const float b0 = nb[3 * x0 + c] + wb[3 * x0 + c], b1 = nb[3 * x1 + c] + wb[3 * x1 + c];
+      const float s = (1 - fy) * ((1 - fx) * a0 + fx * a1) + fy * ((1 - fx) * b0 + fx * b1);
       dst[c] = hit_u[i][c] + s;
     }
     v.row_has_hit[y] = 1;
   }
-  timings_.compose_ms += msSince(t0);
+  addStage(&RenderTimings::compose_ms, t0);
 }
 
 void StereoRenderer::composeAndExpose(int vi, const Exposure& e, uint64_t seed, cv::Mat* out_8u,

@@ -11,6 +11,7 @@
 // projected bounding rectangles, and all range-dependent factors come from a per-frame table over
 // range. lastTimings() says where the time went.
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -69,7 +70,10 @@ class StereoRenderer {
   RenderedPair render(const Eigen::Isometry3d& T_world_left, const Eigen::Isometry3d& T_left_marker,
                       uint64_t frame_index = 0);
 
+  // Where the last frame's time went: wall clock, and this thread's CPU time (the
+  // figure to compare on a shared machine).
   const RenderTimings& lastTimings() const { return timings_; }
+  const RenderTimings& lastCpuTimings() const { return cpu_timings_; }
 
  private:
   struct View;
@@ -88,7 +92,13 @@ class StereoRenderer {
   CameraSensor sensor_;
   std::vector<std::unique_ptr<View>> views_;  // left, right
   cv::Mat tag_bitmap_;                        // CV_8U cells of the marker's tag, if any
-  RenderTimings timings_;
+  RenderTimings timings_, cpu_timings_;
+  struct StageStart {
+    std::chrono::steady_clock::time_point wall;
+    double cpu_ms;
+  };
+  static StageStart stageStart();
+  void addStage(double RenderTimings::*stage, const StageStart& start);
 
  public:
   ~StereoRenderer();

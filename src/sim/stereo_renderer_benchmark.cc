@@ -1,5 +1,6 @@
 // One 640x480 stereo pair of the default scene (seed marker at 600 mm, LEDs on) at
-// several turbidities and light levels; counters give the share of each stage (ms).
+// several turbidities and light levels; counters give each stage's CPU time (ms per pair,
+// this thread's CPU clock, so that they hold on a loaded machine).
 
 #include <benchmark/benchmark.h>
 #include <opencv2/core.hpp>
@@ -21,7 +22,7 @@ void BM_RenderStereoPair(benchmark::State& state) {
   for (auto _ : state) {
     RenderedPair p = renderer.render(scene.frames[0], i++);
     benchmark::DoNotOptimize(p.left.data);
-    const RenderTimings& t = renderer.lastTimings();
+    const RenderTimings& t = renderer.lastCpuTimings();
     sum.setup_ms += t.setup_ms;
     sum.background_ms += t.background_ms;
     sum.objects_ms += t.objects_ms;
