@@ -62,16 +62,25 @@ inline uint32_t hash2(int a, int b) {
 
 // Tiled albedo at in-plane coordinates (u, v) mm: tiles vary by +-6 % so the walls
 // carry texture; grout lines between them.
-inline Bgr finishAlbedo(const SurfaceFinish& f, const Bgr& albedo, const Bgr& grout, float u,
-                        float v) {
-  if (f.tile_mm <= 0) return albedo;
+// A surface finish in the per-pixel loop's terms (no divisions there).
+struct TileGrid {
+  bool tiled = false;
+  float inv_tile = 0;  // 1 / tile size (1/mm)
+  float grout = 0;     // grout width / tile size
+  explicit TileGrid(const SurfaceFinish& f)
+      : tiled(f.tile_mm > 0),
+        inv_tile(tiled ? 1.0f / static_cast<float>(f.tile_mm) : 0.0f),
+        grout(tiled ? static_cast<float>(f.grout_mm) / static_cast<float>(f.tile_mm) : 0.0f) {}
+};
+
+inline Bgr finishAlbedo(const TileGrid& f, const Bgr& albedo, const Bgr& grout, float u, float v) {
+  if (!f.tiled) return albedo;
   // u, v >= 0 inside the pool, so truncation is floor (and needs no libm call).
-  const float t = static_cast<float>(f.tile_mm);
-  const float fu = std::max(u, 0.0f) / t, fv = std::max(v, 0.0f) / t;
+  const float fu = std::max(u, 0.0f) * f.inv_tile, fv = std::max(v, 0.0f) * f.inv_tile;
   const int iu = static_cast<int>(fu), iv = static_cast<int>(fv);
-  const float g = static_cast<float>(f.grout_mm) / t;
+  const float g = f.grout;
   if (fu - iu < g || fv - iv < g) return grout;
-  const float k = 0.94f + 0.12f * static_cast<float>(hash2(iu, iv) & 1023) / 1023.0f;
+  const float k = 0.94f + (0.12f / 1023.0f) * static_cast<float>(hash2(iu, iv) & 1023);
   return Bgr(albedo[0] * k, albedo[1] * k, albedo[2] * k);
 }
 
@@ -415,6 +424,7 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
             floor_g = Bgr::fromRgb(pool.floor.grout_rgb);
   const Bgr wall_a = Bgr::fromRgb(pool.walls.albedo_rgb),
             wall_g = Bgr::fromRgb(pool.walls.grout_rgb);
+  const TileGrid floor_tiles(pool.floor), wall_tiles(pool.walls);
   const float inv_pi = static_cast<float>(1.0 / kPi);
   const float floor_mean = static_cast<float>(pool.floor.albedo_rgb.mean());
   // Lamp in this camera's frame: at the left camera, along its axis.
@@ -534,12 +544,12 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
         float nz;
         Eigen::Vector3f n = Eigen::Vector3f::Zero();
         if (axis == 2) {
-          albedo = finishAlbedo(pool.floor, floor_a, floor_g, p.x() - lo.x(), p.y() - lo.y());
+          albedo = finishAlbedo(floor_tiles, floor_a, floor_g, p.x() - lo.x(), p.y() - lo.y());
           nz = 1.0f;
           n.z() = 1.0f;
         } else {
           const float along = axis == 0 ? p.y() - lo.y() : p.x() - lo.x();
-          albedo = finishAlbedo(pool.walls, wall_a, wall_g, along, p.z());
+          albedo = finishAlbedo(wall_tiles, wall_a, wall_g, along, p.z());
           nz = 0.0f;
           n[axis] = d[axis] > 0 ? -1.0f : 1.0f;
         }
@@ -590,6 +600,7 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
     const auto& s = objects.spheres[si];
     const cv::Rect& r = sphere_rects[si];
     const float cc = s.c.squaredNorm() - s.r * s.r;
+    const float inv_r = 1.0f / s.r;
     for (int y = r.y; y < r.y + r.height; ++y)
       for (int x = r.x; x < r.x + r.width; ++x) {
         const int idx = y * v.w + x;
@@ -601,7 +612,7 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
         const float t = b - std::sqrt(disc);
         if (t <= 0) continue;
         const Eigen::Vector3f p = t * d;
-        shade(idx, t, p, (p - s.c) / s.r, s.albedo, s.emitted);
+        shade(idx, t, p, (p - s.c) * inv_r, s.albedo, s.emitted);
       }
   }
   for (size_t bi = 0; bi < objects.boxes.size(); ++bi) {
@@ -736,26 +747,37 @@ void StereoRenderer::composeAndExpose(int vi, const Exposure& e, uint64_t seed, 
   const int n_row = 3 * v.w;
   const bool noise = scene_.camera.noise;
   const size_t offset = noise ? sensor_.noiseOffset(seed, static_cast<size_t>(n_row) * v.h) : 0;
-  std::vector<float> mid(3 * v.hw), row(n_row);
+  // 2x bilinear upsampling (pixel centres: full x = 2 * half x + 0.5), separably: each
+  // half-resolution row is widened once (kept in one of two slots), then each output row
+  // is the vertical blend of two widened rows.
+  std::vector<float> padded(3 * (v.hw + 2)), row(n_row);
+  std::vector<float> wide[2] = {std::vector<float>(n_row), std::vector<float>(n_row)};
+  int wide_row[2] = {-1, -1};
+  const auto widened = [&](int yh, int keep) -> const float* {
+    for (int k = 0; k < 2; ++k)
+      if (wide_row[k] == yh) return wide[k].data();
+    const int k = wide_row[0] == keep ? 1 : 0;
+    const float* src = v.composed_half.ptr<float>(yh);
+    std::copy(src, src + 3 * v.hw, padded.begin() + 3);
+    std::copy(src, src + 3, padded.begin());
+    std::copy(src + 3 * (v.hw - 1), src + 3 * v.hw, padded.begin() + 3 * (v.hw + 1));
+    const float* p = padded.data();
+    float* out = wide[k].data();
+    for (int i = 0; i < v.hw; ++i)
+      for (int c = 0; c < 3; ++c) {
+        out[6 * i + c] = 0.75f * p[3 * (i + 1) + c] + 0.25f * p[3 * i + c];
+        out[6 * i + 3 + c] = 0.75f * p[3 * (i + 1) + c] + 0.25f * p[3 * (i + 2) + c];
+      }
+    wide_row[k] = yh;
+    return out;
+  };
   for (int y = 0; y < v.h; ++y) {
-    // 2x bilinear upsampling (pixel centres: full x = 2 * half x + 0.5).
     const float sy = std::clamp((y + 0.5f) * 0.5f - 0.5f, 0.0f, v.hh - 1.0f);
     const int y0 = static_cast<int>(sy), y1 = std::min(y0 + 1, v.hh - 1);
     const float fy = sy - y0;
-    const float* a = v.composed_half.ptr<float>(y0);
-    const float* b = v.composed_half.ptr<float>(y1);
-    for (int i = 0; i < 3 * v.hw; ++i) mid[i] = a[i] + fy * (b[i] - a[i]);
-    const int last = v.hw - 1;
-    for (int i = 0; i < v.hw; ++i) {
-      const float* m = &mid[3 * i];
-      const float* l = &mid[3 * std::max(i - 1, 0)];
-      const float* r = &mid[3 * std::min(i + 1, last)];
-      float* even = &row[6 * i];
-      for (int c = 0; c < 3; ++c) {
-        even[c] = 0.75f * m[c] + 0.25f * l[c];
-        even[3 + c] = 0.75f * m[c] + 0.25f * r[c];
-      }
-    }
+    const float* a = widened(y0, y1);
+    const float* b = widened(y1, y0);
+    for (int i = 0; i < n_row; ++i) row[i] = a[i] + fy * (b[i] - a[i]);
     if (v.row_has_hit[y]) {
       const size_t base = static_cast<size_t>(y) * v.w;
       for (int x = 0; x < v.w; ++x)
