@@ -7,9 +7,10 @@
 //
 // Cost: rays through every pixel are precomputed once per camera (inverse
 // distortion, ~0.5 s at construction); per frame the pool background is computed analytically at
-// half resolution, the marker and clutter are ray-cast at full resolution only inside their
-// projected bounding rectangles, and all range-dependent factors come from a per-frame table over
-// range. lastTimings() says where the time went.
+// half resolution (its forward-scatter sources straight at the blurs' 1/4 and 1/8 resolutions),
+// the marker and clutter are ray-cast at full resolution only inside their projected bounding
+// rectangles, and all range-dependent factors come from a per-frame table over range.
+// lastTimings() / lastCpuTimings() say where the time went (~7 ms CPU per 640x480 pair).
 
 #include <chrono>
 #include <cstdint>
