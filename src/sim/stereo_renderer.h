@@ -7,10 +7,12 @@
 //
 // Cost: rays through every pixel are precomputed once per camera (inverse
 // distortion, ~0.5 s at construction); per frame the pool background is computed analytically at
-// half resolution, the marker and clutter are ray-cast at full resolution only inside their
-// projected bounding rectangles, and all range-dependent factors come from a per-frame table over
-// range. lastTimings() says where the time went.
+// half resolution (its forward-scatter sources straight at the blurs' 1/4 and 1/8 resolutions),
+// the marker and clutter are ray-cast at full resolution only inside their projected bounding
+// rectangles, and all range-dependent factors come from a per-frame table over range.
+// lastTimings() / lastCpuTimings() say where the time went (~7 ms CPU per 640x480 pair).
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -69,7 +71,10 @@ class StereoRenderer {
   RenderedPair render(const Eigen::Isometry3d& T_world_left, const Eigen::Isometry3d& T_left_marker,
                       uint64_t frame_index = 0);
 
+  // Where the last frame's time went: wall clock, and this thread's CPU time (the
+  // figure to compare on a shared machine).
   const RenderTimings& lastTimings() const { return timings_; }
+  const RenderTimings& lastCpuTimings() const { return cpu_timings_; }
 
  private:
   struct View;
@@ -88,7 +93,13 @@ class StereoRenderer {
   CameraSensor sensor_;
   std::vector<std::unique_ptr<View>> views_;  // left, right
   cv::Mat tag_bitmap_;                        // CV_8U cells of the marker's tag, if any
-  RenderTimings timings_;
+  RenderTimings timings_, cpu_timings_;
+  struct StageStart {
+    std::chrono::steady_clock::time_point wall;
+    double cpu_ms;
+  };
+  static StageStart stageStart();
+  void addStage(double RenderTimings::*stage, const StageStart& start);
 
  public:
   ~StereoRenderer();
