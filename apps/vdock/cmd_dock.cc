@@ -101,14 +101,16 @@ void runDock(const DockArgs& args) {
   writeDockingLogCsv(out / "log.csv", result.log);
   nlohmann::json summary = dockingSummaryJson(scenario, result, cost);
   {
-    const sim::RenderTimings& st = perception.totalRenderStages();
     const double n = std::max<size_t>(1, result.log.size());
-    summary["render_stages_ms_per_frame"] = {
-        {"setup", st.setup_ms / n},     {"background", st.background_ms / n},
-        {"objects", st.objects_ms / n}, {"scatter", st.scatter_ms / n},
-        {"compose", st.compose_ms / n}, {"sensor", st.sensor_ms / n}};
-    std::cout << "render stages (wall ms per frame): "
-              << summary["render_stages_ms_per_frame"].dump() << "\n";
+    auto perFrame = [n](const sim::RenderTimings& st) {
+      return nlohmann::json{{"setup", st.setup_ms / n},     {"background", st.background_ms / n},
+                            {"objects", st.objects_ms / n}, {"scatter", st.scatter_ms / n},
+                            {"compose", st.compose_ms / n}, {"sensor", st.sensor_ms / n}};
+    };
+    summary["render_stages_ms_per_frame"] = perFrame(perception.totalRenderStages());
+    summary["render_stages_cpu_ms_per_frame"] = perFrame(perception.totalRenderCpuStages());
+    std::cout << "render stages (CPU ms per frame): "
+              << summary["render_stages_cpu_ms_per_frame"].dump() << "\n";
   }
   if (video) {
     summary["video"] = video->path().filename().string();

@@ -116,6 +116,13 @@ MarkerObservation RenderedStereoPerception::observe(double time_s,
   total_stages_.scatter_ms += st.scatter_ms;
   total_stages_.compose_ms += st.compose_ms;
   total_stages_.sensor_ms += st.sensor_ms;
+  const sim::RenderTimings& sc = renderer_->lastCpuTimings();
+  total_cpu_stages_.setup_ms += sc.setup_ms;
+  total_cpu_stages_.background_ms += sc.background_ms;
+  total_cpu_stages_.objects_ms += sc.objects_ms;
+  total_cpu_stages_.scatter_ms += sc.scatter_ms;
+  total_cpu_stages_.compose_ms += sc.compose_ms;
+  total_cpu_stages_.sensor_ms += sc.sensor_ms;
   const double c1 = threadCpuMs();
 
   // Estimation: pixels, calibration and marker model only.

@@ -68,8 +68,10 @@ class RenderedStereoPerception : public Perception {
   double totalRenderMs() const { return total_render_ms_; }
   double totalEstimateMs() const { return total_estimate_ms_; }
   double totalRenderCpuMs() const { return total_render_cpu_ms_; }
-  // The renderer's own stage timings (sim::RenderTimings, wall ms) summed over all frames.
+  // The renderer's own stage timings (sim::RenderTimings, wall ms) summed over all frames,
+  // and the same in CPU ms of the rendering thread.
   const sim::RenderTimings& totalRenderStages() const { return total_stages_; }
+  const sim::RenderTimings& totalRenderCpuStages() const { return total_cpu_stages_; }
   double totalEstimateCpuMs() const { return total_estimate_cpu_ms_; }
 
  private:
@@ -84,6 +86,7 @@ class RenderedStereoPerception : public Perception {
   double total_render_ms_ = 0, total_estimate_ms_ = 0;
   double total_render_cpu_ms_ = 0, total_estimate_cpu_ms_ = 0;
   sim::RenderTimings total_stages_;
+  sim::RenderTimings total_cpu_stages_;
 };
 
 }  // namespace vdock
