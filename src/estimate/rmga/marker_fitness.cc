@@ -33,15 +33,17 @@ inline void projectCentre(const double* k, bool distorted, double fx, double fy,
 // a bounds check per sample (samples outside the image read zero): the slow path for
 // spheres at the image border; scoreSphere has the fast path.
 inline int sumPattern(const LabelMap& map, int channel, float u, float v, float ru, float rv,
-                      const float* ox, const float* oy, int n) {
+                      const float* ox, const float* oy, int n, int* inside = nullptr) {
   const uint8_t* base = map.data.data() + channel;
   const int w = map.width, h = map.height, stride = map.stride;
-  int sum = 0;
+  int sum = 0, in = 0;
   for (int i = 0; i < n; ++i) {
     const float fx = u + ru * ox[i], fy = v + rv * oy[i];
     if (fx < 0.f || fy < 0.f || fx >= w || fy >= h) continue;
     sum += base[(static_cast<int>(fy) * w + static_cast<int>(fx)) * stride];
+    ++in;
   }
+  if (inside) *inside = in;
   return sum;
 }
 
@@ -108,8 +110,9 @@ void MarkerFitness::setFrame(const LabelMap* left, const LabelMap* right) {
 }
 
 void MarkerFitness::scoreSphere(const ViewCamera& c, const LabelMap& map, const Eigen::Vector3d& p,
-                                int channel, double radius, double* hue, double* bright) const {
-  *hue = *bright = 0.0;
+                                int channel, double radius, double* hue, double* bright,
+                                double* visible) const {
+  *hue = *bright = *visible = 0.0;
   const double d2 = p.squaredNorm();
   const double r2 = radius * radius;
   if (p.z() <= radius * 1.05 || d2 <= r2 * 1.1) return;
@@ -148,9 +151,13 @@ void MarkerFitness::scoreSphere(const ViewCamera& c, const LabelMap& map, const 
     in_b = ib;
     out_h = oh;
     out_b = ob;
+    *visible = 1.0;
   } else {
     const float uf = static_cast<float>(u) + 0.5f, vf = static_cast<float>(v) + 0.5f;
-    in_h = sumPattern(map, channel, uf, vf, ru, rv, inner_x_.data(), inner_y_.data(), n_in);
+    int inside = 0;
+    in_h =
+        sumPattern(map, channel, uf, vf, ru, rv, inner_x_.data(), inner_y_.data(), n_in, &inside);
+    *visible = static_cast<double>(inside) / n_in;
     out_h = sumPattern(map, channel, uf, vf, ru, rv, outer_x_.data(), outer_y_.data(), n_out);
     in_b = sumPattern(map, bc, uf, vf, ru, rv, inner_x_.data(), inner_y_.data(), n_in);
     out_b = sumPattern(map, bc, uf, vf, ru, rv, outer_x_.data(), outer_y_.data(), n_out);
@@ -165,11 +172,11 @@ FitnessValue MarkerFitness::evaluate(const Eigen::Matrix3d& R, const Eigen::Vect
   for (const auto& s : model_.spheres) {
     const Eigen::Vector3d pl = R * s.center_mm + t;
     const Eigen::Vector3d pr = R_right_left_ * pl + t_right_left_;
-    double h, b;
-    scoreSphere(cam_left_, *left_, pl, s.color, s.radius_mm, &h, &b);
+    double h, b, v;
+    scoreSphere(cam_left_, *left_, pl, s.color, s.radius_mm, &h, &b, &v);
     sum_h += h;
     sum_b += b;
-    scoreSphere(cam_right_, *right_, pr, s.color, s.radius_mm, &h, &b);
+    scoreSphere(cam_right_, *right_, pr, s.color, s.radius_mm, &h, &b, &v);
     sum_h += h;
     sum_b += b;
   }
@@ -182,17 +189,24 @@ FitnessValue MarkerFitness::evaluate(const Eigen::Matrix3d& R, const Eigen::Vect
 }
 
 void MarkerFitness::sphereScores(const Eigen::Isometry3d& T, std::vector<double>* hue,
-                                 std::vector<double>* brightness) const {
+                                 std::vector<double>* brightness,
+                                 std::vector<double>* visible) const {
   const size_t n = model_.spheres.size();
   hue->assign(2 * n, 0.0);
   brightness->assign(2 * n, 0.0);
+  if (visible) visible->assign(2 * n, 0.0);
   for (size_t i = 0; i < n; ++i) {
     const auto& s = model_.spheres[i];
     const Eigen::Vector3d pl = T * s.center_mm;
     const Eigen::Vector3d pr = R_right_left_ * pl + t_right_left_;
-    scoreSphere(cam_left_, *left_, pl, s.color, s.radius_mm, &(*hue)[i], &(*brightness)[i]);
+    double vl, vr;
+    scoreSphere(cam_left_, *left_, pl, s.color, s.radius_mm, &(*hue)[i], &(*brightness)[i], &vl);
     scoreSphere(cam_right_, *right_, pr, s.color, s.radius_mm, &(*hue)[n + i],
-                &(*brightness)[n + i]);
+                &(*brightness)[n + i], &vr);
+    if (visible) {
+      (*visible)[i] = vl;
+      (*visible)[n + i] = vr;
+    }
   }
 }
 

@@ -54,9 +54,11 @@ class MarkerFitness {
     return evaluate(T_left_marker.linear(), T_left_marker.translation());
   }
 
-  // Per sphere-view scores (left views first) for diagnostics and the refiner.
+  // Per sphere-view scores (left views first) for diagnostics, the refiner and the
+  // estimator's observability check; `visible` (optional): the fraction of each view's
+  // inner samples that fall inside the image (0 = outside, or behind the camera).
   void sphereScores(const Eigen::Isometry3d& T_left_marker, std::vector<double>* hue,
-                    std::vector<double>* brightness) const;
+                    std::vector<double>* brightness, std::vector<double>* visible = nullptr) const;
 
   const StereoRig& rig() const { return rig_; }
   const MarkerModel& model() const { return model_; }
@@ -75,7 +77,7 @@ class MarkerFitness {
   static constexpr int kRadiusStepsPerPixel = 4;
   static constexpr int kMaxPatternRadiusPx = 160;
   void scoreSphere(const ViewCamera& cam, const LabelMap& map, const Eigen::Vector3d& p,
-                   int channel, double radius, double* hue, double* bright) const;
+                   int channel, double radius, double* hue, double* bright, double* visible) const;
   void buildOffsets(ViewCamera* cam) const;
 
   StereoRig rig_;

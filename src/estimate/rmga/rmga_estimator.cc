@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "geometry/se3.h"
+
 namespace vdock {
 
 namespace {
@@ -31,6 +33,7 @@ void RmgaEstimator::reset() {
   have_last_ = false;
   have_velocity_ = false;
   last_fitness_ = 0.0;
+  last_fully_seen_ = false;
 }
 
 cv::Rect RmgaEstimator::regionOfInterest(const PinholeCamera& cam,
@@ -58,6 +61,77 @@ double RmgaEstimator::geneFitness(const Gene& g) const {
   return fitness_.evaluate(T).total;
 }
 
+std::vector<int> RmgaEstimator::seenSpheres(const Eigen::Isometry3d& T) const {
+  std::vector<double> hue, bright, visible;
+  fitness_.sphereScores(T, &hue, &bright, &visible);
+  const size_t n = model_.spheres.size();
+  // Projected centres and radii per view (left 0..n-1, right n..2n-1).
+  std::vector<Eigen::Vector2d> uv(2 * n);
+  std::vector<double> radius_px(2 * n, 0.0);
+  for (size_t i = 0; i < n; ++i) {
+    const auto& s = model_.spheres[i];
+    const Eigen::Vector3d pl = T * s.center_mm, pr = rig_.T_right_left * pl;
+    const PinholeCamera* cams[2] = {&rig_.left, &rig_.right};
+    const Eigen::Vector3d* ps[2] = {&pl, &pr};
+    for (int v = 0; v < 2; ++v) {
+      if (ps[v]->z() <= s.radius_mm) continue;
+      uv[v * n + i] = cams[v]->project(*ps[v]);
+      radius_px[v * n + i] = cams[v]->fx() * s.radius_mm / ps[v]->z();
+    }
+  }
+  std::vector<int> seen;
+  for (size_t i = 0; i < n; ++i) {
+    bool ok = false;
+    for (size_t v : {i, n + i}) {
+      if (visible[v] < 1.0 || std::max(hue[v], bright[v]) < options_.seen_score) continue;
+      // A view overlapping the disk of another sphere that matches its own colour at
+      // least as well is no evidence of its own: its score may be that sphere's light
+      // (a bright LED's glow scores brightness for any sphere laid over it). Hue names
+      // the sphere; brightness does not.
+      bool apart = true;
+      const size_t first = v < n ? 0 : n;
+      for (size_t k = first; k < first + n; ++k)
+        if (k != v && radius_px[k] > 0 && hue[k] >= hue[v] &&
+            (uv[k] - uv[v]).norm() < radius_px[k] + radius_px[v])
+          apart = false;
+      ok |= apart;
+    }
+    if (ok) seen.push_back(static_cast<int>(i));
+  }
+  return seen;
+}
+
+Eigen::Isometry3d RmgaEstimator::resolveRotationAbout(const Eigen::Isometry3d& T, int a,
+                                                      int b) const {
+  const Eigen::Vector3d ca = T * model_.spheres[a].center_mm;
+  const Eigen::Vector3d cb = T * model_.spheres[b].center_mm;
+  const Eigen::Vector3d pivot = 0.5 * (ca + cb);
+  if ((cb - ca).norm() < 1e-6) return T;
+  const Eigen::Vector3d axis = (cb - ca).normalized();
+  const bool from_last = last_fully_seen_ && have_last_;
+  Eigen::Isometry3d best = T;
+  double best_score = -1e9;
+  for (int step = 0; step < 360; ++step) {
+    Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
+    turn.linear() = Eigen::AngleAxisd(step * M_PI / 180.0, axis).toRotationMatrix();
+    turn.translation() = pivot - turn.linear() * pivot;
+    const Eigen::Isometry3d candidate = turn * T;
+    double score;
+    if (from_last) {
+      score = -rotationAngleBetween(candidate, last_T_);
+    } else {
+      // Cosine between the front face's normal and the direction to the camera.
+      const Eigen::Vector3d normal = -candidate.linear().col(2);
+      score = normal.dot(-candidate.translation().normalized());
+    }
+    if (score > best_score) {
+      best_score = score;
+      best = candidate;
+    }
+  }
+  return best;
+}
+
 void RmgaEstimator::smartSeed(const LabelMap& left, const LabelMap& right) {
   const auto candidates = blobs_.candidates(left, right, 6);
   std::vector<Gene> genes;
@@ -81,6 +155,7 @@ PoseEstimate RmgaEstimator::missingFrame() {
   have_last_ = false;
   have_velocity_ = false;
   last_fitness_ = 0.0;
+  last_fully_seen_ = false;
   return e;
 }
 
@@ -175,11 +250,22 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
       ga_.inject({coding_.encode(T)});
     }
   }
+  bool observable = true, fully_seen = true;
+  if (options_.resolve_unobservable_rotation) {
+    const std::vector<int> seen = seenSpheres(T);
+    fully_seen = seen.size() == model_.spheres.size();
+    observable = seen.size() >= 2;
+    if (seen.size() == 2 && !fully_seen) {
+      T = resolveRotationAbout(T, seen[0], seen[1]);
+      f = fitness_.evaluate(T);
+      ga_.inject({coding_.encode(T)});
+    }
+  }
   e.T_left_marker = T;
   e.fitness = f.total;
   e.fitness_hue = f.hue;
   e.fitness_brightness = f.brightness;
-  e.detected = f.total >= options_.threshold;
+  e.detected = observable && f.total >= options_.threshold;
   frames_lost_ = e.detected ? 0 : frames_lost_ + 1;
   // The motion since the last detection, kept only across consecutive detections.
   // (last_T_ already holds the prediction when one was applied; compare with the
@@ -193,6 +279,7 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
     have_velocity_ = false;
   }
   have_last_ = e.detected;
+  last_fully_seen_ = e.detected && fully_seen;
   last_T_ = T;
   last_fitness_ = e.detected ? f.total : 0.0;
   e.time_ms = msSince(t0);

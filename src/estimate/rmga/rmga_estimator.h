@@ -65,6 +65,20 @@ struct RmgaOptions {
   // frame's is searched again on the whole frame as if lost (a jump, or a stale pose
   // still passing the threshold).
   double reacquire_below_fraction = 0.8;
+  // Observability of the pose (beyond the seeds). A sphere is *seen* when one of its
+  // views lies fully inside its image and scores at least seen_score (hue or
+  // brightness; background scores 0-0.08 in our turbid renders). With fewer than two
+  // spheres seen nothing constrains the pose: not detected. With exactly two seen (the
+  // third outside the image, or too dim to label: the 2 mA blue LED at 40 FTU by night)
+  // the rotation about the axis through their centres is not observable, and the GA's
+  // choice of it is arbitrary (the yaw "flips" of the 40 FTU docking runs and most night
+  // false detections: rotations of 110-180 deg about that axis). That rotation is then
+  // resolved by a prior instead: the rotation of the last frame on which every sphere
+  // was seen (while tracking continuously), else the marker's front face (-z of the
+  // marker frame) turned as directly toward the camera as the axis allows. The
+  // position of the two seen spheres is kept.
+  double seen_score = 0.15;
+  bool resolve_unobservable_rotation = true;
   LabelMapOptions labels;
   RefineOptions refinement;
   BlobTriangulationOptions blobs;
@@ -94,6 +108,10 @@ class RmgaEstimator : public MarkerPoseEstimator {
 
  private:
   double geneFitness(const Gene& g) const;
+  // The indices of the spheres seen at pose T (see RmgaOptions::seen_score).
+  std::vector<int> seenSpheres(const Eigen::Isometry3d& T) const;
+  // T turned about the axis through the centres of spheres a and b by the prior.
+  Eigen::Isometry3d resolveRotationAbout(const Eigen::Isometry3d& T, int a, int b) const;
   void smartSeed(const LabelMap& left, const LabelMap& right);
   cv::Rect regionOfInterest(const PinholeCamera& cam, const Eigen::Isometry3d& T_cam_marker) const;
 
@@ -115,6 +133,8 @@ class RmgaEstimator : public MarkerPoseEstimator {
   bool have_velocity_ = false;  // two consecutive detections: a motion to predict with
   Eigen::Isometry3d velocity_ = Eigen::Isometry3d::Identity();  // T_k * T_{k-1}^-1
   double last_fitness_ = 0.0;
+  // The last frame's estimate saw every sphere (its rotation is the prior above).
+  bool last_fully_seen_ = false;
 };
 
 }  // namespace vdock
