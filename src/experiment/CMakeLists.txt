@@ -8,7 +8,8 @@ set(VDOCK_RECOGNITION_SOURCES marker_recognition.cc fitness_turbidity.cc led_cur
 set(VDOCK_DOCKING_TESTS rendered_docking_test.cc marker_recognition_test.cc)
 # The accuracy sweep of issue 3 (vdock experiment accuracy).
 set(VDOCK_ACCURACY_SOURCES accuracy_sweep.cc)
-set(VDOCK_ACCURACY_TESTS accuracy_sweep_test.cc apriltag_estimator_test.cc)
+set(VDOCK_ACCURACY_TESTS accuracy_sweep_test.cc apriltag_estimator_test.cc
+  marker_observability_test.cc)
 # Closed-loop arm docking onto the refuelling connector and the seed-003 experiments
 # (vdock experiment arm-position|arm-pose|arm-time|arm-range).
 set(VDOCK_ARM_SOURCES connector_detectors.cc simulated_hand_eye.cc arm_docking_trial.cc
