@@ -261,6 +261,29 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
       ga_.inject({coding_.encode(T)});
     }
   }
+  if (options_.blob_consistency) {
+    double best_f = -1.0;
+    Eigen::Isometry3d T_blob;
+    for (const auto& c : blobs_.candidates(left, right, 4)) {
+      if (c.spheres_used < static_cast<int>(model_.spheres.size())) continue;
+      const double fc = fitness_.evaluate(c.T_left_marker).total;
+      if (fc > best_f) {
+        best_f = fc;
+        T_blob = c.T_left_marker;
+      }
+    }
+    if (best_f >= 0 &&
+        (T_blob.translation() - T.translation()).norm() > options_.blob_disagreement_mm) {
+      RefineResult r = centroid_refiner_.refine(left, right, T_blob);
+      if (r.iterations > 0 && (r.T_left_marker.translation() - T_blob.translation()).norm() < 50.0)
+        T_blob = r.T_left_marker;
+      T = T_blob;
+      f = fitness_.evaluate(T);
+      observable = true;
+      fully_seen = true;
+      ga_.inject({coding_.encode(T)});
+    }
+  }
   e.T_left_marker = T;
   e.fitness = f.total;
   e.fitness_hue = f.hue;

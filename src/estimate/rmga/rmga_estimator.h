@@ -79,6 +79,11 @@ struct RmgaOptions {
   // position of the two seen spheres is kept.
   double seen_score = 0.15;
   bool resolve_unobservable_rotation = true;
+  // Consistency with blob triangulation: when blob triangulation matches every sphere
+  // of the marker and its best-supported pose lies more than blob_disagreement_mm from
+  // the GA's, the triangulated pose (refined) is taken instead.
+  bool blob_consistency = true;
+  double blob_disagreement_mm = 20.0;
   LabelMapOptions labels;
   RefineOptions refinement;
   BlobTriangulationOptions blobs;
