@@ -89,5 +89,37 @@ TEST(MarkerObservability, DimBlueSphereAt35FtuNightIsNotReportedWithAFlippedPose
   EXPECT_LE(wrong, 1);
 }
 
+// 40 FTU by night, pose 19 of the accuracy sweep (451 mm): without the blob
+// consistency check 8 of these 9 frames were reported detected more than 20 mm off; the
+// three triangulated sphere centres put the pose right.
+TEST(MarkerObservability, BlobTriangulationOverridesAWrongGaPoseAt40FtuNight) {
+  experiment::AccuracySweepOptions o;
+  std::ostringstream yaml;
+  yaml << "marker: {apriltag: {id: 0, size_mm: 50}}\n";
+  const sim::Scene scene = sim::parseScene(yaml.str(), "test", ".");
+  sim::StereoRenderer renderer(scene);
+  renderer.setWater(sim::Water{40.0});
+  sim::Light light = scene.light;
+  light.ambient_lux = 80.0;
+  renderer.setLight(light);
+  const Eigen::Isometry3d T_truth = experiment::sweepPoses(o)[19];
+  int wrong = 0, right = 0;
+  for (uint64_t seed : {1u, 2u, 3u}) {
+    RmgaOptions options;
+    options.seed = seed;
+    RmgaEstimator estimator(scene.rig, scene.marker, options);
+    for (int frame = 0; frame < 3; ++frame) {
+      const sim::RenderedPair pair =
+          renderer.render(scene.frames[0].T_world_left, T_truth, 10 * seed + frame);
+      const PoseEstimate e = estimator.estimate(pair.left, pair.right);
+      const double error_mm = (e.T_left_marker.translation() - T_truth.translation()).norm();
+      wrong += e.detected && error_mm > 20.0;
+      right += e.detected && error_mm <= 20.0;
+    }
+  }
+  EXPECT_LE(wrong, 2);
+  EXPECT_GE(right, 6);
+}
+
 }  // namespace
 }  // namespace vdock
