@@ -368,6 +368,7 @@ DockingScenario parseDockingScenario(const nlohmann::json& root, const std::stri
         static_cast<int>(r.integer("generations_per_frame", s.generations_per_frame, 1));
     s.render.population = static_cast<int>(r.integer("population", s.render.population, 4));
     s.render.predict_motion = r.boolean("predict_motion", s.render.predict_motion);
+    s.render.blob_consistency = r.boolean("blob_consistency", s.render.blob_consistency);
     r.rejectUnknown();
   }
   {
@@ -563,7 +564,8 @@ nlohmann::json dockingScenarioToJson(const DockingScenario& s) {
   }
   j["estimator"] = {{"generations_per_frame", s.generations_per_frame},
                     {"population", s.render.population},
-                    {"predict_motion", s.render.predict_motion}};
+                    {"predict_motion", s.render.predict_motion},
+                    {"blob_consistency", s.render.blob_consistency}};
   j["pool"] = {
       {"size_mm", vec(s.render.pool_size_mm)},
       {"surface_origin_mm", {s.render.surface_origin_mm.x(), s.render.surface_origin_mm.y()}}};

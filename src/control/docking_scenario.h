@@ -58,7 +58,7 @@
 //   "water":   {..., "illuminance_schedule": [{"from_s": 0, "lux": 1280},
 //                                              {"from_s": 12, "lux": 80}]}
 //   "pool":    {"size_mm": [4000, 2500, 1500], "surface_origin_mm": [-1000, 0]}
-//   "estimator": {..., "population": 60, "predict_motion": true}
+//   "estimator": {..., "population": 60, "predict_motion": true, "blob_consistency": true}
 //
 // Relative file paths are taken relative to the scenario file's folder (readDockingScenario).
 // The illuminance schedule is stepwise: from each entry's from_s (strictly increasing) its
@@ -100,7 +100,8 @@ struct DockingRenderSettings {
   Eigen::Vector3d pool_size_mm = Eigen::Vector3d(4000, 2500, 1500);  // length, width, depth
   Eigen::Vector2d surface_origin_mm = Eigen::Vector2d(-1000, 0);     // ROV origin, pool plan
   int population = 60;                                               // RM-GA population
-  bool predict_motion = true;  // RM-GA constant-velocity prediction (rmga_estimator.h)
+  bool predict_motion = true;    // RM-GA constant-velocity prediction (rmga_estimator.h)
+  bool blob_consistency = true;  // RM-GA blob-triangulation cross-check (rmga_estimator.h)
 };
 
 struct IlluminanceStep {

@@ -2,30 +2,26 @@
 set datafile missing NaN
 set terminal pngcairo size 1000,1400 font 'Sans,10'
 set output 'docking_time_series.png'
-set arrow 1 from 0.7675, graph 0 to 0.7675, graph 1 nohead dt 2 lc rgb '#808080'
-set arrow 2 from 1, graph 0 to 1, graph 1 nohead dt 2 lc rgb '#808080'
-set arrow 3 from 1.1675, graph 0 to 1.1675, graph 1 nohead dt 2 lc rgb '#808080'
-set arrow 4 from 2.0675, graph 0 to 2.0675, graph 1 nohead dt 2 lc rgb '#808080'
-set arrow 5 from 2.3, graph 0 to 2.3, graph 1 nohead dt 2 lc rgb '#808080'
-set arrow 6 from 2.335, graph 0 to 2.335, graph 1 nohead dt 2 lc rgb '#808080'
-set arrow 7 from 2.5, graph 0 to 2.5, graph 1 nohead dt 2 lc rgb '#808080'
-set arrow 8 from 4.5, graph 0 to 4.5, graph 1 nohead dt 2 lc rgb '#808080'
-set arrow 9 from 60, graph 0 to 60, graph 1 nohead dt 2 lc rgb '#808080'
+set arrow 1 from 0.0675, graph 0 to 0.0675, graph 1 nohead dt 2 lc rgb '#808080'
+set arrow 2 from 0.8, graph 0 to 0.8, graph 1 nohead dt 2 lc rgb '#808080'
+set arrow 3 from 2.8, graph 0 to 2.8, graph 1 nohead dt 2 lc rgb '#808080'
+set arrow 4 from 3.3675, graph 0 to 3.3675, graph 1 nohead dt 2 lc rgb '#808080'
+set arrow 5 from 3.5675, graph 0 to 3.5675, graph 1 nohead dt 2 lc rgb '#808080'
+set arrow 6 from 5.5675, graph 0 to 5.5675, graph 1 nohead dt 2 lc rgb '#808080'
+set arrow 7 from 60, graph 0 to 60, graph 1 nohead dt 2 lc rgb '#808080'
 set multiplot layout 5,1 title "Docking run: pool_40ftu_1280lx.json [trial 17, 80 lx]  (40 FTU)" noenhanced
 set grid
 set xrange [0:60]
 set key outside right top
 set lmargin 12
 set rmargin 22
-set label 1 "LostTarget" at 0.7675, graph 1.03 rotate by 15 font 'Sans,8'
-set label 2 "VisualServoing" at 1, graph 1.1 rotate by 15 font 'Sans,8'
-set label 3 "LostTarget" at 1.1675, graph 1.17 rotate by 15 font 'Sans,8'
-set label 4 "VisualServoing" at 2.0675, graph 1.03 rotate by 15 font 'Sans,8'
-set label 5 "LostTarget" at 2.3, graph 1.1 rotate by 15 font 'Sans,8'
-set label 6 "VisualServoing" at 2.335, graph 1.17 rotate by 15 font 'Sans,8'
-set label 7 "LostTarget" at 2.5, graph 1.03 rotate by 15 font 'Sans,8'
-set label 8 "Search" at 4.5, graph 1.1 rotate by 15 font 'Sans,8'
-set label 9 "Aborted" at 60, graph 1.17 rotate by 15 font 'Sans,8'
+set label 1 "VisualServoing" at 0.0675, graph 1.03 rotate by 15 font 'Sans,8'
+set label 2 "LostTarget" at 0.8, graph 1.1 rotate by 15 font 'Sans,8'
+set label 3 "Search" at 2.8, graph 1.17 rotate by 15 font 'Sans,8'
+set label 4 "VisualServoing" at 3.3675, graph 1.03 rotate by 15 font 'Sans,8'
+set label 5 "LostTarget" at 3.5675, graph 1.1 rotate by 15 font 'Sans,8'
+set label 6 "Search" at 5.5675, graph 1.17 rotate by 15 font 'Sans,8'
+set label 7 "Aborted" at 60, graph 1.03 rotate by 15 font 'Sans,8'
 set tmargin 4
 set ylabel 'fitness F'
 set yrange [0:1.4]
