@@ -109,7 +109,9 @@ TEST(DockingScenario, ReadsTheTrackerAndNavigationSensorsAndRoundTrips) {
   j["vehicle"]["depth_sensor"] = {{"noise_mm", 2}};
   j["vehicle"]["heading_sensor"] = {{"drift_deg_per_sqrt_s", 0.1}};
   j["docking"] = {{"depth_hold_v_per_mm", 0.01}, {"coast_on_prediction", false}};
+  j["estimator"] = {{"blob_consistency", false}};
   const DockingScenario a = parseDockingScenario(j, "a");
+  EXPECT_FALSE(a.render.blob_consistency);
   EXPECT_TRUE(a.thresholds.tracker.enabled);
   EXPECT_NEAR(a.thresholds.tracker.sigma_yaw, 6 * M_PI / 180, 1e-12);
   EXPECT_NEAR(a.thresholds.tracker.max_tilt, 20 * M_PI / 180, 1e-12);
@@ -129,6 +131,7 @@ TEST(DockingScenario, ReadsTheTrackerAndNavigationSensorsAndRoundTrips) {
   EXPECT_FALSE(plain.thresholds.tracker.enabled);
   EXPECT_FALSE(plain.navigation.depth.enabled);
   EXPECT_FALSE(plain.navigation.heading.enabled);
+  EXPECT_TRUE(plain.render.blob_consistency);
 }
 
 TEST(DockingScenario, RejectsBadTrackerAndSensorFields) {
