@@ -214,38 +214,33 @@ TrackUpdate RelativePoseTracker::updateTrack(double time_s, const RelativePose* 
   return TrackUpdate::kRejected;
 }
 
+// Without a heading, heading_ and yaw_rate_ are 0 and the filter's axes are the vehicle's.
+Eigen::Vector2d RelativePoseTracker::toVehicleAxes(double x, double y) const {
+  const double c = std::cos(heading_), s = std::sin(heading_);
+  return {c * x + s * y, -s * x + c * y};
+}
+
 RelativePose RelativePoseTracker::pose() const {
   RelativePose p;
+  const Eigen::Vector2d h = toVehicleAxes(track_.x.p, track_.y.p);
+  // Back from the vehicle origin to the camera (the lever arm is used only with a heading).
+  p.x = h.x() - (has_heading_ ? config_.camera_x_mm : 0.0);
+  p.y = h.y() - (has_heading_ ? config_.camera_y_mm : 0.0);
   p.z = track_.z.p;
-  if (!has_heading_) {
-    p.x = track_.x.p;
-    p.y = track_.y.p;
-    p.yaw = track_.yaw.p;
-  } else {
-    const double c = std::cos(heading_), s = std::sin(heading_);
-    p.x = c * track_.x.p + s * track_.y.p - config_.camera_x_mm;
-    p.y = -s * track_.x.p + c * track_.y.p - config_.camera_y_mm;
-    p.yaw = std::remainder(track_.yaw.p - heading_, 2 * M_PI);
-  }
+  p.yaw = std::remainder(track_.yaw.p - heading_, 2 * M_PI);
   p.eps3 = std::sin(p.yaw / 2);
   return p;
 }
 
 RelativePoseRate RelativePoseTracker::rate() const {
+  // With a heading: the translation rate in vehicle axes (what surge and sway thrust act
+  // on) and the relative yaw's rate from the gyro.
   RelativePoseRate r;
+  const Eigen::Vector2d v = toVehicleAxes(track_.x.v, track_.y.v);
+  r.x = v.x();
+  r.y = v.y();
   r.z = track_.z.v;
-  if (!has_heading_) {
-    r.x = track_.x.v;
-    r.y = track_.y.v;
-    r.yaw = track_.yaw.v;
-  } else {
-    // The translation rate in vehicle axes (what surge and sway thrust act on) and the
-    // relative yaw's rate from the gyro.
-    const double c = std::cos(heading_), s = std::sin(heading_);
-    r.x = c * track_.x.v + s * track_.y.v;
-    r.y = -s * track_.x.v + c * track_.y.v;
-    r.yaw = track_.yaw.v - yaw_rate_;
-  }
+  r.yaw = track_.yaw.v - yaw_rate_;
   r.eps3 = 0.5 * std::cos(pose().yaw / 2) * r.yaw;
   return r;
 }

@@ -33,6 +33,8 @@
 //     stable in roll and pitch looking at an upright marker, a large tilt is a wrong pose.
 // It sees only the estimator's relative poses and their times, never ground truth.
 
+#include <Eigen/Core>
+
 #include "control/relative_pose.h"
 #include "control/seed_p_controller.h"
 #include "vehicle/navigation_sensors.h"
@@ -118,6 +120,7 @@ class RelativePoseTracker {
   double chi2(const Track& track, const Measurement& m) const;
   void correct(Track& track, const Measurement& m) const;
   TrackUpdate updateTrack(double time_s, const RelativePose* measurement, double tilt_rad);
+  Eigen::Vector2d toVehicleAxes(double x, double y) const;
 
   RelativePoseTrackerConfig config_;
   bool have_track_ = false;

@@ -110,20 +110,8 @@ MarkerObservation RenderedStereoPerception::observe(double time_s,
   poses.T_world_marker = T_pool_marker_;
   sim::RenderedPair pair = renderer_->render(poses, frames_);
   const double render_ms = msSince(t0);
-  const sim::RenderTimings& st = renderer_->lastTimings();
-  total_stages_.setup_ms += st.setup_ms;
-  total_stages_.background_ms += st.background_ms;
-  total_stages_.objects_ms += st.objects_ms;
-  total_stages_.scatter_ms += st.scatter_ms;
-  total_stages_.compose_ms += st.compose_ms;
-  total_stages_.sensor_ms += st.sensor_ms;
-  const sim::RenderTimings& sc = renderer_->lastCpuTimings();
-  total_cpu_stages_.setup_ms += sc.setup_ms;
-  total_cpu_stages_.background_ms += sc.background_ms;
-  total_cpu_stages_.objects_ms += sc.objects_ms;
-  total_cpu_stages_.scatter_ms += sc.scatter_ms;
-  total_cpu_stages_.compose_ms += sc.compose_ms;
-  total_cpu_stages_.sensor_ms += sc.sensor_ms;
+  total_stages_ += renderer_->lastTimings();
+  total_cpu_stages_ += renderer_->lastCpuTimings();
   const double c1 = threadCpuMs();
 
   // Estimation: pixels, calibration and marker model only.

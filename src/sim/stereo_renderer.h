@@ -39,6 +39,15 @@ struct RenderTimings {
   double total() const {
     return setup_ms + background_ms + objects_ms + scatter_ms + compose_ms + sensor_ms;
   }
+  RenderTimings& operator+=(const RenderTimings& t) {
+    setup_ms += t.setup_ms;
+    background_ms += t.background_ms;
+    objects_ms += t.objects_ms;
+    scatter_ms += t.scatter_ms;
+    compose_ms += t.compose_ms;
+    sensor_ms += t.sensor_ms;
+    return *this;
+  }
 };
 
 // Switches for tests and studies; the defaults are the physical model.

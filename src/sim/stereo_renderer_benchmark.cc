@@ -22,13 +22,7 @@ void BM_RenderStereoPair(benchmark::State& state) {
   for (auto _ : state) {
     RenderedPair p = renderer.render(scene.frames[0], i++);
     benchmark::DoNotOptimize(p.left.data);
-    const RenderTimings& t = renderer.lastCpuTimings();
-    sum.setup_ms += t.setup_ms;
-    sum.background_ms += t.background_ms;
-    sum.objects_ms += t.objects_ms;
-    sum.scatter_ms += t.scatter_ms;
-    sum.compose_ms += t.compose_ms;
-    sum.sensor_ms += t.sensor_ms;
+    sum += renderer.lastCpuTimings();
   }
   const double n = static_cast<double>(state.iterations());
   state.counters["setup_ms"] = sum.setup_ms / n;
