@@ -86,9 +86,102 @@ void DockingStateMachine::updateRate(const RelativePose& m, double time_s) {
   previous_time_s_ = time_s;
 }
 
+bool DockingStateMachine::readyToApproach(const RelativePose& m, const ServoSetpoint& s) const {
+  return aligned(m, s) &&
+         std::abs(m.x - thresholds_.servo_setpoint.x) <= thresholds_.align_tolerance_x_mm;
+}
+
+bool DockingStateMachine::acceptWithTracker(const RelativePose* raw, double tilt, double t,
+                                            bool tracking, const NavigationReading* navigation,
+                                            DockingCommand& command) {
+  command.track = tracker_.update(t, raw, tilt, navigation);
+  const bool accepted =
+      command.track == TrackUpdate::kAccepted || command.track == TrackUpdate::kReplaced;
+  command.gated = raw && !accepted;
+  if (accepted) {
+    command.has_measurement = true;
+    command.measured = tracker_.pose();
+    command.rate = tracker_.rate();
+  } else if (tracking && tracker_.confirmed() && thresholds_.coast_on_prediction) {
+    command.coasting = true;
+    command.measured = tracker_.pose();
+    command.rate = tracker_.rate();
+  }
+  return accepted;
+}
+
+bool DockingStateMachine::acceptWithGate(bool usable, const RelativePose& raw, double t,
+                                         bool tracking, DockingCommand& command) {
+  if (usable && tracking && !gate(raw, t)) {
+    usable = false;
+    command.gated = true;
+  }
+  if (usable) {
+    have_accepted_ = true;
+    accepted_ = raw;
+    accepted_time_s_ = t;
+    // Smoothing (restarted whenever the previous period had no accepted estimate).
+    if (have_smoothed_ && have_previous_ && t > smoothed_time_s_) {
+      const double dt = t - smoothed_time_s_;
+      const double a = dt / (thresholds_.estimate_filter_time_s + dt);
+      const double b = dt / (thresholds_.yaw_filter_time_s + dt);
+      smoothed_.x += a * (raw.x - smoothed_.x);
+      smoothed_.y += a * (raw.y - smoothed_.y);
+      smoothed_.z += a * (raw.z - smoothed_.z);
+      smoothed_.yaw += b * std::remainder(raw.yaw - smoothed_.yaw, 2 * M_PI);
+      smoothed_.eps3 += b * (raw.eps3 - smoothed_.eps3);
+    } else {
+      smoothed_ = raw;
+    }
+    have_smoothed_ = true;
+    smoothed_time_s_ = t;
+    command.has_measurement = true;
+    command.measured = smoothed_;
+    updateRate(command.measured, t);
+    command.rate = rate_;
+  }
+  return usable;
+}
+
+void DockingStateMachine::searchAids(double t, bool usable, const NavigationReading* navigation,
+                                     DockingCommand& command) {
+  if (state_ == DockingState::kSearch) {
+    double yaw_v = controller_.neutral_v + thresholds_.search_yaw_offset_v;
+    if (!ever_detected_ && thresholds_.search_surge_offset_v != 0 &&
+        t - start_time_s_ < thresholds_.search_creep_s - kTimeSlack_s)
+      command.voltages_v[kSurgeChannel] =
+          std::clamp(controller_.neutral_v + thresholds_.search_surge_offset_v, controller_.min_v,
+                     controller_.max_v);
+    if (navigation && navigation->has_heading && thresholds_.search_heading_hold_v_per_rad > 0) {
+      if (!have_search_heading_) {  // reset on entering Search
+        have_search_heading_ = true;
+        search_heading_ = navigation->heading;
+      }
+      double wanted = search_heading_;
+      if (thresholds_.search_sweep > 0 && thresholds_.search_sweep_period_s > 0)
+        wanted += thresholds_.search_sweep *
+                  std::sin(2 * M_PI * (t - state_entered_s_) / thresholds_.search_sweep_period_s);
+      // A heading to the right of the wanted one (larger) needs a left turn (below neutral).
+      yaw_v += thresholds_.search_heading_hold_v_per_rad *
+               std::remainder(wanted - navigation->heading, 2 * M_PI);
+    }
+    command.voltages_v[kYawChannel] = std::clamp(yaw_v, controller_.min_v, controller_.max_v);
+  }
+  if (!usable && navigation && navigation->has_depth && thresholds_.depth_hold_v_per_mm > 0) {
+    if (!have_hold_depth_) {
+      have_hold_depth_ = true;
+      hold_depth_mm_ = navigation->depth_mm;
+    }
+    // Heave + pushes down: too deep (depth > hold) needs a voltage below neutral.
+    command.voltages_v[kHeaveChannel] =
+        std::clamp(controller_.neutral_v +
+                       thresholds_.depth_hold_v_per_mm * (hold_depth_mm_ - navigation->depth_mm),
+                   controller_.min_v, controller_.max_v);
+  }
+}
+
 DockingCommand DockingStateMachine::update(const MarkerObservation& observation,
                                            const NavigationReading* navigation) {
-  const NavigationReading* depth = navigation && navigation->has_depth ? navigation : nullptr;
   const double t = observation.time_s;
   if (!started_) {
     started_ = true;
@@ -107,57 +200,15 @@ DockingCommand DockingStateMachine::update(const MarkerObservation& observation,
   if (!tracking) have_accepted_ = false;
   RelativePose raw;
   if (usable) raw = relativePoseFromMarker(observation.T_left_marker, axes_);
-  if (thresholds_.tracker.enabled) {
-    command.track = tracker_.update(t, usable ? &raw : nullptr, raw.tilt, navigation);
-    const bool accepted =
-        command.track == TrackUpdate::kAccepted || command.track == TrackUpdate::kReplaced;
-    command.gated = usable && !accepted;
-    usable = accepted;
-    if (usable) {
-      command.has_measurement = true;
-      command.measured = tracker_.pose();
-      command.rate = tracker_.rate();
-    } else if (tracking && tracker_.confirmed() && thresholds_.coast_on_prediction) {
-      command.coasting = true;
-      command.measured = tracker_.pose();
-      command.rate = tracker_.rate();
-    }
-  } else {
-    if (usable && tracking && !gate(raw, t)) {
-      usable = false;
-      command.gated = true;
-    }
-    if (usable) {
-      have_accepted_ = true;
-      accepted_ = raw;
-      accepted_time_s_ = t;
-      // Smoothing (restarted whenever the previous period had no accepted estimate).
-      if (have_smoothed_ && have_previous_ && t > smoothed_time_s_) {
-        const double dt = t - smoothed_time_s_;
-        const double a = dt / (thresholds_.estimate_filter_time_s + dt);
-        const double b = dt / (thresholds_.yaw_filter_time_s + dt);
-        smoothed_.x += a * (raw.x - smoothed_.x);
-        smoothed_.y += a * (raw.y - smoothed_.y);
-        smoothed_.z += a * (raw.z - smoothed_.z);
-        smoothed_.yaw += b * std::remainder(raw.yaw - smoothed_.yaw, 2 * M_PI);
-        smoothed_.eps3 += b * (raw.eps3 - smoothed_.eps3);
-      } else {
-        smoothed_ = raw;
-      }
-      have_smoothed_ = true;
-      smoothed_time_s_ = t;
-      command.has_measurement = true;
-      command.measured = smoothed_;
-      updateRate(command.measured, t);
-      command.rate = rate_;
-    }
-  }
+  usable = thresholds_.tracker.enabled ? acceptWithTracker(usable ? &raw : nullptr, raw.tilt, t,
+                                                           tracking, navigation, command)
+                                       : acceptWithGate(usable, raw, t, tracking, command);
   have_previous_ = usable;
   if (usable) ever_detected_ = true;
-  if (usable && depth) {
+  if (usable && navigation && navigation->has_depth) {
     // The depth to hold if the target is lost: where the vehicle last saw it.
     have_hold_depth_ = true;
-    hold_depth_mm_ = depth->depth_mm;
+    hold_depth_mm_ = navigation->depth_mm;
   }
 
   if (!finished() && t - start_time_s_ >= thresholds_.timeout_s - kTimeSlack_s)
@@ -176,48 +227,12 @@ DockingCommand DockingStateMachine::update(const MarkerObservation& observation,
         command.setpoint.x = servoX(command.measured.x, 0);
         command.voltages_v =
             seedPControl(command.measured, command.setpoint, controller_, &command.rate);
-        if (aligned(command.measured, command.setpoint) &&
-            std::abs(command.measured.x - thresholds_.servo_setpoint.x) <=
-                thresholds_.align_tolerance_x_mm)
-          aligned_count_ = 1;
+        if (readyToApproach(command.measured, command.setpoint)) aligned_count_ = 1;
       } else if (state_ == DockingState::kLostTarget &&
                  t - state_entered_s_ >= thresholds_.lost_hold_s - kTimeSlack_s) {
         enter(DockingState::kSearch, t);
       }
-      if (state_ == DockingState::kSearch) {
-        double yaw_v = controller_.neutral_v + thresholds_.search_yaw_offset_v;
-        if (!ever_detected_ && thresholds_.search_surge_offset_v != 0 &&
-            t - start_time_s_ < thresholds_.search_creep_s - kTimeSlack_s)
-          command.voltages_v[kSurgeChannel] =
-              std::clamp(controller_.neutral_v + thresholds_.search_surge_offset_v,
-                         controller_.min_v, controller_.max_v);
-        if (navigation && navigation->has_heading &&
-            thresholds_.search_heading_hold_v_per_rad > 0) {
-          if (!have_search_heading_) {  // reset on entering Search
-            have_search_heading_ = true;
-            search_heading_ = navigation->heading;
-          }
-          double wanted = search_heading_;
-          if (thresholds_.search_sweep > 0 && thresholds_.search_sweep_period_s > 0)
-            wanted += thresholds_.search_sweep * std::sin(2 * M_PI * (t - state_entered_s_) /
-                                                          thresholds_.search_sweep_period_s);
-          // A heading to the right of the wanted one (larger) needs a left turn (below neutral).
-          yaw_v += thresholds_.search_heading_hold_v_per_rad *
-                   std::remainder(wanted - navigation->heading, 2 * M_PI);
-        }
-        command.voltages_v[kYawChannel] = std::clamp(yaw_v, controller_.min_v, controller_.max_v);
-      }
-      if (!usable && depth && thresholds_.depth_hold_v_per_mm > 0) {
-        if (!have_hold_depth_) {
-          have_hold_depth_ = true;
-          hold_depth_mm_ = depth->depth_mm;
-        }
-        // Heave + pushes down: too deep (depth > hold) needs a voltage below neutral.
-        command.voltages_v[kHeaveChannel] =
-            std::clamp(controller_.neutral_v +
-                           thresholds_.depth_hold_v_per_mm * (hold_depth_mm_ - depth->depth_mm),
-                       controller_.min_v, controller_.max_v);
-      }
+      searchAids(t, usable, navigation, command);
       break;
 
     case DockingState::kVisualServoing:
@@ -243,17 +258,16 @@ DockingCommand DockingStateMachine::update(const MarkerObservation& observation,
       missed_count_ = 0;
       command.voltages_v =
           seedPControl(command.measured, command.setpoint, controller_, &command.rate);
-      const bool is_aligned = aligned(command.measured, command.setpoint);
       if (state_ == DockingState::kVisualServoing) {
-        const bool x_near = std::abs(command.measured.x - thresholds_.servo_setpoint.x) <=
-                            thresholds_.align_tolerance_x_mm;
-        aligned_count_ = (is_aligned && x_near) ? aligned_count_ + 1 : 0;
+        aligned_count_ =
+            readyToApproach(command.measured, command.setpoint) ? aligned_count_ + 1 : 0;
         if (aligned_count_ >= thresholds_.align_periods) enter(DockingState::kDockingApproach, t);
       } else {
         const bool at_end =
             command.setpoint.x <= thresholds_.approach_end_x_mm &&
             command.measured.x <= thresholds_.approach_end_x_mm + thresholds_.docked_tolerance_x_mm;
-        aligned_count_ = (is_aligned && at_end) ? aligned_count_ + 1 : 0;
+        aligned_count_ =
+            (aligned(command.measured, command.setpoint) && at_end) ? aligned_count_ + 1 : 0;
         if (aligned_count_ >= thresholds_.docked_periods) {
           enter(DockingState::kDocked, t);
           docked_time_s_ = t;

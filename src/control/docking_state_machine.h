@@ -150,6 +150,17 @@ class DockingStateMachine {
 
  private:
   bool aligned(const RelativePose& p, const ServoSetpoint& s) const;
+  // aligned() and x within align_tolerance_x_mm of the servo x (the approach's entry test).
+  bool readyToApproach(const RelativePose& p, const ServoSetpoint& s) const;
+  // The two ways a detection becomes the controller's measurement; each fills command
+  // (measured, rate, gated, ...) and returns whether the period has a usable measurement.
+  bool acceptWithTracker(const RelativePose* raw, double tilt, double t, bool tracking,
+                         const NavigationReading* navigation, DockingCommand& command);
+  bool acceptWithGate(bool usable, const RelativePose& raw, double t, bool tracking,
+                      DockingCommand& command);
+  // Search's heading hold, sweep and creep, and the depth hold of Search and LostTarget.
+  void searchAids(double t, bool usable, const NavigationReading* navigation,
+                  DockingCommand& command);
   void enter(DockingState next, double time_s);
   ThrusterVoltages neutral() const;
 
