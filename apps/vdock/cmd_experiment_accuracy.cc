@@ -121,7 +121,9 @@ void writePlots(const std::filesystem::path& out, const std::vector<AccuracySumm
   if (std::system(cmd.c_str()) != 0) std::cerr << "experiment accuracy: gnuplot failed\n";
 }
 
-void runAccuracy(const std::string& out_dir, bool quick, int poses, uint64_t seed) {
+void runAccuracy(const std::string& out_dir, bool quick, int poses, uint64_t seed,
+                 const std::vector<double>& leds_day, const std::vector<double>& leds_night,
+                 const std::vector<double>& ftu) {
   const std::filesystem::path out(out_dir);
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
@@ -133,10 +135,22 @@ void runAccuracy(const std::string& out_dir, bool quick, int poses, uint64_t see
     o.poses = 4;
   }
   if (poses > 0) o.poses = poses;
+  if (!ftu.empty()) o.ftu = ftu;
+  const auto currents = [](const std::vector<double>& v) {
+    return std::vector<std::pair<std::string, double>>{
+        {"red", v[0]}, {"green", v[1]}, {"blue", v[2]}};
+  };
+  if (!leds_day.empty()) o.led_current_ma_day = currents(leds_day);
+  if (!leds_night.empty()) o.led_current_ma_night = currents(leds_night);
+  nlohmann::json leds_json = {{"day", nlohmann::json::object()},
+                              {"night", nlohmann::json::object()}};
+  for (const auto& [k, v] : o.led_current_ma_day) leds_json["day"][k] = v;
+  for (const auto& [k, v] : o.led_current_ma_night) leds_json["night"][k] = v;
   const nlohmann::json protocol = {
       {"ftu", o.ftu},
       {"lux", o.lux},
       {"leds", {"on", "off"}},
+      {"led_current_ma", leds_json},
       {"poses_per_condition", o.poses},
       {"distance_mm", {o.distance_min_mm, o.distance_max_mm}},
       {"lateral_x_mm", o.lateral_mm},
@@ -186,7 +200,20 @@ const ExperimentRegistration kAccuracy("accuracy", [](CLI::App& experiment) {
   cmd->add_option("--poses", *poses, "poses per condition (default 20, quick 4)")
       ->check(CLI::Range(1, 10000));
   cmd->add_option("--seed", *seed, "seed of the poses, the noise and the GA");
-  cmd->callback([=] { runAccuracy(*out, *quick, *poses, *seed); });
+  auto leds_day = std::make_shared<std::vector<double>>();
+  auto leds_night = std::make_shared<std::vector<double>>();
+  cmd->add_option("--leds-ma-day", *leds_day,
+                  "red green blue LED currents (mA, 0-16) by day (default 16 16 16)")
+      ->expected(3)
+      ->check(CLI::Range(0.0, 16.0));
+  cmd->add_option("--leds-ma-night", *leds_night,
+                  "red green blue LED currents (mA, 0-16) by night (default seed 002's 7 11 2)")
+      ->expected(3)
+      ->check(CLI::Range(0.0, 16.0));
+  auto ftu = std::make_shared<std::vector<double>>();
+  cmd->add_option("--ftu", *ftu, "turbidities to sweep (FTU; default 0 5 ... 60)")
+      ->check(CLI::Range(0.0, 200.0));
+  cmd->callback([=] { runAccuracy(*out, *quick, *poses, *seed, *leds_day, *leds_night, *ftu); });
 });
 
 }  // namespace

@@ -89,6 +89,7 @@ std::vector<AccuracyRow> runAccuracySweep(
         renderer.setWater(sim::Water{ftu});
         sim::Light light = scene.light;
         light.ambient_lux = lux;
+        light.led_current_ma = lux >= 500 ? o.led_current_ma_day : o.led_current_ma_night;
         if (!leds) light.led_current_ma.clear();
         renderer.setLight(light);
         std::map<std::string, int> det;

@@ -23,6 +23,14 @@ struct AccuracySweepOptions {
   std::vector<double> ftu = {0, 5, 10, 15, 20, 25, 30, 35, 40, 45, 50, 55, 60};
   std::vector<double> lux = {1280.0, 80.0};  // "day", "night"
   std::vector<bool> leds = {true, false};
+  // LED currents (mA, by colour name) with the LEDs on, chosen for the light as an
+  // operator (and seed 002) would: by day (lux >= 500) all at the maximum, so that the
+  // LEDs outshine the daylit veil; by night (and in the dark) seed 002's red 7, green
+  // 11, blue 2 mA, which at 16 mA would bloom and merge their halos over the dark water.
+  std::vector<std::pair<std::string, double>> led_current_ma_day = {
+      {"red", 16.0}, {"green", 16.0}, {"blue", 16.0}};
+  std::vector<std::pair<std::string, double>> led_current_ma_night = {
+      {"red", 7.0}, {"green", 11.0}, {"blue", 2.0}};
   int poses = 20;  // per condition, the same seeded poses in every condition
   double distance_min_mm = 400, distance_max_mm = 900;
   double lateral_mm = 100;  // x (horizontal) uniform in +-lateral_mm

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
 #include "camera/sphere_silhouette.h"
@@ -28,8 +29,9 @@ constexpr int kOutline = 8;
 
 }  // namespace
 
-CentroidRefiner::CentroidRefiner(const StereoRig& rig, const MarkerModel& model)
-    : rig_(rig), model_(model) {}
+CentroidRefiner::CentroidRefiner(const StereoRig& rig, const MarkerModel& model, bool pull_in,
+                                 const PullInOptions& pull_in_options)
+    : rig_(rig), model_(model), pull_in_(pull_in), pull_in_options_(pull_in_options) {}
 
 bool CentroidRefiner::predictCentre(const Eigen::Isometry3d& T, int s, bool right,
                                     Eigen::Vector2d* uv, double* radius_px) const {
@@ -184,45 +186,53 @@ bool rimOnImage(const cv::Mat& bgr, const Eigen::Vector2d& uv, const Eigen::Vect
   if (d.norm() < 0.006) return false;
   std::vector<double> p(n);
   for (int i = 0; i < n; ++i) p[i] = (c[i] - out).dot(d) / d.squaredNorm();
-  // The edge is where the profile falls fastest: the fall over a pixel (+-0.5 px); the
-  // first peak of it outward from 0.8 radii that reaches half the largest fall in
-  // 0.8-1.25 radii (a face of the box just outside the rim can make a second, larger
-  // step further out), located by the centroid of the fall above 30 % of the peak
-  // within a pixel of it. (Not the half level between the two sides: that moves with
-  // every change of the background beyond the rim and with the sphere's shading.)
-  const int h = static_cast<int>(std::lround(0.5 / step));
-  std::vector<double> g(n, 0.0);
-  double g_max = 0.0;
-  for (int i = h; i + h < n; ++i) {
-    g[i] = p[i - h] - p[i + h];
-    const double t = t0 + i * step;
-    if (t >= 0.8 * rim_r && t <= 1.25 * rim_r) g_max = std::max(g_max, g[i]);
-  }
-  if (g_max < 0.3) return false;  // a fall of at least 0.3 of the contrast per pixel
-  int best = -1;
-  for (int i = h + 1; i + h + 1 < n; ++i) {
-    const double t = t0 + i * step;
-    if (t < 0.8 * rim_r || t > 1.25 * rim_r) continue;
-    if (g[i] >= 0.5 * g_max && g[i] >= g[i - 1] && g[i] >= g[i + 1]) {
-      best = i;
-      break;
+  // The edge is where the profile falls fastest: the fall over a window of 2h pixels
+  // (+-h); the first peak of it outward from 0.8 radii that reaches half the largest
+  // fall in 0.8-1.25 radii (a face of the box just outside the rim can make a second,
+  // larger step further out), located by the centroid of the fall above 30 % of the
+  // peak within max(1, h) pixels of it. (Not the half level between the two sides:
+  // that moves with every change of the background beyond the rim and with the
+  // sphere's shading.) The window is the narrowest of 1, 2 and 4 pixels over which the
+  // profile falls by at least 0.3 of the contrast: a sharp rim is located on a 1-pixel
+  // window, one blurred by forward scatter (at 40 FTU the narrow lobe spreads a rim over
+  // 4-5 px, a fall of 0.1 of the contrast per pixel) on a wider one, which averages the
+  // noise of its weak gradient; a symmetric blur leaves the steepest point in place.
+  for (const double h_px : {0.5, 1.0, 2.0}) {
+    const int h = static_cast<int>(std::lround(h_px / step));
+    std::vector<double> g(n, 0.0);
+    double g_max = 0.0;
+    for (int i = h; i + h < n; ++i) {
+      g[i] = p[i - h] - p[i + h];
+      const double t = t0 + i * step;
+      if (t >= 0.8 * rim_r && t <= 1.25 * rim_r) g_max = std::max(g_max, g[i]);
     }
+    if (g_max < 0.3) continue;  // a fall of at least 0.3 of the contrast over the window
+    int best = -1;
+    for (int i = h + 1; i + h + 1 < n; ++i) {
+      const double t = t0 + i * step;
+      if (t < 0.8 * rim_r || t > 1.25 * rim_r) continue;
+      if (g[i] >= 0.5 * g_max && g[i] >= g[i - 1] && g[i] >= g[i + 1]) {
+        best = i;
+        break;
+      }
+    }
+    if (best < 0) return false;
+    const int w = static_cast<int>(std::lround(std::max(1.0, h_px) / step));
+    double sw = 0, st = 0;
+    for (int i = std::max(h, best - w); i <= std::min(n - 1 - h, best + w); ++i) {
+      const double gi = g[i] - 0.3 * g[best];
+      if (gi <= 0) continue;
+      sw += gi;
+      st += gi * (t0 + i * step);
+    }
+    if (sw <= 0) return false;
+    // The profile must not rise again outside the edge (clutter, another blob).
+    for (int i = best + w; i < n; ++i)
+      if (p[i] > 0.8) return false;
+    *t_edge = st / sw;
+    return true;
   }
-  if (best < 0) return false;
-  const int w = static_cast<int>(std::lround(1.0 / step));
-  double sw = 0, st = 0;
-  for (int i = std::max(h, best - w); i <= std::min(n - 1 - h, best + w); ++i) {
-    const double gi = g[i] - 0.3 * g[best];
-    if (gi <= 0) continue;
-    sw += gi;
-    st += gi * (t0 + i * step);
-  }
-  if (sw <= 0) return false;
-  // The profile must not rise again outside the edge (clutter, another blob).
-  for (int i = best + w; i < n; ++i)
-    if (p[i] > 0.8) return false;
-  *t_edge = st / sw;
-  return true;
+  return false;
 }
 
 // The same on the colour membership (no image at hand): inside 0.4-0.7 radii, outside
@@ -248,8 +258,17 @@ RefineResult CentroidRefiner::refine(const LabelMap& left, const LabelMap& right
   result.T_left_marker = T_init;
   Eigen::Isometry3d T = T_init;
   const int ns = static_cast<int>(model_.spheres.size());
+  bool pulled_in = false;
+  if (pull_in_) {
+    const PullInResult p =
+        pullInOnBlobs(rig_, model_, left, right, T_init, pull_in_options_, left_bgr, right_bgr);
+    if (p.moved) {
+      T = p.T_left_marker;
+      pulled_in = p.views >= 5;
+    }
+  }
 
-  for (int outer = 0; outer < 6; ++outer) {
+  for (int outer = 0; outer < 8; ++outer) {
     const Eigen::Isometry3d T_round = T;
     // 1. Rim points of each sphere-view: along spokes from the predicted centre, the
     //    sphere's edge in the image (rimOnImage; rimOnMembership without images).
@@ -258,6 +277,7 @@ RefineResult CentroidRefiner::refine(const LabelMap& left, const LabelMap& right
     //    inside does not carry the sphere's colour are left out.
     std::vector<RimPoint> rims;
     std::vector<int> spheres_per_view(2, 0);
+    std::vector<int> views_of(ns, 0);
     int both = 0;
     for (int s = 0; s < ns; ++s) {
       int views = 0;
@@ -271,10 +291,12 @@ RefineResult CentroidRefiner::refine(const LabelMap& left, const LabelMap& right
         Eigen::Vector2d uv;
         double rad;
         if (!predictCentre(T, s, is_right, &uv, &rad)) continue;
-        const double reach = 1.6 * rad + 2.0;
-        if (uv.x() - reach < 0 || uv.y() - reach < 0 || uv.x() + reach > map.width - 1 ||
-            uv.y() + reach > map.height - 1)
-          continue;
+        // The centre must lie in the image; spokes that would leave it are left out.
+        const auto in_image = [&map](const Eigen::Vector2d& p) {
+          return p.x() >= 1.0 && p.y() >= 1.0 && p.x() <= map.width - 2.0 &&
+                 p.y() <= map.height - 2.0;
+        };
+        if (!in_image(uv)) continue;
         const auto& sphere = model_.spheres[s];
         const Eigen::Vector3d c = T_cam_marker * sphere.center_mm;
         SphereSilhouette sil;
@@ -289,6 +311,7 @@ RefineResult CentroidRefiner::refine(const LabelMap& left, const LabelMap& right
         }
         const int channel = sphere.color;
         const size_t first = rims.size();
+        std::vector<int> spokes;  // the indices of the spokes measured, increasing
         for (int k = 0; k < kSpokes; ++k) {
           const double ang = 2.0 * M_PI * k / kSpokes;
           bool clean = true;
@@ -310,6 +333,7 @@ RefineResult CentroidRefiner::refine(const LabelMap& left, const LabelMap& right
           const double rim_r = dir.norm();
           if (rim_r < 1.0) continue;
           dir /= rim_r;
+          if (!in_image(uv + 1.6 * rim_r * dir)) continue;
           for (const auto& [uvo, ro] : others)
             if ((uv + 1.6 * rim_r * dir - uvo).norm() < ro || (rim - uvo).norm() < ro)
               clean = false;
@@ -332,10 +356,18 @@ RefineResult CentroidRefiner::refine(const LabelMap& left, const LabelMap& right
           }
           const Eigen::Vector2d edge = uv + t_edge * dir;
           rims.push_back({s, is_right, cam.pixelToNormalized(edge)});
+          spokes.push_back(k);
         }
-        // At least half of the rim, else the apparent-size offset and the centre are
-        // not separable.
-        if (rims.size() - first < kSpokes / 2) {
+        // Rim points around at least half of the outline (a quarter of the spokes, no
+        // gap wider than 180 degrees), else the apparent-size offset and the centre are
+        // not separable. (The box hides about a quarter of the seed marker's blue rim;
+        // a sphere near the image border keeps the spokes that stay inside.)
+        int widest_gap = spokes.empty() ? kSpokes : 0;
+        for (size_t i = 0; i < spokes.size(); ++i) {
+          const int next = i + 1 < spokes.size() ? spokes[i + 1] : spokes[0] + kSpokes;
+          widest_gap = std::max(widest_gap, next - spokes[i]);
+        }
+        if (static_cast<int>(spokes.size()) < kSpokes / 4 || widest_gap > kSpokes / 2) {
           rims.resize(first);
           continue;
         }
@@ -343,8 +375,9 @@ RefineResult CentroidRefiner::refine(const LabelMap& left, const LabelMap& right
         ++spheres_per_view[v];
       }
       both += views == 2;
+      views_of[s] = views;
     }
-    if (both < 2 || spheres_per_view[0] + spheres_per_view[1] < 5) break;
+    if (both < 2) break;
 
     // 2. Levenberg-Marquardt on the rim points' distances from the predicted outlines,
     //    numeric Jacobian. Blur, glow and the label thresholds dilate a sphere's image
@@ -373,6 +406,7 @@ RefineResult CentroidRefiner::refine(const LabelMap& left, const LabelMap& right
     if (!residuals(T, &r)) break;
     if (outer == 0) result.cost_before = r.squaredNorm();
     double lambda = 1e-3;
+    bool full_rank = true;
     Matrix6d last_H = Matrix6d::Zero();
     for (int it = 0; it < 10; ++it) {
       ++result.iterations;
@@ -390,9 +424,27 @@ RefineResult CentroidRefiner::refine(const LabelMap& left, const LabelMap& right
       const Matrix6d H = J.transpose() * J;
       last_H = H;
       const Vector6d g = J.transpose() * r;
-      Matrix6d A = H;
-      A.diagonal() += lambda * (H.diagonal().array() + 1e-12).matrix();
-      const Vector6d step = -A.ldlt().solve(g);
+      // (H + lambda diag(H)) step = -g, solved on the eigenvectors of the scaled
+      // H = D^1/2 S D^1/2 (D = diag H) with S's null space left out: with only two
+      // spheres measured the rotation about the axis through their centres moves no rim
+      // point, and the step must not wander along it (it stays as the GA found it,
+      // for the estimator's observability check to resolve).
+      const Eigen::Array<double, 6, 1> d_sqrt = (H.diagonal().array() + 1e-12).sqrt();
+      const Matrix6d S = (H.array().colwise() / d_sqrt).rowwise() / d_sqrt.transpose();
+      const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(S);
+      const Vector6d gs = (g.array() / d_sqrt).matrix();
+      Vector6d step_s = Vector6d::Zero();
+      const double ev_max = eig.eigenvalues().maxCoeff();
+      int rank = 0;
+      for (int k = 0; k < 6; ++k) {
+        const double ev = eig.eigenvalues()[k];
+        if (ev <= 1e-9 * ev_max) continue;
+        ++rank;
+        const Vector6d v = eig.eigenvectors().col(k);
+        step_s -= v * (v.dot(gs) / (ev + lambda));
+      }
+      full_rank = rank == 6;
+      const Vector6d step = (step_s.array() / d_sqrt).matrix();
       if (!step.allFinite()) break;
       const Eigen::Isometry3d T_try = perturbLeft(T, step);
       Eigen::VectorXd r_try;
@@ -409,7 +461,7 @@ RefineResult CentroidRefiner::refine(const LabelMap& left, const LabelMap& right
     result.cost_after = r.squaredNorm();
     result.residuals = static_cast<int>(r.size());
     const int dof = result.residuals - 6 - ns;
-    if (dof > 0) {
+    if (dof > 0 && full_rank) {
       // Pixel residual variance from the fit, propagated through the Gauss-Newton
       // normal equations: covariance of (translation mm, rotation rad).
       const double sigma2 = result.cost_after / dof;
@@ -417,12 +469,15 @@ RefineResult CentroidRefiner::refine(const LabelMap& left, const LabelMap& right
       if (lu.isInvertible()) result.covariance = Matrix6d(sigma2 * lu.inverse());
     }
     result.converged = true;
+    result.sphere_views = views_of;
+    result.rms_px = std::sqrt(result.cost_after / std::max(1, result.residuals));
     // Re-centre the spokes until they stop moving.
     if ((T.translation() - T_round.translation()).norm() < 0.05 &&
         rotationAngleBetween(T, T_round) < 1e-4)
       break;
   }
-  result.T_left_marker = T;
+  if (result.iterations == 0 && pulled_in) result.iterations = 1;
+  if (result.iterations > 0) result.T_left_marker = T;
   return result;
 }
 

@@ -31,12 +31,17 @@
 // membership crosses half-way between inside and outside, which the glow biases.
 // Requires at least two spheres measured in both views and five views in all;
 // otherwise the pose is returned unchanged (iterations = 0).
+// Before step 1 (pull_in, default on), the pose is pulled onto the spheres' colour
+// blobs (sphere_centre_pull_in.h), which brings a sphere the GA misplaced by up to
+// about a radius (turbid water) within the rim search's reach; when the rim fit then
+// cannot run, the pulled-in pose is returned if it rests on five or more views.
 
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
 #include "camera/stereo_rig.h"
 #include "estimate/rmga/pose_refiner.h"
+#include "estimate/rmga/sphere_centre_pull_in.h"
 #include "target/marker_model.h"
 #include "vision/label_map.h"
 
@@ -44,7 +49,8 @@ namespace vdock {
 
 class CentroidRefiner {
  public:
-  CentroidRefiner(const StereoRig& rig, const MarkerModel& model);
+  CentroidRefiner(const StereoRig& rig, const MarkerModel& model, bool pull_in = true,
+                  const PullInOptions& pull_in_options = {});
 
   // left_bgr / right_bgr: the frames the label maps were computed from (8-bit BGR,
   // sRGB); without them the rim is located on the colour membership instead.
@@ -59,6 +65,8 @@ class CentroidRefiner {
  private:
   StereoRig rig_;
   MarkerModel model_;
+  bool pull_in_ = true;
+  PullInOptions pull_in_options_;
 };
 
 }  // namespace vdock

@@ -57,6 +57,10 @@ struct RefineResult {
   double cost_before = 0.0;
   double cost_after = 0.0;
   double silhouette_scale = 1.0;  // apparent/model silhouette size at the optimum
+  // Views (0-2) in which each sphere's rim was measured in the final round (the rim
+  // fit only; empty for the silhouette refiner).
+  std::vector<int> sphere_views;
+  double rms_px = 0.0;  // rms rim residual at the optimum (the rim fit only)
   std::optional<Matrix6d> covariance;
 };
 

@@ -230,6 +230,8 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
   coding_.decode(ga_.best().gene, &T);
   FitnessValue f = fitness_.evaluate(T);
   e.fitness_before_refine = f.total;
+  std::vector<int> rim_views;  // views per sphere measured by the rim fit
+  double rim_rms_px = 0.0;
   if (options_.refine && f.total > 0.05) {
     RefineResult r;
     bool on_rims = false;
@@ -257,12 +259,20 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
       f = fr;
       e.refined = true;
       e.covariance = r.covariance;
+      rim_views = r.sphere_views;
+      rim_rms_px = r.rms_px;
       ga_.inject({coding_.encode(T)});
     }
   }
   bool observable = true, fully_seen = true;
   if (options_.resolve_unobservable_rotation) {
-    const std::vector<int> seen = seenSpheres(T);
+    std::vector<int> seen = seenSpheres(T);
+    // A sphere whose rim the refinement measured is seen, however dim its labels.
+    for (size_t s = 0; s < rim_views.size(); ++s)
+      if (rim_views[s] > 0 &&
+          std::find(seen.begin(), seen.end(), static_cast<int>(s)) == seen.end())
+        seen.push_back(static_cast<int>(s));
+    std::sort(seen.begin(), seen.end());
     fully_seen = seen.size() == model_.spheres.size();
     observable = seen.size() >= 2;
     if (seen.size() == 2 && !fully_seen) {
@@ -298,7 +308,11 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
   e.fitness = f.total;
   e.fitness_hue = f.hue;
   e.fitness_brightness = f.brightness;
-  e.detected = observable && f.total >= options_.threshold;
+  const bool rims_confirm =
+      options_.rim_confirm_rms_px > 0 && rim_views.size() == model_.spheres.size() &&
+      std::all_of(rim_views.begin(), rim_views.end(), [](int v) { return v == 2; }) &&
+      rim_rms_px <= options_.rim_confirm_rms_px && f.total >= options_.rim_confirm_min_fitness;
+  e.detected = observable && (f.total >= options_.threshold || rims_confirm);
   frames_lost_ = e.detected ? 0 : frames_lost_ + 1;
   // The motion since the last detection, kept only across consecutive detections.
   // (last_T_ already holds the prediction when one was applied; compare with the
