@@ -10,6 +10,7 @@
 #include "core/testing.h"
 #include "estimate/rmga/centroid_refiner.h"
 #include "estimate/rmga/rmga_estimator.h"
+#include "estimate/rmga/sphere_centre_pull_in.h"
 #include "estimate/rmga/sphere_image_centre.h"
 #include "geometry/se3.h"
 #include "sim/scene.h"
@@ -65,13 +66,15 @@ struct RenderedCase {
   sim::Scene scene;
   Eigen::Isometry3d T_world_left;
   std::unique_ptr<sim::StereoRenderer> renderer;
-  RenderedCase(double ftu, double lux) {
+  RenderedCase(double ftu, double lux,
+               const std::vector<std::pair<std::string, double>>* leds_ma = nullptr) {
     scene = sim::parseScene("marker: {apriltag: {id: 0, size_mm: 50}}\n", "test", ".");
     T_world_left = scene.frames[0].T_world_left;
     renderer = std::make_unique<sim::StereoRenderer>(scene);
     renderer->setWater(sim::Water{ftu});
     sim::Light light = scene.light;
     light.ambient_lux = lux;
+    if (leds_ma) light.led_current_ma = *leds_ma;
     renderer->setLight(light);
   }
 };
@@ -144,6 +147,96 @@ TEST(RmgaEstimator, RenderedAt600mmAnd20FtuByDayIsWithinThreeMillimetresAndOneDe
     EXPECT_TRUE(e.refined);
     EXPECT_LE((e.T_left_marker.translation() - T.translation()).norm(), 3.0);
     EXPECT_LE(rotationAngleBetween(e.T_left_marker, T) / kDeg, 1.0);
+  }
+}
+
+// At 40 FTU the narrow forward-scatter lobe spreads each rim over 4-5 px (a fall of
+// ~0.1 of the contrast per pixel, below the 1-pixel step test): the rim is then found
+// on a wider window. Before, no spoke passed and the refiner returned the pose as given.
+TEST(CentroidRefiner, StaysAtTheTruthAt40FtuByNightWhereForwardScatterBlursTheRims) {
+  expectRefinedAtTruth(40.0, 80.0, 4.0, 2.0);
+}
+
+// The GA's pose in turbid water can put a sphere a radius off its blob (the fitness
+// saturates over the glow halo). Here the marker is turned 12 degrees about its z axis
+// and shifted 20 mm sideways and toward the camera (spheres 20-35 px, about a radius,
+// off their blobs at 600 mm): the
+// pull-in brings every sphere back onto its blob and the rim fit then ends at the
+// truth; without the pull-in the rim search (0.8-1.25 radii around the prediction)
+// misses it.
+TEST(CentroidRefiner, PullsAPoseThatMisplacesASphereByARadiusBackOntoTheBlobs) {
+  RenderedCase rc(40.0, 80.0);
+  const ColorClassifier classifier(rc.scene.marker.colors);
+  const CentroidRefiner with(rc.scene.rig, rc.scene.marker);
+  const CentroidRefiner without(rc.scene.rig, rc.scene.marker, /*pull_in=*/false);
+  int frame = 0;
+  double worst_with = 0.0, best_without = 1e9;
+  for (const auto& T : posesAt600mm()) {
+    const sim::RenderedPair pair = rc.renderer->render(rc.T_world_left, T, frame++);
+    LabelMap L, R;
+    computeLabelMap(pair.left, classifier, {}, &L);
+    computeLabelMap(pair.right, classifier, {}, &R);
+    Eigen::Isometry3d T_off = T;
+    T_off.linear() = T.linear() * Eigen::AngleAxisd(12.0 * kDeg, Eigen::Vector3d::UnitZ());
+    T_off.translation() += Eigen::Vector3d(20.0, 0.0, -20.0);
+    const PullInResult p =
+        pullInOnBlobs(rc.scene.rig, rc.scene.marker, L, R, T_off, {}, &pair.left, &pair.right);
+    EXPECT_TRUE(p.moved);
+    EXPECT_GE(p.views, 5);
+    EXPECT_GT(p.largest_shift_px, 10.0);
+    EXPECT_LT(p.rms_after_px, 2.0);
+    EXPECT_LT((p.T_left_marker.translation() - T.translation()).norm(), 8.0);
+    const RefineResult a = with.refine(L, R, T_off, &pair.left, &pair.right);
+    const RefineResult b = without.refine(L, R, T_off, &pair.left, &pair.right);
+    worst_with = std::max(worst_with, (a.T_left_marker.translation() - T.translation()).norm());
+    EXPECT_LE(rotationAngleBetween(a.T_left_marker, T) / kDeg, 2.5) << "pose " << frame - 1;
+    best_without = std::min(best_without, (b.T_left_marker.translation() - T.translation()).norm());
+  }
+  EXPECT_LE(worst_with, 5.0);
+  EXPECT_GT(best_without, 15.0);  // the rim fit alone finds no rim and returns the pose
+}
+
+// With only two spheres measured (the marker high in the image, its blue sphere above
+// the frame) the rotation about the axis through the other two moves no rim point. The
+// fit must correct what it can see and leave that rotation as it was given (for the
+// estimator's observability check), not drift along it.
+TEST(CentroidRefiner, LeavesTheUnobservableRotationOfATwoSphereFitAsGiven) {
+  RenderedCase rc(10.0, 80.0);
+  const ColorClassifier classifier(rc.scene.marker.colors);
+  const CentroidRefiner refiner(rc.scene.rig, rc.scene.marker);
+  const auto& red = rc.scene.marker.spheres[0];
+  const auto& green = rc.scene.marker.spheres[1];
+  ASSERT_EQ(rc.scene.marker.colors[red.color].name, "red");
+  ASSERT_EQ(rc.scene.marker.colors[green.color].name, "green");
+  int frame = 0;
+  for (const double yaw_deg : {-10.0, 0.0, 12.0}) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = rotationFromYawPitchRoll(yaw_deg * kDeg, 5.0 * kDeg, 0.0);
+    T.translation() = Eigen::Vector3d(60.0, -175.0, 600.0);
+    const sim::RenderedPair pair = rc.renderer->render(rc.T_world_left, T, frame++);
+    LabelMap L, R;
+    computeLabelMap(pair.left, classifier, {}, &L);
+    computeLabelMap(pair.right, classifier, {}, &R);
+    // Turned 10 degrees about the red-green axis (marker frame), then shifted 4 mm.
+    const Eigen::Vector3d axis = (green.center_mm - red.center_mm).normalized();
+    Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
+    turn.linear() = Eigen::AngleAxisd(10.0 * kDeg, axis).toRotationMatrix();
+    turn.translation() = red.center_mm - turn.linear() * red.center_mm;
+    Eigen::Isometry3d T_start = T * turn;
+    T_start.translation() += Eigen::Vector3d(3.0, -2.0, 2.0);
+    const RefineResult r = refiner.refine(L, R, T_start, &pair.left, &pair.right);
+    ASSERT_GT(r.iterations, 0) << "pose " << frame - 1;
+    ASSERT_EQ(r.sphere_views.size(), 3u);
+    EXPECT_EQ(r.sphere_views[2], 0) << "the blue sphere is outside the frames";
+    // The seen spheres are back in place ...
+    for (const auto* s : {&red, &green})
+      EXPECT_LE((r.T_left_marker * s->center_mm - T * s->center_mm).norm(), 1.5)
+          << "pose " << frame - 1;
+    // ... and the rotation about their axis is still the given one.
+    const Eigen::Isometry3d rest = T.inverse() * r.T_left_marker;
+    const Eigen::AngleAxisd aa(rest.linear());
+    EXPECT_NEAR(aa.angle() / kDeg, 10.0, 0.5) << "pose " << frame - 1;
+    EXPECT_GT(std::abs(aa.axis().dot(axis)), 0.99) << "pose " << frame - 1;
   }
 }
 
