@@ -220,6 +220,13 @@ RelativePoseAxes DockingScenario::axes() const {
   return a;
 }
 
+const std::vector<std::pair<std::string, double>>& DockingRenderSettings::ledCurrentsAt(
+    double lux) const {
+  for (const LedCurrentStep& step : led_schedule)
+    if (lux < step.below_lux) return step.led_current_ma;
+  return led_current_ma;
+}
+
 double DockingScenario::illuminanceAt(double time_s) const {
   double lux = illuminance_lux;
   for (const IlluminanceStep& step : illuminance_schedule)
@@ -324,16 +331,38 @@ DockingScenario parseDockingScenario(const nlohmann::json& root, const std::stri
     s.render.marker_model = resolvePath(r.string("model", s.render.marker_model), "seed", base_dir);
     if (s.render.marker_model.empty())
       throw InputError(source, r.field("model"), "expected a file path or \"seed\"");
-    if (const nlohmann::json* leds = r.raw("led_current_ma")) {
-      const std::string f = r.field("led_current_ma");
-      if (!leds->is_object())
+    const auto currents = [&source](const nlohmann::json& leds, const std::string& f) {
+      if (!leds.is_object())
         throw InputError(source, f, "expected an object of colour: mA, e.g. {\"red\": 7}");
-      s.render.led_current_ma.clear();
-      for (const auto& [color, value] : leds->items()) {
+      std::vector<std::pair<std::string, double>> out;
+      for (const auto& [color, value] : leds.items()) {
         if (!value.is_number() || !std::isfinite(value.get<double>()) || value.get<double>() < 0 ||
             value.get<double>() > 16)
           throw InputError(source, f + "." + color, "expected a current in 0..16 mA");
-        s.render.led_current_ma.emplace_back(color, value.get<double>());
+        out.emplace_back(color, value.get<double>());
+      }
+      return out;
+    };
+    if (const nlohmann::json* leds = r.raw("led_current_ma"))
+      s.render.led_current_ma = currents(*leds, r.field("led_current_ma"));
+    if (const nlohmann::json* schedule = r.raw("led_schedule")) {
+      const std::string f = r.field("led_schedule");
+      if (!schedule->is_array())
+        throw InputError(source, f,
+                         "expected a list of {\"below_lux\": E, \"led_current_ma\": {...}}");
+      for (size_t i = 0; i < schedule->size(); ++i) {
+        ObjectReader e((*schedule)[i], source, f + "[" + std::to_string(i) + "]");
+        if (!e.has("below_lux") || !e.has("led_current_ma"))
+          throw InputError(source, e.field(e.has("below_lux") ? "led_current_ma" : "below_lux"),
+                           "missing");
+        LedCurrentStep step;
+        step.below_lux = e.positive("below_lux", 0);
+        step.led_current_ma = currents(*e.raw("led_current_ma"), e.field("led_current_ma"));
+        if (!s.render.led_schedule.empty() &&
+            step.below_lux <= s.render.led_schedule.back().below_lux)
+          throw InputError(source, e.field("below_lux"), "expected strictly increasing lux");
+        e.rejectUnknown();
+        s.render.led_schedule.push_back(step);
       }
     }
     r.rejectUnknown();
@@ -553,6 +582,15 @@ nlohmann::json dockingScenarioToJson(const DockingScenario& s) {
                  {"facing_yaw_deg", s.marker_facing_yaw / kDegToRad},
                  {"model", s.render.marker_model},
                  {"led_current_ma", leds}};
+  if (!s.render.led_schedule.empty()) {
+    nlohmann::json schedule = nlohmann::json::array();
+    for (const LedCurrentStep& step : s.render.led_schedule) {
+      nlohmann::json c = nlohmann::json::object();
+      for (const auto& [color, ma] : step.led_current_ma) c[color] = ma;
+      schedule.push_back({{"below_lux", step.below_lux}, {"led_current_ma", c}});
+    }
+    j["marker"]["led_schedule"] = schedule;
+  }
   j["water"] = {{"current_mps", vec(s.current_world_mps)},
                 {"turbidity_ftu", s.turbidity_ftu},
                 {"illuminance_lux", s.illuminance_lux}};

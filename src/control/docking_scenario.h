@@ -54,7 +54,9 @@
 //
 //   "camera":  {..., "calibration": "builtin", "noise": true}   // or a stereo.yaml path
 //   "marker":  {..., "model": "seed",                           // or a marker.json path
-//               "led_current_ma": {"red": 7, "green": 11, "blue": 2}}   // 0..16 mA
+//               "led_current_ma": {"red": 7, "green": 11, "blue": 2},   // 0..16 mA
+//               "led_schedule": [{"below_lux": 500,                     // optional
+//                                 "led_current_ma": {"red": 6, "green": 5, "blue": 16}}]}
 //   "water":   {..., "illuminance_schedule": [{"from_s": 0, "lux": 1280},
 //                                              {"from_s": 12, "lux": 80}]}
 //   "pool":    {"size_mm": [4000, 2500, 1500], "surface_origin_mm": [-1000, 0]}
@@ -63,6 +65,11 @@
 // Relative file paths are taken relative to the scenario file's folder (readDockingScenario).
 // The illuminance schedule is stepwise: from each entry's from_s (strictly increasing) its
 // lux holds until the next; before the first entry illuminance_lux holds.
+// The LED schedule (beyond the seeds) is the dock's choice of currents by the ambient
+// light it measures (a dock has its own light sensor; the vehicle knows nothing of it):
+// the first entry (below_lux strictly increasing) whose below_lux exceeds the current
+// illuminance gives the currents, else led_current_ma does. Bright LEDs outshine a daylit
+// veil; at night the same currents bloom over dark water and the halos merge.
 // The ROV world (x forward along the pool, y right, z down, origin on the water surface)
 // sits in the pool with its origin at surface_origin_mm (pool plan x, y; the pool frame's
 // origin is the floor centre, see sim/scene.h); renderers map it with rovWorldInPool().
@@ -89,6 +96,12 @@
 
 namespace vdock {
 
+// LED currents the dock sets below an ambient illuminance (see led_schedule above).
+struct LedCurrentStep {
+  double below_lux = 0;
+  std::vector<std::pair<std::string, double>> led_current_ma;
+};
+
 // What the rendering perception needs beyond the vehicle and the controller.
 struct DockingRenderSettings {
   std::string calibration = "builtin";  // stereo.yaml path, or "builtin" (sim::builtinStereoRig)
@@ -96,6 +109,9 @@ struct DockingRenderSettings {
   // LED current per marker colour name, mA (the simulator's default: seed 002's best).
   std::vector<std::pair<std::string, double>> led_current_ma = {
       {"red", 7.0}, {"green", 11.0}, {"blue", 2.0}};
+  std::vector<LedCurrentStep> led_schedule;  // empty: led_current_ma at every illuminance
+  // The currents at ambient illuminance lux (the schedule, else led_current_ma).
+  const std::vector<std::pair<std::string, double>>& ledCurrentsAt(double lux) const;
   bool camera_noise = true;
   Eigen::Vector3d pool_size_mm = Eigen::Vector3d(4000, 2500, 1500);  // length, width, depth
   Eigen::Vector2d surface_origin_mm = Eigen::Vector2d(-1000, 0);     // ROV origin, pool plan

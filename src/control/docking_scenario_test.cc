@@ -307,6 +307,55 @@ TEST(DockingScenario, RejectsBadRenderingFields) {
   EXPECT_EQ(rejectedField(j), "estimator.population");
 }
 
+TEST(DockingScenario, LedScheduleChoosesTheCurrentsByIlluminanceAndRoundTrips) {
+  nlohmann::json j = minimal();
+  j["marker"]["led_current_ma"] = {{"red", 12}, {"green", 16}, {"blue", 8}};
+  j["marker"]["led_schedule"] = nlohmann::json::parse(R"([
+      {"below_lux": 100, "led_current_ma": {"red": 4, "green": 4, "blue": 12}},
+      {"below_lux": 500, "led_current_ma": {"red": 6, "green": 5, "blue": 16}}])");
+  const DockingScenario s = parseDockingScenario(j, "test.json");
+  ASSERT_EQ(s.render.led_schedule.size(), 2u);
+  const auto blue = [&](double lux) {
+    for (const auto& [c, ma] : s.render.ledCurrentsAt(lux))
+      if (c == "blue") return ma;
+    return -1.0;
+  };
+  EXPECT_EQ(blue(0), 12);
+  EXPECT_EQ(blue(99.9), 12);
+  EXPECT_EQ(blue(100), 16);
+  EXPECT_EQ(blue(499), 16);
+  EXPECT_EQ(blue(500), 8);
+  EXPECT_EQ(blue(1280), 8);
+  const nlohmann::json written = dockingScenarioToJson(s);
+  EXPECT_EQ(dockingScenarioToJson(parseDockingScenario(written, "b")), written);
+  // Without a schedule, one set of currents at every illuminance.
+  EXPECT_EQ(parseDockingScenario(minimal(), "m").render.ledCurrentsAt(80),
+            parseDockingScenario(minimal(), "m").render.led_current_ma);
+}
+
+TEST(DockingScenario, RejectsBadLedSchedules) {
+  nlohmann::json j = minimal();
+  j["marker"]["led_schedule"] = {{"below_lux", 100}};
+  EXPECT_EQ(rejectedField(j), "marker.led_schedule");
+  j["marker"]["led_schedule"] = nlohmann::json::parse(R"([{"below_lux": 100}])");
+  EXPECT_EQ(rejectedField(j), "marker.led_schedule[0].led_current_ma");
+  j["marker"]["led_schedule"] = nlohmann::json::parse(R"([{"led_current_ma": {"red": 1}}])");
+  EXPECT_EQ(rejectedField(j), "marker.led_schedule[0].below_lux");
+  j["marker"]["led_schedule"] =
+      nlohmann::json::parse(R"([{"below_lux": 0, "led_current_ma": {"red": 1}}])");
+  EXPECT_EQ(rejectedField(j), "marker.led_schedule[0].below_lux");
+  j["marker"]["led_schedule"] =
+      nlohmann::json::parse(R"([{"below_lux": 100, "led_current_ma": {"red": 20}}])");
+  EXPECT_EQ(rejectedField(j), "marker.led_schedule[0].led_current_ma.red");
+  j["marker"]["led_schedule"] = nlohmann::json::parse(R"([
+      {"below_lux": 500, "led_current_ma": {"red": 1}},
+      {"below_lux": 100, "led_current_ma": {"red": 2}}])");
+  EXPECT_EQ(rejectedField(j), "marker.led_schedule[1].below_lux");
+  j["marker"]["led_schedule"] =
+      nlohmann::json::parse(R"([{"below_lux": 100, "led_current_ma": {"red": 1}, "lux": 3}])");
+  EXPECT_EQ(rejectedField(j), "marker.led_schedule[0].lux");
+}
+
 TEST(DockingScenario, NonObjectRootIsAnInputError) {
   EXPECT_THROW(parseDockingScenario(nlohmann::json::array(), "x.json"), InputError);
 }

@@ -54,7 +54,13 @@ sim::Scene dockingScene(const DockingScenario& scenario) {
       throw InputError(
           src, "marker.led_current_ma." + color,
           "the marker model (" + r.marker_model + ") has no sphere colour '" + color + "'");
-  scene.light.led_current_ma = r.led_current_ma;
+  for (size_t i = 0; i < r.led_schedule.size(); ++i)
+    for (const auto& [color, ma] : r.led_schedule[i].led_current_ma)
+      if (scene.marker.colorIndex(color) < 0)
+        throw InputError(
+            src, "marker.led_schedule[" + std::to_string(i) + "].led_current_ma." + color,
+            "the marker model (" + r.marker_model + ") has no sphere colour '" + color + "'");
+  scene.light.led_current_ma = r.ledCurrentsAt(scenario.illuminanceAt(0));
   scene.light.ambient_lux = scenario.illuminanceAt(0);
   scene.water.turbidity_ftu = scenario.turbidity_ftu;
   scene.camera.noise = r.camera_noise;
@@ -103,6 +109,7 @@ MarkerObservation RenderedStereoPerception::observe(double time_s,
   const double c0 = threadCpuMs();
   sim::Light light = scene_.light;
   light.ambient_lux = scenario_.illuminanceAt(time_s);
+  light.led_current_ma = scenario_.render.ledCurrentsAt(light.ambient_lux);
   renderer_->setLight(light);
   sim::FramePoses poses;
   poses.T_world_left =
