@@ -47,6 +47,25 @@ int histogramQuantile(const std::array<int, 256>& h, int n, double q) {
   return 255;
 }
 
+// The per-pixel labelling of `region` for a label map of kStride bytes per pixel (a
+// compile-time size, so the table entry's copy is one load and store, not a call).
+template <int kStride>
+void labelRegion(const cv::Mat& bgr, const ColorClassifier& classifier,
+                 const std::array<uint8_t, 256>& qb, const std::array<uint8_t, 256>& qg,
+                 const std::array<uint8_t, 256>& qr, const std::array<uint8_t, 256>& bright,
+                 const cv::Rect& region, LabelMap* out) {
+  const size_t row_bytes = static_cast<size_t>(out->width) * kStride;
+  for (int y = region.y; y < region.y + region.height; ++y) {
+    const uint8_t* p = bgr.ptr<uint8_t>(y) + 3 * region.x;
+    uint8_t* o = &out->data[y * row_bytes + static_cast<size_t>(region.x) * kStride];
+    for (int x = 0; x < region.width; ++x, p += 3, o += kStride) {
+      const uint8_t* e = classifier.entry(qr[p[2]], qg[p[1]], qb[p[0]]);
+      std::memcpy(o, e, kStride);
+      o[kStride - 1] = bright[(29 * p[0] + 150 * p[1] + 77 * p[2]) >> 8];
+    }
+  }
+}
+
 }  // namespace
 
 int ColorClassifier::quantise(double v) {
@@ -264,17 +283,10 @@ void computeLabelMap(const cv::Mat& bgr, const ColorClassifier& classifier,
     bright[v] = static_cast<uint8_t>(std::lround(255.0 * m));
   }
 
-  const int stride = out->stride;
-  const int bc = out->brightness_channel;
-  for (int y = region.y; y < region.y + region.height; ++y) {
-    const uint8_t* p = bgr.ptr<uint8_t>(y) + 3 * region.x;
-    uint8_t* o = &out->data[y * row_bytes + static_cast<size_t>(region.x) * stride];
-    for (int x = 0; x < region.width; ++x, p += 3, o += stride) {
-      const uint8_t* e = classifier.entry(qr[p[2]], qg[p[1]], qb[p[0]]);
-      std::memcpy(o, e, stride);
-      o[bc] = bright[(29 * p[0] + 150 * p[1] + 77 * p[2]) >> 8];
-    }
-  }
+  if (out->stride == 4)
+    labelRegion<4>(bgr, classifier, qb, qg, qr, bright, region, out);
+  else
+    labelRegion<8>(bgr, classifier, qb, qg, qr, bright, region, out);
 }
 
 }  // namespace vdock
