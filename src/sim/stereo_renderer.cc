@@ -149,6 +149,7 @@ struct StereoRenderer::View {
   std::vector<uint8_t> row_has_hit;
   std::vector<int> hits;
   std::vector<Bgr> hit_j;
+  std::vector<Bgr> hit_u;  // per hit: its direct signal and backscatter
 };
 
 // Light and water for one frame, tabulated over range and depth.
@@ -255,6 +256,55 @@ RenderedPair StereoRenderer::render(const Eigen::Isometry3d& T_world_left,
   return render(FramePoses{T_world_left, T_world_left * T_left_marker}, frame_index);
 }
 
+bool StereoRenderer::WaterRangeTable::matches(const WaterOptics& w, double z_max,
+                                              bool backscatter) const {
+  return !values.empty() && z_max_mm == z_max && with_backscatter == backscatter &&
+         (optics.absorption_per_mm == w.absorption_per_mm).all() &&
+         (optics.scattering_per_mm == w.scattering_per_mm).all() &&
+         optics.narrow_fraction == w.narrow_fraction && optics.wide_fraction == w.wide_fraction &&
+         optics.narrow_sigma_rad == w.narrow_sigma_rad &&
+         optics.wide_sigma_rad == w.wide_sigma_rad &&
+         optics.backscatter_vsf_per_sr == w.backscatter_vsf_per_sr &&
+         optics.ambient_veil_factor == w.ambient_veil_factor;
+}
+
+const StereoRenderer::WaterRangeTable& StereoRenderer::waterRangeTable(double z_max) {
+  WaterRangeTable& table = water_table_;
+  const WaterOptics& w = optics_;
+  if (table.matches(w, z_max, switches_.backscatter)) return table;
+  table.optics = w;
+  table.z_max_mm = z_max;
+  table.with_backscatter = switches_.backscatter;
+  table.values.assign(kRangeTableSize * 15, 0.0f);
+  table.attenuated.resize(kRangeTableSize);
+  const float range_step = static_cast<float>(z_max / (kRangeTableSize - 1));  // as FrameLight's
+  const Eigen::Array3d c_att = w.attenuation();
+  // Lamp backscatter per cd: beta(pi) * int_{s0}^{z} exp(-2 c s) / s^2 ds (s in m),
+  // accumulated with the trapezoid rule along the table.
+  Eigen::Array3d g_acc = Eigen::Array3d::Zero();
+  Eigen::Array3d g_prev = Eigen::Array3d::Zero();
+  const Eigen::Array3d beta_pi = w.scattering_per_mm * 1e3 * w.backscatter_vsf_per_sr;  // 1/(m sr)
+  for (int i = 0; i < kRangeTableSize; ++i) {
+    const double z = i * range_step;
+    const PathTransmission t = pathTransmission(w, z);
+    Eigen::Array3d g_here = Eigen::Array3d::Zero();
+    if (z >= kLampOverlapStartMm) {
+      const double s_m = z * 1e-3;
+      g_here = (-2.0 * c_att * z).exp() / (s_m * s_m);
+      g_acc += 0.5 * (g_here + g_prev) * (range_step * 1e-3);
+    }
+    g_prev = g_here;
+    table.attenuated[i] = (-c_att * z).exp();
+    const Eigen::Array3d lamp_bs =
+        switches_.backscatter ? Eigen::Array3d(beta_pi * g_acc) : Eigen::Array3d::Zero();
+    const Bgr vals[5] = {Bgr::fromRgb(t.unscattered), Bgr::fromRgb(t.narrow), Bgr::fromRgb(t.wide),
+                         Bgr(), Bgr::fromRgb(lamp_bs)};
+    for (int k = 0; k < 5; ++k)
+      for (int c = 0; c < 3; ++c) table.values[i * 15 + k * 3 + c] = vals[k][c];
+  }
+  return table;
+}
+
 RenderedPair StereoRenderer::render(const FramePoses& poses, uint64_t frame_index) {
   timings_ = {};
   cpu_timings_ = {};
@@ -298,30 +348,15 @@ RenderedPair StereoRenderer::render(const FramePoses& poses, uint64_t frame_inde
   const double z_max = pool.size_mm.norm() + 2000.0;
   light.range_step = static_cast<float>(z_max / (kRangeTableSize - 1));
   light.inv_range_step = 1.0f / light.range_step;
-  light.range_table.assign(kRangeTableSize * 15, 0.0f);
-  const Eigen::Array3d c_att = w.attenuation();
-  // Lamp backscatter per cd: beta(pi) * int_{s0}^{z} exp(-2 c s) / s^2 ds (s in m),
-  // accumulated with the trapezoid rule along the table.
-  Eigen::Array3d g_acc = Eigen::Array3d::Zero();
-  Eigen::Array3d g_prev = Eigen::Array3d::Zero();
-  const Eigen::Array3d beta_pi = w.scattering_per_mm * 1e3 * w.backscatter_vsf_per_sr;  // 1/(m sr)
+  const WaterRangeTable& water = waterRangeTable(z_max);
+  light.range_table.resize(kRangeTableSize * 15);
   for (int i = 0; i < kRangeTableSize; ++i) {
-    const double z = i * light.range_step;
-    const PathTransmission t = pathTransmission(w, z);
-    Eigen::Array3d g_here = Eigen::Array3d::Zero();
-    if (z >= kLampOverlapStartMm) {
-      const double s_m = z * 1e-3;
-      g_here = (-2.0 * c_att * z).exp() / (s_m * s_m);
-      g_acc += 0.5 * (g_here + g_prev) * (light.range_step * 1e-3);
-    }
-    g_prev = g_here;
-    const Eigen::Array3d veil = veil_inf * (1.0 - (-c_att * z).exp());
-    const Eigen::Array3d lamp_bs =
-        switches_.backscatter ? Eigen::Array3d(beta_pi * g_acc) : Eigen::Array3d::Zero();
-    const Bgr vals[5] = {Bgr::fromRgb(t.unscattered), Bgr::fromRgb(t.narrow), Bgr::fromRgb(t.wide),
-                         Bgr::fromRgb(veil), Bgr::fromRgb(lamp_bs)};
-    for (int k = 0; k < 5; ++k)
-      for (int c = 0; c < 3; ++c) light.range_table[i * 15 + k * 3 + c] = vals[k][c];
+    const Eigen::Array3d veil = veil_inf * (1.0 - water.attenuated[i]);
+    const Bgr v = Bgr::fromRgb(veil);
+    float* row = &light.range_table[i * 15];
+    std::copy(water.values.begin() + i * 15, water.values.begin() + i * 15 + 9, row);
+    for (int c = 0; c < 3; ++c) row[9 + c] = v[c];
+    std::copy(water.values.begin() + i * 15 + 12, water.values.begin() + i * 15 + 15, row + 12);
   }
 
   // Objects in the left camera frame; the right view maps them through T_right_left.
@@ -659,7 +694,8 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
   // parts replace the background's share of the reduced sources (a full-resolution
   // pixel is 1/4 of a half-resolution one, which is 1/4 or 1/16 of a reduced one).
   const float k_hit_narrow = 0.25f * k_narrow, k_hit_wide = 0.25f * k_wide;
-  std::vector<Bgr> hit_u(v.hits.size());
+  std::vector<Bgr>& hit_u = v.hit_u;  // every element is written below
+  hit_u.resize(v.hits.size());
   for (size_t i = 0; i < v.hits.size(); ++i) {
     const int idx = v.hits[i];
     const int x = idx % v.w, y = idx / v.w;

@@ -96,8 +96,22 @@ class StereoRenderer {
   void composeAndExpose(int view, const Exposure& e, uint64_t seed, cv::Mat* out_8u,
                         cv::Mat* radiance);
 
+  // What the range table holds that depends on the water alone (T0, Tn, Tw, the lamp's
+  // backscatter per cd, exp(-c z) for the ambient veil): rebuilt only when the water
+  // model, the table's range or the backscatter switch change, not every frame.
+  struct WaterRangeTable {
+    WaterOptics optics;
+    double z_max_mm = 0;
+    bool with_backscatter = true;
+    std::vector<float> values;               // per range bin, FrameLight's 15 (the veil's 3 left 0)
+    std::vector<Eigen::Array3d> attenuated;  // exp(-c z) per bin
+    bool matches(const WaterOptics& w, double z_max, bool backscatter) const;
+  };
+  const WaterRangeTable& waterRangeTable(double z_max);
+
   Scene scene_;
   WaterOptics optics_;
+  WaterRangeTable water_table_;
   RenderSwitches switches_;
   CameraSensor sensor_;
   std::vector<std::unique_ptr<View>> views_;  // left, right
