@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <iostream>
 #include <memory>
@@ -15,6 +16,7 @@
 
 #include "apps/vdock/command.h"
 #include "core/error.h"
+#include "core/json_file.h"
 #include "experiment/docking_trials.h"
 #include "experiment/gnuplot_plot.h"
 
@@ -84,6 +86,7 @@ struct SweepArgs {
   int runs = 100;
   uint64_t seed = 1;
   bool quick = false;
+  bool write_scenarios = false;
   double timeout_s = 0;
 };
 
@@ -99,6 +102,18 @@ void runSweep(const SweepArgs& a) {
     o.timeout_s = 6;
   }
   const auto scenarios = dockingSweepRuns(o);
+  if (a.write_scenarios) {
+    // Each run as a scenario file, for `vdock dock --scenario DIR/run_NN.json` (no runs).
+    std::filesystem::create_directories(a.out);
+    for (size_t i = 0; i < scenarios.size(); ++i) {
+      char name[32];
+      std::snprintf(name, sizeof name, "run_%02zu.json", i);
+      writeJsonFile(std::filesystem::path(a.out) / name, dockingScenarioToJson(scenarios[i]));
+    }
+    std::printf("wrote %zu scenarios to %s/run_NN.json (NN = the run index of runs.csv)\n",
+                scenarios.size(), a.out.c_str());
+    return;
+  }
   const auto runs = runTrials(
       scenarios, [](size_t) { return false; },
       [&](size_t i, const std::vector<DockingTrialOutcome>& done) {
@@ -136,6 +151,8 @@ const ExperimentRegistration kSweep("docking-sweep", [](CLI::App& experiment) {
   cmd->add_option("--timeout", a->timeout_s, "per-run timeout in s (default: the scenario's)")
       ->check(CLI::Range(0.1, 3600.0));
   cmd->add_flag("--quick", a->quick, "2 runs of 6 s (seconds)");
+  cmd->add_flag("--write-scenarios", a->write_scenarios,
+                "only write each run's scenario as OUT/run_NN.json (for vdock dock), run nothing");
   cmd->callback([a] { runSweep(*a); });
 });
 

@@ -165,6 +165,36 @@ TEST(DockingLoop, DerivativeGainsDampTheLateralSwing) {
   EXPECT_LT(lateralSwingAfter3s(pd), 0.7 * lateralSwingAfter3s(p_only));
 }
 
+// Mean true lateral offset from the servo y over the rows in DockingApproach (mm).
+double meanApproachOffsetY(const DockingRunResult& run, double servo_y) {
+  double sum = 0;
+  int n = 0;
+  for (const auto& r : run.log)
+    if (r.state == DockingState::kDockingApproach) sum += r.true_relative.y - servo_y, ++n;
+  return n ? sum / n : NAN;
+}
+
+TEST(DockingLoop, IntegralGainsRemoveTheCrossCurrentOffset) {
+  DockingScenario scenario = poolScenario();
+  scenario.current_world_mps = {0.0, 0.1, 0.0};  // pushes the vehicle to its right
+  scenario.start = vehicleStateAt({0, 0, 1000}, 0);
+  scenario.controller.integral_gains = IntegralGains{};
+  const uint64_t seed = testing::seedFromTestName();
+  testing::TruthProjectionPerceptionForTests p_perception(scenario, {}, seed);
+  const DockingRunResult pd = DockingLoop(scenario, p_perception).run();
+  scenario.controller.integral_gains = {-0.002, -0.0025, -0.0025};
+  testing::TruthProjectionPerceptionForTests i_perception(scenario, {}, seed);
+  const DockingRunResult pid = DockingLoop(scenario, i_perception).run();
+  ASSERT_TRUE(pd.docked);
+  ASSERT_TRUE(pid.docked);
+  const double servo_y = scenario.thresholds.servo_setpoint.y;
+  // Without the integral the current holds the vehicle well off (the marker's y shrinks as
+  // the vehicle drifts right); with it the offset is a fraction.
+  EXPECT_LT(meanApproachOffsetY(pd, servo_y), -15);
+  EXPECT_LT(std::abs(meanApproachOffsetY(pid, servo_y)),
+            0.4 * std::abs(meanApproachOffsetY(pd, servo_y)));
+}
+
 TEST(DockingLoop, SameSeedSameRun) {
   const DockingScenario scenario = poolScenario();
   auto once = [&](uint64_t seed) {

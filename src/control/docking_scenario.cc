@@ -409,6 +409,18 @@ DockingScenario parseDockingScenario(const nlohmann::json& root, const std::stri
       k.y_v_s_per_mm = g.number("y_v_s_per_mm", k.y_v_s_per_mm);
       g.rejectUnknown();
     }
+    {
+      ObjectReader g = r.child("integral_gains");
+      IntegralGains& k = s.controller.integral_gains;
+      k.x_v_per_mm_s = g.number("x_v_per_mm_s", k.x_v_per_mm_s);
+      k.z_v_per_mm_s = g.number("z_v_per_mm_s", k.z_v_per_mm_s);
+      k.y_v_per_mm_s = g.number("y_v_per_mm_s", k.y_v_per_mm_s);
+      g.rejectUnknown();
+    }
+    s.controller.integral_limit_v = r.positive("integral_limit_v", s.controller.integral_limit_v);
+    if (s.controller.integral_limit_v > 2.5)
+      throw InputError(source, r.field("integral_limit_v"), "expected at most 2.5 V");
+    s.controller.integral_band_mm = r.positive("integral_band_mm", s.controller.integral_band_mm);
     s.controller.rate_filter_time_s =
         r.nonNegative("rate_filter_time_s", s.controller.rate_filter_time_s);
     if (r.has("command_limit_v")) {
@@ -467,6 +479,12 @@ DockingScenario parseDockingScenario(const nlohmann::json& root, const std::stri
     if (d.search_sweep > M_PI)
       throw InputError(source, r.field("search_sweep_deg"), "expected at most 180");
     d.search_sweep_period_s = r.positive("search_sweep_period_s", d.search_sweep_period_s);
+    if (r.has("search_heading_deg")) {
+      d.search_heading = r.number("search_heading_deg", 0.0) * kDegToRad;
+      if (!(std::abs(d.search_heading) <= M_PI))
+        throw InputError(source, r.field("search_heading_deg"), "expected within +-180");
+      d.has_search_heading = true;
+    }
     d.gate_position_mm = r.nonNegative("gate_position_mm", d.gate_position_mm);
     d.gate_speed_mm_s = r.nonNegative("gate_speed_mm_s", d.gate_speed_mm_s);
     d.gate_yaw = r.nonNegative("gate_yaw_deg", d.gate_yaw / kDegToRad) * kDegToRad;
@@ -581,6 +599,12 @@ nlohmann::json dockingScenarioToJson(const DockingScenario& s) {
         {"yaw_v_s", s.controller.derivative_gains.yaw_v_s},
         {"z_v_s_per_mm", s.controller.derivative_gains.z_v_s_per_mm},
         {"y_v_s_per_mm", s.controller.derivative_gains.y_v_s_per_mm}}},
+      {"integral_gains",
+       {{"x_v_per_mm_s", s.controller.integral_gains.x_v_per_mm_s},
+        {"z_v_per_mm_s", s.controller.integral_gains.z_v_per_mm_s},
+        {"y_v_per_mm_s", s.controller.integral_gains.y_v_per_mm_s}}},
+      {"integral_limit_v", s.controller.integral_limit_v},
+      {"integral_band_mm", s.controller.integral_band_mm},
       {"rate_filter_time_s", s.controller.rate_filter_time_s},
       {"command_limit_v",
        {s.controller.command_limit_v[0], s.controller.command_limit_v[1],
@@ -618,6 +642,7 @@ nlohmann::json dockingScenarioToJson(const DockingScenario& s) {
                   {"yaw_filter_time_s", d.yaw_filter_time_s},
                   {"coast_on_prediction", d.coast_on_prediction},
                   {"depth_hold_v_per_mm", d.depth_hold_v_per_mm}};
+  if (d.has_search_heading) j["docking"]["search_heading_deg"] = d.search_heading / kDegToRad;
   if (d.tracker.enabled) {
     const RelativePoseTrackerConfig& c = d.tracker;
     j["tracker"] = {{"enabled", true},

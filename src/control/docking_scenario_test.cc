@@ -155,6 +155,49 @@ TEST(DockingScenario, RejectsBadTrackerAndSensorFields) {
   EXPECT_EQ(rejectedField(j), "docking.depth_hold_v_per_mm");
 }
 
+TEST(DockingScenario, SearchHeadingIsOptionalCheckedAndRoundTrips) {
+  nlohmann::json j = minimal();
+  EXPECT_FALSE(parseDockingScenario(j, "a").thresholds.has_search_heading);
+  EXPECT_FALSE(dockingScenarioToJson(parseDockingScenario(j, "a"))["docking"].contains(
+      "search_heading_deg"));
+  j["docking"] = {{"search_heading_deg", -12.5}};
+  const DockingScenario a = parseDockingScenario(j, "a");
+  EXPECT_TRUE(a.thresholds.has_search_heading);
+  EXPECT_NEAR(a.thresholds.search_heading, -12.5 * M_PI / 180, 1e-12);
+  const nlohmann::json written = dockingScenarioToJson(a);
+  EXPECT_NEAR(written["docking"]["search_heading_deg"].get<double>(), -12.5, 1e-9);
+  EXPECT_EQ(dockingScenarioToJson(parseDockingScenario(written, "b")), written);
+  j["docking"] = {{"search_heading_deg", 190}};
+  EXPECT_EQ(rejectedField(j), "docking.search_heading_deg");
+  j["docking"] = {{"search_heading_deg", "north"}};
+  EXPECT_EQ(rejectedField(j), "docking.search_heading_deg");
+}
+
+TEST(DockingScenario, ReadsTheIntegralTermAndRejectsBadValues) {
+  nlohmann::json j = minimal();
+  const DockingScenario plain = parseDockingScenario(j, "a");
+  EXPECT_EQ(plain.controller.integral_gains.y_v_per_mm_s, 0);  // off unless given
+  j["controller"] = {{"integral_gains", {{"x_v_per_mm_s", -0.002}, {"y_v_per_mm_s", -0.0025}}},
+                     {"integral_limit_v", 0.4},
+                     {"integral_band_mm", 80}};
+  const DockingScenario a = parseDockingScenario(j, "a");
+  EXPECT_EQ(a.controller.integral_gains.x_v_per_mm_s, -0.002);
+  EXPECT_EQ(a.controller.integral_gains.y_v_per_mm_s, -0.0025);
+  EXPECT_EQ(a.controller.integral_gains.z_v_per_mm_s, 0);
+  EXPECT_EQ(a.controller.integral_limit_v, 0.4);
+  EXPECT_EQ(a.controller.integral_band_mm, 80);
+  const nlohmann::json written = dockingScenarioToJson(a);
+  EXPECT_EQ(dockingScenarioToJson(parseDockingScenario(written, "b")), written);
+  j["controller"] = {{"integral_gains", {{"yaw_v_s", 1}}}};
+  EXPECT_EQ(rejectedField(j), "controller.integral_gains.yaw_v_s");
+  j["controller"] = {{"integral_limit_v", 3}};
+  EXPECT_EQ(rejectedField(j), "controller.integral_limit_v");
+  j["controller"] = {{"integral_limit_v", 0}};
+  EXPECT_EQ(rejectedField(j), "controller.integral_limit_v");
+  j["controller"] = {{"integral_band_mm", -5}};
+  EXPECT_EQ(rejectedField(j), "controller.integral_band_mm");
+}
+
 TEST(DockingScenario, MarkerIsSeenSquareFromItsFacingYaw) {
   nlohmann::json j = minimal();
   j["marker"]["facing_yaw_deg"] = 40;

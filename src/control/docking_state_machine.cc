@@ -70,6 +70,29 @@ void DockingStateMachine::enter(DockingState next, double time_s) {
   missed_count_ = 0;
 }
 
+void DockingStateMachine::integrate(const RelativePose& m, const ServoSetpoint& s, double dt) {
+  const IntegralGains& ki = controller_.integral_gains;
+  const double dt_s = std::clamp(dt, 0.0, 0.2);  // a long gap is no long integration
+  const auto add = [&](int channel, double gain, double error) {
+    if (gain == 0 || std::abs(error) > controller_.integral_band_mm) return;
+    integral_v_[channel] = std::clamp(integral_v_[channel] + gain * error * dt_s,
+                                      -controller_.integral_limit_v, controller_.integral_limit_v);
+  };
+  add(kSurgeChannel, ki.x_v_per_mm_s, s.x - m.x);
+  add(kHeaveChannel, ki.z_v_per_mm_s, s.z - m.z);
+  add(kSwayChannel, ki.y_v_per_mm_s, s.y - m.y);
+}
+
+void DockingStateMachine::addIntegral(ThrusterVoltages& v) const {
+  for (int channel = 0; channel < 4; ++channel) {
+    if (integral_v_[channel] == 0) continue;
+    v[channel] = std::clamp(
+        v[channel] + integral_v_[channel],
+        std::max(controller_.min_v, controller_.neutral_v - controller_.command_limit_v[channel]),
+        std::min(controller_.max_v, controller_.neutral_v + controller_.command_limit_v[channel]));
+  }
+}
+
 void DockingStateMachine::updateRate(const RelativePose& m, double time_s) {
   const double dt = time_s - previous_time_s_;
   if (!have_previous_ || dt <= 0) {
@@ -155,7 +178,8 @@ void DockingStateMachine::searchAids(double t, bool usable, const NavigationRead
     if (navigation && navigation->has_heading && thresholds_.search_heading_hold_v_per_rad > 0) {
       if (!have_search_heading_) {  // reset on entering Search
         have_search_heading_ = true;
-        search_heading_ = navigation->heading;
+        search_heading_ =
+            thresholds_.has_search_heading ? thresholds_.search_heading : navigation->heading;
       }
       double wanted = search_heading_;
       if (thresholds_.search_sweep > 0 && thresholds_.search_sweep_period_s > 0)
@@ -233,6 +257,7 @@ DockingCommand DockingStateMachine::update(const MarkerObservation& observation,
         enter(DockingState::kSearch, t);
       }
       searchAids(t, usable, navigation, command);
+      addIntegral(command.voltages_v);
       break;
 
     case DockingState::kVisualServoing:
@@ -253,11 +278,14 @@ DockingCommand DockingStateMachine::update(const MarkerObservation& observation,
           command.voltages_v =
               seedPControl(command.measured, command.setpoint, controller_, &command.rate);
         }
+        addIntegral(command.voltages_v);
         break;
       }
       missed_count_ = 0;
+      integrate(command.measured, command.setpoint, t - last_update_s_);
       command.voltages_v =
           seedPControl(command.measured, command.setpoint, controller_, &command.rate);
+      addIntegral(command.voltages_v);
       if (state_ == DockingState::kVisualServoing) {
         aligned_count_ =
             readyToApproach(command.measured, command.setpoint) ? aligned_count_ + 1 : 0;

@@ -46,11 +46,21 @@
 // instead of neutral thrust under which a slightly heavy vehicle sinks.
 // Search aids (ours, each off when its gain or offset is 0):
 //   - heading hold (search_heading_hold_v_per_rad, needs the AHRS heading): the yaw channel
-//     holds the heading Search was entered with, plus a sweep of +-search_sweep
+//     holds the heading Search was entered with, or, when search_heading is set, that
+//     heading (the dock's facing heading, surveyed when the station was installed: looking
+//     along it from within the docking funnel puts the marker near the image centre
+//     whatever heading the vehicle arrived with), plus a sweep of +-search_sweep
 //     (sinusoidal, period search_sweep_period_s) that scans the cameras' view across it;
 //   - creep: before the marker was ever detected the vehicle, pointed at the station by
 //     whatever brought it there, creeps forward at search_surge_offset_v for at most
 //     search_creep_s from the start; after a loss it does not creep.
+// Integral term (ours, off when controller.integral_gains are 0, seed_p_controller.h): while
+// servoing or approaching, every period with a usable measurement adds ki * error * dt to a
+// per-channel offset (surge from x, heave from z, sway from y; an axis only while its error
+// is within integral_band_mm, each offset clamped to +-integral_limit_v). The offsets are
+// added to the commands in every non-terminal state, LostTarget and Search included: they
+// are what holds the vehicle against the current, which does not stop when the marker is
+// lost. They are kept across losses (the current is) and cleared only by a new machine.
 // The estimate's rate (for the optional derivative term) is a first-order filtered
 // difference of consecutive usable estimates; it restarts from zero after any missed period.
 // A missed period that does not (yet) lose the target gives neutral thrust and breaks any
@@ -106,6 +116,10 @@ struct DockingThresholds {
   double search_heading_hold_v_per_rad = 0.0;
   double search_sweep = 0.0;  // rad, amplitude of the heading sweep
   double search_sweep_period_s = 8.0;
+  // The heading the search holds and sweeps around (rad, in the heading sensor's frame):
+  // the dock's surveyed facing heading. Unset: the heading Search was entered with.
+  bool has_search_heading = false;
+  double search_heading = 0.0;
   // Outlier gate on consecutive estimates (0 = off), see above.
   double gate_position_mm = 0;
   double gate_speed_mm_s = 600;       // the vehicle's and estimate's plausible speed
@@ -162,6 +176,9 @@ class DockingStateMachine {
   void searchAids(double t, bool usable, const NavigationReading* navigation,
                   DockingCommand& command);
   void enter(DockingState next, double time_s);
+  // The integral term: accumulate on a usable measurement, add to a command.
+  void integrate(const RelativePose& measured, const ServoSetpoint& setpoint, double dt_s);
+  void addIntegral(ThrusterVoltages& voltages) const;
   ThrusterVoltages neutral() const;
 
   DockingThresholds thresholds_;
@@ -195,6 +212,7 @@ class DockingStateMachine {
   bool ever_detected_ = false;
   bool have_search_heading_ = false;
   double search_heading_ = 0;
+  ThrusterVoltages integral_v_{0, 0, 0, 0};  // offsets from the integral term per channel
   bool have_hold_depth_ = false;
   double hold_depth_mm_ = 0;
 };

@@ -267,6 +267,56 @@ TEST_F(DockingStateMachineTest, SearchSweepsTheHeadingAroundItsStart) {
   EXPECT_NEAR(m.update(unseen(3.0), &nav).voltages_v[kYawChannel], 2.5 - 2.0 * 0.5, 1e-9);
 }
 
+TEST_F(DockingStateMachineTest, SearchHoldsAndSweepsAroundTheGivenHeadingNotTheStartOne) {
+  thresholds.search_heading_hold_v_per_rad = 2.0;
+  thresholds.search_sweep = 0.5;
+  thresholds.search_sweep_period_s = 4.0;
+  thresholds.has_search_heading = true;
+  thresholds.search_heading = -0.1;
+  DockingStateMachine m(thresholds, controller);
+  NavigationReading nav;
+  nav.has_heading = true;
+  nav.heading = 0.3;  // arrived 0.4 rad right of the dock's heading: turn left
+  EXPECT_NEAR(m.update(unseen(0.0), &nav).voltages_v[kYawChannel], 2.5 - 2.0 * 0.4, 1e-9);
+  // A quarter period later the wanted heading is -0.1 + 0.5.
+  EXPECT_NEAR(m.update(unseen(1.0), &nav).voltages_v[kYawChannel], 2.5 + 2.0 * 0.1, 1e-9);
+  // After a loss the search holds the same heading again, not the one it was lost at.
+  m.update(seen(1.1, 700, 15, -20), &nav);
+  double t_lost = 1.1;
+  for (int k = 0; k < thresholds.missed_periods_to_lose; ++k)
+    m.update(unseen(t_lost += kPeriod), &nav);
+  ASSERT_EQ(m.state(), DockingState::kLostTarget);
+  t_lost += thresholds.lost_hold_s + kPeriod;
+  nav.heading = 0.5;
+  const DockingCommand c = m.update(unseen(t_lost), &nav);
+  ASSERT_EQ(c.state, DockingState::kSearch);
+  EXPECT_NEAR(c.voltages_v[kYawChannel], 2.5 - 2.0 * 0.6, 1e-9);
+}
+
+TEST_F(DockingStateMachineTest, IntegralTermAccumulatesWhileTrackingAndHoldsWhenLost) {
+  controller.integral_gains.y_v_per_mm_s = -0.003;
+  controller.integral_limit_v = 0.2;
+  controller.integral_band_mm = 100;
+  DockingStateMachine m(thresholds, controller);
+  // y 35 mm right of the servo y (15): the P term alone is -0.01 * -20 = +0.2 V of sway.
+  DockingCommand c = feed(m, seen(t, 600, 35, -20));
+  ASSERT_EQ(c.state, DockingState::kVisualServoing);
+  const double p_only = c.voltages_v[kSwayChannel];
+  c = feed(m, seen(t, 600, 35, -20));
+  EXPECT_NEAR(c.voltages_v[kSwayChannel], p_only + 0.003 * 20 * kPeriod, 1e-9);
+  for (int k = 0; k < 200; ++k) c = feed(m, seen(t, 600, 35, -20));
+  EXPECT_NEAR(c.voltages_v[kSwayChannel], p_only + 0.2, 1e-9);  // clamped at the limit
+  // Lost: the P term is gone, the integral offset stays.
+  for (int k = 0; k < thresholds.missed_periods_to_lose; ++k) c = feed(m, unseen(t));
+  ASSERT_EQ(c.state, DockingState::kLostTarget);
+  EXPECT_NEAR(c.voltages_v[kSwayChannel], 2.5 + 0.2, 1e-9);
+  // Outside the band the axis does not integrate.
+  DockingStateMachine n(thresholds, controller);
+  feed(n, seen(t, 600, 200, -20));
+  c = feed(n, seen(t, 600, 200, -20));
+  EXPECT_NEAR(c.voltages_v[kSwayChannel], 2.5 + 0.01 * 185, 1e-9);
+}
+
 TEST_F(DockingStateMachineTest, ServoRampMovesTheXSetpointFromTheEstimateAtItsSpeed) {
   thresholds.servo_ramp_mm_s = 60;
   DockingStateMachine m(thresholds, controller);

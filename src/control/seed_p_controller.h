@@ -54,9 +54,22 @@ struct DerivativeGains {
   double y_v_s_per_mm = 0;
 };
 
+// Integral gains (ours, all zero = off; V per (mm s), same sign as kp). The seed's P control
+// leaves a steady offset against a constant disturbance: a 0.1 m/s cross current holds the
+// vehicle 25-90 mm off the servo y in the sweep's logs, beyond the 40 mm align tolerance. The
+// integral is kept by DockingStateMachine (docking_state_machine.h), not by seedPControl.
+struct IntegralGains {
+  double x_v_per_mm_s = 0;
+  double z_v_per_mm_s = 0;
+  double y_v_per_mm_s = 0;
+};
+
 struct SeedPControllerConfig {
   SeedPGains gains;
   DerivativeGains derivative_gains;  // all zero: the seed's pure P control
+  IntegralGains integral_gains;      // all zero: no integral term
+  double integral_limit_v = 0.5;     // |integral| per channel (anti-windup)
+  double integral_band_mm = 100;     // integrate an axis only while |error| <= this
   double rate_filter_time_s = 0.1;   // time constant of the estimate-rate filter
   YawMeasure yaw_measure = YawMeasure::kEps3;
   double neutral_v = 2.5;
