@@ -517,6 +517,9 @@ DockingScenario parseDockingScenario(const nlohmann::json& root, const std::stri
     c.max_tilt = r.nonNegative("max_tilt_deg", c.max_tilt / kDegToRad) * kDegToRad;
     if (c.max_tilt >= M_PI)
       throw InputError(source, r.field("max_tilt_deg"), "expected below 180 (0 = off)");
+    c.tilted_position_only = r.boolean("tilted_position_only", c.tilted_position_only);
+    c.tilted_sigma_scale = r.positive("tilted_sigma_scale", c.tilted_sigma_scale);
+    c.position_gate_chi2 = r.positive("position_gate_chi2", c.position_gate_chi2);
     r.rejectUnknown();
   }
   top.rejectUnknown();
@@ -657,7 +660,10 @@ nlohmann::json dockingScenarioToJson(const DockingScenario& s) {
                     {"gate_chi2", c.gate_chi2},
                     {"confirm_updates", c.confirm_updates},
                     {"reinit_after_rejects", c.reinit_after_rejects},
-                    {"max_tilt_deg", c.max_tilt / kDegToRad}};
+                    {"max_tilt_deg", c.max_tilt / kDegToRad},
+                    {"tilted_position_only", c.tilted_position_only},
+                    {"tilted_sigma_scale", c.tilted_sigma_scale},
+                    {"position_gate_chi2", c.position_gate_chi2}};
   }
   return j;
 }

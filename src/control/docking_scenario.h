@@ -23,6 +23,9 @@
 //                            "y_v_per_mm": -0.01},
 //                  "derivative_gains": {"x_v_s_per_mm": 0, "yaw_v_s": 0, "z_v_s_per_mm": 0,
 //                                       "y_v_s_per_mm": 0},
+//                  "integral_gains": {"x_v_per_mm_s": 0, "z_v_per_mm_s": 0,
+//                                     "y_v_per_mm_s": 0},
+//                  "integral_limit_v": 0.5, "integral_band_mm": 100,
 //                  "rate_filter_time_s": 0.1,
 //                  "R_marker_dock": [0,1,0, 0,0,1, 1,0,0]},
 //   "docking": {"detect_fitness": 0.4, "servo_x_mm": 600, "servo_y_mm": 15,
@@ -38,6 +41,10 @@
 //               "search_heading_hold_v_per_rad": 0}
 // }
 //
+// Optional (unset unless present): "docking": {..., "search_heading_deg": 0}, the heading
+// (heading sensor frame, within +-180) the search holds and sweeps around instead of the
+// heading it started with: the dock's surveyed facing (docking_state_machine.h).
+//
 // Optional (off unless present; the shipped pool scenarios have them, see docs/docking.md):
 //
 //   "vehicle": {..., "depth_sensor": {"noise_mm": 3, "bias_mm": 0, "resolution_mm": 2},
@@ -46,7 +53,9 @@
 //   "tracker": {"enabled": true, "reference_range_mm": 600, "sigma_x_mm": 10,
 //               "sigma_y_mm": 5, "sigma_z_mm": 5, "sigma_yaw_deg": 6, "accel_mm_s2": 1000,
 //               "yaw_accel_deg_s2": 171.9, "heading_yaw_accel_deg_s2": 1, "gate_chi2": 18.5,
-//               "confirm_updates": 3, "reinit_after_rejects": 4, "max_tilt_deg": 0}
+//               "confirm_updates": 3, "reinit_after_rejects": 4, "max_tilt_deg": 0,
+//               "tilted_position_only": false, "tilted_sigma_scale": 2,
+//               "position_gate_chi2": 16.3}
 //                                                      // control/relative_pose_tracker.h
 //
 // Optional fields for the rendered-image perception (src/experiment); the vehicle and the

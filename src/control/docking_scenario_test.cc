@@ -105,7 +105,9 @@ TEST(DockingScenario, RoundTripsThroughJson) {
 
 TEST(DockingScenario, ReadsTheTrackerAndNavigationSensorsAndRoundTrips) {
   nlohmann::json j = minimal();
-  j["tracker"] = {{"sigma_yaw_deg", 6}, {"max_tilt_deg", 20}, {"confirm_updates", 4}};
+  j["tracker"] = {{"sigma_yaw_deg", 6},      {"max_tilt_deg", 20},
+                  {"confirm_updates", 4},    {"tilted_position_only", true},
+                  {"tilted_sigma_scale", 3}, {"position_gate_chi2", 12}};
   j["vehicle"]["depth_sensor"] = {{"noise_mm", 2}};
   j["vehicle"]["heading_sensor"] = {{"drift_deg_per_sqrt_s", 0.1}};
   j["docking"] = {{"depth_hold_v_per_mm", 0.01}, {"coast_on_prediction", false}};
@@ -116,6 +118,9 @@ TEST(DockingScenario, ReadsTheTrackerAndNavigationSensorsAndRoundTrips) {
   EXPECT_NEAR(a.thresholds.tracker.sigma_yaw, 6 * M_PI / 180, 1e-12);
   EXPECT_NEAR(a.thresholds.tracker.max_tilt, 20 * M_PI / 180, 1e-12);
   EXPECT_EQ(a.thresholds.tracker.confirm_updates, 4);
+  EXPECT_TRUE(a.thresholds.tracker.tilted_position_only);
+  EXPECT_EQ(a.thresholds.tracker.tilted_sigma_scale, 3);
+  EXPECT_EQ(a.thresholds.tracker.position_gate_chi2, 12);
   // The camera's lever arm comes from the camera mounting, not from the tracker section.
   EXPECT_EQ(a.thresholds.tracker.camera_x_mm, 250);
   EXPECT_TRUE(a.navigation.depth.enabled);
@@ -144,6 +149,15 @@ TEST(DockingScenario, RejectsBadTrackerAndSensorFields) {
   j = minimal();
   j["tracker"] = {{"max_tilt_deg", 200}};
   EXPECT_EQ(rejectedField(j), "tracker.max_tilt_deg");
+  j = minimal();
+  j["tracker"] = {{"tilted_position_only", 1}};
+  EXPECT_EQ(rejectedField(j), "tracker.tilted_position_only");
+  j = minimal();
+  j["tracker"] = {{"tilted_sigma_scale", 0}};
+  EXPECT_EQ(rejectedField(j), "tracker.tilted_sigma_scale");
+  j = minimal();
+  j["tracker"] = {{"position_gate_chi2", -1}};
+  EXPECT_EQ(rejectedField(j), "tracker.position_gate_chi2");
   j = minimal();
   j["vehicle"]["depth_sensor"] = {{"noise_mm", -2}};
   EXPECT_EQ(rejectedField(j), "vehicle.depth_sensor.noise_mm");

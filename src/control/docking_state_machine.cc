@@ -118,8 +118,9 @@ bool DockingStateMachine::acceptWithTracker(const RelativePose* raw, double tilt
                                             bool tracking, const NavigationReading* navigation,
                                             DockingCommand& command) {
   command.track = tracker_.update(t, raw, tilt, navigation);
-  const bool accepted =
-      command.track == TrackUpdate::kAccepted || command.track == TrackUpdate::kReplaced;
+  const bool accepted = command.track == TrackUpdate::kAccepted ||
+                        command.track == TrackUpdate::kReplaced ||
+                        command.track == TrackUpdate::kPosition;
   command.gated = raw && !accepted;
   if (accepted) {
     command.has_measurement = true;

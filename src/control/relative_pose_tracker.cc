@@ -19,6 +19,8 @@ const char* trackUpdateName(TrackUpdate update) {
       return "coasting";
     case TrackUpdate::kReplaced:
       return "replaced";
+    case TrackUpdate::kPosition:
+      return "position";
   }
   return "?";
 }
@@ -157,6 +159,20 @@ TrackUpdate RelativePoseTracker::updateTrack(double time_s, const RelativePose* 
   if (measurement && config_.max_tilt > 0 && tilt_rad > config_.max_tilt) {
     // Not a pose an upright marker can have from a level vehicle.
     if (have_track_) predict(track_, time_s);
+    if (confirmed_ && config_.tilted_position_only) {
+      Measurement m = toFilterAxes(*measurement);
+      const double k2 = config_.tilted_sigma_scale * config_.tilted_sigma_scale;
+      for (double& r : m.r) r *= k2;
+      const double nx = m.x - track_.x.p, ny = m.y - track_.y.p, nz = m.z - track_.z.p;
+      last_chi2_ = nx * nx / (track_.x.a + m.r[0]) + ny * ny / (track_.y.a + m.r[1]) +
+                   nz * nz / (track_.z.a + m.r[2]);
+      if (last_chi2_ <= config_.position_gate_chi2) {
+        track_.x.correct(m.x, m.r[0]);
+        track_.y.correct(m.y, m.r[1]);
+        track_.z.correct(m.z, m.r[2]);
+        return TrackUpdate::kPosition;
+      }
+    }
     if (confirmed_) return TrackUpdate::kRejected;
     return have_track_ ? TrackUpdate::kTentative : TrackUpdate::kNone;
   }

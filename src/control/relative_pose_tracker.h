@@ -31,6 +31,13 @@
 //   - optionally rejects any measurement whose tilt (the angle between the dock's
 //     vertical axis and the vehicle's) exceeds max_tilt: for a vehicle that is passively
 //     stable in roll and pitch looking at an upright marker, a large tilt is a wrong pose.
+//     With tilted_position_only a confirmed track still takes such a measurement's position
+//     (x, y, z; standard deviations times tilted_sigma_scale, gated on their 3-D innovation
+//     against position_gate_chi2, 16.3 = 99.9 % for 3 dof) but not its yaw: in the sweep's
+//     clear-water logs at 400-480 mm the RM-GA's pose is tilted 60-70 deg for a second or
+//     more (one sphere misplaced) while its position is within 10-25 mm, and a rejected
+//     second loses the target. The yaw coasts on the filter, which with a heading sensor is
+//     the marker's still, heading-stabilised yaw.
 // It sees only the estimator's relative poses and their times, never ground truth.
 
 #include <Eigen/Core>
@@ -62,7 +69,10 @@ struct RelativePoseTrackerConfig {
   double gate_chi2 = 18.5;
   int confirm_updates = 3;
   int reinit_after_rejects = 4;
-  double max_tilt = 0;  // rad; 0 = no tilt test
+  double max_tilt = 0;                // rad; 0 = no tilt test
+  bool tilted_position_only = false;  // take a tilted measurement's position (see above)
+  double tilted_sigma_scale = 2.0;
+  double position_gate_chi2 = 16.3;
 };
 
 enum class TrackUpdate {
@@ -72,6 +82,7 @@ enum class TrackUpdate {
   kRejected,   // confirmed track; measurement rejected (gate or tilt), coasting
   kCoasting,   // confirmed track; no measurement this period
   kReplaced,   // the confirmed track was replaced by a consistent rival
+  kPosition,   // confirmed track updated with a tilted measurement's position only
 };
 
 const char* trackUpdateName(TrackUpdate update);

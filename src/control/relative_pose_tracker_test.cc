@@ -103,6 +103,28 @@ TEST(RelativePoseTracker, TiltedPosesAreRejectedWhenATiltLimitIsSet) {
   EXPECT_EQ(tracker.update(3 * kPeriod, &m, 35 * kDeg), TrackUpdate::kRejected);
 }
 
+TEST(RelativePoseTracker, TiltedPosesUpdateOnlyThePositionWhenAsked) {
+  RelativePoseTrackerConfig config = enabledConfig();
+  config.max_tilt = 20 * kDeg;
+  config.tilted_position_only = true;
+  RelativePoseTracker tracker(config);
+  const RelativePose m = poseAt(600, 0, 0, 0);
+  // Never starts or confirms a track.
+  EXPECT_EQ(tracker.update(0, &m, 35 * kDeg), TrackUpdate::kNone);
+  for (int k = 0; k < 3; ++k) tracker.update(k * kPeriod, &m, 5 * kDeg);
+  ASSERT_TRUE(tracker.confirmed());
+  // A tilted pose 10 mm nearer with a yaw 40 deg off: its position is taken, its yaw not.
+  int k = 3;
+  const RelativePose tilted = poseAt(590, 0, 0, 40 * kDeg);
+  for (; k < 33; ++k)
+    ASSERT_EQ(tracker.update(k * kPeriod, &tilted, 65 * kDeg), TrackUpdate::kPosition) << k;
+  EXPECT_NEAR(tracker.pose().x, 590, 2.0);
+  EXPECT_NEAR(tracker.pose().yaw, 0, 1e-6);
+  // A tilted pose whose position jumped is still rejected.
+  const RelativePose far = poseAt(800, 0, 0, 0);
+  EXPECT_EQ(tracker.update(k * kPeriod, &far, 65 * kDeg), TrackUpdate::kRejected);
+}
+
 TEST(RelativePoseTracker, FilteringReducesNoiseAndFollowsAConstantVelocity) {
   std::mt19937_64 rng(testing::seedFromTestName());
   std::normal_distribution<double> noise(0.0, 1.0);
