@@ -317,6 +317,37 @@ TEST_F(DockingStateMachineTest, IntegralTermAccumulatesWhileTrackingAndHoldsWhen
   EXPECT_NEAR(c.voltages_v[kSwayChannel], 2.5 + 0.01 * 185, 1e-9);
 }
 
+TEST_F(DockingStateMachineTest, TiltedPositionUpdatesKeepTheTargetWhenAsked) {
+  thresholds.tracker.enabled = true;
+  thresholds.tracker.max_tilt = 20 * M_PI / 180;
+  // The marker seen rolled by 65 deg about the vehicle's x axis: a tilted, wrong pose.
+  MarkerObservation tilted = seen(0, 600, 15, -20);
+  const RelativePoseAxes axes;
+  tilted.T_left_marker.linear() =
+      axes.R_vehicle_left.transpose() *
+      Eigen::AngleAxisd(65 * M_PI / 180, Eigen::Vector3d::UnitX()).toRotationMatrix() *
+      axes.R_marker_dock.transpose();
+  for (const bool position_only : {false, true}) {
+    thresholds.tracker.tilted_position_only = position_only;
+    DockingStateMachine m(thresholds, controller);
+    t = 0;
+    for (int k = 0; k < thresholds.tracker.confirm_updates; ++k) feed(m, seen(t, 600, 15, -20));
+    ASSERT_EQ(m.state(), DockingState::kVisualServoing);
+    DockingCommand c;
+    for (int k = 0; k < 3 * thresholds.missed_periods_to_lose; ++k) {
+      tilted.time_s = t;
+      c = feed(m, tilted);
+    }
+    if (position_only) {
+      EXPECT_NE(c.state, DockingState::kLostTarget);
+      EXPECT_EQ(c.track, TrackUpdate::kPosition);
+      EXPECT_TRUE(c.has_measurement);
+    } else {
+      EXPECT_EQ(c.state, DockingState::kLostTarget);
+    }
+  }
+}
+
 TEST_F(DockingStateMachineTest, ServoRampMovesTheXSetpointFromTheEstimateAtItsSpeed) {
   thresholds.servo_ramp_mm_s = 60;
   DockingStateMachine m(thresholds, controller);
