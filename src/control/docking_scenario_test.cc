@@ -105,7 +105,9 @@ TEST(DockingScenario, RoundTripsThroughJson) {
 
 TEST(DockingScenario, ReadsTheTrackerAndNavigationSensorsAndRoundTrips) {
   nlohmann::json j = minimal();
-  j["tracker"] = {{"sigma_yaw_deg", 6}, {"max_tilt_deg", 20}, {"confirm_updates", 4}};
+  j["tracker"] = {{"sigma_yaw_deg", 6},      {"max_tilt_deg", 20},
+                  {"confirm_updates", 4},    {"tilted_position_only", true},
+                  {"tilted_sigma_scale", 3}, {"position_gate_chi2", 12}};
   j["vehicle"]["depth_sensor"] = {{"noise_mm", 2}};
   j["vehicle"]["heading_sensor"] = {{"drift_deg_per_sqrt_s", 0.1}};
   j["docking"] = {{"depth_hold_v_per_mm", 0.01}, {"coast_on_prediction", false}};
@@ -116,6 +118,9 @@ TEST(DockingScenario, ReadsTheTrackerAndNavigationSensorsAndRoundTrips) {
   EXPECT_NEAR(a.thresholds.tracker.sigma_yaw, 6 * M_PI / 180, 1e-12);
   EXPECT_NEAR(a.thresholds.tracker.max_tilt, 20 * M_PI / 180, 1e-12);
   EXPECT_EQ(a.thresholds.tracker.confirm_updates, 4);
+  EXPECT_TRUE(a.thresholds.tracker.tilted_position_only);
+  EXPECT_EQ(a.thresholds.tracker.tilted_sigma_scale, 3);
+  EXPECT_EQ(a.thresholds.tracker.position_gate_chi2, 12);
   // The camera's lever arm comes from the camera mounting, not from the tracker section.
   EXPECT_EQ(a.thresholds.tracker.camera_x_mm, 250);
   EXPECT_TRUE(a.navigation.depth.enabled);
@@ -145,6 +150,15 @@ TEST(DockingScenario, RejectsBadTrackerAndSensorFields) {
   j["tracker"] = {{"max_tilt_deg", 200}};
   EXPECT_EQ(rejectedField(j), "tracker.max_tilt_deg");
   j = minimal();
+  j["tracker"] = {{"tilted_position_only", 1}};
+  EXPECT_EQ(rejectedField(j), "tracker.tilted_position_only");
+  j = minimal();
+  j["tracker"] = {{"tilted_sigma_scale", 0}};
+  EXPECT_EQ(rejectedField(j), "tracker.tilted_sigma_scale");
+  j = minimal();
+  j["tracker"] = {{"position_gate_chi2", -1}};
+  EXPECT_EQ(rejectedField(j), "tracker.position_gate_chi2");
+  j = minimal();
   j["vehicle"]["depth_sensor"] = {{"noise_mm", -2}};
   EXPECT_EQ(rejectedField(j), "vehicle.depth_sensor.noise_mm");
   j = minimal();
@@ -153,6 +167,49 @@ TEST(DockingScenario, RejectsBadTrackerAndSensorFields) {
   j = minimal();
   j["docking"] = {{"depth_hold_v_per_mm", 5}};
   EXPECT_EQ(rejectedField(j), "docking.depth_hold_v_per_mm");
+}
+
+TEST(DockingScenario, SearchHeadingIsOptionalCheckedAndRoundTrips) {
+  nlohmann::json j = minimal();
+  EXPECT_FALSE(parseDockingScenario(j, "a").thresholds.has_search_heading);
+  EXPECT_FALSE(dockingScenarioToJson(parseDockingScenario(j, "a"))["docking"].contains(
+      "search_heading_deg"));
+  j["docking"] = {{"search_heading_deg", -12.5}};
+  const DockingScenario a = parseDockingScenario(j, "a");
+  EXPECT_TRUE(a.thresholds.has_search_heading);
+  EXPECT_NEAR(a.thresholds.search_heading, -12.5 * M_PI / 180, 1e-12);
+  const nlohmann::json written = dockingScenarioToJson(a);
+  EXPECT_NEAR(written["docking"]["search_heading_deg"].get<double>(), -12.5, 1e-9);
+  EXPECT_EQ(dockingScenarioToJson(parseDockingScenario(written, "b")), written);
+  j["docking"] = {{"search_heading_deg", 190}};
+  EXPECT_EQ(rejectedField(j), "docking.search_heading_deg");
+  j["docking"] = {{"search_heading_deg", "north"}};
+  EXPECT_EQ(rejectedField(j), "docking.search_heading_deg");
+}
+
+TEST(DockingScenario, ReadsTheIntegralTermAndRejectsBadValues) {
+  nlohmann::json j = minimal();
+  const DockingScenario plain = parseDockingScenario(j, "a");
+  EXPECT_EQ(plain.controller.integral_gains.y_v_per_mm_s, 0);  // off unless given
+  j["controller"] = {{"integral_gains", {{"x_v_per_mm_s", -0.002}, {"y_v_per_mm_s", -0.0025}}},
+                     {"integral_limit_v", 0.4},
+                     {"integral_band_mm", 80}};
+  const DockingScenario a = parseDockingScenario(j, "a");
+  EXPECT_EQ(a.controller.integral_gains.x_v_per_mm_s, -0.002);
+  EXPECT_EQ(a.controller.integral_gains.y_v_per_mm_s, -0.0025);
+  EXPECT_EQ(a.controller.integral_gains.z_v_per_mm_s, 0);
+  EXPECT_EQ(a.controller.integral_limit_v, 0.4);
+  EXPECT_EQ(a.controller.integral_band_mm, 80);
+  const nlohmann::json written = dockingScenarioToJson(a);
+  EXPECT_EQ(dockingScenarioToJson(parseDockingScenario(written, "b")), written);
+  j["controller"] = {{"integral_gains", {{"yaw_v_s", 1}}}};
+  EXPECT_EQ(rejectedField(j), "controller.integral_gains.yaw_v_s");
+  j["controller"] = {{"integral_limit_v", 3}};
+  EXPECT_EQ(rejectedField(j), "controller.integral_limit_v");
+  j["controller"] = {{"integral_limit_v", 0}};
+  EXPECT_EQ(rejectedField(j), "controller.integral_limit_v");
+  j["controller"] = {{"integral_band_mm", -5}};
+  EXPECT_EQ(rejectedField(j), "controller.integral_band_mm");
 }
 
 TEST(DockingScenario, MarkerIsSeenSquareFromItsFacingYaw) {
