@@ -168,7 +168,9 @@ bool rimOnImage(const cv::Mat& bgr, const Eigen::Vector2d& uv, const Eigen::Vect
                 double rim_r, double* t_edge) {
   const double step = 0.25, t0 = 0.6 * rim_r, t1 = 1.45 * rim_r;
   const int n = static_cast<int>((t1 - t0) / step) + 1;
-  std::vector<Eigen::Vector3d> c(n);
+  // Profile buffers reused across spokes (this runs ~200 times a frame).
+  thread_local std::vector<Eigen::Vector3d> c;
+  c.resize(n);
   Eigen::Vector3d in = Eigen::Vector3d::Zero(), out = Eigen::Vector3d::Zero();
   int n_in = 0, n_out = 0;
   for (int i = 0; i < n; ++i) {
@@ -184,7 +186,8 @@ bool rimOnImage(const cv::Mat& bgr, const Eigen::Vector2d& uv, const Eigen::Vect
   const Eigen::Vector3d d = in - out;
   // Contrast at least ~3 sRGB levels at mid-grey.
   if (d.norm() < 0.006) return false;
-  std::vector<double> p(n);
+  thread_local std::vector<double> p;
+  p.resize(n);
   for (int i = 0; i < n; ++i) p[i] = (c[i] - out).dot(d) / d.squaredNorm();
   // The edge is where the profile falls fastest: the fall over a window of 2h pixels
   // (+-h); the first peak of it outward from 0.8 radii that reaches half the largest
@@ -199,7 +202,8 @@ bool rimOnImage(const cv::Mat& bgr, const Eigen::Vector2d& uv, const Eigen::Vect
   // noise of its weak gradient; a symmetric blur leaves the steepest point in place.
   for (const double h_px : {0.5, 1.0, 2.0}) {
     const int h = static_cast<int>(std::lround(h_px / step));
-    std::vector<double> g(n, 0.0);
+    thread_local std::vector<double> g;
+    g.assign(n, 0.0);
     double g_max = 0.0;
     for (int i = h; i + h < n; ++i) {
       g[i] = p[i - h] - p[i + h];
