@@ -68,7 +68,8 @@ std::string resultsCsv(const std::vector<AccuracyRow>& rows) {
   return o.str();
 }
 
-// One data file per (method, lighting, leds) for gnuplot: ftu rate median_mm.
+// One data file per (method, lighting, leds) for gnuplot: ftu rate median_mm. The
+// script's paths are relative to `out` (run gnuplot there: `cd out && gnuplot accuracy.gp`).
 void writePlots(const std::filesystem::path& out, const std::vector<AccuracySummaryRow>& s) {
   const std::vector<std::string> methods = {"rmga", "rmga_norefine", "blobs", "apriltag"};
   const std::vector<std::string> colours = {"#c03020", "#e09020", "#2060c0", "#208040"};
@@ -90,7 +91,7 @@ void writePlots(const std::filesystem::path& out, const std::vector<AccuracySumm
       }
   for (const std::string what : {"detection", "position_error"}) {
     gp << "set terminal pngcairo size 1200,800 font 'Sans,10'\n"
-       << "set output '" << (out / (what + ".png")).string() << "'\n"
+       << "set output '" << what << ".png'\n"
        << "set multiplot layout 2,2 title '"
        << (what == "detection" ? "Detection rate (pose within 20 mm of truth)"
                                : "Median position error of detections")
@@ -109,7 +110,7 @@ void writePlots(const std::filesystem::path& out, const std::vector<AccuracySumm
            << (leds ? "on" : "off") << "'\nplot ";
         for (size_t i = 0; i < methods.size(); ++i) {
           const std::string name = methods[i] + "_" + light + (leds ? "_on" : "_off") + ".dat";
-          gp << (i ? ", " : "") << "'" << (data / name).string() << "' u 1:" << col
+          gp << (i ? ", " : "") << "'plot_data/" << name << "' u 1:" << col
              << " w lp pt 7 lw 2 lc rgb '" << colours[i] << "' t '" << methods[i] << "' noenhanced";
         }
         gp << "\n";
@@ -117,7 +118,8 @@ void writePlots(const std::filesystem::path& out, const std::vector<AccuracySumm
     gp << "unset multiplot\nunset logscale y\n";
   }
   writeTextFile(out / "accuracy.gp", gp.str());
-  const std::string cmd = "gnuplot '" + (out / "accuracy.gp").string() + "'";
+  // Paths in the script are relative to the folder (it redraws after a copy or a move).
+  const std::string cmd = "cd '" + out.string() + "' && gnuplot accuracy.gp";
   if (std::system(cmd.c_str()) != 0) std::cerr << "experiment accuracy: gnuplot failed\n";
 }
 
