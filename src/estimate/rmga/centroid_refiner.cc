@@ -11,6 +11,8 @@
 #include <Eigen/LU>
 
 #include "camera/sphere_silhouette.h"
+#include "estimate/rmga/linear_light.h"
+#include "estimate/rmga/numeric_pose_jacobian.h"
 #include "estimate/rmga/sphere_image_centre.h"
 #include "geometry/se3.h"
 
@@ -92,22 +94,9 @@ double outlineDistance(const Eigen::Vector2d& x, const Eigen::Vector3d& c, doubl
 
 constexpr int kSpokes = 32;
 
-// sRGB decoding (IEC 61966-2-1), 8-bit code to linear 0..1.
-const std::array<float, 256>& srgbToLinear() {
-  static const std::array<float, 256> table = [] {
-    std::array<float, 256> t{};
-    for (int i = 0; i < 256; ++i) {
-      const double v = i / 255.0;
-      t[i] = static_cast<float>(v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4));
-    }
-    return t;
-  }();
-  return table;
-}
-
 // Bilinear sample of a BGR 8-bit image in linear light ((u, v) clamped into the image).
 Eigen::Vector3d sampleLinear(const cv::Mat& bgr, double u, double v) {
-  const auto& lin = srgbToLinear();
+  const auto& lin = srgbToLinearTable();
   const int x0 = std::clamp(static_cast<int>(std::floor(u)), 0, bgr.cols - 2);
   const int y0 = std::clamp(static_cast<int>(std::floor(v)), 0, bgr.rows - 2);
   const double fx = u - x0, fy = v - y0;
@@ -414,17 +403,8 @@ RefineResult CentroidRefiner::refine(const LabelMap& left, const LabelMap& right
     Matrix6d last_H = Matrix6d::Zero();
     for (int it = 0; it < 10; ++it) {
       ++result.iterations;
-      Eigen::MatrixXd J(r.size(), 6);
-      bool ok = true;
-      for (int k = 0; k < 6 && ok; ++k) {
-        Vector6d d = Vector6d::Zero();
-        const double h = k < 3 ? 1e-3 : 1e-6;
-        d[k] = h;
-        Eigen::VectorXd rp;
-        ok = residuals(perturbLeft(T, d), &rp);
-        if (ok) J.col(k) = (rp - r) / h;
-      }
-      if (!ok) break;
+      Eigen::MatrixXd J;
+      if (!numericPoseJacobian(residuals, T, r, &J)) break;
       const Matrix6d H = J.transpose() * J;
       last_H = H;
       const Vector6d g = J.transpose() * r;

@@ -1,12 +1,13 @@
 #include "estimate/rmga/sphere_centre_pull_in.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <vector>
 
 #include <Eigen/Cholesky>
 
+#include "estimate/rmga/linear_light.h"
+#include "estimate/rmga/numeric_pose_jacobian.h"
 #include "estimate/rmga/sphere_image_centre.h"
 #include "geometry/se3.h"
 
@@ -38,25 +39,12 @@ bool predict(const StereoRig& rig, const MarkerModel& model, const Eigen::Isomet
   return true;
 }
 
-// sRGB code to linear light, 0..1.
-const std::array<float, 256>& linearTable() {
-  static const std::array<float, 256> table = [] {
-    std::array<float, 256> t{};
-    for (int i = 0; i < 256; ++i) {
-      const double v = i / 255.0;
-      t[i] = static_cast<float>(v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4));
-    }
-    return t;
-  }();
-  return table;
-}
-
 // Mean shift of a disc of radius w on channel `ch` of the map, from uv, each pixel's
 // membership weighted by its brightest channel in linear light when the frame is
 // given. False when the disc's mean membership ends below min_mean.
 bool meanShift(const LabelMap& map, const cv::Mat* bgr, int ch, Eigen::Vector2d uv, double w,
                double min_mean, int iterations, Eigen::Vector2d* out) {
-  const auto& lin = linearTable();
+  const auto& lin = srgbToLinearTable();
   const double w2 = w * w;
   double mean = 0.0;
   for (int it = 0; it < iterations; ++it) {
@@ -145,17 +133,8 @@ PullInResult pullInOnBlobs(const StereoRig& rig, const MarkerModel& model, const
   result.rms_before_px = std::sqrt(r.squaredNorm() / n);
   double lambda = 1e-3;
   for (int it = 0; it < 20; ++it) {
-    Eigen::MatrixXd J(r.size(), 6);
-    bool ok = true;
-    for (int k = 0; k < 6 && ok; ++k) {
-      Vector6 d = Vector6::Zero();
-      const double h = k < 3 ? 1e-3 : 1e-6;
-      d[k] = h;
-      Eigen::VectorXd rp;
-      ok = residuals(perturbLeft(T, d), &rp);
-      if (ok) J.col(k) = (rp - r) / h;
-    }
-    if (!ok) break;
+    Eigen::MatrixXd J;
+    if (!numericPoseJacobian(residuals, T, r, &J)) break;
     const Matrix6 H = J.transpose() * J;
     Matrix6 A = H;
     A.diagonal() += lambda * (H.diagonal().array() + 1e-9).matrix();
