@@ -29,8 +29,9 @@
 //   3. steps 1-2 again with the spokes re-centred on the new pose, until it stops moving.
 // Without the frames (refine() on label maps alone) the rim is where the colour
 // membership crosses half-way between inside and outside, which the glow biases.
-// Requires at least two spheres measured in both views and five views in all;
-// otherwise the pose is returned unchanged (iterations = 0).
+// Requires at least two spheres measured in both views (with only two, the rotation
+// about the axis through them is left as given); otherwise the pose is returned
+// unchanged (iterations = 0).
 // Before step 1 (pull_in, default on), the pose is pulled onto the spheres' colour
 // blobs (sphere_centre_pull_in.h), which brings a sphere the GA misplaced by up to
 // about a radius (turbid water) within the rim search's reach; when the rim fit then
