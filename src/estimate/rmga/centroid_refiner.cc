@@ -12,7 +12,7 @@
 
 #include "camera/sphere_silhouette.h"
 #include "estimate/rmga/linear_light.h"
-#include "estimate/rmga/numeric_pose_jacobian.h"
+#include "estimate/rmga/pose_levenberg_marquardt.h"
 #include "estimate/rmga/sphere_image_centre.h"
 #include "geometry/se3.h"
 
@@ -38,14 +38,12 @@ CentroidRefiner::CentroidRefiner(const StereoRig& rig, const MarkerModel& model,
 bool CentroidRefiner::predictCentre(const Eigen::Isometry3d& T, int s, bool right,
                                     Eigen::Vector2d* uv, double* radius_px) const {
   const auto& sphere = model_.spheres[s];
-  const Eigen::Vector3d c_left = T * sphere.center_mm;
-  const Eigen::Vector3d c = right ? Eigen::Vector3d(rig_.T_right_left * c_left) : c_left;
+  Eigen::Vector3d c;
   SphereSilhouette sil;
-  if (c.z() <= 1.2 * sphere.radius_mm || !sphereSilhouette(c, sphere.radius_mm, &sil)) return false;
+  if (!sphereImageCentreInView(rig_, sphere, T, right, uv, &c) ||
+      !sphereSilhouette(c, sphere.radius_mm, &sil))
+    return false;
   const PinholeCamera& cam = right ? rig_.right : rig_.left;
-  Eigen::Vector2d centre_n;
-  if (!sphereImageEllipseCentre(c, sphere.radius_mm, &centre_n)) return false;
-  *uv = cam.normalizedToPixel(centre_n);
   double rsum = 0.0;
   for (int i = 0; i < kOutline; ++i) {
     const double ang = 2.0 * M_PI * i / kOutline;
@@ -398,21 +396,15 @@ RefineResult CentroidRefiner::refine(const LabelMap& left, const LabelMap& right
     Eigen::VectorXd r;
     if (!residuals(T, &r)) break;
     if (outer == 0) result.cost_before = r.squaredNorm();
-    double lambda = 1e-3;
     bool full_rank = true;
     Matrix6d last_H = Matrix6d::Zero();
-    for (int it = 0; it < 10; ++it) {
-      ++result.iterations;
-      Eigen::MatrixXd J;
-      if (!numericPoseJacobian(residuals, T, r, &J)) break;
-      const Matrix6d H = J.transpose() * J;
+    // (H + lambda diag(H)) step = -g, solved on the eigenvectors of the scaled
+    // H = D^1/2 S D^1/2 (D = diag H) with S's null space left out: with only two
+    // spheres measured the rotation about the axis through their centres moves no rim
+    // point, and the step must not wander along it (it stays as the GA found it,
+    // for the estimator's observability check to resolve).
+    const auto solve = [&](const Matrix6d& H, const Vector6d& g, double lambda) {
       last_H = H;
-      const Vector6d g = J.transpose() * r;
-      // (H + lambda diag(H)) step = -g, solved on the eigenvectors of the scaled
-      // H = D^1/2 S D^1/2 (D = diag H) with S's null space left out: with only two
-      // spheres measured the rotation about the axis through their centres moves no rim
-      // point, and the step must not wander along it (it stays as the GA found it,
-      // for the estimator's observability check to resolve).
       const Eigen::Array<double, 6, 1> d_sqrt = (H.diagonal().array() + 1e-12).sqrt();
       const Matrix6d S = (H.array().colwise() / d_sqrt).rowwise() / d_sqrt.transpose();
       const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(S);
@@ -428,20 +420,9 @@ RefineResult CentroidRefiner::refine(const LabelMap& left, const LabelMap& right
         step_s -= v * (v.dot(gs) / (ev + lambda));
       }
       full_rank = rank == 6;
-      const Vector6d step = (step_s.array() / d_sqrt).matrix();
-      if (!step.allFinite()) break;
-      const Eigen::Isometry3d T_try = perturbLeft(T, step);
-      Eigen::VectorXd r_try;
-      if (residuals(T_try, &r_try) && r_try.squaredNorm() < r.squaredNorm()) {
-        T = T_try;
-        r = r_try;
-        lambda = std::max(1e-9, lambda * 0.3);
-        if (step.head<3>().norm() < 1e-3 && step.tail<3>().norm() < 1e-6) break;
-      } else {
-        lambda *= 10;
-        if (lambda > 1e6) break;
-      }
-    }
+      return Vector6d((step_s.array() / d_sqrt).matrix());
+    };
+    result.iterations += levenbergMarquardtPose(residuals, solve, 10, &T, &r);
     result.cost_after = r.squaredNorm();
     result.residuals = static_cast<int>(r.size());
     const int dof = result.residuals - 6 - ns;

@@ -7,7 +7,7 @@
 #include <Eigen/Cholesky>
 
 #include "estimate/rmga/linear_light.h"
-#include "estimate/rmga/numeric_pose_jacobian.h"
+#include "estimate/rmga/pose_levenberg_marquardt.h"
 #include "estimate/rmga/sphere_image_centre.h"
 #include "geometry/se3.h"
 
@@ -15,26 +15,20 @@ namespace vdock {
 
 namespace {
 
-using Vector6 = Eigen::Matrix<double, 6, 1>;
-using Matrix6 = Eigen::Matrix<double, 6, 6>;
-
 struct BlobCentre {
   int sphere;
   bool right;
   Eigen::Vector2d uv;
 };
 
-// Predicted centre (pixels) and mean radius (pixels) of sphere s's image.
+// Predicted centre (pixels) and, if asked, the approximate radius (pixels) of sphere s's
+// image (sphere_image_centre.h).
 bool predict(const StereoRig& rig, const MarkerModel& model, const Eigen::Isometry3d& T, int s,
              bool right, Eigen::Vector2d* uv, double* radius_px) {
   const auto& sphere = model.spheres[s];
-  const Eigen::Vector3d c_left = T * sphere.center_mm;
-  const Eigen::Vector3d c = right ? Eigen::Vector3d(rig.T_right_left * c_left) : c_left;
-  if (c.z() <= 1.2 * sphere.radius_mm) return false;
-  Eigen::Vector2d n;
-  if (!sphereImageEllipseCentre(c, sphere.radius_mm, &n)) return false;
+  Eigen::Vector3d c;
+  if (!sphereImageCentreInView(rig, sphere, T, right, uv, &c)) return false;
   const PinholeCamera& cam = right ? rig.right : rig.left;
-  *uv = cam.normalizedToPixel(n);
   if (radius_px) *radius_px = 0.5 * (cam.fx() + cam.fy()) * sphere.radius_mm / c.norm();
   return true;
 }
@@ -131,27 +125,12 @@ PullInResult pullInOnBlobs(const StereoRig& rig, const MarkerModel& model, const
   if (!residuals(T, &r)) return result;
   const double n = static_cast<double>(blobs.size());
   result.rms_before_px = std::sqrt(r.squaredNorm() / n);
-  double lambda = 1e-3;
-  for (int it = 0; it < 20; ++it) {
-    Eigen::MatrixXd J;
-    if (!numericPoseJacobian(residuals, T, r, &J)) break;
-    const Matrix6 H = J.transpose() * J;
-    Matrix6 A = H;
+  const auto solve = [](const Matrix6d& H, const Vector6d& g, double lambda) {
+    Matrix6d A = H;
     A.diagonal() += lambda * (H.diagonal().array() + 1e-9).matrix();
-    const Vector6 step = -A.ldlt().solve(J.transpose() * r);
-    if (!step.allFinite()) break;
-    const Eigen::Isometry3d T_try = perturbLeft(T, step);
-    Eigen::VectorXd r_try;
-    if (residuals(T_try, &r_try) && r_try.squaredNorm() < r.squaredNorm()) {
-      T = T_try;
-      r = r_try;
-      lambda = std::max(1e-9, lambda * 0.3);
-      if (step.head<3>().norm() < 1e-3 && step.tail<3>().norm() < 1e-6) break;
-    } else {
-      lambda *= 10;
-      if (lambda > 1e6) break;
-    }
-  }
+    return Vector6d(-A.ldlt().solve(g));
+  };
+  levenbergMarquardtPose(residuals, solve, 20, &T, &r);
   result.rms_after_px = std::sqrt(r.squaredNorm() / n);
   if (result.rms_after_px < result.rms_before_px) {
     result.T_left_marker = T;

@@ -22,7 +22,9 @@
 //
 // A sphere-view takes part when its predicted centre lies in the image and the disc
 // around the converged centre holds a mean membership of at least min_mean_membership.
-// Needs two spheres in both views (then the rotation about their axis stays as given).
+// Needs two spheres in both views. With only two, the rotation about their axis moves no
+// blob centre; the damped step is not kept off it exactly (unlike the rim fit's), but the
+// rim fit that follows leaves that rotation alone and step 7 of the estimator resolves it.
 
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>

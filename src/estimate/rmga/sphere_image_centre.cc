@@ -20,4 +20,17 @@ bool sphereImageEllipseCentre(const Eigen::Vector3d& c, double r, Eigen::Vector2
   return centre->allFinite();
 }
 
+bool sphereImageCentreInView(const StereoRig& rig, const MarkerSphere& sphere,
+                             const Eigen::Isometry3d& T_left_marker, bool right,
+                             Eigen::Vector2d* uv, Eigen::Vector3d* center_cam) {
+  const Eigen::Vector3d c_left = T_left_marker * sphere.center_mm;
+  const Eigen::Vector3d c = right ? Eigen::Vector3d(rig.T_right_left * c_left) : c_left;
+  Eigen::Vector2d n;
+  if (c.z() <= 1.2 * sphere.radius_mm || !sphereImageEllipseCentre(c, sphere.radius_mm, &n))
+    return false;
+  *uv = (right ? rig.right : rig.left).normalizedToPixel(n);
+  *center_cam = c;
+  return true;
+}
+
 }  // namespace vdock

@@ -17,6 +17,10 @@
 // derivative), under 0.01 px for the seed rig.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "camera/stereo_rig.h"
+#include "target/marker_model.h"
 
 namespace vdock {
 
@@ -25,5 +29,13 @@ namespace vdock {
 // behind the camera's image plane).
 bool sphereImageEllipseCentre(const Eigen::Vector3d& center_cam, double radius,
                               Eigen::Vector2d* center_normalised);
+
+// The same in pixels for a marker sphere at pose T_left_marker, seen by the rig's left
+// (right = false) or right camera; *center_cam: the sphere's centre in that camera's
+// frame. False when the sphere is within 1.2 radii of the camera plane or its image is
+// not an ellipse.
+bool sphereImageCentreInView(const StereoRig& rig, const MarkerSphere& sphere,
+                             const Eigen::Isometry3d& T_left_marker, bool right,
+                             Eigen::Vector2d* uv, Eigen::Vector3d* center_cam);
 
 }  // namespace vdock
