@@ -96,6 +96,19 @@ TEST_F(Cli, EmptySearchBoxIsRefused) {
   expectOneLineError(vdock(pair() + " --search-box 0 0 -100 100 300 900", dir_), "search box");
 }
 
+TEST_F(Cli, EstimatorConfigWithBadRimConfirmationIsNamed) {
+  write("one_sphere.json", R"({"rim_confirm_min_spheres": 1})");
+  expectOneLineError(vdock(pair() + " --config " + (dir_ / "one_sphere.json").string(), dir_),
+                     "rim_confirm_min_spheres");
+  write("negative_rms.json", R"({"rim_confirm_rms_px": -1})");
+  expectOneLineError(vdock(pair() + " --config " + (dir_ / "negative_rms.json").string(), dir_),
+                     "rim_confirm_rms_px");
+  write("off.json", R"({"rim_confirm_rms_px": 0, "rim_confirm_min_fitness": 0.2})");
+  const CliRun r = vdock(pair() + " --config " + (dir_ / "off.json").string(), dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(nlohmann::json::parse(r.out)["detected"].get<bool>());
+}
+
 TEST_F(Cli, SequenceWithAGapPrintsAMissingLine) {
   std::filesystem::create_directories(dir_ / "seq");
   for (int i : {0, 1, 3}) {

@@ -3,6 +3,7 @@
 // used only to place the marker and to score).
 
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
@@ -238,6 +239,52 @@ TEST(CentroidRefiner, LeavesTheUnobservableRotationOfATwoSphereFitAsGiven) {
     EXPECT_NEAR(aa.angle() / kDeg, 10.0, 0.5) << "pose " << frame - 1;
     EXPECT_GT(std::abs(aa.axis().dot(axis)), 0.99) << "pose " << frame - 1;
   }
+}
+
+// Turbid daylight far away (40 FTU, 1280 lx, ~850 mm, LEDs at 16 mA): the veil washes
+// the hue out of the seeds' fitness (F 0.2-0.35, under the 0.4 threshold) while the red
+// and green rims still stand out and the rim fit puts the pose within ~10 mm. Those
+// frames are detected by the rim confirmation (two spheres on both rims), and by F alone
+// they are not; no frame is reported wrong by it.
+TEST(RmgaEstimator, TwoSpheresOnTheirRimsConfirmAFarMarkerInTurbidDaylight) {
+  const std::vector<std::pair<std::string, double>> leds{{"red", 16}, {"green", 16}, {"blue", 16}};
+  RenderedCase rc(40.0, 1280.0, &leds);
+  RmgaOptions with;
+  with.seed = testing::seedFromTestName();
+  RmgaOptions without = with;
+  without.rim_confirm_rms_px = 0.0;
+  RmgaEstimator confirmed(rc.scene.rig, rc.scene.marker, with);
+  RmgaEstimator by_fitness(rc.scene.rig, rc.scene.marker, without);
+  const double ypr_deg[3][3] = {{-10.8, 19.3, -4.8}, {12.5, 13.2, 9.7}, {-5.0, -12.0, 3.0}};
+  const double xyz[3][3] = {{-32.3, -12.9, 844.2}, {113.0, -47.6, 861.9}, {40.0, 20.0, 830.0}};
+  int confirmed_only = 0, frames = 0;
+  uint64_t frame = 0;
+  for (int p = 0; p < 3; ++p) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() =
+        rotationFromYawPitchRoll(ypr_deg[p][0] * kDeg, ypr_deg[p][1] * kDeg, ypr_deg[p][2] * kDeg);
+    T.translation() = Eigen::Vector3d(xyz[p][0], xyz[p][1], xyz[p][2]);
+    for (int f = 0; f < 3; ++f, ++frames) {
+      const sim::RenderedPair pair = rc.renderer->render(rc.T_world_left, T, frame++);
+      confirmed.reset();
+      by_fitness.reset();
+      const PoseEstimate a = confirmed.estimate(pair.left, pair.right);
+      const PoseEstimate b = by_fitness.estimate(pair.left, pair.right);
+      const double error_mm = (a.T_left_marker.translation() - T.translation()).norm();
+      if (a.detected) {
+        EXPECT_LT(error_mm, 20.0) << "pose " << p << " frame " << f;
+      }
+      if (b.detected) {
+        EXPECT_GE(b.fitness, with.threshold);
+      }
+      if (a.detected && !b.detected) {
+        EXPECT_LT(a.fitness, with.threshold);
+        ++confirmed_only;
+      }
+    }
+  }
+  EXPECT_GE(confirmed_only, 3) << "of " << frames << " frames";
+  std::printf("rim-confirmed only: %d of %d frames\n", confirmed_only, frames);
 }
 
 }  // namespace

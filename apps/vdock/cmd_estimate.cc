@@ -2,6 +2,7 @@
 // cameras, with the RM-GA or the blob-triangulation baseline. One JSON object for a
 // single pair; one JSON line per frame for a sequence.
 
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -40,13 +41,17 @@ bool onOff(const std::string& v, const std::string& option) {
 }
 
 // Optional JSON config: {"search_box": {"min_mm": [..], "max_mm": [..]}, "population": N,
-// "generations": N, "threshold": F, "elites": N, "mutation_per_bit": p}.
+// "generations": N, "threshold": F, "elites": N, "mutation_per_bit": p,
+// "crossover_probability": p, "rim_confirm_rms_px": px (0 turns rim-confirmed detection
+// off), "rim_confirm_min_fitness": F, "rim_confirm_min_spheres": N (>= 2)}.
 void applyConfig(const std::string& path, RmgaOptions* o) {
   const nlohmann::json j = readJsonFile(path);
   for (const auto& [key, value] : j.items()) {
     (void)value;
     if (key != "search_box" && key != "population" && key != "generations" && key != "threshold" &&
-        key != "elites" && key != "mutation_per_bit" && key != "crossover_probability")
+        key != "elites" && key != "mutation_per_bit" && key != "crossover_probability" &&
+        key != "rim_confirm_rms_px" && key != "rim_confirm_min_fitness" &&
+        key != "rim_confirm_min_spheres")
       throw InputError(path, key, "unknown field");
   }
   if (j.contains("search_box")) {
@@ -63,6 +68,23 @@ void applyConfig(const std::string& path, RmgaOptions* o) {
     o->ga.mutation_per_bit = requireNumber(j, "mutation_per_bit", path);
   if (j.contains("crossover_probability"))
     o->ga.crossover_probability = requireNumber(j, "crossover_probability", path);
+  if (j.contains("rim_confirm_rms_px")) {
+    o->rim_confirm_rms_px = requireNumber(j, "rim_confirm_rms_px", path);
+    if (!(o->rim_confirm_rms_px >= 0))
+      throw InputError(path, "rim_confirm_rms_px", "expected a number >= 0 (px; 0 turns it off)");
+  }
+  if (j.contains("rim_confirm_min_fitness")) {
+    o->rim_confirm_min_fitness = requireNumber(j, "rim_confirm_min_fitness", path);
+    if (!(o->rim_confirm_min_fitness >= 0 && o->rim_confirm_min_fitness <= 1))
+      throw InputError(path, "rim_confirm_min_fitness", "expected a fitness in [0, 1]");
+  }
+  if (j.contains("rim_confirm_min_spheres")) {
+    const double n = requireNumber(j, "rim_confirm_min_spheres", path);
+    if (!(n >= 2 && n <= 1000 && n == std::floor(n)))
+      throw InputError(path, "rim_confirm_min_spheres",
+                       "expected a whole number of spheres >= 2 (two fix a pose up to a rotation)");
+    o->rim_confirm_min_spheres = static_cast<int>(n);
+  }
 }
 
 nlohmann::json toJson(const PoseEstimate& e, const std::string& method) {

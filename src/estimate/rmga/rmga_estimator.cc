@@ -308,9 +308,9 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
   e.fitness = f.total;
   e.fitness_hue = f.hue;
   e.fitness_brightness = f.brightness;
+  const auto spheres_on_both_rims = std::count(rim_views.begin(), rim_views.end(), 2);
   const bool rims_confirm =
-      options_.rim_confirm_rms_px > 0 && rim_views.size() == model_.spheres.size() &&
-      std::all_of(rim_views.begin(), rim_views.end(), [](int v) { return v == 2; }) &&
+      options_.rim_confirm_rms_px > 0 && spheres_on_both_rims >= options_.rim_confirm_min_spheres &&
       rim_rms_px <= options_.rim_confirm_rms_px && f.total >= options_.rim_confirm_min_fitness;
   e.detected = observable && (f.total >= options_.threshold || rims_confirm);
   frames_lost_ = e.detected ? 0 : frames_lost_ + 1;

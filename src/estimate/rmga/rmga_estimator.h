@@ -39,12 +39,15 @@ struct RmgaOptions {
   int generations = 9;     // per frame, used when budget_ms <= 0
   double budget_ms = 0.0;  // wall-time budget per frame (overrides generations)
   double threshold = 0.4;  // detected when F >= threshold
-  // ... or when the rim fit measured every sphere in both views with an rms residual
-  // of at most rim_confirm_rms_px and F >= rim_confirm_min_fitness (beyond the seeds:
-  // in turbid daylight beyond ~750 mm the veil washes the spheres' hue out of the
-  // fitness, F falls to 0.2-0.35, while their rims still stand out; 0 turns it off).
-  double rim_confirm_rms_px = 1.0;
+  // ... or when the rim fit measured at least rim_confirm_min_spheres spheres in both
+  // views with an rms residual of at most rim_confirm_rms_px and F >=
+  // rim_confirm_min_fitness (beyond the seeds: in turbid daylight beyond ~750 mm the veil
+  // washes the spheres' hue out of the fitness, F falls to 0.2-0.35, while two or three
+  // rims still stand out; at 40 FTU the blurred rims fit to 1.3-1.7 px rms, so 2 px; two
+  // spheres because the blue one is the first to fade; 0 px turns it off).
+  double rim_confirm_rms_px = 2.0;
   double rim_confirm_min_fitness = 0.15;
+  int rim_confirm_min_spheres = 2;
   bool refine = true;
   // centroid: the spheres' rims fitted to their image conics (CentroidRefiner, default;
   // the name is from its former windowed centroids);
