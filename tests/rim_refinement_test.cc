@@ -287,5 +287,31 @@ TEST(RmgaEstimator, TwoSpheresOnTheirRimsConfirmAFarMarkerInTurbidDaylight) {
   std::printf("rim-confirmed only: %d of %d frames\n", confirmed_only, frames);
 }
 
+// By night in turbid water the glow biases the blob triangulation toward the camera; the
+// blob-consistency check then replaced a pose on good rims by the blob pose. The case is
+// the accuracy sweep's (30 FTU, 80 lx, seed 002's 7/11/2 mA, its pose 8 at 836 mm, render
+// frame ids 1584-1586, GA seed 1; from a fresh renderer, so the auto-exposure differs a
+// little from the sweep's): on the third frame the rim fit from the GA had 838 mm with
+// two spheres on both rims and the blob pose, refined on two spheres too, 802 mm (34 mm
+// off) and was taken. A blob pose now wins only with more spheres on both rims, or all
+// of them with a smaller residual.
+TEST(RmgaEstimator, KeepsAPoseOnGoodRimsAgainstAGlowBiasedBlobTriangulation) {
+  const std::vector<std::pair<std::string, double>> leds{{"red", 7}, {"green", 11}, {"blue", 2}};
+  RenderedCase rc(30.0, 80.0, &leds);
+  RmgaOptions options;  // blob_consistency on (the default)
+  options.seed = 1;
+  ASSERT_TRUE(options.blob_consistency);
+  RmgaEstimator estimator(rc.scene.rig, rc.scene.marker, options);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = rotationFromYawPitchRoll(-0.284436 * kDeg, 2.53933 * kDeg, 4.57677 * kDeg);
+  T.translation() = Eigen::Vector3d(119.142, -33.7932, 836.161);
+  for (uint64_t frame = 1584; frame <= 1586; ++frame) {
+    const sim::RenderedPair pair = rc.renderer->render(rc.T_world_left, T, frame);
+    const PoseEstimate e = estimator.estimate(pair.left, pair.right);
+    EXPECT_TRUE(e.detected) << "frame " << frame;
+    EXPECT_LT((e.T_left_marker.translation() - T.translation()).norm(), 10.0) << "frame " << frame;
+  }
+}
+
 }  // namespace
 }  // namespace vdock

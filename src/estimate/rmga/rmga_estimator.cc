@@ -231,6 +231,7 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
   FitnessValue f = fitness_.evaluate(T);
   e.fitness_before_refine = f.total;
   std::vector<int> rim_views;  // views per sphere measured by the rim fit
+  bool on_good_rims = false;   // the pose is a rim fit that would confirm a detection
   double rim_rms_px = 0.0;
   if (options_.refine && f.total > 0.05) {
     RefineResult r;
@@ -251,10 +252,19 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
     // worse, which happens only when the refinement slid off onto clutter. The rim
     // fit checks each rim point itself, and in turbid water the fitness is itself
     // biased (it scores the glow-dilated colour blobs: higher a few mm too close than
-    // at the truth), so it is allowed a larger drop there.
-    const double max_drop = on_rims ? 0.15 : 0.05;
+    // at the truth), so it is allowed a larger drop there; a rim fit that would confirm
+    // a detection by itself (rim_confirm_*: enough spheres on both rims, small residual)
+    // is trusted over the fitness altogether (at 35 FTU by night at 840 mm the GA's pose
+    // sits 25-30 mm too close with F 0.63 and the rim fit's, at the truth, scores 0.50).
+    const bool rims_good = on_rims && options_.rim_confirm_rms_px > 0 &&
+                           r.rms_px <= options_.rim_confirm_rms_px &&
+                           std::count(r.sphere_views.begin(), r.sphere_views.end(), 2) >=
+                               options_.rim_confirm_min_spheres &&
+                           fr.total >= options_.rim_confirm_min_fitness;
+    const double max_drop = rims_good ? 1.0 : on_rims ? 0.15 : 0.05;
     if (r.iterations > 0 && fr.total >= f.total - max_drop &&
         (r.T_left_marker.translation() - T.translation()).norm() < 50.0) {
+      on_good_rims = rims_good;
       T = r.T_left_marker;
       f = fr;
       e.refined = true;
@@ -295,13 +305,31 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
     if (best_f >= 0 &&
         (T_blob.translation() - T.translation()).norm() > options_.blob_disagreement_mm) {
       RefineResult r = centroid_refiner_.refine(left, right, T_blob);
-      if (r.iterations > 0 && (r.T_left_marker.translation() - T_blob.translation()).norm() < 50.0)
-        T_blob = r.T_left_marker;
-      T = T_blob;
-      f = fitness_.evaluate(T);
-      observable = true;
-      fully_seen = true;
-      ga_.inject({coding_.encode(T)});
+      const bool refined_blob =
+          r.iterations > 0 && (r.T_left_marker.translation() - T_blob.translation()).norm() < 50.0;
+      if (refined_blob) T_blob = r.T_left_marker;
+      // A pose on good rims is replaced only by a blob pose whose rims fit better: more
+      // spheres on both rims, or all of them with a smaller residual. In turbid water by
+      // night the glow biases the blob triangulation 30-40 mm toward the camera, and a
+      // two-sphere rim fit started there can end with a small residual 30 mm too close
+      // (30 FTU, 836 mm: 802 mm where the rim fit from the GA had 838).
+      const auto both_rims = [](const std::vector<int>& views) {
+        return std::count(views.begin(), views.end(), 2);
+      };
+      const auto all_spheres = static_cast<long>(model_.spheres.size());
+      const bool blob_rims_better =
+          refined_blob && (both_rims(r.sphere_views) > both_rims(rim_views) ||
+                           (both_rims(r.sphere_views) == all_spheres && r.rms_px < rim_rms_px));
+      const bool keep_rims = on_good_rims && !blob_rims_better;
+      if (!keep_rims) {
+        T = T_blob;
+        f = fitness_.evaluate(T);
+        observable = true;
+        fully_seen = true;
+        rim_views = refined_blob ? r.sphere_views : std::vector<int>{};
+        rim_rms_px = refined_blob ? r.rms_px : 0.0;
+        ga_.inject({coding_.encode(T)});
+      }
     }
   }
   e.T_left_marker = T;
