@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include <time.h>
@@ -60,29 +61,161 @@ inline uint32_t hash2(int a, int b) {
   return h;
 }
 
-// Tiled albedo at in-plane coordinates (u, v) mm: tiles vary by +-6 % so the walls
-// carry texture; grout lines between them.
-// A surface finish in the per-pixel loop's terms (no divisions there).
-struct TileGrid {
-  bool tiled = false;
-  float inv_tile = 0;  // 1 / tile size (1/mm)
-  float grout = 0;     // grout width / tile size
-  explicit TileGrid(const SurfaceFinish& f)
-      : tiled(f.tile_mm > 0),
-        inv_tile(tiled ? 1.0f / static_cast<float>(f.tile_mm) : 0.0f),
-        grout(tiled ? static_cast<float>(f.grout_mm) / static_cast<float>(f.tile_mm) : 0.0f) {}
+// Tiled albedo: tiles vary by +-6 % so the walls carry texture; grout lines between them
+// (poolRowGeometry).
+
+// The pool surfaces a background ray can end on.
+enum PoolSurface : int32_t {
+  kSkyWindow = 0,     // the water surface inside Snell's window
+  kMirroredPool = 1,  // the water surface outside it (total internal reflection)
+  kPoolFloor = 2,
+  kWallX = 3,  // a wall across world x
+  kWallY = 4,  // a wall across world y
 };
 
-inline Bgr finishAlbedo(const TileGrid& f, const Bgr& albedo, const Bgr& grout, float u, float v) {
-  if (!f.tiled) return albedo;
-  // u, v >= 0 inside the pool, so truncation is floor (and needs no libm call).
-  const float fu = std::max(u, 0.0f) * f.inv_tile, fv = std::max(v, 0.0f) * f.inv_tile;
-  const int iu = static_cast<int>(fu), iv = static_cast<int>(fv);
-  const float g = f.grout;
-  if (fu - iu < g || fv - iv < g) return grout;
-  const float k = 0.94f + (0.12f / 1023.0f) * static_cast<float>(hash2(iu, iv) & 1023);
-  return Bgr(albedo[0] * k, albedo[1] * k, albedo[2] * k);
+// One view's frame constants for the background's per-pixel geometry, in the floats
+// the shading uses.
+struct PoolGeometry {
+  float R[9];  // world-from-camera rotation, row-major
+  float o[3], lo[3], hi[3];
+  float hi_minus_o[3], lo_minus_o[3];  // hi - o, lo - o
+  // The largest float <= kSnellWindowCos: for a float d_z, d_z > it iff d_z > kSnellWindowCos.
+  float snell_cos;
+  float surface_z, inv_depth_step, inv_range_step;
+  // Floor [0] and walls [1]: 1 / tile (0 when plain), grout / tile, albedos (BGR).
+  float inv_tile[2], grout[2];
+  int32_t tiled[2];
+  float albedo[2][3], grout_albedo[2][3];
+};
+
+// Lanes of the background's per-pixel geometry (GCC vector extensions: AVX2 where the
+// CPU has it, two SSE halves otherwise).
+constexpr int kLanes = 8;
+typedef float LaneFloat __attribute__((vector_size(4 * kLanes)));
+typedef int32_t LaneInt __attribute__((vector_size(4 * kLanes)));
+typedef uint32_t LaneUint __attribute__((vector_size(4 * kLanes)));
+
+// The background's geometry for n pixels (a multiple of kLanes) with camera-frame unit
+// rays (rx, ry, rz): the range t to the pool surface it hits, which surface, its albedo
+// (tiles and grout) and the bins of the depth and range tables. Every value is the same
+// float arithmetic, in the same order, as the scalar per-pixel shading it replaces
+// (Eigen's R * dc sums c0 + (c1 + c2)), so images are bit-identical.
+#if defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void poolRowGeometry(const PoolGeometry& g, const float* rx, const float* ry, const float* rz,
+                     int n, float* t_out, int32_t* surface, float* albedo_b, float* albedo_g,
+                     float* albedo_r, int32_t* depth_bin, int32_t* range_bin) {
+  // Broadcasts (written through references: a vector passed or returned by value would
+  // change the ABI between the clones).
+  const auto fill = [](float v, LaneFloat* r) {
+    for (int k = 0; k < kLanes; ++k) (*r)[k] = v;
+  };
+  const auto fillInt = [](int32_t v, LaneInt* r) {
+    for (int k = 0; k < kLanes; ++k) (*r)[k] = v;
+  };
+  LaneFloat inf, zero, one, half, tiny, lo0, lo1, snell, surface_z, inv_depth, inv_range;
+  LaneFloat depth_max, range_max, shade_step, shade_base;
+  LaneFloat R[9], hi_o[3], lo_o[3], o[3], inv_tile_k[2], grout_k[2], albedo_k[2][3],
+      grout_albedo_k[2][3];
+  LaneInt axis_code[3], surface_code[5], tiled_k[2];
+  LaneUint abs_mask;
+  fill(kInf, &inf), fill(0.0f, &zero), fill(1.0f, &one), fill(0.5f, &half), fill(1e-9f, &tiny);
+  for (int k = 0; k < kLanes; ++k) abs_mask[k] = 0x7fffffffu;
+  for (int k = 0; k < 9; ++k) fill(g.R[k], &R[k]);
+  for (int a = 0; a < 3; ++a) {
+    fill(g.hi_minus_o[a], &hi_o[a]), fill(g.lo_minus_o[a], &lo_o[a]), fill(g.o[a], &o[a]);
+    fillInt(a, &axis_code[a]);
+  }
+  for (int k = 0; k < 5; ++k) fillInt(k, &surface_code[k]);
+  fill(g.lo[0], &lo0), fill(g.lo[1], &lo1), fill(g.snell_cos, &snell);
+  fill(g.surface_z, &surface_z), fill(g.inv_depth_step, &inv_depth);
+  fill(g.inv_range_step, &inv_range);
+  fill(static_cast<float>(kDepthTableSize - 1), &depth_max);
+  fill(static_cast<float>(kRangeTableSize - 1), &range_max);
+  fill(0.12f / 1023.0f, &shade_step), fill(0.94f, &shade_base);
+  for (int k = 0; k < 2; ++k) {
+    fill(g.inv_tile[k], &inv_tile_k[k]), fill(g.grout[k], &grout_k[k]);
+    fillInt(g.tiled[k], &tiled_k[k]);
+    for (int c = 0; c < 3; ++c)
+      fill(g.albedo[k][c], &albedo_k[k][c]), fill(g.grout_albedo[k][c], &grout_albedo_k[k][c]);
+  }
+  for (int i = 0; i < n; i += kLanes) {
+    LaneFloat cx, cy, cz;
+    std::memcpy(&cx, rx + i, sizeof cx);
+    std::memcpy(&cy, ry + i, sizeof cy);
+    std::memcpy(&cz, rz + i, sizeof cz);
+    const LaneFloat d[3] = {R[0] * cx + (R[1] * cy + R[2] * cz),
+                            R[3] * cx + (R[4] * cy + R[5] * cz),
+                            R[6] * cx + (R[7] * cy + R[8] * cz)};
+    // Where the ray leaves the pool's box (an axis with |d| < 1e-9 is never the one).
+    LaneFloat t = inf;
+    LaneInt axis = axis_code[0];
+    for (int a = 0; a < 3; ++a) {
+      const LaneFloat q = (d[a] > zero ? hi_o[a] : lo_o[a]) / d[a];
+      const LaneFloat abs_d = (LaneFloat)((LaneUint)d[a] & abs_mask);
+      const LaneFloat ta = abs_d < tiny ? inf : q;
+      const LaneInt closer = ta < t;
+      axis = closer ? axis_code[a] : axis;
+      t = closer ? ta : t;
+    }
+    t = t < one ? one : t;
+    const LaneFloat px = o[0] + t * d[0], py = o[1] + t * d[1], pz = o[2] + t * d[2];
+    const LaneInt horizontal = axis == 2;  // the floor or the water surface
+    const LaneInt upward = d[2] > zero;
+    const LaneInt wall = axis == 0 ? surface_code[kWallX] : surface_code[kWallY];
+    const LaneInt water = d[2] > snell ? surface_code[kSkyWindow] : surface_code[kMirroredPool];
+    const LaneInt s = horizontal ? (upward ? water : surface_code[kPoolFloor]) : wall;
+    std::memcpy(surface + i, &s, sizeof s);
+    // Tiles: floor in (x, y), walls in (along the wall, height). u, v >= 0 inside the
+    // pool, so truncation is floor.
+    const LaneFloat px_in = px - lo0, py_in = py - lo1;
+    const LaneFloat u = (horizontal | (axis != 0)) ? px_in : py_in;
+    const LaneFloat v = horizontal ? py_in : pz;
+    const LaneFloat inv_tile = horizontal ? inv_tile_k[0] : inv_tile_k[1];
+    const LaneFloat grout_fraction = horizontal ? grout_k[0] : grout_k[1];
+    const LaneFloat fu = (u < zero ? zero : u) * inv_tile;
+    const LaneFloat fv = (v < zero ? zero : v) * inv_tile;
+    const LaneInt iu = __builtin_convertvector(fu, LaneInt);
+    const LaneInt iv = __builtin_convertvector(fv, LaneInt);
+    const LaneInt in_grout = (fu - __builtin_convertvector(iu, LaneFloat) < grout_fraction) |
+                             (fv - __builtin_convertvector(iv, LaneFloat) < grout_fraction);
+    // hash2(iu, iv)
+    LaneUint h = ((LaneUint)iu * 0x9E3779B1u) ^ ((LaneUint)iv * 0x85EBCA77u);
+    h ^= h >> 15;
+    h *= 0x2C1B3C6Du;
+    h ^= h >> 12;
+    const LaneFloat shade =
+        shade_base + shade_step * __builtin_convertvector((LaneInt)(h & 1023u), LaneFloat);
+    const LaneInt tiled = horizontal ? tiled_k[0] : tiled_k[1];
+    float* albedo_out[3] = {albedo_b, albedo_g, albedo_r};
+    for (int c = 0; c < 3; ++c) {
+      const LaneFloat a = horizontal ? albedo_k[0][c] : albedo_k[1][c];
+      const LaneFloat ga = horizontal ? grout_albedo_k[0][c] : grout_albedo_k[1][c];
+      const LaneFloat finished = tiled ? (in_grout ? ga : a * shade) : a;
+      std::memcpy(albedo_out[c] + i, &finished, sizeof finished);
+    }
+    // Table bins: FrameLight::downwelling's (clamped) and atRange's.
+    const LaneFloat fd = (surface_z - pz) * inv_depth;
+    const LaneFloat fd_clamped = fd < zero ? zero : (depth_max < fd ? depth_max : fd);
+    const LaneInt db = __builtin_convertvector(fd_clamped + half, LaneInt);
+    std::memcpy(depth_bin + i, &db, sizeof db);
+    const LaneFloat fr = t * inv_range;
+    const LaneInt rb = __builtin_convertvector((range_max < fr ? range_max : fr) + half, LaneInt);
+    std::memcpy(range_bin + i, &rb, sizeof rb);
+    std::memcpy(t_out + i, &t, sizeof t);
+  }
 }
+
+// poolRowGeometry's outputs for one row.
+struct PoolRowBuffers {
+  std::vector<float> t, albedo[3];  // albedo per channel, BGR
+  std::vector<int32_t> surface, depth_bin, range_bin;
+  void resize(int n) {
+    for (auto* f : {&t, &albedo[0], &albedo[1], &albedo[2]}) f->resize(n);
+    for (auto* i : {&surface, &depth_bin, &range_bin}) i->resize(n);
+  }
+};
 
 // Adds k x the values of a row of n BGR pixels to the reduced row `out` (n_out pixels),
 // each reduced pixel taking `factor` consecutive ones; pixels past n_out * factor go to
@@ -139,7 +272,10 @@ struct StereoRenderer::View {
   PinholeCamera camera;
   int w = 0, h = 0, hw = 0, hh = 0;
   std::vector<float> ray_full;  // unit ray per pixel, camera frame (x, y, z)
-  std::vector<float> ray_half;  // unit ray per half-resolution pixel
+  // Unit ray per half-resolution pixel, per row in planes of hw_lanes (hw rounded up to
+  // whole lanes of poolRowGeometry): x, then y, then z.
+  int hw_lanes = 0;
+  std::vector<float> ray_half_planar;
   // Per-frame buffers. The scattered sources are accumulated straight at the blurs'
   // resolutions: narrow at 1/2 of half resolution, wide at 1/4 (box means, as INTER_AREA).
   cv::Mat u_half, n_reduced, w_reduced, n_up, w_up, composed_half;
@@ -150,6 +286,7 @@ struct StereoRenderer::View {
   std::vector<int> hits;
   std::vector<Bgr> hit_j;
   std::vector<Bgr> hit_u;  // per hit: its direct signal and backscatter
+  PoolRowBuffers pool_row;
 };
 
 // Light and water for one frame, tabulated over range and depth.
@@ -227,7 +364,15 @@ StereoRenderer::StereoRenderer(const Scene& scene) : scene_(scene) {
     view->hh = view->h / 2;
     // A half-resolution pixel covers full-resolution pixels 2x..2x+1: its centre is 2x+0.5.
     view->ray_full = rayTable(*cams[v], view->w, view->h, 1.0, 0.0);
-    view->ray_half = rayTable(*cams[v], view->hw, view->hh, 2.0, 0.5);
+    const std::vector<float> ray_half = rayTable(*cams[v], view->hw, view->hh, 2.0, 0.5);
+    // Padded to whole lanes with copies of the row's last ray.
+    const int n = view->hw_lanes = (view->hw + kLanes - 1) / kLanes * kLanes;
+    view->ray_half_planar.resize(static_cast<size_t>(n) * view->hh * 3);
+    for (int y = 0; y < view->hh; ++y)
+      for (int x = 0; x < n; ++x)
+        for (int c = 0; c < 3; ++c)
+          view->ray_half_planar[(static_cast<size_t>(y) * 3 + c) * n + x] =
+              ray_half[(static_cast<size_t>(y) * view->hw + std::min(x, view->hw - 1)) * 3 + c];
     view->zbuf.assign(static_cast<size_t>(view->w) * view->h, kInf);
     view->row_has_hit.assign(view->h, 0);
     view->hit_j.resize(static_cast<size_t>(view->w) * view->h);
@@ -455,11 +600,6 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
   const Eigen::Vector3f o = T_world_cam.translation().cast<float>();
   const Eigen::Vector3f lo(-0.5f * pool.size_mm.x(), -0.5f * pool.size_mm.y(), 0.0f);
   const Eigen::Vector3f hi(0.5f * pool.size_mm.x(), 0.5f * pool.size_mm.y(), pool.size_mm.z());
-  const Bgr floor_a = Bgr::fromRgb(pool.floor.albedo_rgb),
-            floor_g = Bgr::fromRgb(pool.floor.grout_rgb);
-  const Bgr wall_a = Bgr::fromRgb(pool.walls.albedo_rgb),
-            wall_g = Bgr::fromRgb(pool.walls.grout_rgb);
-  const TileGrid floor_tiles(pool.floor), wall_tiles(pool.walls);
   const float inv_pi = static_cast<float>(1.0 / kPi);
   const float floor_mean = static_cast<float>(pool.floor.albedo_rgb.mean());
   // Lamp in this camera's frame: at the left camera, along its axis.
@@ -541,59 +681,80 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
   v.n_bg.create(std::max(half_rect.height, 1), std::max(half_rect.width, 1), CV_32FC3);
   v.w_bg.create(v.n_bg.size(), CV_32FC3);
 
-  // Background: the pool, analytically, at half resolution.
+  // Background: the pool, analytically, at half resolution: per row, the geometry of
+  // every pixel (vectorised), then its light from the frame's tables.
+  PoolGeometry g;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) g.R[3 * r + c] = R(r, c);
+  for (int a = 0; a < 3; ++a) {
+    g.o[a] = o[a], g.lo[a] = lo[a], g.hi[a] = hi[a];
+    g.hi_minus_o[a] = hi[a] - o[a], g.lo_minus_o[a] = lo[a] - o[a];
+  }
+  g.snell_cos = static_cast<float>(kSnellWindowCos);
+  if (static_cast<double>(g.snell_cos) > kSnellWindowCos)
+    g.snell_cos = std::nextafter(g.snell_cos, 0.0f);
+  g.surface_z = L.surface_z;
+  g.inv_depth_step = L.inv_depth_step;
+  g.inv_range_step = L.inv_range_step;
+  const SurfaceFinish* finishes[2] = {&pool.floor, &pool.walls};
+  for (int k = 0; k < 2; ++k) {
+    const SurfaceFinish& f = *finishes[k];
+    g.tiled[k] = f.tile_mm > 0;
+    g.inv_tile[k] = g.tiled[k] ? 1.0f / static_cast<float>(f.tile_mm) : 0.0f;
+    g.grout[k] = g.tiled[k] ? static_cast<float>(f.grout_mm) / static_cast<float>(f.tile_mm) : 0.0f;
+    const Bgr a = Bgr::fromRgb(f.albedo_rgb), ga = Bgr::fromRgb(f.grout_rgb);
+    for (int c = 0; c < 3; ++c) g.albedo[k][c] = a[c], g.grout_albedo[k][c] = ga[c];
+  }
+  // The water surface from below: the sky through Snell's window, else the pool.
+  Bgr j_surface[2];
+  {
+    const Bgr sky = L.downwelling(0), pool_floor = L.downwelling(pool.size_mm.z());
+    for (int c = 0; c < 3; ++c) {
+      j_surface[kSkyWindow][c] = static_cast<float>(kSkyTransmission) * sky[c] * inv_pi;
+      j_surface[kMirroredPool][c] = floor_mean * pool_floor[c] * inv_pi;
+    }
+  }
+  PoolRowBuffers& pr = v.pool_row;
+  pr.resize(v.hw_lanes);
   const float k_narrow = 1.0f / (kNarrowReduction * kNarrowReduction);
   const float k_wide = 1.0f / (kWideReduction * kWideReduction);
   for (int y = 0; y < v.hh; ++y) {
     float* u_row = v.u_half.ptr<float>(y);
     float* n_row = v.n_row.data();
     float* w_row = v.w_row.data();
-    const float* ray = &v.ray_half[static_cast<size_t>(y) * v.hw * 3];
-    for (int x = 0; x < v.hw; ++x, ray += 3) {
-      const Eigen::Vector3f dc(ray[0], ray[1], ray[2]);
-      const Eigen::Vector3f d = R * dc;
-      float t = kInf;
-      int axis = 0;
-      for (int a = 0; a < 3; ++a) {
-        if (std::abs(d[a]) < 1e-9f) continue;
-        const float ta = ((d[a] > 0 ? hi[a] : lo[a]) - o[a]) / d[a];
-        if (ta < t) {
-          t = ta;
-          axis = a;
-        }
-      }
-      t = std::max(t, 1.0f);
-      const Eigen::Vector3f p = o + t * d;
+    const int n = v.hw_lanes;
+    const float* rays = &v.ray_half_planar[static_cast<size_t>(y) * n * 3];
+    poolRowGeometry(g, rays, rays + n, rays + 2 * n, n, pr.t.data(), pr.surface.data(),
+                    pr.albedo[0].data(), pr.albedo[1].data(), pr.albedo[2].data(),
+                    pr.depth_bin.data(), pr.range_bin.data());
+    for (int x = 0; x < v.hw; ++x) {
+      const int32_t surface = pr.surface[x];
+      const float t = pr.t[x];
       Bgr j;
-      if (axis == 2 && d.z() > 0) {
-        // Water surface from below.
-        if (d.z() > kSnellWindowCos) {
-          const Bgr ed = L.downwelling(0);
-          for (int c = 0; c < 3; ++c) j[c] = static_cast<float>(kSkyTransmission) * ed[c] * inv_pi;
-        } else {
-          const Bgr ed = L.downwelling(pool.size_mm.z());
-          for (int c = 0; c < 3; ++c) j[c] = floor_mean * ed[c] * inv_pi;
-        }
+      if (surface < kPoolFloor) {
+        j = j_surface[surface];
       } else {
-        Bgr albedo;
-        float nz;
-        Eigen::Vector3f n = Eigen::Vector3f::Zero();
-        if (axis == 2) {
-          albedo = finishAlbedo(floor_tiles, floor_a, floor_g, p.x() - lo.x(), p.y() - lo.y());
-          nz = 1.0f;
-          n.z() = 1.0f;
-        } else {
-          const float along = axis == 0 ? p.y() - lo.y() : p.x() - lo.x();
-          albedo = finishAlbedo(wall_tiles, wall_a, wall_g, along, p.z());
-          nz = 0.0f;
-          n[axis] = d[axis] > 0 ? -1.0f : 1.0f;
+        // Ambient irradiance (L.ambient: floor normal up, walls level), plus the lamp's.
+        const float* ed = &L.depth_table[static_cast<size_t>(pr.depth_bin[x]) * 3];
+        const float up = surface == kPoolFloor ? 1.0f : 0.5f;
+        const float dn = surface == kPoolFloor ? 0.0f : 0.5f;
+        Bgr e(ed[0] * up + L.e_up[0] * dn, ed[1] * up + L.e_up[1] * dn,
+              ed[2] * up + L.e_up[2] * dn);
+        if (L.lamp) {
+          const Eigen::Vector3f dc(rays[x], rays[n + x], rays[2 * n + x]);
+          const Eigen::Vector3f d = R * dc;
+          Eigen::Vector3f n = Eigen::Vector3f::Zero();
+          const int axis = surface == kPoolFloor ? 2 : surface == kWallX ? 0 : 1;
+          n[axis] = axis == 2 ? 1.0f : (d[axis] > 0 ? -1.0f : 1.0f);
+          lampIrradiance(t * dc, R.transpose() * n, &e);
         }
-        Bgr e = L.ambient(nz, L.surface_z - p.z());
-        if (L.lamp) lampIrradiance(t * dc, R.transpose() * n, &e);
-        for (int c = 0; c < 3; ++c) j[c] = albedo[c] * e[c] * inv_pi;
+        for (int c = 0; c < 3; ++c) j[c] = pr.albedo[c][x] * e[c] * inv_pi;
       }
-      const float* tr = L.atRange(t);
-      const float lamp_i = L.lamp ? L.lampProfile(dc.dot(lamp_axis)) : 0.0f;
+      const float* tr = &L.range_table[static_cast<size_t>(pr.range_bin[x]) * 15];
+      const float lamp_i =
+          L.lamp
+              ? L.lampProfile(Eigen::Vector3f(rays[x], rays[n + x], rays[2 * n + x]).dot(lamp_axis))
+              : 0.0f;
       for (int c = 0; c < 3; ++c) {
         u_row[3 * x + c] = j[c] * tr[c] + tr[9 + c] + lamp_i * tr[12 + c];
         n_row[3 * x + c] = j[c] * tr[3 + c];
