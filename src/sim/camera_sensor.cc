@@ -25,6 +25,16 @@ void noisyCodes(const float* __restrict s, const float* __restrict z, int m, flo
   }
 }
 
+// dst[i] = lut[code[i]] for m codes, the table widened to 32 bits so that the AVX2 clone
+// can gather 8 entries at a time.
+#if defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void lookUpCodes(const int32_t* __restrict code, int m, const int32_t* __restrict lut,
+                 uint8_t* __restrict dst) {
+  for (int i = 0; i < m; ++i) dst[i] = static_cast<uint8_t>(lut[code[i]]);
+}
+
 double srgbEncode(double v) {
   return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055;
 }
@@ -42,7 +52,7 @@ Exposure autoExposure(const SensorModel& s, double mean_radiance) {
 CameraSensor::CameraSensor(SensorModel model) : model_(model) {
   srgb_lut_.resize(model_.adc_max + 1);
   for (int i = 0; i <= model_.adc_max; ++i)
-    srgb_lut_[i] = static_cast<uint8_t>(
+    srgb_lut_[i] = static_cast<int32_t>(
         std::lround(255.0 * srgbEncode(static_cast<double>(i) / model_.adc_max)));
   std::mt19937_64 rng(0x5eed1288);
   std::normal_distribution<float> n01(0.0f, 1.0f);
@@ -63,7 +73,7 @@ void CameraSensor::exposeRow(const float* src, int n, const Exposure& e, bool no
   const float k_dn = static_cast<float>(e.gain * model_.adc_max / model_.full_well_e);
   const float read2 = static_cast<float>(model_.read_noise_e * model_.read_noise_e);
   const float adc_max = static_cast<float>(model_.adc_max);
-  const uint8_t* lut = srgb_lut_.data();
+  const int32_t* lut = srgb_lut_.data();
   const float* z = normal_table_.data() + noise_offset;
   // Two passes over chunks: the arithmetic vectorises, the table look-up does not.
   constexpr int kChunk = 512;
@@ -79,7 +89,7 @@ void CameraSensor::exposeRow(const float* src, int n, const Exposure& e, bool no
         code[i] = static_cast<int32_t>(std::clamp(el * k_dn + 0.5f, 0.0f, adc_max));
       }
     }
-    for (int i = 0; i < m; ++i) dst[start + i] = lut[code[i]];
+    lookUpCodes(code, m, lut, dst + start);
   }
 }
 

@@ -58,7 +58,7 @@ class CameraSensor {
 
  private:
   SensorModel model_;
-  std::vector<uint8_t> srgb_lut_;    // ADC code -> 8-bit sRGB
+  std::vector<int32_t> srgb_lut_;    // ADC code -> 8-bit sRGB (0-255, in 32 bits)
   std::vector<float> normal_table_;  // standard normal samples, reused at random offsets
 };
 
