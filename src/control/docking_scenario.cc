@@ -502,6 +502,20 @@ DockingScenario parseDockingScenario(const nlohmann::json& root, const std::stri
     if (std::abs(d.search_surge_offset_v) > 2.5)
       throw InputError(source, r.field("search_surge_offset_v"), "expected within +-2.5 V");
     d.search_creep_s = r.nonNegative("search_creep_s", d.search_creep_s);
+    d.search_creep_ramp_after_s =
+        r.nonNegative("search_creep_ramp_after_s", d.search_creep_ramp_after_s);
+    d.search_creep_ramp_v_per_s =
+        r.nonNegative("search_creep_ramp_v_per_s", d.search_creep_ramp_v_per_s);
+    d.search_creep_max_v = r.nonNegative("search_creep_max_v", d.search_creep_max_v);
+    if (d.search_creep_max_v > 2.5)
+      throw InputError(source, r.field("search_creep_max_v"), "expected at most 2.5 V");
+    if (d.search_creep_ramp_v_per_s > 0 && !(d.search_creep_max_v > d.search_surge_offset_v))
+      throw InputError(source, r.field("search_creep_max_v"),
+                       "expected above search_surge_offset_v when search_creep_ramp_v_per_s > 0");
+    d.search_brake_fitness = r.nonNegative("search_brake_fitness", d.search_brake_fitness);
+    if (d.search_brake_fitness > 2)
+      throw InputError(source, r.field("search_brake_fitness"), "expected at most 2");
+    d.search_brake_hold_s = r.nonNegative("search_brake_hold_s", d.search_brake_hold_s);
     d.search_heading_hold_v_per_rad =
         r.nonNegative("search_heading_hold_v_per_rad", d.search_heading_hold_v_per_rad);
     d.search_sweep = r.nonNegative("search_sweep_deg", d.search_sweep / kDegToRad) * kDegToRad;
@@ -672,6 +686,11 @@ nlohmann::json dockingScenarioToJson(const DockingScenario& s) {
                   {"search_yaw_offset_v", d.search_yaw_offset_v},
                   {"search_surge_offset_v", d.search_surge_offset_v},
                   {"search_creep_s", d.search_creep_s},
+                  {"search_creep_ramp_after_s", d.search_creep_ramp_after_s},
+                  {"search_creep_ramp_v_per_s", d.search_creep_ramp_v_per_s},
+                  {"search_creep_max_v", d.search_creep_max_v},
+                  {"search_brake_fitness", d.search_brake_fitness},
+                  {"search_brake_hold_s", d.search_brake_hold_s},
                   {"search_heading_hold_v_per_rad", d.search_heading_hold_v_per_rad},
                   {"search_sweep_deg", d.search_sweep / kDegToRad},
                   {"search_sweep_period_s", d.search_sweep_period_s},

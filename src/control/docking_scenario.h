@@ -38,8 +38,13 @@
 //               "gate_speed_mm_s": 600, "gate_yaw_deg": 0, "gate_yaw_rate_deg_s": 57.3,
 //               "estimate_filter_time_s": 0, "yaw_filter_time_s": 0, "coast_on_prediction": true,
 //               "depth_hold_v_per_mm": 0, "search_surge_offset_v": 0, "search_creep_s": 20,
-//               "search_heading_hold_v_per_rad": 0}
+//               "search_heading_hold_v_per_rad": 0, "search_creep_ramp_after_s": 3,
+//               "search_creep_ramp_v_per_s": 0, "search_creep_max_v": 0.4,
+//               "search_brake_fitness": 0, "search_brake_hold_s": 1}
 // }
+// (search_creep_ramp_* and search_brake_*: the creep's ramp and brake, off at 0,
+// docking_state_machine.h; search_creep_max_v must exceed search_surge_offset_v when the
+// ramp is on.)
 //
 // Optional (unset unless present): "docking": {..., "search_heading_deg": 0}, the heading
 // (heading sensor frame, within +-180) the search holds and sweeps around instead of the

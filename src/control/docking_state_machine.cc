@@ -171,11 +171,10 @@ void DockingStateMachine::searchAids(double t, bool usable, const NavigationRead
                                      DockingCommand& command) {
   if (state_ == DockingState::kSearch) {
     double yaw_v = controller_.neutral_v + thresholds_.search_yaw_offset_v;
-    if (!ever_detected_ && thresholds_.search_surge_offset_v != 0 &&
-        t - start_time_s_ < thresholds_.search_creep_s - kTimeSlack_s)
+    const double creep_v = creepOffset(t);
+    if (creep_v != 0)
       command.voltages_v[kSurgeChannel] =
-          std::clamp(controller_.neutral_v + thresholds_.search_surge_offset_v, controller_.min_v,
-                     controller_.max_v);
+          std::clamp(controller_.neutral_v + creep_v, controller_.min_v, controller_.max_v);
     if (navigation && navigation->has_heading && thresholds_.search_heading_hold_v_per_rad > 0) {
       if (!have_search_heading_) {  // reset on entering Search
         have_search_heading_ = true;
@@ -212,6 +211,13 @@ DockingCommand DockingStateMachine::update(const MarkerObservation& observation,
     started_ = true;
     start_time_s_ = t;
     state_entered_s_ = t;
+    creep_clock_s_ = t;
+  }
+  if (thresholds_.search_brake_fitness > 0 &&
+      observation.fitness >= thresholds_.search_brake_fitness) {
+    // A candidate: the creep stops now and restarts weak once the brake hold is over.
+    last_candidate_s_ = t;
+    creep_clock_s_ = t + thresholds_.search_brake_hold_s;
   }
   DockingCommand command;
   command.setpoint = thresholds_.servo_setpoint;
@@ -309,6 +315,20 @@ DockingCommand DockingStateMachine::update(const MarkerObservation& observation,
   command.state = state_;
   last_update_s_ = t;
   return command;
+}
+
+double DockingStateMachine::creepOffset(double t) const {
+  const DockingThresholds& d = thresholds_;
+  if (ever_detected_ || d.search_surge_offset_v == 0 ||
+      t - start_time_s_ >= d.search_creep_s - kTimeSlack_s)
+    return 0;
+  if (d.search_brake_fitness > 0 && t - last_candidate_s_ < d.search_brake_hold_s - kTimeSlack_s)
+    return 0;
+  double v = d.search_surge_offset_v;
+  const double ramp_s = t - creep_clock_s_ - d.search_creep_ramp_after_s;
+  if (d.search_creep_ramp_v_per_s > 0 && ramp_s > 0)
+    v = std::max(v, std::min(d.search_creep_max_v, v + d.search_creep_ramp_v_per_s * ramp_s));
+  return v;
 }
 
 double DockingStateMachine::servoX(double from_mm, double dt_s) {

@@ -54,6 +54,14 @@
 //   - creep: before the marker was ever detected the vehicle, pointed at the station by
 //     whatever brought it there, creeps forward at search_surge_offset_v for at most
 //     search_creep_s from the start; after a loss it does not creep.
+//     Creep ramp (off when search_creep_ramp_v_per_s = 0): after search_creep_ramp_after_s
+//     without a candidate the offset grows at search_creep_ramp_v_per_s up to
+//     search_creep_max_v (a current against the vehicle is not felt by any sensor; a
+//     vehicle that has seen nothing for a while pushes harder), still within search_creep_s.
+//     Creep brake (off when search_brake_fitness = 0): a period whose estimate has a fitness
+//     >= search_brake_fitness (a candidate: detected or not, confirmed by the tracker or not)
+//     stops the creep for search_brake_hold_s, and the ramp starts again from the base offset
+//     after it, so a vehicle that has the marker faintly in view does not run past it.
 // Integral term (ours, off when controller.integral_gains are 0, seed_p_controller.h): while
 // servoing or approaching, every period with a usable measurement adds ki * error * dt to a
 // per-channel offset (surge from x, heave from z, sway from y; an axis only while its error
@@ -113,6 +121,11 @@ struct DockingThresholds {
   // Search aids (ours, off when 0, see above).
   double search_surge_offset_v = 0.0;
   double search_creep_s = 20.0;
+  double search_creep_ramp_after_s = 3.0;  // s without a candidate before the ramp starts
+  double search_creep_ramp_v_per_s = 0.0;  // 0: no ramp
+  double search_creep_max_v = 0.4;         // the ramp's ceiling (offset from neutral)
+  double search_brake_fitness = 0.0;       // 0: no brake
+  double search_brake_hold_s = 1.0;
   double search_heading_hold_v_per_rad = 0.0;
   double search_sweep = 0.0;  // rad, amplitude of the heading sweep
   double search_sweep_period_s = 8.0;
@@ -210,6 +223,10 @@ class DockingStateMachine {
   double servo_x_mm_ = 600;  // the ramped servo x setpoint
   double last_update_s_ = 0;
   bool ever_detected_ = false;
+  double creep_clock_s_ = 0;  // when the creep (re)started: the start, or the end of a brake
+  double last_candidate_s_ = -1e300;
+  // The creep's surge offset at time t (0 when braked or over), see "Creep ramp" above.
+  double creepOffset(double t) const;
   bool have_search_heading_ = false;
   double search_heading_ = 0;
   ThrusterVoltages integral_v_{0, 0, 0, 0};  // offsets from the integral term per channel
