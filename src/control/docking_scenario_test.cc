@@ -187,6 +187,43 @@ TEST(DockingScenario, SearchHeadingIsOptionalCheckedAndRoundTrips) {
   EXPECT_EQ(rejectedField(j), "docking.search_heading_deg");
 }
 
+TEST(DockingScenario, ReadsTheCreepRampAndBrakeAndRejectsBadValues) {
+  nlohmann::json j = minimal();
+  const DockingScenario plain = parseDockingScenario(j, "a");
+  EXPECT_EQ(plain.thresholds.search_creep_ramp_v_per_s, 0);  // off unless given
+  EXPECT_EQ(plain.thresholds.search_brake_fitness, 0);
+  j["docking"] = {{"search_surge_offset_v", 0.15},     {"search_creep_ramp_after_s", 2.5},
+                  {"search_creep_ramp_v_per_s", 0.05}, {"search_creep_max_v", 0.4},
+                  {"search_brake_fitness", 0.3},       {"search_brake_hold_s", 1.5}};
+  const DockingScenario a = parseDockingScenario(j, "a");
+  EXPECT_EQ(a.thresholds.search_creep_ramp_after_s, 2.5);
+  EXPECT_EQ(a.thresholds.search_creep_ramp_v_per_s, 0.05);
+  EXPECT_EQ(a.thresholds.search_creep_max_v, 0.4);
+  EXPECT_EQ(a.thresholds.search_brake_fitness, 0.3);
+  EXPECT_EQ(a.thresholds.search_brake_hold_s, 1.5);
+  const nlohmann::json written = dockingScenarioToJson(a);
+  EXPECT_EQ(written["docking"]["search_creep_ramp_v_per_s"].get<double>(), 0.05);
+  EXPECT_EQ(written["docking"]["search_brake_fitness"].get<double>(), 0.3);
+  EXPECT_EQ(dockingScenarioToJson(parseDockingScenario(written, "b")), written);
+  nlohmann::json bad = j;
+  bad["docking"]["search_creep_ramp_v_per_s"] = -0.1;
+  EXPECT_EQ(rejectedField(bad), "docking.search_creep_ramp_v_per_s");
+  bad = j;
+  bad["docking"]["search_creep_max_v"] = 0.1;  // not above the base offset 0.15
+  EXPECT_EQ(rejectedField(bad), "docking.search_creep_max_v");
+  bad["docking"]["search_creep_max_v"] = 3;
+  EXPECT_EQ(rejectedField(bad), "docking.search_creep_max_v");
+  bad = j;
+  bad["docking"]["search_creep_ramp_after_s"] = -1;
+  EXPECT_EQ(rejectedField(bad), "docking.search_creep_ramp_after_s");
+  bad = j;
+  bad["docking"]["search_brake_fitness"] = 2.5;
+  EXPECT_EQ(rejectedField(bad), "docking.search_brake_fitness");
+  bad = j;
+  bad["docking"]["search_brake_hold_s"] = "long";
+  EXPECT_EQ(rejectedField(bad), "docking.search_brake_hold_s");
+}
+
 TEST(DockingScenario, ReadsTheIntegralTermAndRejectsBadValues) {
   nlohmann::json j = minimal();
   const DockingScenario plain = parseDockingScenario(j, "a");

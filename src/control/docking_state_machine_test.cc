@@ -253,6 +253,59 @@ TEST_F(DockingStateMachineTest, InitialSearchCreepsHoldingHeadingButNotAfterALos
   EXPECT_NEAR(c.voltages_v[kYawChannel], 2.5 + 2.0 * 0.1, 1e-9);
 }
 
+TEST_F(DockingStateMachineTest, CreepRampsUpAfterTheGivenTimeWithoutACandidateToItsCeiling) {
+  thresholds.search_surge_offset_v = 0.15;
+  thresholds.search_creep_s = 20;
+  thresholds.search_creep_ramp_after_s = 3;
+  thresholds.search_creep_ramp_v_per_s = 0.05;
+  thresholds.search_creep_max_v = 0.4;
+  DockingStateMachine m(thresholds, controller);
+  EXPECT_NEAR(m.update(unseen(0.0)).voltages_v[kSurgeChannel], 2.65, 1e-9);
+  EXPECT_NEAR(m.update(unseen(3.0)).voltages_v[kSurgeChannel], 2.65, 1e-9);
+  EXPECT_NEAR(m.update(unseen(5.0)).voltages_v[kSurgeChannel], 2.75, 1e-9);
+  EXPECT_NEAR(m.update(unseen(12.0)).voltages_v[kSurgeChannel], 2.9, 1e-9);  // the ceiling
+  // Still bounded by search_creep_s.
+  EXPECT_NEAR(m.update(unseen(20.0)).voltages_v[kSurgeChannel], 2.5, 1e-9);
+  // Without the ramp the offset stays at the base.
+  thresholds.search_creep_ramp_v_per_s = 0;
+  DockingStateMachine plain(thresholds, controller);
+  plain.update(unseen(0.0));
+  EXPECT_NEAR(plain.update(unseen(12.0)).voltages_v[kSurgeChannel], 2.65, 1e-9);
+}
+
+TEST_F(DockingStateMachineTest, ACandidateBrakesTheCreepAndTheRampRestartsAfterTheHold) {
+  thresholds.search_surge_offset_v = 0.15;
+  thresholds.search_creep_s = 20;
+  thresholds.search_creep_ramp_after_s = 2;
+  thresholds.search_creep_ramp_v_per_s = 0.1;
+  thresholds.search_creep_max_v = 0.5;
+  thresholds.search_brake_fitness = 0.3;
+  thresholds.search_brake_hold_s = 1;
+  DockingStateMachine m(thresholds, controller);
+  EXPECT_NEAR(m.update(unseen(0.0)).voltages_v[kSurgeChannel], 2.65, 1e-9);
+  EXPECT_NEAR(m.update(unseen(4.0)).voltages_v[kSurgeChannel], 2.85, 1e-9);
+  // A faint candidate (not detected, F below detect_fitness): the creep stops.
+  MarkerObservation faint = unseen(4.5);
+  faint.fitness = 0.32;
+  DockingCommand c = m.update(faint);
+  EXPECT_EQ(c.state, DockingState::kSearch);
+  EXPECT_DOUBLE_EQ(c.voltages_v[kSurgeChannel], 2.5);
+  EXPECT_DOUBLE_EQ(m.update(unseen(5.4)).voltages_v[kSurgeChannel], 2.5);  // within the hold
+  // After the hold the creep restarts at its base and ramps again 2 s later.
+  EXPECT_NEAR(m.update(unseen(5.6)).voltages_v[kSurgeChannel], 2.65, 1e-9);
+  EXPECT_NEAR(m.update(unseen(8.5)).voltages_v[kSurgeChannel], 2.65 + 0.1 * 1.0, 1e-9);
+  // A fitness below the brake threshold does not brake.
+  MarkerObservation noise = unseen(8.6);
+  noise.fitness = 0.2;
+  EXPECT_GT(m.update(noise).voltages_v[kSurgeChannel], 2.7);
+  // Without the brake a candidate changes nothing.
+  thresholds.search_brake_fitness = 0;
+  DockingStateMachine plain(thresholds, controller);
+  plain.update(unseen(0.0));
+  faint.time_s = 1.0;
+  EXPECT_NEAR(plain.update(faint).voltages_v[kSurgeChannel], 2.65, 1e-9);
+}
+
 TEST_F(DockingStateMachineTest, SearchSweepsTheHeadingAroundItsStart) {
   thresholds.search_heading_hold_v_per_rad = 2.0;
   thresholds.search_sweep = 0.5;
