@@ -11,6 +11,18 @@ namespace {
 double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
+
+// How many spheres the rim fit measured in both views (RefineResult::sphere_views).
+long spheresOnBothRims(const std::vector<int>& views) {
+  return std::count(views.begin(), views.end(), 2);
+}
+
+// Whether a rim fit would confirm a detection by itself (RmgaOptions::rim_confirm_*).
+bool rimsConfirm(const RmgaOptions& o, const std::vector<int>& views, double rms_px,
+                 double fitness) {
+  return o.rim_confirm_rms_px > 0 && spheresOnBothRims(views) >= o.rim_confirm_min_spheres &&
+         rms_px <= o.rim_confirm_rms_px && fitness >= o.rim_confirm_min_fitness;
+}
 }  // namespace
 
 RmgaEstimator::RmgaEstimator(const StereoRig& rig, const MarkerModel& model,
@@ -256,11 +268,7 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
     // a detection by itself (rim_confirm_*: enough spheres on both rims, small residual)
     // is trusted over the fitness altogether (at 35 FTU by night at 840 mm the GA's pose
     // sits 25-30 mm too close with F 0.63 and the rim fit's, at the truth, scores 0.50).
-    const bool rims_good = on_rims && options_.rim_confirm_rms_px > 0 &&
-                           r.rms_px <= options_.rim_confirm_rms_px &&
-                           std::count(r.sphere_views.begin(), r.sphere_views.end(), 2) >=
-                               options_.rim_confirm_min_spheres &&
-                           fr.total >= options_.rim_confirm_min_fitness;
+    const bool rims_good = on_rims && rimsConfirm(options_, r.sphere_views, r.rms_px, fr.total);
     const double max_drop = rims_good ? 1.0 : on_rims ? 0.15 : 0.05;
     if (r.iterations > 0 && fr.total >= f.total - max_drop &&
         (r.T_left_marker.translation() - T.translation()).norm() < 50.0) {
@@ -313,13 +321,11 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
       // night the glow biases the blob triangulation 30-40 mm toward the camera, and a
       // two-sphere rim fit started there can end with a small residual 30 mm too close
       // (30 FTU, 836 mm: 802 mm where the rim fit from the GA had 838).
-      const auto both_rims = [](const std::vector<int>& views) {
-        return std::count(views.begin(), views.end(), 2);
-      };
-      const auto all_spheres = static_cast<long>(model_.spheres.size());
+      const long all_spheres = static_cast<long>(model_.spheres.size());
+      const long blob_rims = spheresOnBothRims(r.sphere_views);
       const bool blob_rims_better =
-          refined_blob && (both_rims(r.sphere_views) > both_rims(rim_views) ||
-                           (both_rims(r.sphere_views) == all_spheres && r.rms_px < rim_rms_px));
+          refined_blob && (blob_rims > spheresOnBothRims(rim_views) ||
+                           (blob_rims == all_spheres && r.rms_px < rim_rms_px));
       const bool keep_rims = on_good_rims && !blob_rims_better;
       if (!keep_rims) {
         T = T_blob;
@@ -336,10 +342,7 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
   e.fitness = f.total;
   e.fitness_hue = f.hue;
   e.fitness_brightness = f.brightness;
-  const auto spheres_on_both_rims = std::count(rim_views.begin(), rim_views.end(), 2);
-  const bool rims_confirm =
-      options_.rim_confirm_rms_px > 0 && spheres_on_both_rims >= options_.rim_confirm_min_spheres &&
-      rim_rms_px <= options_.rim_confirm_rms_px && f.total >= options_.rim_confirm_min_fitness;
+  const bool rims_confirm = rimsConfirm(options_, rim_views, rim_rms_px, f.total);
   e.detected = observable && (f.total >= options_.threshold || rims_confirm);
   frames_lost_ = e.detected ? 0 : frames_lost_ + 1;
   // The motion since the last detection, kept only across consecutive detections.
