@@ -304,22 +304,32 @@ struct StereoRenderer::FrameLight {
   bool lamp = false;
   float lamp_intensity_cd = 0, lamp_cos_inner = 1, lamp_cos_outer = 1;
 
-  inline const float* atRange(float z) const {
-    const float f = std::min(z * inv_range_step, static_cast<float>(kRangeTableSize - 1));
-    return &range_table[static_cast<size_t>(f + 0.5f) * 15];
+  // By table bin (poolRowGeometry computes the bins of a whole row at once) ...
+  inline const float* rangeRow(int bin) const {
+    return &range_table[static_cast<size_t>(bin) * 15];
   }
-  inline Bgr downwelling(float depth) const {
-    const float f =
-        std::clamp(depth * inv_depth_step, 0.0f, static_cast<float>(kDepthTableSize - 1));
-    const float* e = &depth_table[static_cast<size_t>(f + 0.5f) * 3];
+  inline Bgr downwellingAt(int bin) const {
+    const float* e = &depth_table[static_cast<size_t>(bin) * 3];
     return Bgr(e[0], e[1], e[2]);
   }
-  // Ambient irradiance on a surface with world normal z-component nz at `depth`.
-  inline Bgr ambient(float nz, float depth) const {
-    const Bgr ed = downwelling(depth);
+  // Ambient irradiance on a surface with world normal z-component nz at depth bin `bin`.
+  inline Bgr ambientAt(float nz, int bin) const {
+    const Bgr ed = downwellingAt(bin);
     const float up = 0.5f * (1 + nz), dn = 0.5f * (1 - nz);
     return Bgr(ed[0] * up + e_up[0] * dn, ed[1] * up + e_up[1] * dn, ed[2] * up + e_up[2] * dn);
   }
+  // ... and by range or depth (mm).
+  inline const float* atRange(float z) const {
+    const float f = std::min(z * inv_range_step, static_cast<float>(kRangeTableSize - 1));
+    return rangeRow(static_cast<int>(f + 0.5f));
+  }
+  inline int depthBin(float depth) const {
+    const float f =
+        std::clamp(depth * inv_depth_step, 0.0f, static_cast<float>(kDepthTableSize - 1));
+    return static_cast<int>(f + 0.5f);
+  }
+  inline Bgr downwelling(float depth) const { return downwellingAt(depthBin(depth)); }
+  inline Bgr ambient(float nz, float depth) const { return ambientAt(nz, depthBin(depth)); }
   inline float lampProfile(float cos_theta) const {
     if (cos_theta >= lamp_cos_inner) return lamp_intensity_cd;
     if (cos_theta <= lamp_cos_outer) return 0.0f;
@@ -730,18 +740,14 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
     for (int x = 0; x < v.hw; ++x) {
       const int32_t surface = pr.surface[x];
       const float t = pr.t[x];
+      const Eigen::Vector3f dc(rays[x], rays[n + x], rays[2 * n + x]);
       Bgr j;
       if (surface < kPoolFloor) {
         j = j_surface[surface];
       } else {
-        // Ambient irradiance (L.ambient: floor normal up, walls level), plus the lamp's.
-        const float* ed = &L.depth_table[static_cast<size_t>(pr.depth_bin[x]) * 3];
-        const float up = surface == kPoolFloor ? 1.0f : 0.5f;
-        const float dn = surface == kPoolFloor ? 0.0f : 0.5f;
-        Bgr e(ed[0] * up + L.e_up[0] * dn, ed[1] * up + L.e_up[1] * dn,
-              ed[2] * up + L.e_up[2] * dn);
+        // Ambient irradiance (floor normal up, walls level), plus the lamp's.
+        Bgr e = L.ambientAt(surface == kPoolFloor ? 1.0f : 0.0f, pr.depth_bin[x]);
         if (L.lamp) {
-          const Eigen::Vector3f dc(rays[x], rays[n + x], rays[2 * n + x]);
           const Eigen::Vector3f d = R * dc;
           Eigen::Vector3f n = Eigen::Vector3f::Zero();
           const int axis = surface == kPoolFloor ? 2 : surface == kWallX ? 0 : 1;
@@ -750,11 +756,8 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
         }
         for (int c = 0; c < 3; ++c) j[c] = pr.albedo[c][x] * e[c] * inv_pi;
       }
-      const float* tr = &L.range_table[static_cast<size_t>(pr.range_bin[x]) * 15];
-      const float lamp_i =
-          L.lamp
-              ? L.lampProfile(Eigen::Vector3f(rays[x], rays[n + x], rays[2 * n + x]).dot(lamp_axis))
-              : 0.0f;
+      const float* tr = L.rangeRow(pr.range_bin[x]);
+      const float lamp_i = L.lamp ? L.lampProfile(dc.dot(lamp_axis)) : 0.0f;
       for (int c = 0; c < 3; ++c) {
         u_row[3 * x + c] = j[c] * tr[c] + tr[9 + c] + lamp_i * tr[12 + c];
         n_row[3 * x + c] = j[c] * tr[3 + c];
