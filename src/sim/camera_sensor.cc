@@ -1,4 +1,5 @@
 #include "sim/camera_sensor.h"
+#include "sim/avx2_clones.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,12 +13,9 @@ constexpr int kNormalTableSize = 1 << 21;  // > 3 * 640 * 480, so a frame never 
 // ADC codes of m values with shot + read noise (standard normal deviates z): a loop the
 // compiler vectorises, 8 wide where the CPU has AVX2 (no FMA, so both versions give the
 // same codes). Measured: 0.49 against 0.68 ms CPU per 640x480 image.
-#if defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__)
-__attribute__((target_clones("avx2", "default")))
-#endif
+VDOCK_AVX2_CLONES
 void noisyCodes(const float* __restrict s, const float* __restrict z, int m, float to_e,
-                float read2, float full_well, float k_dn, float adc_max,
-                int32_t* __restrict code) {
+                float read2, float full_well, float k_dn, float adc_max, int32_t* __restrict code) {
   for (int i = 0; i < m; ++i) {
     const float el = s[i] * to_e;
     const float noisy = std::min(el + std::sqrt(el + read2) * z[i], full_well);
@@ -27,9 +25,7 @@ void noisyCodes(const float* __restrict s, const float* __restrict z, int m, flo
 
 // dst[i] = lut[code[i]] for m codes, the table widened to 32 bits so that the AVX2 clone
 // can gather 8 entries at a time.
-#if defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__)
-__attribute__((target_clones("avx2", "default")))
-#endif
+VDOCK_AVX2_CLONES
 void lookUpCodes(const int32_t* __restrict code, int m, const int32_t* __restrict lut,
                  uint8_t* __restrict dst) {
   for (int i = 0; i < m; ++i) dst[i] = static_cast<uint8_t>(lut[code[i]]);
@@ -75,7 +71,7 @@ void CameraSensor::exposeRow(const float* src, int n, const Exposure& e, bool no
   const float adc_max = static_cast<float>(model_.adc_max);
   const int32_t* lut = srgb_lut_.data();
   const float* z = normal_table_.data() + noise_offset;
-  // Two passes over chunks: the arithmetic vectorises, the table look-up does not.
+  // Two passes over chunks: the arithmetic, then the table look-up (lookUpCodes).
   constexpr int kChunk = 512;
   int32_t code[kChunk];
   for (int start = 0; start < n; start += kChunk) {

@@ -12,6 +12,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "sim/apriltag_bitmap.h"
+#include "sim/avx2_clones.h"
 #include "sim/forward_scatter.h"
 #include "sim/led_model.h"
 
@@ -100,9 +101,7 @@ typedef uint32_t LaneUint __attribute__((vector_size(4 * kLanes)));
 // (tiles and grout) and the bins of the depth and range tables. Every value is the same
 // float arithmetic, in the same order, as the scalar per-pixel shading it replaces
 // (Eigen's R * dc sums c0 + (c1 + c2)), so images are bit-identical.
-#if defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__)
-__attribute__((target_clones("avx2", "default")))
-#endif
+VDOCK_AVX2_CLONES
 void poolRowGeometry(const PoolGeometry& g, const float* rx, const float* ry, const float* rz,
                      int n, float* t_out, int32_t* surface, float* albedo_b, float* albedo_g,
                      float* albedo_r, int32_t* depth_bin, int32_t* range_bin) {
