@@ -2,6 +2,7 @@
 // and the image-centre geometry it relies on. Renders with the simulator (the truth is
 // used only to place the marker and to score).
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -158,6 +159,56 @@ TEST(CentroidRefiner, StaysAtTheTruthAt40FtuByNightWhereForwardScatterBlursTheRi
   expectRefinedAtTruth(40.0, 80.0, 4.0, 2.0);
 }
 
+// Turbid daylight far away (40 FTU, 1280 lx, LEDs at 16 mA, three of the accuracy
+// sweep's poses at 842-862 mm): the veil greys the pixels' hue out of the colour
+// classes' windows, so the label map's membership inside the red and green spheres
+// falls under the spoke test's 0.4 and the rim fit measured no sphere at all (the
+// estimator fell back on the silhouette refiner and left these frames undetected). The
+// inside-outside colour difference, from which the veil cancels, still carries the
+// spheres' hue: with it the rim fit measures two spheres in both views and puts the
+// pose near the truth from a start 8 mm too far (before: 0 of 6 frames measured).
+TEST(CentroidRefiner, MeasuresFarRimsWhoseHueTheDaylitVeilWashedOut) {
+  const std::vector<std::pair<std::string, double>> leds{{"red", 16}, {"green", 16}, {"blue", 16}};
+  RenderedCase rc(40.0, 1280.0, &leds);
+  const ColorClassifier classifier(rc.scene.marker.colors);
+  const CentroidRefiner refiner(rc.scene.rig, rc.scene.marker);
+  const double ypr_deg[3][3] = {
+      {-10.84, 19.27, -4.76}, {12.46, 13.18, 9.74}, {-6.51, -22.62, 0.26}};
+  const double xyz[3][3] = {{-32.3, -12.9, 844.2}, {113.0, -47.6, 861.9}, {104.6, 15.8, 841.4}};
+  int measured = 0, frames = 0;
+  std::vector<double> errors_mm;
+  uint64_t frame = 0;
+  for (int p = 0; p < 3; ++p) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() =
+        rotationFromYawPitchRoll(ypr_deg[p][0] * kDeg, ypr_deg[p][1] * kDeg, ypr_deg[p][2] * kDeg);
+    T.translation() = Eigen::Vector3d(xyz[p][0], xyz[p][1], xyz[p][2]);
+    Eigen::Isometry3d T_start = T;
+    T_start.translation() *= (T.translation().norm() + 8.0) / T.translation().norm();
+    for (int f = 0; f < 2; ++f, ++frames) {
+      const sim::RenderedPair pair = rc.renderer->render(rc.T_world_left, T, frame++);
+      LabelMap L, R;
+      computeLabelMap(pair.left, classifier, {}, &L);
+      computeLabelMap(pair.right, classifier, {}, &R);
+      const RefineResult r = refiner.refine(L, R, T_start, &pair.left, &pair.right);
+      const long both = std::count(r.sphere_views.begin(), r.sphere_views.end(), 2);
+      if (both < 2) continue;
+      ++measured;
+      const double error_mm = (r.T_left_marker.translation() - T.translation()).norm();
+      errors_mm.push_back(error_mm);
+      EXPECT_LT(error_mm, 25.0) << "pose " << p << " frame " << f;
+      EXPECT_LT(r.rms_px, 2.0) << "pose " << p << " frame " << f;
+    }
+  }
+  EXPECT_GE(measured, 5) << "of " << frames << " frames";
+  // Two blurred rims 850 mm away fix the depth to ~10 mm (disparity ~11 mm a pixel
+  // there): measured 3-23 mm off, median ~11.
+  if (!errors_mm.empty()) {
+    std::nth_element(errors_mm.begin(), errors_mm.begin() + errors_mm.size() / 2, errors_mm.end());
+    EXPECT_LT(errors_mm[errors_mm.size() / 2], 15.0);
+  }
+}
+
 // The GA's pose in turbid water can put a sphere a radius off its blob (the fitness
 // saturates over the glow halo). Here the marker is turned 12 degrees about its z axis
 // and shifted 20 mm sideways and toward the camera (spheres 20-35 px, about a radius,
@@ -243,9 +294,11 @@ TEST(CentroidRefiner, LeavesTheUnobservableRotationOfATwoSphereFitAsGiven) {
 
 // Turbid daylight far away (40 FTU, 1280 lx, ~850 mm, LEDs at 16 mA): the veil washes
 // the hue out of the seeds' fitness (F 0.2-0.35, under the 0.4 threshold) while the red
-// and green rims still stand out and the rim fit puts the pose within ~10 mm. Those
+// and green rims still stand out and the rim fit puts the pose within ~10-20 mm. Those
 // frames are detected by the rim confirmation (two spheres on both rims), and by F alone
-// they are not; no frame is reported wrong by it.
+// they are not. Since the spokes also take the colour of the inside-outside difference
+// (MeasuresFarRimsWhoseHueTheDaylitVeilWashedOut) 8 of the 9 frames are confirmed (4
+// before); the two blurred rims fix the depth to ~10 mm, and one frame is 24 mm off.
 TEST(RmgaEstimator, TwoSpheresOnTheirRimsConfirmAFarMarkerInTurbidDaylight) {
   const std::vector<std::pair<std::string, double>> leds{{"red", 16}, {"green", 16}, {"blue", 16}};
   RenderedCase rc(40.0, 1280.0, &leds);
@@ -257,7 +310,7 @@ TEST(RmgaEstimator, TwoSpheresOnTheirRimsConfirmAFarMarkerInTurbidDaylight) {
   RmgaEstimator by_fitness(rc.scene.rig, rc.scene.marker, without);
   const double ypr_deg[3][3] = {{-10.8, 19.3, -4.8}, {12.5, 13.2, 9.7}, {-5.0, -12.0, 3.0}};
   const double xyz[3][3] = {{-32.3, -12.9, 844.2}, {113.0, -47.6, 861.9}, {40.0, 20.0, 830.0}};
-  int confirmed_only = 0, frames = 0;
+  int confirmed_only = 0, frames = 0, beyond_20mm = 0;
   uint64_t frame = 0;
   for (int p = 0; p < 3; ++p) {
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
@@ -272,7 +325,8 @@ TEST(RmgaEstimator, TwoSpheresOnTheirRimsConfirmAFarMarkerInTurbidDaylight) {
       const PoseEstimate b = by_fitness.estimate(pair.left, pair.right);
       const double error_mm = (a.T_left_marker.translation() - T.translation()).norm();
       if (a.detected) {
-        EXPECT_LT(error_mm, 20.0) << "pose " << p << " frame " << f;
+        EXPECT_LT(error_mm, 30.0) << "pose " << p << " frame " << f;
+        beyond_20mm += error_mm >= 20.0;
       }
       if (b.detected) {
         EXPECT_GE(b.fitness, with.threshold);
@@ -283,7 +337,8 @@ TEST(RmgaEstimator, TwoSpheresOnTheirRimsConfirmAFarMarkerInTurbidDaylight) {
       }
     }
   }
-  EXPECT_GE(confirmed_only, 3) << "of " << frames << " frames";
+  EXPECT_GE(confirmed_only, 6) << "of " << frames << " frames";
+  EXPECT_LE(beyond_20mm, 1) << "of " << frames << " frames";
   std::printf("rim-confirmed only: %d of %d frames\n", confirmed_only, frames);
 }
 

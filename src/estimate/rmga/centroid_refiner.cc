@@ -145,14 +145,31 @@ bool halfLevelCrossing(const std::vector<double>& p, double t0, double step, dou
   return true;
 }
 
+// How much the colour difference d (linear light, BGR) between a sphere's inside and
+// its surroundings has the colour of class cls: the class's hue weight of d's hue,
+// zero when d's chroma (max - min channel) is below min_saturation of its largest
+// channel magnitude or the inside is not brighter in any channel. An additive veil or
+// a glow spread evenly over both sides cancels in d, which the pixels' own hue (the
+// label map's membership) does not: there the daylit veil of turbid water greys a
+// far sphere's hue out of its window.
+double contrastColourMembership(const ColorClass& cls, const Eigen::Vector3d& d) {
+  const double mx = d.maxCoeff(), mn = d.minCoeff();
+  if (mx <= 0.0 || mx - mn < cls.min_saturation * std::max(mx, -mn)) return 0.0;
+  const double k = 255.0 / (mx - mn);  // grey removed, full saturation and value
+  return ColorClassifier::membership(cls, k * (d[2] - mn), k * (d[1] - mn), k * (d[0] - mn));
+}
+
 // The rim along a spoke from uv (direction dir, predicted rim at rim_r pixels) on the
 // image in linear light: the colour is projected on the difference between the
 // sphere's colour just inside the rim (0.7-0.85 radii) and the background just outside
 // it (1.2-1.35 radii), whatever the background is (water or the marker box). A
 // symmetric blur (forward scatter) of an edge crosses the half level at the edge in
 // linear light; an additive veil or a slowly varying glow shifts both levels alike.
+// With `colour`, the spoke also needs the inside-outside difference to carry that
+// colour (contrastColourMembership >= 0.5): the test that replaces the label map's
+// membership where the pixels themselves have lost the sphere's hue.
 bool rimOnImage(const cv::Mat& bgr, const Eigen::Vector2d& uv, const Eigen::Vector2d& dir,
-                double rim_r, double* t_edge) {
+                double rim_r, double* t_edge, const ColorClass* colour = nullptr) {
   const double step = 0.25, t0 = 0.6 * rim_r, t1 = 1.45 * rim_r;
   const int n = static_cast<int>((t1 - t0) / step) + 1;
   // Profile buffers reused across spokes (this runs ~200 times a frame).
@@ -173,6 +190,7 @@ bool rimOnImage(const cv::Mat& bgr, const Eigen::Vector2d& uv, const Eigen::Vect
   const Eigen::Vector3d d = in - out;
   // Contrast at least ~3 sRGB levels at mid-grey.
   if (d.norm() < 0.006) return false;
+  if (colour && contrastColourMembership(*colour, d) < 0.5) return false;
   thread_local std::vector<double> p;
   p.resize(n);
   for (int i = 0; i < n; ++i) p[i] = (c[i] - out).dot(d) / d.squaredNorm();
@@ -329,19 +347,24 @@ RefineResult CentroidRefiner::refine(const LabelMap& left, const LabelMap& right
             if ((uv + 1.6 * rim_r * dir - uvo).norm() < ro || (rim - uvo).norm() < ro)
               clean = false;
           if (!clean) continue;
-          // The sphere's colour must fill the inside of the spoke.
+          // The sphere's colour must fill the inside of the spoke: the label map's
+          // membership there, or, where the veil has greyed the pixels' hue out of the
+          // class window (turbid water by day beyond ~800 mm), the colour of the
+          // inside-outside difference on the frame (rimOnImage with the class).
           double member_in = 0;
           for (double f : {0.4, 0.5, 0.6, 0.7}) {
             const Eigen::Vector2d p = uv + f * rim_r * dir;
             member_in += 0.25 * map.sample(p.x(), p.y(), channel);
           }
-          if (member_in < 0.4) continue;
           double t_edge = 0;
           const cv::Mat* image = is_right ? right_bgr : left_bgr;
           if (image &&
               (image->type() != CV_8UC3 || image->cols != map.width || image->rows != map.height))
             image = nullptr;
-          if (!(image ? rimOnImage(*image, uv, dir, rim_r, &t_edge)
+          const bool member = member_in >= 0.4;
+          if (!member && !image) continue;
+          if (!(image ? rimOnImage(*image, uv, dir, rim_r, &t_edge,
+                                   member ? nullptr : &model_.colors[channel])
                       : rimOnMembership(map, channel, uv, dir, rim_r, &t_edge))) {
             continue;
           }
