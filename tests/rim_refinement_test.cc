@@ -165,8 +165,9 @@ TEST(CentroidRefiner, StaysAtTheTruthAt40FtuByNightWhereForwardScatterBlursTheRi
 // falls under the spoke test's 0.4 and the rim fit measured no sphere at all (the
 // estimator fell back on the silhouette refiner and left these frames undetected). The
 // inside-outside colour difference, from which the veil cancels, still carries the
-// spheres' hue: with it the rim fit measures two spheres in both views and puts the
-// pose near the truth from a start 8 mm too far (before: 0 of 6 frames measured).
+// spheres' hue: measured again with it (when the label map left fewer than two spheres)
+// the rim fit takes two spheres in both views and puts the pose near the truth from a
+// start 8 mm too far (before: 0 of 6 frames measured).
 TEST(CentroidRefiner, MeasuresFarRimsWhoseHueTheDaylitVeilWashedOut) {
   const std::vector<std::pair<std::string, double>> leds{{"red", 16}, {"green", 16}, {"blue", 16}};
   RenderedCase rc(40.0, 1280.0, &leds);

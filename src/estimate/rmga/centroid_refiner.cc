@@ -277,6 +277,7 @@ RefineResult CentroidRefiner::refine(const LabelMap& left, const LabelMap& right
     }
   }
 
+  bool by_contrast_colour = false;
   for (int outer = 0; outer < 8; ++outer) {
     const Eigen::Isometry3d T_round = T;
     // 1. Rim points of each sphere-view: along spokes from the predicted centre, the
@@ -288,108 +289,121 @@ RefineResult CentroidRefiner::refine(const LabelMap& left, const LabelMap& right
     std::vector<int> spheres_per_view(2, 0);
     std::vector<int> views_of(ns, 0);
     int both = 0;
-    for (int s = 0; s < ns; ++s) {
-      int views = 0;
-      for (int v = 0; v < 2; ++v) {
-        const bool is_right = v == 1;
-        const LabelMap& map = is_right ? right : left;
-        const PinholeCamera& cam = is_right ? rig_.right : rig_.left;
-        const Eigen::Isometry3d T_cam_marker =
-            is_right ? Eigen::Isometry3d(rig_.T_right_left * T) : T;
-        const Eigen::Isometry3d T_marker_cam = T_cam_marker.inverse();
-        Eigen::Vector2d uv;
-        double rad;
-        if (!predictCentre(T, s, is_right, &uv, &rad)) continue;
-        // The centre must lie in the image; spokes that would leave it are left out.
-        const auto in_image = [&map](const Eigen::Vector2d& p) {
-          return p.x() >= 1.0 && p.y() >= 1.0 && p.x() <= map.width - 2.0 &&
-                 p.y() <= map.height - 2.0;
-        };
-        if (!in_image(uv)) continue;
-        const auto& sphere = model_.spheres[s];
-        const Eigen::Vector3d c = T_cam_marker * sphere.center_mm;
-        SphereSilhouette sil;
-        if (!sphereSilhouette(c, sphere.radius_mm, &sil)) continue;
-        // Other spheres' predicted images, grown by their own halo reach.
-        std::vector<std::pair<Eigen::Vector2d, double>> others;
-        for (int o = 0; o < ns; ++o) {
-          if (o == s) continue;
-          Eigen::Vector2d uvo;
-          double rado;
-          if (predictCentre(T, o, is_right, &uvo, &rado)) others.push_back({uvo, 1.3 * rado + 2.0});
-        }
-        const int channel = sphere.color;
-        const size_t first = rims.size();
-        std::vector<int> spokes;  // the indices of the spokes measured, increasing
-        for (int k = 0; k < kSpokes; ++k) {
-          const double ang = 2.0 * M_PI * k / kSpokes;
-          bool clean = true;
-          // The box in front of the sphere's rim hides it; behind the sphere, where
-          // the rim borders the box instead of water, it is only a background.
-          for (double rho : {0.8, 0.9, 1.0}) {
-            const Eigen::Vector3d d = sil.point(rho, ang).normalized();
-            const double b = d.dot(c);
-            const double disc = b * b - (c.squaredNorm() - sphere.radius_mm * sphere.radius_mm);
-            const double t_sphere = b - std::sqrt(std::max(disc, 0.0));
-            if (model_.box && rayMeetsBox(*model_.box, T_marker_cam, d, t_sphere)) {
-              clean = false;
-              break;
+    for (;;) {
+      rims.clear();
+      spheres_per_view.assign(2, 0);
+      views_of.assign(ns, 0);
+      both = 0;
+      for (int s = 0; s < ns; ++s) {
+        int views = 0;
+        for (int v = 0; v < 2; ++v) {
+          const bool is_right = v == 1;
+          const LabelMap& map = is_right ? right : left;
+          const PinholeCamera& cam = is_right ? rig_.right : rig_.left;
+          const Eigen::Isometry3d T_cam_marker =
+              is_right ? Eigen::Isometry3d(rig_.T_right_left * T) : T;
+          const Eigen::Isometry3d T_marker_cam = T_cam_marker.inverse();
+          Eigen::Vector2d uv;
+          double rad;
+          if (!predictCentre(T, s, is_right, &uv, &rad)) continue;
+          // The centre must lie in the image; spokes that would leave it are left out.
+          const auto in_image = [&map](const Eigen::Vector2d& p) {
+            return p.x() >= 1.0 && p.y() >= 1.0 && p.x() <= map.width - 2.0 &&
+                   p.y() <= map.height - 2.0;
+          };
+          if (!in_image(uv)) continue;
+          const auto& sphere = model_.spheres[s];
+          const Eigen::Vector3d c = T_cam_marker * sphere.center_mm;
+          SphereSilhouette sil;
+          if (!sphereSilhouette(c, sphere.radius_mm, &sil)) continue;
+          // Other spheres' predicted images, grown by their own halo reach.
+          std::vector<std::pair<Eigen::Vector2d, double>> others;
+          for (int o = 0; o < ns; ++o) {
+            if (o == s) continue;
+            Eigen::Vector2d uvo;
+            double rado;
+            if (predictCentre(T, o, is_right, &uvo, &rado))
+              others.push_back({uvo, 1.3 * rado + 2.0});
+          }
+          const int channel = sphere.color;
+          const size_t first = rims.size();
+          std::vector<int> spokes;  // the indices of the spokes measured, increasing
+          for (int k = 0; k < kSpokes; ++k) {
+            const double ang = 2.0 * M_PI * k / kSpokes;
+            bool clean = true;
+            // The box in front of the sphere's rim hides it; behind the sphere, where
+            // the rim borders the box instead of water, it is only a background.
+            for (double rho : {0.8, 0.9, 1.0}) {
+              const Eigen::Vector3d d = sil.point(rho, ang).normalized();
+              const double b = d.dot(c);
+              const double disc = b * b - (c.squaredNorm() - sphere.radius_mm * sphere.radius_mm);
+              const double t_sphere = b - std::sqrt(std::max(disc, 0.0));
+              if (model_.box && rayMeetsBox(*model_.box, T_marker_cam, d, t_sphere)) {
+                clean = false;
+                break;
+              }
             }
+            if (!clean) continue;
+            const Eigen::Vector2d rim = cam.project(sil.point(1.0, ang));
+            Eigen::Vector2d dir = rim - uv;
+            const double rim_r = dir.norm();
+            if (rim_r < 1.0) continue;
+            dir /= rim_r;
+            if (!in_image(uv + 1.6 * rim_r * dir)) continue;
+            for (const auto& [uvo, ro] : others)
+              if ((uv + 1.6 * rim_r * dir - uvo).norm() < ro || (rim - uvo).norm() < ro)
+                clean = false;
+            if (!clean) continue;
+            // The sphere's colour must fill the inside of the spoke: the label map's
+            // membership there, or, when that left fewer than two spheres measured in
+            // both views (the veil of turbid water by day beyond ~800 mm greys the
+            // pixels' hue out of the class window), the colour of the inside-outside
+            // difference on the frame (rimOnImage with the class).
+            double member_in = 0;
+            for (double f : {0.4, 0.5, 0.6, 0.7}) {
+              const Eigen::Vector2d p = uv + f * rim_r * dir;
+              member_in += 0.25 * map.sample(p.x(), p.y(), channel);
+            }
+            double t_edge = 0;
+            const cv::Mat* image = is_right ? right_bgr : left_bgr;
+            if (image &&
+                (image->type() != CV_8UC3 || image->cols != map.width || image->rows != map.height))
+              image = nullptr;
+            const bool member = member_in >= 0.4;
+            if (!member && !(by_contrast_colour && image)) continue;
+            if (!(image ? rimOnImage(*image, uv, dir, rim_r, &t_edge,
+                                     member ? nullptr : &model_.colors[channel])
+                        : rimOnMembership(map, channel, uv, dir, rim_r, &t_edge))) {
+              continue;
+            }
+            const Eigen::Vector2d edge = uv + t_edge * dir;
+            rims.push_back({s, is_right, cam.pixelToNormalized(edge)});
+            spokes.push_back(k);
           }
-          if (!clean) continue;
-          const Eigen::Vector2d rim = cam.project(sil.point(1.0, ang));
-          Eigen::Vector2d dir = rim - uv;
-          const double rim_r = dir.norm();
-          if (rim_r < 1.0) continue;
-          dir /= rim_r;
-          if (!in_image(uv + 1.6 * rim_r * dir)) continue;
-          for (const auto& [uvo, ro] : others)
-            if ((uv + 1.6 * rim_r * dir - uvo).norm() < ro || (rim - uvo).norm() < ro)
-              clean = false;
-          if (!clean) continue;
-          // The sphere's colour must fill the inside of the spoke: the label map's
-          // membership there, or, where the veil has greyed the pixels' hue out of the
-          // class window (turbid water by day beyond ~800 mm), the colour of the
-          // inside-outside difference on the frame (rimOnImage with the class).
-          double member_in = 0;
-          for (double f : {0.4, 0.5, 0.6, 0.7}) {
-            const Eigen::Vector2d p = uv + f * rim_r * dir;
-            member_in += 0.25 * map.sample(p.x(), p.y(), channel);
+          // Rim points around at least half of the outline (a quarter of the spokes, no
+          // gap wider than 180 degrees), else the apparent-size offset and the centre are
+          // not separable. (The box hides about a quarter of the seed marker's blue rim;
+          // a sphere near the image border keeps the spokes that stay inside.)
+          int widest_gap = spokes.empty() ? kSpokes : 0;
+          for (size_t i = 0; i < spokes.size(); ++i) {
+            const int next = i + 1 < spokes.size() ? spokes[i + 1] : spokes[0] + kSpokes;
+            widest_gap = std::max(widest_gap, next - spokes[i]);
           }
-          double t_edge = 0;
-          const cv::Mat* image = is_right ? right_bgr : left_bgr;
-          if (image &&
-              (image->type() != CV_8UC3 || image->cols != map.width || image->rows != map.height))
-            image = nullptr;
-          const bool member = member_in >= 0.4;
-          if (!member && !image) continue;
-          if (!(image ? rimOnImage(*image, uv, dir, rim_r, &t_edge,
-                                   member ? nullptr : &model_.colors[channel])
-                      : rimOnMembership(map, channel, uv, dir, rim_r, &t_edge))) {
+          if (static_cast<int>(spokes.size()) < kSpokes / 4 || widest_gap > kSpokes / 2) {
+            rims.resize(first);
             continue;
           }
-          const Eigen::Vector2d edge = uv + t_edge * dir;
-          rims.push_back({s, is_right, cam.pixelToNormalized(edge)});
-          spokes.push_back(k);
+          ++views;
+          ++spheres_per_view[v];
         }
-        // Rim points around at least half of the outline (a quarter of the spokes, no
-        // gap wider than 180 degrees), else the apparent-size offset and the centre are
-        // not separable. (The box hides about a quarter of the seed marker's blue rim;
-        // a sphere near the image border keeps the spokes that stay inside.)
-        int widest_gap = spokes.empty() ? kSpokes : 0;
-        for (size_t i = 0; i < spokes.size(); ++i) {
-          const int next = i + 1 < spokes.size() ? spokes[i + 1] : spokes[0] + kSpokes;
-          widest_gap = std::max(widest_gap, next - spokes[i]);
-        }
-        if (static_cast<int>(spokes.size()) < kSpokes / 4 || widest_gap > kSpokes / 2) {
-          rims.resize(first);
-          continue;
-        }
-        ++views;
-        ++spheres_per_view[v];
+        both += views == 2;
+        views_of[s] = views;
       }
-      both += views == 2;
-      views_of[s] = views;
+      // Too few spheres by the label map's colour: measure again, this round and the
+      // next, with the colour of the inside-outside difference where the label map's
+      // membership fails (by_contrast_colour).
+      if (both >= 2 || by_contrast_colour || !left_bgr || !right_bgr) break;
+      by_contrast_colour = true;
     }
     if (both < 2) break;
 

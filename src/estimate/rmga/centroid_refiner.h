@@ -20,7 +20,12 @@
 //      edge covers the lower rim of the seed marker's blue sphere, which moved its
 //      centroid up by 1-2 px: the clear-water rotation error of ~1.2 degrees), near
 //      another sphere, or without the sphere's colour inside are left out; a view needs
-//      half of its spokes;
+//      a quarter of its spokes and no gap of more than half the outline. "The sphere's
+//      colour inside" is the label map's membership; when that leaves fewer than two
+//      spheres measured in both views, the round is measured again taking also the
+//      spokes whose inside-outside colour difference (from which an additive veil
+//      cancels) has the sphere's hue: the daylit veil of turbid water greys a far
+//      sphere's pixels out of its hue window long before its rim fades;
 //   2. the pose minimising the rim points' distances from the predicted outlines (the
 //      exact image conic of each sphere, first-order distance, in normalised
 //      coordinates) less one offset per sphere (blur and glow dilate its image evenly;

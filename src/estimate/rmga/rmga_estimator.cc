@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "geometry/se3.h"
 
@@ -268,15 +267,11 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
     // at the truth), so it is allowed a larger drop there; a rim fit that would confirm
     // a detection by itself (rim_confirm_*: enough spheres on both rims, small residual)
     // is trusted over the fitness altogether (at 35 FTU by night at 840 mm the GA's pose
-    // sits 25-30 mm too close with F 0.63 and the rim fit's, at the truth, scores 0.50),
-    // and however far it moved the pose (elsewhere a move of 50 mm or more is taken for a
-    // slide onto clutter; at 30 FTU by night at 836 mm a GA pose 54 mm too close was
-    // moved by the rim fit, all three spheres on both rims at 1.3 px, to the truth).
+    // sits 25-30 mm too close with F 0.63 and the rim fit's, at the truth, scores 0.50).
     const bool rims_good = on_rims && rimsConfirm(options_, r.sphere_views, r.rms_px, fr.total);
     const double max_drop = rims_good ? 1.0 : on_rims ? 0.15 : 0.05;
-    const double max_move_mm = rims_good ? std::numeric_limits<double>::infinity() : 50.0;
     if (r.iterations > 0 && fr.total >= f.total - max_drop &&
-        (r.T_left_marker.translation() - T.translation()).norm() < max_move_mm) {
+        (r.T_left_marker.translation() - T.translation()).norm() < 50.0) {
       on_good_rims = rims_good;
       T = r.T_left_marker;
       f = fr;
