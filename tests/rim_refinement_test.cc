@@ -12,6 +12,7 @@
 #include "core/testing.h"
 #include "estimate/rmga/centroid_refiner.h"
 #include "estimate/rmga/rmga_estimator.h"
+#include "estimate/rmga/sphere_axis_rotation.h"
 #include "estimate/rmga/sphere_centre_pull_in.h"
 #include "estimate/rmga/sphere_image_centre.h"
 #include "geometry/se3.h"
@@ -291,6 +292,43 @@ TEST(CentroidRefiner, LeavesTheUnobservableRotationOfATwoSphereFitAsGiven) {
     EXPECT_NEAR(aa.angle() / kDeg, 10.0, 0.5) << "pose " << frame - 1;
     EXPECT_GT(std::abs(aa.axis().dot(axis)), 0.99) << "pose " << frame - 1;
   }
+}
+
+// A two-sphere rim fit leaves the rotation about the red-green axis as the GA gave it.
+// Clear water at 490 mm (the docking approach's range): the truth turned 65 degrees
+// about that axis keeps red and green in place and puts the blue sphere beside its
+// image; the search on the image turns it back (within 2 degrees), and leaves the
+// truth itself as it is.
+TEST(SphereAxisRotation, TurnsATwoSphereFitBackOntoTheThirdSphereInView) {
+  RenderedCase rc(0.0, 1280.0);
+  const MarkerModel& model = rc.scene.marker;
+  const ColorClassifier classifier(model.colors);
+  MarkerFitness fitness(rc.scene.rig, model);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = rotationFromYawPitchRoll(2.0 * kDeg, -3.0 * kDeg, 1.0 * kDeg);
+  T.translation() = Eigen::Vector3d(16.0, -25.0, 490.0);
+  const sim::RenderedPair pair = rc.renderer->render(rc.T_world_left, T, 0);
+  LabelMap L, R;
+  computeLabelMap(pair.left, classifier, {}, &L);
+  computeLabelMap(pair.right, classifier, {}, &R);
+  fitness.setFrame(&L, &R);
+  const int red = 0, green = 1;
+  ASSERT_EQ(model.colors[model.spheres[red].color].name, "red");
+  ASSERT_EQ(model.colors[model.spheres[green].color].name, "green");
+  const Eigen::Vector3d ca = T * model.spheres[red].center_mm;
+  const Eigen::Vector3d cb = T * model.spheres[green].center_mm;
+  Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
+  turn.linear() = Eigen::AngleAxisd(65.0 * kDeg, (cb - ca).normalized()).toRotationMatrix();
+  turn.translation() = 0.5 * (ca + cb) - turn.linear() * (0.5 * (ca + cb));
+  const Eigen::Isometry3d T_turned = turn * T;
+  ASSERT_GT((T_turned.translation() - T.translation()).norm(), 20.0);
+  const Eigen::Isometry3d back =
+      bestRotationAboutSphereAxis(fitness, rc.scene.rig, model, T_turned, red, green, 0.02);
+  EXPECT_LT(rotationAngleBetween(back, T) / kDeg, 2.0);
+  EXPECT_LT((back.translation() - T.translation()).norm(), 2.0);
+  const Eigen::Isometry3d kept =
+      bestRotationAboutSphereAxis(fitness, rc.scene.rig, model, T, red, green, 0.02);
+  EXPECT_TRUE(kept.isApprox(T));
 }
 
 // Turbid daylight far away (40 FTU, 1280 lx, ~850 mm, LEDs at 16 mA): the veil washes

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
+#include "estimate/rmga/sphere_axis_rotation.h"
 #include "geometry/se3.h"
 
 namespace vdock {
@@ -267,11 +269,16 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
     // at the truth), so it is allowed a larger drop there; a rim fit that would confirm
     // a detection by itself (rim_confirm_*: enough spheres on both rims, small residual)
     // is trusted over the fitness altogether (at 35 FTU by night at 840 mm the GA's pose
-    // sits 25-30 mm too close with F 0.63 and the rim fit's, at the truth, scores 0.50).
+    // sits 25-30 mm too close with F 0.63 and the rim fit's, at the truth, scores 0.50),
+    // and however far it moved the pose (elsewhere a move of 50 mm or more is taken for a
+    // slide onto clutter; at 40 FTU, 190 lx, 400 mm in a docking approach the GA jumped
+    // 66 mm too far and the rim fit, all three spheres on both rims at 0.9 px, was at
+    // the truth).
     const bool rims_good = on_rims && rimsConfirm(options_, r.sphere_views, r.rms_px, fr.total);
     const double max_drop = rims_good ? 1.0 : on_rims ? 0.15 : 0.05;
+    const double max_move_mm = rims_good ? std::numeric_limits<double>::infinity() : 50.0;
     if (r.iterations > 0 && fr.total >= f.total - max_drop &&
-        (r.T_left_marker.translation() - T.translation()).norm() < 50.0) {
+        (r.T_left_marker.translation() - T.translation()).norm() < max_move_mm) {
       on_good_rims = rims_good;
       T = r.T_left_marker;
       f = fr;
@@ -283,6 +290,20 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
     }
   }
   bool observable = true, fully_seen = true;
+  if (options_.resolve_unobservable_rotation && spheresOnBothRims(rim_views) == 2) {
+    // Two spheres on their rims: the rotation about their axis is the GA's. Search it
+    // on the image, over the rotations that put another sphere in a view.
+    std::vector<int> measured;
+    for (size_t s = 0; s < rim_views.size(); ++s)
+      if (rim_views[s] == 2) measured.push_back(static_cast<int>(s));
+    const Eigen::Isometry3d T_turned = bestRotationAboutSphereAxis(
+        fitness_, rig_, model_, T, measured[0], measured[1], options_.rotation_search_min_gain);
+    if (!T_turned.isApprox(T)) {
+      T = T_turned;
+      f = fitness_.evaluate(T);
+      ga_.inject({coding_.encode(T)});
+    }
+  }
   if (options_.resolve_unobservable_rotation) {
     std::vector<int> seen = seenSpheres(T);
     // A sphere whose rim the refinement measured is seen, however dim its labels.

@@ -87,6 +87,14 @@ struct RmgaOptions {
   // was seen (while tracking continuously), else the marker's front face (-z of the
   // marker frame) turned as directly toward the camera as the axis allows. The
   // position of the two seen spheres is kept.
+  // Before that, when the rim fit measured exactly two spheres on both rims, the
+  // rotation about the axis through the two is searched on the image for the one the
+  // fitness likes best (sphere_axis_rotation.h), taken when it beats the given rotation
+  // by rotation_search_min_gain: the
+  // rim fit leaves that rotation as the GA gave it, and a GA pose turned 60-70 degrees
+  // about the red-green axis (clear water, 490 mm: the blue sphere in view but not
+  // where the turned pose puts it) was otherwise kept, its origin 30 mm too close.
+  double rotation_search_min_gain = 0.02;
   double seen_score = 0.15;
   bool resolve_unobservable_rotation = true;
   // Consistency with blob triangulation: when blob triangulation matches every sphere
