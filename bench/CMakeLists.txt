@@ -1,2 +1,4 @@
 vdock_add_benchmark(estimator_benchmark SOURCES estimator_benchmark.cc
   DEPS vdock_estimate vdock_test_support)
+# Exactness check for renderer speed work (hashes of rendered images; not a benchmark).
+vdock_add_benchmark(render_hash SOURCES render_hash.cc DEPS vdock_sim)

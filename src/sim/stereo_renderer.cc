@@ -282,7 +282,12 @@ struct StereoRenderer::View {
   std::vector<float> n_row, w_row;  // one half-resolution row of them
   std::vector<float> zbuf;
   std::vector<uint8_t> row_has_hit;
-  std::vector<int> hits;
+  // The pixels an object hit this frame: index y * w + x, and x, y (kept so that the
+  // per-hit loops need no division).
+  struct Hit {
+    int idx, x, y;
+  };
+  std::vector<Hit> hits;
   std::vector<Bgr> hit_j;
   std::vector<Bgr> hit_u;  // per hit: its direct signal and backscatter
   PoolRowBuffers pool_row;
@@ -783,10 +788,10 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
   const Eigen::Vector3f world_up_cam = R.transpose() * Eigen::Vector3f::UnitZ();
   const float cam_z = o.z();
   // Shade a hit at p (camera frame) with normal n: emission + albedo * irradiance / pi.
-  const auto shade = [&](int idx, float t, const Eigen::Vector3f& p, const Eigen::Vector3f& n,
-                         const Bgr& albedo, const Bgr& emitted) {
+  const auto shade = [&](int idx, int x, int y, float t, const Eigen::Vector3f& p,
+                         const Eigen::Vector3f& n, const Bgr& albedo, const Bgr& emitted) {
     if (!(t < v.zbuf[idx])) return;
-    if (v.zbuf[idx] == kInf) v.hits.push_back(idx);
+    if (v.zbuf[idx] == kInf) v.hits.push_back({idx, x, y});
     v.zbuf[idx] = t;
     const float depth = L.surface_z - (cam_z + world_up_cam.dot(p));
     Bgr e = L.ambient(world_up_cam.dot(n), depth);
@@ -810,7 +815,7 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
         const float t = b - std::sqrt(disc);
         if (t <= 0) continue;
         const Eigen::Vector3f p = t * d;
-        shade(idx, t, p, (p - s.c) * inv_r, s.albedo, s.emitted);
+        shade(idx, x, y, t, p, (p - s.c) * inv_r, s.albedo, s.emitted);
       }
   }
   for (size_t bi = 0; bi < objects.boxes.size(); ++bi) {
@@ -850,7 +855,7 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
             albedo = b.tag->at<uint8_t>(static_cast<int>(w), static_cast<int>(u)) ? b.tag_white
                                                                                   : b.tag_black;
         }
-        shade(idx, t_near, t_near * d, b.R_cam_box * nb, albedo, Bgr());
+        shade(idx, x, y, t_near, t_near * d, b.R_cam_box * nb, albedo, Bgr());
       }
   }
   // Hits: their direct signal and backscatter at full resolution; their scattered
@@ -860,8 +865,7 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
   std::vector<Bgr>& hit_u = v.hit_u;  // every element is written below
   hit_u.resize(v.hits.size());
   for (size_t i = 0; i < v.hits.size(); ++i) {
-    const int idx = v.hits[i];
-    const int x = idx % v.w, y = idx / v.w;
+    const int idx = v.hits[i].idx, x = v.hits[i].x, y = v.hits[i].y;
     const float t = v.zbuf[idx];
     const float* tr = L.atRange(t);
     const float* ray = &v.ray_full[static_cast<size_t>(idx) * 3];
@@ -915,8 +919,7 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
   // bilinearly (the mapping of the 2x upsampling in composeAndExpose).
   std::fill(v.row_has_hit.begin(), v.row_has_hit.end(), 0);
   for (size_t i = 0; i < v.hits.size(); ++i) {
-    const int idx = v.hits[i];
-    const int x = idx % v.w, y = idx / v.w;
+    const int idx = v.hits[i].idx, x = v.hits[i].x, y = v.hits[i].y;
     const float sx = std::clamp((x + 0.5f) * 0.5f - 0.5f, 0.0f, v.hw - 1.0f);
     const float sy = std::clamp((y + 0.5f) * 0.5f - 0.5f, 0.0f, v.hh - 1.0f);
     const int x0 = static_cast<int>(sx), y0 = static_cast<int>(sy);
@@ -989,7 +992,7 @@ void StereoRenderer::composeAndExpose(int vi, const Exposure& e, uint64_t seed, 
     sensor_.exposeRow(row.data(), n_row, e, noise, offset + static_cast<size_t>(y) * n_row,
                       out_8u->ptr<uint8_t>(y));
   }
-  for (const int idx : v.hits) v.zbuf[idx] = kInf;
+  for (const auto& hit : v.hits) v.zbuf[hit.idx] = kInf;
 }
 
 }  // namespace vdock::sim

@@ -166,22 +166,31 @@ void computeLabelMap(const cv::Mat& bgr, const ColorClassifier& classifier,
   }
   out->valid = region;
 
-  // Frame statistics on a 1-in-4 subsample: channel medians and luma quantiles.
-  std::array<std::array<int, 256>, 3> ch{};
-  std::array<int, 256> luma{};
+  // Frame statistics on a 1-in-4 subsample: channel medians and luma quantiles. Samples
+  // alternate between two sets of histograms, summed after the loop, so that runs of
+  // equal values (a smooth background) do not wait on the same counter.
+  std::array<std::array<int, 256>, 4> hist[2] = {};  // B, G, R, luma
   int n = 0;
   long long green_step_sum = 0;  // |G(x) - G(x + 1)|: the frame's pixel noise
   for (int y = 1; y < h; y += 2) {
     const uint8_t* p = bgr.ptr<uint8_t>(y);
-    for (int x = 1; x + 1 < w; x += 2) {
+    int set = 0;
+    for (int x = 1; x + 1 < w; x += 2, set ^= 1) {
       const uint8_t* q = p + 3 * x;
-      ++ch[0][q[0]];
-      ++ch[1][q[1]];
-      ++ch[2][q[2]];
-      ++luma[(29 * q[0] + 150 * q[1] + 77 * q[2]) >> 8];
+      auto& hs = hist[set];
+      ++hs[0][q[0]];
+      ++hs[1][q[1]];
+      ++hs[2][q[2]];
+      ++hs[3][(29 * q[0] + 150 * q[1] + 77 * q[2]) >> 8];
       green_step_sum += std::abs(static_cast<int>(q[1]) - static_cast<int>(q[4]));
       ++n;
     }
+  }
+  std::array<std::array<int, 256>, 3> ch;
+  std::array<int, 256> luma;
+  for (int v = 0; v < 256; ++v) {
+    for (int c = 0; c < 3; ++c) ch[c][v] = hist[0][c][v] + hist[1][c][v];
+    luma[v] = hist[0][3][v] + hist[1][3][v];
   }
   // Veiling light (dark channel prior with one transmission per frame, He et al. 2009):
   // the veil's colour B is the frame's median, and the share of the veil in the

@@ -92,25 +92,6 @@ double outlineDistance(const Eigen::Vector2d& x, const Eigen::Vector3d& c, doubl
 
 constexpr int kSpokes = 32;
 
-// Bilinear sample of a BGR 8-bit image in linear light ((u, v) clamped into the image).
-Eigen::Vector3d sampleLinear(const cv::Mat& bgr, double u, double v) {
-  const auto& lin = srgbToLinearTable();
-  const int x0 = std::clamp(static_cast<int>(std::floor(u)), 0, bgr.cols - 2);
-  const int y0 = std::clamp(static_cast<int>(std::floor(v)), 0, bgr.rows - 2);
-  const double fx = u - x0, fy = v - y0;
-  Eigen::Vector3d out = Eigen::Vector3d::Zero();
-  for (int dy = 0; dy < 2; ++dy) {
-    const uint8_t* row = bgr.ptr<uint8_t>(y0 + dy) + 3 * x0;
-    const double wy = dy ? fy : 1.0 - fy;
-    for (int dx = 0; dx < 2; ++dx) {
-      const double w = wy * (dx ? fx : 1.0 - fx);
-      const uint8_t* px = row + 3 * dx;
-      out += w * Eigen::Vector3d(lin[px[0]], lin[px[1]], lin[px[2]]);
-    }
-  }
-  return out;
-}
-
 // Where a profile p(t), t = t0 + i * step, falls through the level half-way between
 // its mean over [in0, in1] and over [out0, out1] (distances along the spoke), searched
 // from in1 outward; false when it does not, or rises back above the level before out0.
@@ -160,10 +141,31 @@ bool rimOnImage(const cv::Mat& bgr, const Eigen::Vector2d& uv, const Eigen::Vect
   c.resize(n);
   Eigen::Vector3d in = Eigen::Vector3d::Zero(), out = Eigen::Vector3d::Zero();
   int n_in = 0, n_out = 0;
+  // Bilinear samples in linear light ((u, v) clamped into the image), the 2x2 block's
+  // values kept while consecutive samples (0.25 px apart) stay in it.
+  const auto& lin = srgbToLinearTable();
+  int bx = -1, by = -1;
+  double block[4][3] = {};
   for (int i = 0; i < n; ++i) {
     const double t = t0 + i * step;
     const Eigen::Vector2d p = uv + t * dir;
-    c[i] = sampleLinear(bgr, p.x(), p.y());
+    const int x0 = std::clamp(static_cast<int>(std::floor(p.x())), 0, bgr.cols - 2);
+    const int y0 = std::clamp(static_cast<int>(std::floor(p.y())), 0, bgr.rows - 2);
+    if (x0 != bx || y0 != by) {
+      for (int dy = 0; dy < 2; ++dy) {
+        const uint8_t* row = bgr.ptr<uint8_t>(y0 + dy) + 3 * x0;
+        for (int k = 0; k < 6; ++k) block[2 * dy + k / 3][k % 3] = lin[row[k]];
+      }
+      bx = x0;
+      by = y0;
+    }
+    const double fx = p.x() - x0, fy = p.y() - y0;
+    const double w[4] = {(1.0 - fy) * (1.0 - fx), (1.0 - fy) * fx, fy * (1.0 - fx), fy * fx};
+    for (int ch = 0; ch < 3; ++ch) {
+      double sum = 0.0;
+      for (int k = 0; k < 4; ++k) sum += w[k] * block[k][ch];
+      c[i][ch] = sum;
+    }
     if (t >= 0.7 * rim_r && t <= 0.85 * rim_r) in += c[i], ++n_in;
     if (t >= 1.2 * rim_r && t <= 1.35 * rim_r) out += c[i], ++n_out;
   }
