@@ -281,7 +281,15 @@ struct StereoRenderer::View {
   cv::Mat n_bg, w_bg;               // the background's sources (half res) under the objects
   std::vector<float> n_row, w_row;  // one half-resolution row of them
   std::vector<float> zbuf;
-  std::vector<uint8_t> row_has_hit;
+  // Per full-resolution row, the columns [first, last] that may hold hits (first > last:
+  // none).
+  std::vector<int> row_hit_first, row_hit_last;
+  // The 2x upsampling's bilinear taps per full-resolution column and row (x0, x1, fx).
+  struct Tap {
+    int i0, i1;
+    float f;
+  };
+  std::vector<Tap> tap_x, tap_y;
   // The pixels an object hit this frame: index y * w + x, and x, y (kept so that the
   // per-hit loops need no division).
   struct Hit {
@@ -388,7 +396,20 @@ StereoRenderer::StereoRenderer(const Scene& scene) : scene_(scene) {
           view->ray_half_planar[(static_cast<size_t>(y) * 3 + c) * n + x] =
               ray_half[(static_cast<size_t>(y) * view->hw + std::min(x, view->hw - 1)) * 3 + c];
     view->zbuf.assign(static_cast<size_t>(view->w) * view->h, kInf);
-    view->row_has_hit.assign(view->h, 0);
+    view->row_hit_first.assign(view->h, view->w);
+    view->row_hit_last.assign(view->h, -1);
+    // The mapping of the 2x upsampling in composeAndExpose (full x = 2 * half x + 0.5).
+    const auto taps = [](int n_full, int n_half) {
+      std::vector<View::Tap> t(n_full);
+      for (int x = 0; x < n_full; ++x) {
+        const float sx = std::clamp((x + 0.5f) * 0.5f - 0.5f, 0.0f, n_half - 1.0f);
+        const int x0 = static_cast<int>(sx);
+        t[x] = {x0, std::min(x0 + 1, n_half - 1), sx - x0};
+      }
+      return t;
+    };
+    view->tap_x = taps(view->w, view->hw);
+    view->tap_y = taps(view->h, view->hh);
     view->hit_j.resize(static_cast<size_t>(view->w) * view->h);
     views_.push_back(std::move(view));
   }
@@ -917,14 +938,12 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
   }
   // Hits keep their full-resolution direct signal plus the scattered light sampled
   // bilinearly (the mapping of the 2x upsampling in composeAndExpose).
-  std::fill(v.row_has_hit.begin(), v.row_has_hit.end(), 0);
+  std::fill(v.row_hit_first.begin(), v.row_hit_first.end(), v.w);
+  std::fill(v.row_hit_last.begin(), v.row_hit_last.end(), -1);
   for (size_t i = 0; i < v.hits.size(); ++i) {
     const int idx = v.hits[i].idx, x = v.hits[i].x, y = v.hits[i].y;
-    const float sx = std::clamp((x + 0.5f) * 0.5f - 0.5f, 0.0f, v.hw - 1.0f);
-    const float sy = std::clamp((y + 0.5f) * 0.5f - 0.5f, 0.0f, v.hh - 1.0f);
-    const int x0 = static_cast<int>(sx), y0 = static_cast<int>(sy);
-    const int x1 = std::min(x0 + 1, v.hw - 1), y1 = std::min(y0 + 1, v.hh - 1);
-    const float fx = sx - x0, fy = sy - y0;
+    const int x0 = v.tap_x[x].i0, x1 = v.tap_x[x].i1, y0 = v.tap_y[y].i0, y1 = v.tap_y[y].i1;
+    const float fx = v.tap_x[x].f, fy = v.tap_y[y].f;
     const float* na = v.n_up.ptr<float>(y0);
     const float* nb = v.n_up.ptr<float>(y1);
     const float* wa = v.w_up.ptr<float>(y0);
@@ -936,7 +955,8 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
       const float s = (1 - fy) * ((1 - fx) * a0 + fx * a1) + fy * ((1 - fx) * b0 + fx * b1);
       dst[c] = hit_u[i][c] + s;
     }
-    v.row_has_hit[y] = 1;
+    v.row_hit_first[y] = std::min(v.row_hit_first[y], x);
+    v.row_hit_last[y] = std::max(v.row_hit_last[y], x);
   }
   addStage(&RenderTimings::compose_ms, t0);
 }
@@ -980,9 +1000,9 @@ void StereoRenderer::composeAndExpose(int vi, const Exposure& e, uint64_t seed, 
     const float* a = widened(y0, y1);
     const float* b = widened(y1, y0);
     for (int i = 0; i < n_row; ++i) row[i] = a[i] + fy * (b[i] - a[i]);
-    if (v.row_has_hit[y]) {
+    {
       const size_t base = static_cast<size_t>(y) * v.w;
-      for (int x = 0; x < v.w; ++x)
+      for (int x = v.row_hit_first[y]; x <= v.row_hit_last[y]; ++x)
         if (v.zbuf[base + x] != kInf) {
           const Bgr& h = v.hit_j[base + x];
           row[3 * x] = h[0], row[3 * x + 1] = h[1], row[3 * x + 2] = h[2];

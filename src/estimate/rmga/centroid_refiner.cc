@@ -149,8 +149,9 @@ bool rimOnImage(const cv::Mat& bgr, const Eigen::Vector2d& uv, const Eigen::Vect
   for (int i = 0; i < n; ++i) {
     const double t = t0 + i * step;
     const Eigen::Vector2d p = uv + t * dir;
-    const int x0 = std::clamp(static_cast<int>(std::floor(p.x())), 0, bgr.cols - 2);
-    const int y0 = std::clamp(static_cast<int>(std::floor(p.y())), 0, bgr.rows - 2);
+    // Truncation, not floor: they differ only below 0, which the clamp takes to 0 anyway.
+    const int x0 = std::clamp(static_cast<int>(p.x()), 0, bgr.cols - 2);
+    const int y0 = std::clamp(static_cast<int>(p.y()), 0, bgr.rows - 2);
     if (x0 != bx || y0 != by) {
       for (int dy = 0; dy < 2; ++dy) {
         const uint8_t* row = bgr.ptr<uint8_t>(y0 + dy) + 3 * x0;
