@@ -21,7 +21,7 @@ std::vector<ColorBlob> findColorBlobs(const LabelMap& map, int channel,
     const uint8_t* d =
         &map.data[(static_cast<size_t>(y) * map.width + valid.x) * map.stride + channel];
     for (int x = valid.x; x < valid.x + valid.width; ++x, d += map.stride)
-      if (*d >= threshold) m[x / 2] = 1;
+      m[x / 2] |= static_cast<uint8_t>(*d >= threshold);  // no branch on noisy labels
   }
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
