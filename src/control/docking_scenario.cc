@@ -516,6 +516,21 @@ DockingScenario parseDockingScenario(const nlohmann::json& root, const std::stri
     if (d.search_brake_fitness > 2)
       throw InputError(source, r.field("search_brake_fitness"), "expected at most 2");
     d.search_brake_hold_s = r.nonNegative("search_brake_hold_s", d.search_brake_hold_s);
+    d.search_candidate_fitness =
+        r.nonNegative("search_candidate_fitness", d.search_candidate_fitness);
+    if (d.search_candidate_fitness > 2)
+      throw InputError(source, r.field("search_candidate_fitness"), "expected at most 2 (0 = off)");
+    d.search_candidate_hold_s = r.positive("search_candidate_hold_s", d.search_candidate_hold_s);
+    d.search_candidate_surge_v = r.number("search_candidate_surge_v", d.search_candidate_surge_v);
+    if (std::abs(d.search_candidate_surge_v) > 2.5)
+      throw InputError(source, r.field("search_candidate_surge_v"), "expected within +-2.5 V");
+    d.search_candidate_close_mm =
+        r.nonNegative("search_candidate_close_mm", d.search_candidate_close_mm);
+    d.search_creep_facing =
+        r.nonNegative("search_creep_facing_deg", d.search_creep_facing / kDegToRad) * kDegToRad;
+    if (d.search_creep_facing > M_PI)
+      throw InputError(source, r.field("search_creep_facing_deg"),
+                       "expected at most 180 (0 = off)");
     d.search_heading_hold_v_per_rad =
         r.nonNegative("search_heading_hold_v_per_rad", d.search_heading_hold_v_per_rad);
     d.search_sweep = r.nonNegative("search_sweep_deg", d.search_sweep / kDegToRad) * kDegToRad;
@@ -538,6 +553,9 @@ DockingScenario parseDockingScenario(const nlohmann::json& root, const std::stri
     d.depth_hold_v_per_mm = r.nonNegative("depth_hold_v_per_mm", d.depth_hold_v_per_mm);
     if (d.depth_hold_v_per_mm > 1)
       throw InputError(source, r.field("depth_hold_v_per_mm"), "expected at most 1 V/mm");
+    d.approach_hold_periods =
+        static_cast<int>(r.integer("approach_hold_periods", d.approach_hold_periods, 0));
+    d.approach_resume_s = r.nonNegative("approach_resume_s", d.approach_resume_s);
     r.rejectUnknown();
   }
   if (top.has("tracker")) {
@@ -566,6 +584,13 @@ DockingScenario parseDockingScenario(const nlohmann::json& root, const std::stri
     r.rejectUnknown();
   }
   top.rejectUnknown();
+  {
+    const DockingThresholds& d = s.thresholds;
+    if (d.approach_hold_periods > 0 && !(d.tracker.enabled && d.coast_on_prediction))
+      throw InputError(source, "docking.approach_hold_periods",
+                       "expected the tracker enabled with coast_on_prediction (the hold coasts "
+                       "on the track's prediction)");
+  }
   s.thresholds.timeout_s = s.timeout_s;
   s.thresholds.tracker.camera_x_mm = s.T_vehicle_left.translation().x();
   s.thresholds.tracker.camera_y_mm = s.T_vehicle_left.translation().y();
@@ -691,6 +716,11 @@ nlohmann::json dockingScenarioToJson(const DockingScenario& s) {
                   {"search_creep_max_v", d.search_creep_max_v},
                   {"search_brake_fitness", d.search_brake_fitness},
                   {"search_brake_hold_s", d.search_brake_hold_s},
+                  {"search_candidate_fitness", d.search_candidate_fitness},
+                  {"search_candidate_hold_s", d.search_candidate_hold_s},
+                  {"search_candidate_surge_v", d.search_candidate_surge_v},
+                  {"search_candidate_close_mm", d.search_candidate_close_mm},
+                  {"search_creep_facing_deg", d.search_creep_facing / kDegToRad},
                   {"search_heading_hold_v_per_rad", d.search_heading_hold_v_per_rad},
                   {"search_sweep_deg", d.search_sweep / kDegToRad},
                   {"search_sweep_period_s", d.search_sweep_period_s},
@@ -701,7 +731,9 @@ nlohmann::json dockingScenarioToJson(const DockingScenario& s) {
                   {"estimate_filter_time_s", d.estimate_filter_time_s},
                   {"yaw_filter_time_s", d.yaw_filter_time_s},
                   {"coast_on_prediction", d.coast_on_prediction},
-                  {"depth_hold_v_per_mm", d.depth_hold_v_per_mm}};
+                  {"depth_hold_v_per_mm", d.depth_hold_v_per_mm},
+                  {"approach_hold_periods", d.approach_hold_periods},
+                  {"approach_resume_s", d.approach_resume_s}};
   if (d.has_search_heading) j["docking"]["search_heading_deg"] = d.search_heading / kDegToRad;
   if (d.tracker.enabled) {
     const RelativePoseTrackerConfig& c = d.tracker;

@@ -1,6 +1,9 @@
 #include "control/docking_scenario.h"
 
 #include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -222,6 +225,50 @@ TEST(DockingScenario, ReadsTheCreepRampAndBrakeAndRejectsBadValues) {
   bad = j;
   bad["docking"]["search_brake_hold_s"] = "long";
   EXPECT_EQ(rejectedField(bad), "docking.search_brake_hold_s");
+}
+
+TEST(DockingScenario, ReadsCandidateSteeringFacingCreepAndApproachHoldAndRejectsBadValues) {
+  nlohmann::json j = minimal();
+  const DockingScenario plain = parseDockingScenario(j, "a");
+  EXPECT_EQ(plain.thresholds.search_candidate_fitness, 0);  // all off unless given
+  EXPECT_EQ(plain.thresholds.search_creep_facing, 0);
+  EXPECT_EQ(plain.thresholds.approach_hold_periods, 0);
+  EXPECT_EQ(plain.thresholds.approach_resume_s, 0);
+  j["docking"] = {{"search_candidate_fitness", 0.15},
+                  {"search_candidate_hold_s", 1.5},
+                  {"search_candidate_surge_v", 0.25},
+                  {"search_candidate_close_mm", 80},
+                  {"search_creep_facing_deg", 10},
+                  {"approach_hold_periods", 15},
+                  {"approach_resume_s", 2}};
+  j["tracker"] = {{"enabled", true}};
+  const DockingScenario a = parseDockingScenario(j, "a");
+  EXPECT_EQ(a.thresholds.search_candidate_fitness, 0.15);
+  EXPECT_EQ(a.thresholds.search_candidate_hold_s, 1.5);
+  EXPECT_EQ(a.thresholds.search_candidate_surge_v, 0.25);
+  EXPECT_EQ(a.thresholds.search_candidate_close_mm, 80);
+  EXPECT_NEAR(a.thresholds.search_creep_facing, 10 * M_PI / 180, 1e-12);
+  EXPECT_EQ(a.thresholds.approach_hold_periods, 15);
+  EXPECT_EQ(a.thresholds.approach_resume_s, 2);
+  const nlohmann::json written = dockingScenarioToJson(a);
+  EXPECT_EQ(written["docking"]["search_candidate_fitness"].get<double>(), 0.15);
+  EXPECT_EQ(written["docking"]["approach_hold_periods"].get<int>(), 15);
+  EXPECT_EQ(dockingScenarioToJson(parseDockingScenario(written, "b")), written);
+  const std::vector<std::pair<std::string, nlohmann::json>> bad_values = {
+      {"search_candidate_fitness", 2.5}, {"search_candidate_fitness", -0.1},
+      {"search_candidate_hold_s", 0},    {"search_candidate_surge_v", 3},
+      {"search_candidate_close_mm", -1}, {"search_creep_facing_deg", 200},
+      {"approach_hold_periods", -1},     {"approach_hold_periods", 1.5},
+      {"approach_resume_s", -1}};
+  for (const auto& [key, value] : bad_values) {
+    nlohmann::json bad = j;
+    bad["docking"][key] = value;
+    EXPECT_EQ(rejectedField(bad), "docking." + key) << key << " = " << value;
+  }
+  // The hold coasts on the track's prediction: it needs the tracker.
+  nlohmann::json untracked = j;
+  untracked.erase("tracker");
+  EXPECT_EQ(rejectedField(untracked), "docking.approach_hold_periods");
 }
 
 TEST(DockingScenario, ReadsTheIntegralTermAndRejectsBadValues) {

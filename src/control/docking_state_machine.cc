@@ -62,6 +62,13 @@ bool DockingStateMachine::gate(const RelativePose& m, double time_s) const {
 }
 
 void DockingStateMachine::enter(DockingState next, double time_s) {
+  lost_from_approach_ =
+      next == DockingState::kLostTarget && state_ == DockingState::kDockingApproach;
+  if (next == DockingState::kDockingApproach) {
+    ramp_from_x_mm_ = thresholds_.approach_start_x_mm;
+    ramp_from_s_ = time_s;
+  }
+  ramp_held_ = false;
   state_ = next;
   state_entered_s_ = time_s;
   if (next == DockingState::kSearch) have_search_heading_ = false;
@@ -171,7 +178,13 @@ void DockingStateMachine::searchAids(double t, bool usable, const NavigationRead
                                      DockingCommand& command) {
   if (state_ == DockingState::kSearch) {
     double yaw_v = controller_.neutral_v + thresholds_.search_yaw_offset_v;
-    const double creep_v = creepOffset(t);
+    const bool steering = thresholds_.search_candidate_fitness > 0 &&
+                          t - candidate_s_ < thresholds_.search_candidate_hold_s - kTimeSlack_s;
+    const double creep_v =
+        !steering ? creepOffset(t, navigation)
+        : candidate_x_mm_ > thresholds_.servo_setpoint.x + thresholds_.search_candidate_close_mm
+            ? thresholds_.search_candidate_surge_v
+            : 0.0;
     if (creep_v != 0)
       command.voltages_v[kSurgeChannel] =
           std::clamp(controller_.neutral_v + creep_v, controller_.min_v, controller_.max_v);
@@ -182,7 +195,9 @@ void DockingStateMachine::searchAids(double t, bool usable, const NavigationRead
             thresholds_.has_search_heading ? thresholds_.search_heading : navigation->heading;
       }
       double wanted = search_heading_;
-      if (thresholds_.search_sweep > 0 && thresholds_.search_sweep_period_s > 0)
+      if (steering)
+        wanted = candidate_heading_;
+      else if (thresholds_.search_sweep > 0 && thresholds_.search_sweep_period_s > 0)
         wanted += thresholds_.search_sweep *
                   std::sin(2 * M_PI * (t - state_entered_s_) / thresholds_.search_sweep_period_s);
       // A heading to the right of the wanted one (larger) needs a left turn (below neutral).
@@ -234,6 +249,7 @@ DockingCommand DockingStateMachine::update(const MarkerObservation& observation,
   usable = thresholds_.tracker.enabled ? acceptWithTracker(usable ? &raw : nullptr, raw.tilt, t,
                                                            tracking, navigation, command)
                                        : acceptWithGate(usable, raw, t, tracking, command);
+  if (thresholds_.search_candidate_fitness > 0) noteCandidate(observation, usable, navigation);
   have_previous_ = usable;
   if (usable) ever_detected_ = true;
   if (usable && navigation && navigation->has_depth) {
@@ -252,7 +268,16 @@ DockingCommand DockingStateMachine::update(const MarkerObservation& observation,
 
     case DockingState::kSearch:
     case DockingState::kLostTarget:
-      if (usable) {
+      if (usable && resumesApproach(command.measured, t)) {
+        // Back into the approach where the vehicle is, not back to 600 mm.
+        enter(DockingState::kDockingApproach, t);
+        ramp_from_x_mm_ = std::clamp(command.measured.x, thresholds_.approach_end_x_mm,
+                                     thresholds_.approach_start_x_mm);
+        command.setpoint.x = approachSetpoint(t);
+        last_aligned_ = true;
+        command.voltages_v =
+            seedPControl(command.measured, command.setpoint, controller_, &command.rate);
+      } else if (usable) {
         enter(DockingState::kVisualServoing, t);
         servo_x_mm_ = command.measured.x;  // the x setpoint ramp starts where the vehicle is
         command.setpoint.x = servoX(command.measured.x, 0);
@@ -269,19 +294,33 @@ DockingCommand DockingStateMachine::update(const MarkerObservation& observation,
 
     case DockingState::kVisualServoing:
     case DockingState::kDockingApproach: {
-      if (state_ == DockingState::kDockingApproach) {
-        const double ramp = thresholds_.approach_start_x_mm -
-                            thresholds_.approach_speed_mm_s * (t - state_entered_s_);
-        command.setpoint.x = std::max(thresholds_.approach_end_x_mm, ramp);
+      const bool approaching = state_ == DockingState::kDockingApproach;
+      if (approaching) {
+        if (ramp_held_ && usable) {  // the hold is over: the ramp goes on from the held x
+          ramp_held_ = false;
+          ramp_from_x_mm_ = held_x_mm_;
+          ramp_from_s_ = t;
+        }
+        command.setpoint.x = ramp_held_ ? held_x_mm_ : approachSetpoint(t);
       } else {
         command.setpoint.x = servoX(servo_x_mm_, t - last_update_s_);
       }
       if (!usable) {
         aligned_count_ = 0;
-        if (++missed_count_ >= thresholds_.missed_periods_to_lose) {
+        // Inside the funnel, a short loss is coasted through with the ramp held.
+        const bool hold = approaching && thresholds_.approach_hold_periods > 0 && last_aligned_ &&
+                          command.coasting;
+        const int limit =
+            hold ? std::max(thresholds_.approach_hold_periods, thresholds_.missed_periods_to_lose)
+                 : thresholds_.missed_periods_to_lose;
+        if (++missed_count_ >= limit) {
           enter(DockingState::kLostTarget, t);
           command.coasting = false;
         } else if (command.coasting) {
+          if (hold && !ramp_held_) {
+            ramp_held_ = true;
+            held_x_mm_ = command.setpoint.x;
+          }
           command.voltages_v =
               seedPControl(command.measured, command.setpoint, controller_, &command.rate);
         }
@@ -289,6 +328,7 @@ DockingCommand DockingStateMachine::update(const MarkerObservation& observation,
         break;
       }
       missed_count_ = 0;
+      last_aligned_ = aligned(command.measured, command.setpoint);
       integrate(command.measured, command.setpoint, t - last_update_s_);
       command.voltages_v =
           seedPControl(command.measured, command.setpoint, controller_, &command.rate);
@@ -317,7 +357,22 @@ DockingCommand DockingStateMachine::update(const MarkerObservation& observation,
   return command;
 }
 
-double DockingStateMachine::creepOffset(double t) const {
+void DockingStateMachine::noteCandidate(const MarkerObservation& o, bool usable,
+                                        const NavigationReading* navigation) {
+  if (usable || !o.detected || o.fitness < thresholds_.search_candidate_fitness || !navigation ||
+      !navigation->has_heading || !isValidPose(o.T_left_marker, 1e-4))
+    return;
+  const RelativePose c = relativePoseFromMarker(o.T_left_marker, axes_);
+  if (!(c.x > 0)) return;  // behind the camera: not a marker
+  // Its position from the vehicle origin (the camera's lever arm), in vehicle axes.
+  const double x = c.x + thresholds_.tracker.camera_x_mm;
+  const double y = c.y + thresholds_.tracker.camera_y_mm;
+  candidate_s_ = o.time_s;
+  candidate_heading_ = std::remainder(navigation->heading + std::atan2(y, x), 2 * M_PI);
+  candidate_x_mm_ = c.x;
+}
+
+double DockingStateMachine::creepOffset(double t, const NavigationReading* navigation) const {
   const DockingThresholds& d = thresholds_;
   if (ever_detected_ || d.search_surge_offset_v == 0 ||
       t - start_time_s_ >= d.search_creep_s - kTimeSlack_s)
@@ -325,10 +380,27 @@ double DockingStateMachine::creepOffset(double t) const {
   if (d.search_brake_fitness > 0 && t - last_candidate_s_ < d.search_brake_hold_s - kTimeSlack_s)
     return 0;
   double v = d.search_surge_offset_v;
+  if (d.search_creep_facing > 0 && navigation && navigation->has_heading && have_search_heading_ &&
+      std::abs(std::remainder(navigation->heading - search_heading_, 2 * M_PI)) >
+          d.search_creep_facing)
+    return v;  // looking away from the dock: no more than the base creep
   const double ramp_s = t - creep_clock_s_ - d.search_creep_ramp_after_s;
   if (d.search_creep_ramp_v_per_s > 0 && ramp_s > 0)
     v = std::max(v, std::min(d.search_creep_max_v, v + d.search_creep_ramp_v_per_s * ramp_s));
   return v;
+}
+
+double DockingStateMachine::approachSetpoint(double t) const {
+  return std::max(thresholds_.approach_end_x_mm,
+                  ramp_from_x_mm_ - thresholds_.approach_speed_mm_s * (t - ramp_from_s_));
+}
+
+bool DockingStateMachine::resumesApproach(const RelativePose& m, double t) const {
+  return state_ == DockingState::kLostTarget && lost_from_approach_ &&
+         thresholds_.approach_resume_s > 0 &&
+         t - state_entered_s_ <= thresholds_.approach_resume_s + kTimeSlack_s &&
+         aligned(m, thresholds_.servo_setpoint) &&
+         m.x <= thresholds_.approach_start_x_mm + thresholds_.align_tolerance_x_mm;
 }
 
 double DockingStateMachine::servoX(double from_mm, double dt_s) {

@@ -62,6 +62,33 @@
 //     >= search_brake_fitness (a candidate: detected or not, confirmed by the tracker or not)
 //     stops the creep for search_brake_hold_s, and the ramp starts again from the base offset
 //     after it, so a vehicle that has the marker faintly in view does not run past it.
+//     Facing-gated creep (off when search_creep_facing = 0, needs the heading): the ramp's
+//     extra offset applies only while the heading is within search_creep_facing of the
+//     search heading (the sweep faces the dock); looking away, the creep is the base offset.
+//     A strong creep while the cameras look away runs past the detection ring unseen.
+//   - candidate steering (search_candidate_fitness > 0, needs the AHRS heading): a detection
+//     the machine cannot use yet (F below detect_fitness, e.g. the estimator's rim-confirmed
+//     detections at 0.15-0.4, or one the tracker has not confirmed) with F >=
+//     search_candidate_fitness is a candidate: for search_candidate_hold_s after it the
+//     heading hold turns toward the candidate's bearing (heading + atan2(y, x) of its
+//     position from the vehicle origin) without the sweep, and the surge channel drives at
+//     search_candidate_surge_v while the candidate's x is beyond servo x +
+//     search_candidate_close_mm (neutral within it), overriding the creep and its brake; in
+//     Search at any time, before or after a first detection. Why: at 28-48 FTU the
+//     0.1 m/s current carries a vehicle that has seen only weak candidates out of view
+//     before it is close enough for F >= 0.4; closing in on the candidate brings it there.
+// Approach hold (ours, off when approach_hold_periods = 0; needs the tracker with
+// coast_on_prediction): in DockingApproach, when the last usable measurement was aligned
+// (y, z, yaw within the align tolerances: inside the approach funnel), up to
+// approach_hold_periods consecutive missed periods (instead of missed_periods_to_lose) are
+// coasted on the track's prediction, with the approach's x setpoint held where it was; the
+// ramp resumes from there on the next usable measurement. Why: at 385-405 mm in the 40 FTU
+// night run a sphere leaves the right image for ~5 periods and the seed's loss sends the
+// vehicle back to 600 mm (~10 s).
+// Approach resume (ours, off when approach_resume_s = 0): a LostTarget entered from the
+// approach that re-acquires within approach_resume_s with an aligned pose whose x is at most
+// approach_start_x + align_tolerance_x goes back to DockingApproach with the ramp starting at
+// the measured x (not below approach_end_x), instead of VisualServoing toward 600 mm.
 // Integral term (ours, off when controller.integral_gains are 0, seed_p_controller.h): while
 // servoing or approaching, every period with a usable measurement adds ki * error * dt to a
 // per-channel offset (surge from x, heave from z, sway from y; an axis only while its error
@@ -126,6 +153,12 @@ struct DockingThresholds {
   double search_creep_max_v = 0.4;         // the ramp's ceiling (offset from neutral)
   double search_brake_fitness = 0.0;       // 0: no brake
   double search_brake_hold_s = 1.0;
+  // Candidate steering and facing-gated creep (ours, off when 0, see "Search aids" above).
+  double search_candidate_fitness = 0.0;  // 0: off
+  double search_candidate_hold_s = 2.0;
+  double search_candidate_surge_v = 0.3;
+  double search_candidate_close_mm = 100;  // no surge once x <= servo x + this
+  double search_creep_facing = 0.0;        // rad; 0: the ramp ignores where the sweep looks
   double search_heading_hold_v_per_rad = 0.0;
   double search_sweep = 0.0;  // rad, amplitude of the heading sweep
   double search_sweep_period_s = 8.0;
@@ -143,6 +176,9 @@ struct DockingThresholds {
   RelativePoseTrackerConfig tracker;  // replaces gate and smoothing when enabled
   bool coast_on_prediction = true;    // with the tracker: control on the prediction when missed
   double depth_hold_v_per_mm = 0;     // > 0: heave P gain holding depth in Search/LostTarget
+  // Approach through a short loss (ours, see "Approach hold" above; 0 = off).
+  int approach_hold_periods = 0;  // missed periods coasted in the approach before LostTarget
+  double approach_resume_s = 0;   // LostTarget from the approach: resume it within this time
 };
 
 struct DockingCommand {
@@ -223,10 +259,26 @@ class DockingStateMachine {
   double servo_x_mm_ = 600;  // the ramped servo x setpoint
   double last_update_s_ = 0;
   bool ever_detected_ = false;
+  // The approach ramp: x_d = max(end, ramp_from_x - speed * (t - ramp_from_s)).
+  double ramp_from_x_mm_ = 550;
+  double ramp_from_s_ = 0;
+  bool ramp_held_ = false;  // in an approach hold: x_d stays at held_x_mm_
+  double held_x_mm_ = 0;
+  bool last_aligned_ = false;        // the last usable measurement was aligned (approach funnel)
+  bool lost_from_approach_ = false;  // the current LostTarget was entered from the approach
+  double approachSetpoint(double t) const;
+  // A re-acquisition that goes back into the approach (see "Approach resume" above).
+  bool resumesApproach(const RelativePose& measured, double t) const;
   double creep_clock_s_ = 0;  // when the creep (re)started: the start, or the end of a brake
   double last_candidate_s_ = -1e300;
   // The creep's surge offset at time t (0 when braked or over), see "Creep ramp" above.
-  double creepOffset(double t) const;
+  double creepOffset(double t, const NavigationReading* navigation) const;
+  // Candidate steering (see "Search aids" above).
+  void noteCandidate(const MarkerObservation& observation, bool usable,
+                     const NavigationReading* navigation);
+  double candidate_s_ = -1e300;   // time of the last candidate
+  double candidate_heading_ = 0;  // rad, heading toward it when it was seen
+  double candidate_x_mm_ = 0;     // its depth x
   bool have_search_heading_ = false;
   double search_heading_ = 0;
   ThrusterVoltages integral_v_{0, 0, 0, 0};  // offsets from the integral term per channel

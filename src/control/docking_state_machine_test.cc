@@ -195,6 +195,86 @@ TEST_F(DockingStateMachineTest, LostDuringApproachReturnsToServoingAt600) {
   EXPECT_DOUBLE_EQ(c.setpoint.x, 600);
 }
 
+TEST_F(DockingStateMachineTest, ApproachHoldCoastsThroughAShortLossWithTheRampHeld) {
+  thresholds.tracker.enabled = true;
+  thresholds.approach_hold_periods = 12;
+  DockingStateMachine m(thresholds, controller);
+  while (m.state() != DockingState::kDockingApproach && t < 2) feed(m, seen(t, 600, 15, -20));
+  ASSERT_EQ(m.state(), DockingState::kDockingApproach);
+  for (int i = 0; i < 30; ++i) feed(m, seen(t, 540, 15, -20));  // 1 s into the ramp
+  DockingCommand c = feed(m, unseen(t));
+  ASSERT_TRUE(c.coasting);
+  const double held = c.setpoint.x;
+  EXPECT_LT(held, 550 - 19);
+  // 10 more misses (11 in all, more than missed_periods_to_lose = 5): still approaching,
+  // coasting, the setpoint held.
+  for (int i = 1; i < 11; ++i) {
+    c = feed(m, unseen(t));
+    ASSERT_EQ(c.state, DockingState::kDockingApproach) << i;
+    EXPECT_TRUE(c.coasting);
+    EXPECT_DOUBLE_EQ(c.setpoint.x, held);
+  }
+  // Back: the ramp resumes from the held x at its speed.
+  c = feed(m, seen(t, 535, 15, -20));
+  EXPECT_EQ(c.state, DockingState::kDockingApproach);
+  EXPECT_DOUBLE_EQ(c.setpoint.x, held);
+  c = feed(m, seen(t, 535, 15, -20));
+  EXPECT_NEAR(c.setpoint.x, held - 20 * kPeriod, 1e-9);
+  // A loss longer than the hold loses the target.
+  for (int i = 0; i < 11; ++i) ASSERT_EQ(feed(m, unseen(t)).state, DockingState::kDockingApproach);
+  EXPECT_EQ(feed(m, unseen(t)).state, DockingState::kLostTarget);
+}
+
+TEST_F(DockingStateMachineTest, ApproachHoldNeedsTheLastPoseInsideTheFunnel) {
+  thresholds.tracker.enabled = true;
+  thresholds.approach_hold_periods = 12;
+  DockingStateMachine m(thresholds, controller);
+  while (m.state() != DockingState::kDockingApproach && t < 2) feed(m, seen(t, 600, 15, -20));
+  ASSERT_EQ(m.state(), DockingState::kDockingApproach);
+  for (int i = 0; i < 10; ++i) feed(m, seen(t, 560, 15 + 45, -20));  // y outside +-40 mm
+  for (int i = 0; i < thresholds.missed_periods_to_lose - 1; ++i)
+    ASSERT_EQ(feed(m, unseen(t)).state, DockingState::kDockingApproach);
+  EXPECT_EQ(feed(m, unseen(t)).state, DockingState::kLostTarget);
+}
+
+TEST_F(DockingStateMachineTest, ApproachResumesFromTheMeasuredXAfterALossWhenAsked) {
+  thresholds.tracker.enabled = true;
+  thresholds.approach_resume_s = 1.5;
+  DockingStateMachine m(thresholds, controller);
+  while (m.state() != DockingState::kDockingApproach && t < 2) feed(m, seen(t, 600, 15, -20));
+  ASSERT_EQ(m.state(), DockingState::kDockingApproach);
+  for (int i = 0; i < thresholds.missed_periods_to_lose; ++i) feed(m, unseen(t));
+  ASSERT_EQ(m.state(), DockingState::kLostTarget);
+  // The new track needs confirm_updates (3) detections; then it is back in the approach
+  // with the ramp starting at the measured x (480 mm), not servoing toward 600 mm.
+  DockingCommand c;
+  for (int i = 0; i < 3; ++i) c = feed(m, seen(t, 480, 15, -20));
+  EXPECT_EQ(c.state, DockingState::kDockingApproach);
+  EXPECT_NEAR(c.setpoint.x, 480, 1.0);
+  c = feed(m, seen(t, 480, 15, -20));
+  EXPECT_NEAR(c.setpoint.x, 480 - 20 * kPeriod, 1.0);
+  EXPECT_LT(c.setpoint.x, 480);
+}
+
+TEST_F(DockingStateMachineTest, ApproachResumeNeedsAnAlignedPoseWithinTheTime) {
+  thresholds.tracker.enabled = true;
+  thresholds.approach_resume_s = 0.5;
+  for (const double y : {15.0 + 60.0, 15.0}) {
+    DockingStateMachine m(thresholds, controller);
+    t = 0;
+    while (m.state() != DockingState::kDockingApproach && t < 2) feed(m, seen(t, 600, 15, -20));
+    ASSERT_EQ(m.state(), DockingState::kDockingApproach);
+    for (int i = 0; i < thresholds.missed_periods_to_lose; ++i) feed(m, unseen(t));
+    ASSERT_EQ(m.state(), DockingState::kLostTarget);
+    if (y == 15.0)  // aligned but too late: 0.6 s after the loss
+      for (int i = 0; i < 18; ++i) feed(m, unseen(t));
+    DockingCommand c;
+    for (int i = 0; i < 3; ++i) c = feed(m, seen(t, 480, y, -20));
+    EXPECT_EQ(c.state, DockingState::kVisualServoing) << y;
+    EXPECT_DOUBLE_EQ(c.setpoint.x, 600);
+  }
+}
+
 TEST_F(DockingStateMachineTest, LostTargetFallsBackToSearchAfterHoldTime) {
   DockingStateMachine m(thresholds, controller);
   feed(m, seen(t, 700, 100, 0));
@@ -304,6 +384,80 @@ TEST_F(DockingStateMachineTest, ACandidateBrakesTheCreepAndTheRampRestartsAfterT
   plain.update(unseen(0.0));
   faint.time_s = 1.0;
   EXPECT_NEAR(plain.update(faint).voltages_v[kSurgeChannel], 2.65, 1e-9);
+}
+
+TEST_F(DockingStateMachineTest, ACandidateTurnsTheSearchTowardItAndClosesInUntilNear) {
+  thresholds.search_heading_hold_v_per_rad = 2.0;
+  thresholds.search_sweep = 0.4;
+  thresholds.search_sweep_period_s = 4.0;
+  thresholds.has_search_heading = true;
+  thresholds.search_heading = 0.0;
+  thresholds.search_surge_offset_v = 0.15;
+  thresholds.search_brake_fitness = 0.3;
+  thresholds.search_candidate_fitness = 0.15;
+  thresholds.search_candidate_hold_s = 2.0;
+  thresholds.search_candidate_surge_v = 0.3;
+  thresholds.search_candidate_close_mm = 100;
+  thresholds.tracker.camera_x_mm = 250;
+  DockingStateMachine m(thresholds, controller);
+  NavigationReading nav;
+  nav.has_heading = true;
+  nav.heading = 0.1;
+  m.update(unseen(0.0), &nav);
+  // A rim-confirmed detection below detect_fitness at x 750, y 300 (to the right) from the
+  // camera: bearing atan2(300, 750 + 250) from the vehicle origin; the sweep is suspended,
+  // the surge drives at 0.3 V overriding the brake (F 0.35 >= 0.3).
+  const double bearing = std::atan2(300.0, 1000.0);
+  DockingCommand c = m.update(seen(1.0, 750, 300, -20, 0, 0.35), &nav);
+  EXPECT_EQ(c.state, DockingState::kSearch);
+  EXPECT_NEAR(c.voltages_v[kYawChannel], 2.5 + 2.0 * bearing, 1e-9);
+  EXPECT_NEAR(c.voltages_v[kSurgeChannel], 2.8, 1e-9);
+  // Still steering toward that heading 1.9 s later with nothing seen; the sweep (which at
+  // t = 2.9 s would want -0.4 rad) is not followed.
+  nav.heading = 0.1 + bearing - 0.05;
+  c = m.update(unseen(2.9), &nav);
+  EXPECT_NEAR(c.voltages_v[kYawChannel], 2.5 + 2.0 * 0.05, 1e-9);
+  EXPECT_NEAR(c.voltages_v[kSurgeChannel], 2.8, 1e-9);
+  // After the hold: back to the sweep and the creep.
+  c = m.update(unseen(3.1), &nav);
+  EXPECT_NEAR(c.voltages_v[kSurgeChannel], 2.65, 1e-9);
+  EXPECT_LT(c.voltages_v[kYawChannel], 2.5);
+  // A candidate within servo x + 100 mm: steer, but no surge.
+  nav.heading = 0.0;
+  c = m.update(seen(3.2, 690, 0, -20, 0, 0.2), &nav);
+  EXPECT_NEAR(c.voltages_v[kYawChannel], 2.5, 1e-9);
+  EXPECT_DOUBLE_EQ(c.voltages_v[kSurgeChannel], 2.5);
+  // Not detected by the estimator, or below search_candidate_fitness: no candidate.
+  DockingStateMachine n(thresholds, controller);
+  n.update(unseen(0.0), &nav);
+  MarkerObservation faint = seen(0.5, 750, 300, -20, 0, 0.35);
+  faint.detected = false;
+  EXPECT_NEAR(n.update(faint, &nav).voltages_v[kYawChannel], 2.5 + 2.0 * 0.4 * std::sin(M_PI / 4),
+              1e-9);
+  EXPECT_NEAR(n.update(seen(1.6, 750, 300, -20, 0, 0.1), &nav).voltages_v[kSurgeChannel], 2.65,
+              1e-9);
+}
+
+TEST_F(DockingStateMachineTest, FacingGatedCreepRampsOnlyWhileTheHeadingFacesTheDock) {
+  thresholds.search_surge_offset_v = 0.15;
+  thresholds.search_creep_s = 20;
+  thresholds.search_creep_ramp_after_s = 0;
+  thresholds.search_creep_ramp_v_per_s = 0.1;
+  thresholds.search_creep_max_v = 0.6;
+  thresholds.search_heading_hold_v_per_rad = 2.0;
+  thresholds.has_search_heading = true;
+  thresholds.search_heading = 0.0;
+  thresholds.search_creep_facing = 10 * M_PI / 180;
+  DockingStateMachine m(thresholds, controller);
+  NavigationReading nav;
+  nav.has_heading = true;
+  nav.heading = 0.05;  // 2.9 deg: facing
+  m.update(unseen(0.0), &nav);
+  EXPECT_NEAR(m.update(unseen(2.0), &nav).voltages_v[kSurgeChannel], 2.5 + 0.35, 1e-9);
+  nav.heading = -0.3;  // 17 deg away: the base creep only
+  EXPECT_NEAR(m.update(unseen(3.0), &nav).voltages_v[kSurgeChannel], 2.65, 1e-9);
+  nav.heading = 0.1;  // facing again: the ramp's value, which kept growing
+  EXPECT_NEAR(m.update(unseen(4.0), &nav).voltages_v[kSurgeChannel], 2.5 + 0.55, 1e-9);
 }
 
 TEST_F(DockingStateMachineTest, SearchSweepsTheHeadingAroundItsStart) {
