@@ -322,12 +322,12 @@ TEST(SphereAxisRotation, TurnsATwoSphereFitBackOntoTheThirdSphereInView) {
   turn.translation() = 0.5 * (ca + cb) - turn.linear() * (0.5 * (ca + cb));
   const Eigen::Isometry3d T_turned = turn * T;
   ASSERT_GT((T_turned.translation() - T.translation()).norm(), 20.0);
-  const Eigen::Isometry3d back =
-      bestRotationAboutSphereAxis(fitness, rc.scene.rig, model, T_turned, red, green, 0.02);
+  const Eigen::Isometry3d back = bestRotationAboutSphereAxis(
+      fitness, rc.scene.rig, model, T_turned, red, green, RmgaOptions{}.rotation_search_min_gain);
   EXPECT_LT(rotationAngleBetween(back, T) / kDeg, 2.0);
   EXPECT_LT((back.translation() - T.translation()).norm(), 2.0);
-  const Eigen::Isometry3d kept =
-      bestRotationAboutSphereAxis(fitness, rc.scene.rig, model, T, red, green, 0.02);
+  const Eigen::Isometry3d kept = bestRotationAboutSphereAxis(
+      fitness, rc.scene.rig, model, T, red, green, RmgaOptions{}.rotation_search_min_gain);
   EXPECT_TRUE(kept.isApprox(T));
 }
 

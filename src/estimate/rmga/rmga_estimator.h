@@ -90,11 +90,14 @@ struct RmgaOptions {
   // Before that, when the rim fit measured exactly two spheres on both rims, the
   // rotation about the axis through the two is searched on the image for the one the
   // fitness likes best (sphere_axis_rotation.h), taken when it beats the given rotation
-  // by rotation_search_min_gain: the
-  // rim fit leaves that rotation as the GA gave it, and a GA pose turned 60-70 degrees
-  // about the red-green axis (clear water, 490 mm: the blue sphere in view but not
-  // where the turned pose puts it) was otherwise kept, its origin 30 mm too close.
-  double rotation_search_min_gain = 0.02;
+  // by rotation_search_min_gain: the rim fit leaves that rotation as the GA gave it,
+  // and a GA pose turned 60-70 degrees about the red-green axis (clear water, 490 mm:
+  // the blue sphere in view but not where the turned pose puts it; the right rotation
+  // scores F 0.95, the turned one 0.65-0.7) was otherwise kept, its origin 30 mm too
+  // close. The third sphere is one of three spheres' views: a gain of 0.1 asks it to
+  // score ~0.3 where it is put (with 0.02, faint glow by night at 40 FTU, where the
+  // 2 mA blue LED is not seen, turned 3 of 20 poses 80-95 degrees off).
+  double rotation_search_min_gain = 0.1;
   double seen_score = 0.15;
   bool resolve_unobservable_rotation = true;
   // Consistency with blob triangulation: when blob triangulation matches every sphere
