@@ -82,6 +82,14 @@ struct RenderedCase {
   }
 };
 
+// T_left_marker from yaw, pitch, roll (deg) and a translation (mm).
+Eigen::Isometry3d markerPose(const double (&ypr_deg)[3], const double (&xyz_mm)[3]) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = rotationFromYawPitchRoll(ypr_deg[0] * kDeg, ypr_deg[1] * kDeg, ypr_deg[2] * kDeg);
+  T.translation() = Eigen::Vector3d(xyz_mm[0], xyz_mm[1], xyz_mm[2]);
+  return T;
+}
+
 std::vector<Eigen::Isometry3d> posesAt600mm() {
   std::vector<Eigen::Isometry3d> poses;
   const double yaw_pitch_roll[3][3] = {{12, -15, 4}, {-20, 8, -6}, {5, 20, 9}};
@@ -181,10 +189,7 @@ TEST(CentroidRefiner, MeasuresFarRimsWhoseHueTheDaylitVeilWashedOut) {
   std::vector<double> errors_mm;
   uint64_t frame = 0;
   for (int p = 0; p < 3; ++p) {
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.linear() =
-        rotationFromYawPitchRoll(ypr_deg[p][0] * kDeg, ypr_deg[p][1] * kDeg, ypr_deg[p][2] * kDeg);
-    T.translation() = Eigen::Vector3d(xyz[p][0], xyz[p][1], xyz[p][2]);
+    const Eigen::Isometry3d T = markerPose(ypr_deg[p], xyz[p]);
     Eigen::Isometry3d T_start = T;
     T_start.translation() *= (T.translation().norm() + 8.0) / T.translation().norm();
     for (int f = 0; f < 2; ++f, ++frames) {
@@ -352,10 +357,7 @@ TEST(RmgaEstimator, TwoSpheresOnTheirRimsConfirmAFarMarkerInTurbidDaylight) {
   int confirmed_only = 0, frames = 0, beyond_20mm = 0;
   uint64_t frame = 0;
   for (int p = 0; p < 3; ++p) {
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.linear() =
-        rotationFromYawPitchRoll(ypr_deg[p][0] * kDeg, ypr_deg[p][1] * kDeg, ypr_deg[p][2] * kDeg);
-    T.translation() = Eigen::Vector3d(xyz[p][0], xyz[p][1], xyz[p][2]);
+    const Eigen::Isometry3d T = markerPose(ypr_deg[p], xyz[p]);
     for (int f = 0; f < 3; ++f, ++frames) {
       const sim::RenderedPair pair = rc.renderer->render(rc.T_world_left, T, frame++);
       confirmed.reset();

@@ -126,10 +126,7 @@ Eigen::Isometry3d RmgaEstimator::resolveRotationAbout(const Eigen::Isometry3d& T
   Eigen::Isometry3d best = T;
   double best_score = -1e9;
   for (int step = 0; step < 360; ++step) {
-    Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
-    turn.linear() = Eigen::AngleAxisd(step * M_PI / 180.0, axis).toRotationMatrix();
-    turn.translation() = pivot - turn.linear() * pivot;
-    const Eigen::Isometry3d candidate = turn * T;
+    const Eigen::Isometry3d candidate = turnedAboutAxis(T, pivot, axis, step * M_PI / 180.0);
     double score;
     if (from_last) {
       score = -rotationAngleBetween(candidate, last_T_);

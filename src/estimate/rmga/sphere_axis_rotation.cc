@@ -4,6 +4,14 @@
 
 namespace vdock {
 
+Eigen::Isometry3d turnedAboutAxis(const Eigen::Isometry3d& T, const Eigen::Vector3d& pivot,
+                                  const Eigen::Vector3d& axis, double angle_rad) {
+  Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
+  turn.linear() = Eigen::AngleAxisd(angle_rad, axis).toRotationMatrix();
+  turn.translation() = pivot - turn.linear() * pivot;
+  return turn * T;
+}
+
 Eigen::Isometry3d bestRotationAboutSphereAxis(const MarkerFitness& fitness, const StereoRig& rig,
                                               const MarkerModel& model,
                                               const Eigen::Isometry3d& T_left_marker, int a, int b,
@@ -15,10 +23,7 @@ Eigen::Isometry3d bestRotationAboutSphereAxis(const MarkerFitness& fitness, cons
   const Eigen::Vector3d pivot = 0.5 * (ca + cb);
   const Eigen::Vector3d axis = (cb - ca).normalized();
   const auto turned = [&](double angle_deg) {
-    Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
-    turn.linear() = Eigen::AngleAxisd(angle_deg * M_PI / 180.0, axis).toRotationMatrix();
-    turn.translation() = pivot - turn.linear() * pivot;
-    return Eigen::Isometry3d(turn * T);
+    return turnedAboutAxis(T, pivot, axis, angle_deg * M_PI / 180.0);
   };
   const auto other_in_view = [&](const Eigen::Isometry3d& P) {
     for (int s = 0; s < static_cast<int>(model.spheres.size()); ++s) {

@@ -19,6 +19,10 @@
 
 namespace vdock {
 
+// T turned by angle_rad about the axis (unit vector) through pivot, both in T's output frame.
+Eigen::Isometry3d turnedAboutAxis(const Eigen::Isometry3d& T, const Eigen::Vector3d& pivot,
+                                  const Eigen::Vector3d& axis, double angle_rad);
+
 // T turned about the axis through the centres of spheres a and b (which stay where T
 // puts them) to the rotation of highest fitness, when that beats T's own fitness by at
 // least min_gain; otherwise T. The fitness must have its frame set.
