@@ -42,6 +42,11 @@ class DockingStateMachineTest : public ::testing::Test {
     t += kPeriod;
     return c;
   }
+  // Feeds aligned detections at the servo point until the machine is in DockingApproach
+  // (within 2 s of the clock).
+  void driveIntoApproach(DockingStateMachine& m) {
+    while (m.state() != DockingState::kDockingApproach && t < 2) feed(m, seen(t, 600, 15, -20));
+  }
 };
 
 TEST_F(DockingStateMachineTest, SearchesWithNeutralThrustUntilFitnessReachesThreshold) {
@@ -199,7 +204,7 @@ TEST_F(DockingStateMachineTest, ApproachHoldCoastsThroughAShortLossWithTheRampHe
   thresholds.tracker.enabled = true;
   thresholds.approach_hold_periods = 12;
   DockingStateMachine m(thresholds, controller);
-  while (m.state() != DockingState::kDockingApproach && t < 2) feed(m, seen(t, 600, 15, -20));
+  driveIntoApproach(m);
   ASSERT_EQ(m.state(), DockingState::kDockingApproach);
   for (int i = 0; i < 30; ++i) feed(m, seen(t, 540, 15, -20));  // 1 s into the ramp
   DockingCommand c = feed(m, unseen(t));
@@ -229,7 +234,7 @@ TEST_F(DockingStateMachineTest, ApproachHoldNeedsTheLastPoseInsideTheFunnel) {
   thresholds.tracker.enabled = true;
   thresholds.approach_hold_periods = 12;
   DockingStateMachine m(thresholds, controller);
-  while (m.state() != DockingState::kDockingApproach && t < 2) feed(m, seen(t, 600, 15, -20));
+  driveIntoApproach(m);
   ASSERT_EQ(m.state(), DockingState::kDockingApproach);
   for (int i = 0; i < 10; ++i) feed(m, seen(t, 560, 15 + 45, -20));  // y outside +-40 mm
   for (int i = 0; i < thresholds.missed_periods_to_lose - 1; ++i)
@@ -241,7 +246,7 @@ TEST_F(DockingStateMachineTest, ApproachResumesFromTheMeasuredXAfterALossWhenAsk
   thresholds.tracker.enabled = true;
   thresholds.approach_resume_s = 1.5;
   DockingStateMachine m(thresholds, controller);
-  while (m.state() != DockingState::kDockingApproach && t < 2) feed(m, seen(t, 600, 15, -20));
+  driveIntoApproach(m);
   ASSERT_EQ(m.state(), DockingState::kDockingApproach);
   for (int i = 0; i < thresholds.missed_periods_to_lose; ++i) feed(m, unseen(t));
   ASSERT_EQ(m.state(), DockingState::kLostTarget);
@@ -262,7 +267,7 @@ TEST_F(DockingStateMachineTest, ApproachResumeNeedsAnAlignedPoseWithinTheTime) {
   for (const double y : {15.0 + 60.0, 15.0}) {
     DockingStateMachine m(thresholds, controller);
     t = 0;
-    while (m.state() != DockingState::kDockingApproach && t < 2) feed(m, seen(t, 600, 15, -20));
+    driveIntoApproach(m);
     ASSERT_EQ(m.state(), DockingState::kDockingApproach);
     for (int i = 0; i < thresholds.missed_periods_to_lose; ++i) feed(m, unseen(t));
     ASSERT_EQ(m.state(), DockingState::kLostTarget);
