@@ -206,6 +206,80 @@ void poolRowGeometry(const PoolGeometry& g, const float* rx, const float* ry, co
   }
 }
 
+// The frame's tables and constants poolRowLight reads.
+struct PoolLightTables {
+  const float* depth_table;  // E_d per depth bin, 3 channels (FrameLight)
+  const float* range_table;  // 15 floats per range bin (FrameLight)
+  float e_up[3];             // upwelling irradiance (BGR)
+  float j_surface[2][3];     // radiance of the water surface: sky window, mirrored pool
+  float inv_pi;
+};
+
+// The background's light without a lamp for n pixels (a multiple of kLanes) from
+// poolRowGeometry's outputs: the radiance J of the pool surface each pixel sees, then
+// per channel its direct signal with the veil (u = J T0 + B) and the sources of the
+// narrow and wide forward scatter (J Tn, J Tw), written interleaved (BGR) for the first
+// n_out pixels. The same float operations in the same order as the per-pixel loop in
+// renderView (ambient irradiance ed up + e_up dn, J = albedo e / pi; the lamp's terms
+// are +0 there without a lamp), so images are bit-identical.
+VDOCK_AVX2_CLONES
+void poolRowLight(const PoolLightTables& L, const int32_t* surface, const float* albedo_b,
+                  const float* albedo_g, const float* albedo_r, const int32_t* depth_bin,
+                  const int32_t* range_bin, int n, int n_out, float* u_out, float* n_out_row,
+                  float* w_out) {
+  const auto fill = [](float v, LaneFloat* r) {
+    for (int k = 0; k < kLanes; ++k) (*r)[k] = v;
+  };
+  LaneFloat zero, one, half, inv_pi, e_up[3], j_sky[3], j_mirror[3];
+  LaneInt floor_code, sky_code;
+  fill(0.0f, &zero), fill(1.0f, &one), fill(0.5f, &half), fill(L.inv_pi, &inv_pi);
+  for (int k = 0; k < kLanes; ++k) floor_code[k] = kPoolFloor, sky_code[k] = kSkyWindow;
+  for (int c = 0; c < 3; ++c) {
+    fill(L.e_up[c], &e_up[c]);
+    fill(L.j_surface[kSkyWindow][c], &j_sky[c]);
+    fill(L.j_surface[kMirroredPool][c], &j_mirror[c]);
+  }
+  const float* albedo_in[3] = {albedo_b, albedo_g, albedo_r};
+  for (int i = 0; i < n; i += kLanes) {
+    LaneInt s, db, rb;
+    std::memcpy(&s, surface + i, sizeof s);
+    std::memcpy(&db, depth_bin + i, sizeof db);
+    std::memcpy(&rb, range_bin + i, sizeof rb);
+    const LaneInt on_floor = s == floor_code;
+    const LaneInt on_water = s < floor_code;
+    // FrameLight::ambientAt with nz = 1 (floor) or 0 (walls): up = 0.5 (1 + nz), dn = 0.5 (1 - nz).
+    const LaneFloat up = on_floor ? one : half, dn = on_floor ? zero : half;
+    LaneFloat j[3];
+    for (int c = 0; c < 3; ++c) {
+      LaneFloat ed, a;
+      for (int k = 0; k < kLanes; ++k) ed[k] = L.depth_table[db[k] * 3 + c];
+      std::memcpy(&a, albedo_in[c] + i, sizeof a);
+      const LaneFloat e = ed * up + e_up[c] * dn;
+      const LaneFloat lit = a * e * inv_pi;
+      j[c] = on_water ? (s == sky_code ? j_sky[c] : j_mirror[c]) : lit;
+    }
+    LaneFloat tr[12];
+    for (int k = 0; k < kLanes; ++k) {
+      const float* row = L.range_table + rb[k] * 15;
+      for (int q = 0; q < 12; ++q) tr[q][k] = row[q];
+    }
+    LaneFloat u[3], ns[3], ws[3];
+    for (int c = 0; c < 3; ++c) {
+      u[c] = j[c] * tr[c] + tr[9 + c];
+      ns[c] = j[c] * tr[3 + c];
+      ws[c] = j[c] * tr[6 + c];
+    }
+    const int m = std::min(kLanes, n_out - i);
+    for (int k = 0; k < m; ++k)
+      for (int c = 0; c < 3; ++c) {
+        const int o = 3 * (i + k) + c;
+        u_out[o] = u[c][k];
+        n_out_row[o] = ns[c][k];
+        w_out[o] = ws[c][k];
+      }
+  }
+}
+
 // poolRowGeometry's outputs for one row.
 struct PoolRowBuffers {
   std::vector<float> t, albedo[3];  // albedo per channel, BGR
@@ -749,6 +823,14 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
       j_surface[kMirroredPool][c] = floor_mean * pool_floor[c] * inv_pi;
     }
   }
+  PoolLightTables lt;
+  lt.depth_table = L.depth_table.data();
+  lt.range_table = L.range_table.data();
+  for (int c = 0; c < 3; ++c) {
+    lt.e_up[c] = L.e_up[c];
+    for (int k = 0; k < 2; ++k) lt.j_surface[k][c] = j_surface[k][c];
+  }
+  lt.inv_pi = inv_pi;
   PoolRowBuffers& pr = v.pool_row;
   pr.resize(v.hw_lanes);
   const float k_narrow = 1.0f / (kNarrowReduction * kNarrowReduction);
@@ -762,7 +844,12 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
     poolRowGeometry(g, rays, rays + n, rays + 2 * n, n, pr.t.data(), pr.surface.data(),
                     pr.albedo[0].data(), pr.albedo[1].data(), pr.albedo[2].data(),
                     pr.depth_bin.data(), pr.range_bin.data());
-    for (int x = 0; x < v.hw; ++x) {
+    if (!L.lamp) {
+      poolRowLight(lt, pr.surface.data(), pr.albedo[0].data(), pr.albedo[1].data(),
+                   pr.albedo[2].data(), pr.depth_bin.data(), pr.range_bin.data(), n, v.hw, u_row,
+                   n_row, w_row);
+    }
+    for (int x = 0; x < v.hw && L.lamp; ++x) {
       const int32_t surface = pr.surface[x];
       const float t = pr.t[x];
       const Eigen::Vector3f dc(rays[x], rays[n + x], rays[2 * n + x]);
