@@ -30,10 +30,10 @@ namespace {
 // the high one.
 std::vector<ColorBlob> blobsAtTwoThresholds(const LabelMap& map, int channel,
                                             const BlobOptions& options) {
-  std::vector<ColorBlob> out = findColorBlobs(map, channel, options);
-  BlobOptions strict = options;
-  strict.threshold = std::max(options.threshold, 200);
-  for (const auto& b : findColorBlobs(map, channel, strict)) {
+  const auto at = findColorBlobsAtThresholds(
+      map, channel, {options.threshold, std::max(options.threshold, 200)}, options);
+  std::vector<ColorBlob> out = at[0];
+  for (const auto& b : at[1]) {
     bool duplicate = false;
     for (const auto& a : out) duplicate |= (a.center_px - b.center_px).norm() < 1.5;
     if (!duplicate) out.push_back(b);

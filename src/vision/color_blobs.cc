@@ -3,62 +3,168 @@
 #include <algorithm>
 #include <cmath>
 
-#include <opencv2/imgproc.hpp>
-
 namespace vdock {
+
+namespace {
+
+// Half-resolution masks of `channel` at each threshold, in one pass over the label map:
+// a cell is set when any of its 2x2 pixels inside the map's valid region reaches the
+// threshold.
+std::vector<cv::Mat> blobMasks(const LabelMap& map, int channel,
+                               const std::vector<uint8_t>& thresholds) {
+  const cv::Rect valid = map.valid & cv::Rect(0, 0, map.width, map.height);
+  const int hw = (map.width + 1) / 2, hh = (map.height + 1) / 2;
+  const int n_thr = static_cast<int>(thresholds.size());
+  std::vector<cv::Mat> masks;
+  for (int k = 0; k < n_thr; ++k) masks.emplace_back(hh, hw, CV_8U, cv::Scalar(0));
+  std::vector<uint8_t*> rows(n_thr);
+  for (int y = valid.y; y < valid.y + valid.height; ++y) {
+    for (int k = 0; k < n_thr; ++k) rows[k] = masks[k].ptr<uint8_t>(y / 2);
+    const uint8_t* d =
+        &map.data[(static_cast<size_t>(y) * map.width + valid.x) * map.stride + channel];
+    for (int x = valid.x; x < valid.x + valid.width; ++x, d += map.stride)
+      for (int k = 0; k < n_thr; ++k)
+        rows[k][x / 2] |= static_cast<uint8_t>(*d >= thresholds[k]);  // no branch on noise
+  }
+  return masks;
+}
+
+// A run of set cells [x0, x1] in row y of a mask, and its union-find parent.
+struct CellRun {
+  int y, x0, x1;
+  int parent;
+};
+
+int rootOf(std::vector<CellRun>& runs, int i) {
+  while (runs[i].parent != i) {
+    runs[i].parent = runs[runs[i].parent].parent;  // path halving
+    i = runs[i].parent;
+  }
+  return i;
+}
+
+// The blobs of the 8-connected components of `mask` at `threshold`, largest mass first
+// (equal masses in the raster order of the components' first cells). Components are
+// labelled on runs of set cells (union-find between overlapping runs of consecutive
+// rows): the masks of turbid water hold thousands of noise specks, where a per-pixel
+// labelling (cv::connectedComponentsWithStats, 0.5 ms a 320x240 mask) cost more than
+// everything else the lost estimator does. Each kept component's pixels are summed in
+// raster order, as a scan of its bounding box would.
+std::vector<ColorBlob> blobsOfMask(const LabelMap& map, int channel, const cv::Mat& mask,
+                                   uint8_t threshold, const BlobOptions& options) {
+  thread_local std::vector<CellRun> runs;
+  thread_local std::vector<int> row_start;
+  runs.clear();
+  row_start.assign(mask.rows + 1, 0);
+  for (int y = 0; y < mask.rows; ++y) {
+    row_start[y] = static_cast<int>(runs.size());
+    const uint8_t* m = mask.ptr<uint8_t>(y);
+    for (int x = 0; x < mask.cols;) {
+      if (!m[x]) {
+        ++x;
+        continue;
+      }
+      const int x0 = x;
+      while (x < mask.cols && m[x]) ++x;
+      const int id = static_cast<int>(runs.size());
+      runs.push_back({y, x0, x - 1, id});
+    }
+  }
+  row_start[mask.rows] = static_cast<int>(runs.size());
+  // 8-connectivity: runs of consecutive rows touch when they overlap or meet diagonally.
+  for (int y = 1; y < mask.rows; ++y) {
+    int q = row_start[y - 1];
+    const int q_end = row_start[y];
+    for (int r = row_start[y]; r < row_start[y + 1]; ++r) {
+      while (q < q_end && runs[q].x1 < runs[r].x0 - 1) ++q;
+      for (int k = q; k < q_end && runs[k].x0 <= runs[r].x1 + 1; ++k) {
+        const int a = rootOf(runs, r), b = rootOf(runs, k);
+        if (a != b) runs[std::max(a, b)].parent = std::min(a, b);  // the earlier run is the root
+      }
+    }
+  }
+  // Cells per component (at its root, the component's first run in raster order).
+  const int n_runs = static_cast<int>(runs.size());
+  thread_local std::vector<int> root, cells, slot;
+  root.resize(n_runs);
+  cells.assign(n_runs, 0);
+  for (int i = 0; i < n_runs; ++i) {
+    root[i] = rootOf(runs, i);
+    cells[root[i]] += runs[i].x1 - runs[i].x0 + 1;
+  }
+  struct Sums {
+    double sx = 0, sy = 0, sm = 0;
+    int area = 0;
+  };
+  std::vector<Sums> sums;
+  slot.assign(n_runs, -1);
+  for (int i = 0; i < n_runs; ++i)
+    if (root[i] == i && 4 * cells[i] >= options.min_area_px) {
+      slot[i] = static_cast<int>(sums.size());
+      sums.emplace_back();
+    }
+  if (sums.empty()) return {};
+  for (int y = 0; y < mask.rows; ++y)
+    for (int sub = 0; sub < 2; ++sub) {
+      const int py = 2 * y + sub;
+      if (py >= map.height) break;
+      for (int r = row_start[y]; r < row_start[y + 1]; ++r) {
+        const int k = slot[root[r]];
+        if (k < 0) continue;
+        Sums& acc = sums[k];
+        const int x_end = std::min(map.width - 1, 2 * runs[r].x1 + 1);
+        for (int x = 2 * runs[r].x0; x <= x_end; ++x) {
+          const uint8_t v = map.at(x, py, channel);
+          if (v < threshold) continue;
+          const double m = v / 255.0;
+          acc.sx += m * x;
+          acc.sy += m * py;
+          acc.sm += m;
+          ++acc.area;
+        }
+      }
+    }
+  std::vector<ColorBlob> blobs;
+  for (const Sums& acc : sums) {
+    if (acc.sm <= 0 || acc.area < options.min_area_px) continue;
+    ColorBlob b;
+    b.center_px = {acc.sx / acc.sm, acc.sy / acc.sm};
+    b.area_px = acc.area;
+    b.radius_px = std::sqrt(acc.area / M_PI);
+    b.mass = acc.sm;
+    blobs.push_back(b);
+  }
+  std::stable_sort(blobs.begin(), blobs.end(),
+                   [](const ColorBlob& a, const ColorBlob& b) { return a.mass > b.mass; });
+  if (static_cast<int>(blobs.size()) > options.max_blobs) blobs.resize(options.max_blobs);
+  return blobs;
+}
+
+uint8_t clampedThreshold(int threshold) {
+  return static_cast<uint8_t>(std::clamp(threshold, 1, 255));
+}
+
+}  // namespace
 
 std::vector<ColorBlob> findColorBlobs(const LabelMap& map, int channel,
                                       const BlobOptions& options) {
   // Components are found on a half-resolution mask (a cell is set when any of its 2x2
-  // pixels is), four times fewer pixels for connectedComponents; centroid, area and
-  // mass are then measured at full resolution inside each component's box.
-  const cv::Rect valid = map.valid & cv::Rect(0, 0, map.width, map.height);
-  const int hw = (map.width + 1) / 2, hh = (map.height + 1) / 2;
-  cv::Mat mask(hh, hw, CV_8U, cv::Scalar(0));
-  const uint8_t threshold = static_cast<uint8_t>(std::clamp(options.threshold, 1, 255));
-  for (int y = valid.y; y < valid.y + valid.height; ++y) {
-    uint8_t* m = mask.ptr<uint8_t>(y / 2);
-    const uint8_t* d =
-        &map.data[(static_cast<size_t>(y) * map.width + valid.x) * map.stride + channel];
-    for (int x = valid.x; x < valid.x + valid.width; ++x, d += map.stride)
-      m[x / 2] |= static_cast<uint8_t>(*d >= threshold);  // no branch on noisy labels
-  }
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
-  std::vector<ColorBlob> blobs;
-  for (int i = 1; i < n; ++i) {
-    if (4 * stats.at<int>(i, cv::CC_STAT_AREA) < options.min_area_px) continue;
-    const int x0 = 2 * stats.at<int>(i, cv::CC_STAT_LEFT),
-              y0 = 2 * stats.at<int>(i, cv::CC_STAT_TOP);
-    const int x1 = std::min(map.width, x0 + 2 * stats.at<int>(i, cv::CC_STAT_WIDTH));
-    const int y1 = std::min(map.height, y0 + 2 * stats.at<int>(i, cv::CC_STAT_HEIGHT));
-    double sx = 0, sy = 0, sm = 0;
-    int area = 0;
-    for (int y = y0; y < y1; ++y) {
-      const int* l = labels.ptr<int>(y / 2);
-      for (int x = x0; x < x1; ++x) {
-        if (l[x / 2] != i) continue;
-        const uint8_t v = map.at(x, y, channel);
-        if (v < threshold) continue;
-        const double m = v / 255.0;
-        sx += m * x;
-        sy += m * y;
-        sm += m;
-        ++area;
-      }
-    }
-    if (sm <= 0 || area < options.min_area_px) continue;
-    ColorBlob b;
-    b.center_px = {sx / sm, sy / sm};
-    b.area_px = area;
-    b.radius_px = std::sqrt(area / M_PI);
-    b.mass = sm;
-    blobs.push_back(b);
-  }
-  std::sort(blobs.begin(), blobs.end(),
-            [](const ColorBlob& a, const ColorBlob& b) { return a.mass > b.mass; });
-  if (static_cast<int>(blobs.size()) > options.max_blobs) blobs.resize(options.max_blobs);
-  return blobs;
+  // pixels is), four times fewer pixels to label; centroid, area and mass are then
+  // measured on the component's pixels at full resolution.
+  const uint8_t threshold = clampedThreshold(options.threshold);
+  return blobsOfMask(map, channel, blobMasks(map, channel, {threshold})[0], threshold, options);
+}
+
+std::vector<std::vector<ColorBlob>> findColorBlobsAtThresholds(const LabelMap& map, int channel,
+                                                               const std::vector<int>& thresholds,
+                                                               const BlobOptions& options) {
+  std::vector<uint8_t> t;
+  for (int v : thresholds) t.push_back(clampedThreshold(v));
+  const std::vector<cv::Mat> masks = blobMasks(map, channel, t);
+  std::vector<std::vector<ColorBlob>> out;
+  for (size_t k = 0; k < t.size(); ++k)
+    out.push_back(blobsOfMask(map, channel, masks[k], t[k], options));
+  return out;
 }
 
 }  // namespace vdock

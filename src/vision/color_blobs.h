@@ -27,4 +27,10 @@ struct BlobOptions {
 std::vector<ColorBlob> findColorBlobs(const LabelMap& map, int channel,
                                       const BlobOptions& options = {});
 
+// findColorBlobs at each of `thresholds` (options.threshold is not used), the same blobs
+// for less work: the masks are built in one pass over the label map.
+std::vector<std::vector<ColorBlob>> findColorBlobsAtThresholds(const LabelMap& map, int channel,
+                                                               const std::vector<int>& thresholds,
+                                                               const BlobOptions& options = {});
+
 }  // namespace vdock
