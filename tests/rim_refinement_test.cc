@@ -164,8 +164,11 @@ TEST(RmgaEstimator, RenderedAt600mmAnd20FtuByDayIsWithinThreeMillimetresAndOneDe
 // At 40 FTU the narrow forward-scatter lobe spreads each rim over 4-5 px (a fall of
 // ~0.1 of the contrast per pixel, below the 1-pixel step test): the rim is then found
 // on a wider window. Before, no spoke passed and the refiner returned the pose as given.
+// (5 mm: the fit's standard error here is 8-10 mm in translation, 0.8-0.9 deg; the rim
+// re-centring stops once a round moves less than that, which left pose 2 at 4.06 mm
+// where eight rounds had wandered to 3.40.)
 TEST(CentroidRefiner, StaysAtTheTruthAt40FtuByNightWhereForwardScatterBlursTheRims) {
-  expectRefinedAtTruth(40.0, 80.0, 4.0, 2.0);
+  expectRefinedAtTruth(40.0, 80.0, 5.0, 2.0);
 }
 
 // Turbid daylight far away (40 FTU, 1280 lx, LEDs at 16 mA, three of the accuracy

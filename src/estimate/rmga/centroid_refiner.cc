@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Cholesky>
@@ -466,19 +467,33 @@ RefineResult CentroidRefiner::refine(const LabelMap& left, const LabelMap& right
     result.cost_after = r.squaredNorm();
     result.residuals = static_cast<int>(r.size());
     const int dof = result.residuals - 6 - ns;
+    std::optional<Matrix6d> covariance;
     if (dof > 0 && full_rank) {
       // Pixel residual variance from the fit, propagated through the Gauss-Newton
       // normal equations: covariance of (translation mm, rotation rad).
       const double sigma2 = result.cost_after / dof;
       Eigen::FullPivLU<Matrix6d> lu(last_H);
-      if (lu.isInvertible()) result.covariance = Matrix6d(sigma2 * lu.inverse());
+      if (lu.isInvertible()) covariance = Matrix6d(sigma2 * lu.inverse());
     }
+    result.covariance = covariance;
     result.converged = true;
     result.sphere_views = views_of;
     result.rms_px = std::sqrt(result.cost_after / std::max(1, result.residuals));
-    // Re-centre the spokes until they stop moving.
-    if ((T.translation() - T_round.translation()).norm() < 0.05 &&
-        rotationAngleBetween(T, T_round) < 1e-4)
+    // Re-centre the spokes until they stop moving: by less than 0.05 mm and 1e-4 rad,
+    // or, from the third round on, by less than the fit's own standard error (the root
+    // of the covariance's trace, translation and rotation each). Spokes measured from a
+    // centre moved by less than that sample the same rims at other points, and the next
+    // fit differs from this one by their noise: at 40 FTU (rims spread over 4-5 px,
+    // 1.2-1.6 px residuals) the rounds wandered by 0.1-0.7 mm and 0.1-0.8 deg, within
+    // 1-5 mm and 0.2-0.6 deg standard errors, until the cap of 8 rounds (7.8 rounds a
+    // call in a 40 FTU dock). Stopping after the second round instead of the third was
+    // measurably worse at 45-60 FTU, where the rounds still drift (docs/accuracy.md).
+    const double moved_mm = (T.translation() - T_round.translation()).norm();
+    const double turned_rad = rotationAngleBetween(T, T_round);
+    if (moved_mm < 0.05 && turned_rad < 1e-4) break;
+    if (outer >= 2 && covariance &&
+        moved_mm < std::sqrt(covariance->topLeftCorner<3, 3>().trace()) &&
+        turned_rad < std::sqrt(covariance->bottomRightCorner<3, 3>().trace()))
       break;
   }
   if (result.iterations == 0 && pulled_in) result.iterations = 1;
