@@ -280,6 +280,24 @@ void poolRowLight(const PoolLightTables& L, const int32_t* surface, const float*
   }
 }
 
+// One half-resolution row of n BGR pixels widened 2x (out: 2n pixels) with bilinear
+// weights 0.75 / 0.25 from a copy padded by one pixel on each side (p: n + 2 pixels), and
+// the vertical blend of two widened rows (row = a + fy (b - a), m values): the upsampling
+// of composeAndExpose, as loops the AVX2 clone runs 8 wide (no FMA: the same values).
+VDOCK_AVX2_CLONES
+void widenRow(const float* __restrict p, int n, float* __restrict out) {
+  for (int i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) {
+      out[6 * i + c] = 0.75f * p[3 * (i + 1) + c] + 0.25f * p[3 * i + c];
+      out[6 * i + 3 + c] = 0.75f * p[3 * (i + 1) + c] + 0.25f * p[3 * (i + 2) + c];
+    }
+}
+VDOCK_AVX2_CLONES
+void blendRows(const float* __restrict a, const float* __restrict b, float fy, int m,
+               float* __restrict row) {
+  for (int i = 0; i < m; ++i) row[i] = a[i] + fy * (b[i] - a[i]);
+}
+
 // poolRowGeometry's outputs for one row.
 struct PoolRowBuffers {
   std::vector<float> t, albedo[3];  // albedo per channel, BGR
@@ -1070,13 +1088,8 @@ void StereoRenderer::composeAndExpose(int vi, const Exposure& e, uint64_t seed, 
     std::copy(src, src + 3 * v.hw, padded.begin() + 3);
     std::copy(src, src + 3, padded.begin());
     std::copy(src + 3 * (v.hw - 1), src + 3 * v.hw, padded.begin() + 3 * (v.hw + 1));
-    const float* p = padded.data();
     float* out = wide[k].data();
-    for (int i = 0; i < v.hw; ++i)
-      for (int c = 0; c < 3; ++c) {
-        out[6 * i + c] = 0.75f * p[3 * (i + 1) + c] + 0.25f * p[3 * i + c];
-        out[6 * i + 3 + c] = 0.75f * p[3 * (i + 1) + c] + 0.25f * p[3 * (i + 2) + c];
-      }
+    widenRow(padded.data(), v.hw, out);
     wide_row[k] = yh;
     return out;
   };
@@ -1086,7 +1099,7 @@ void StereoRenderer::composeAndExpose(int vi, const Exposure& e, uint64_t seed, 
     const float fy = sy - y0;
     const float* a = widened(y0, y1);
     const float* b = widened(y1, y0);
-    for (int i = 0; i < n_row; ++i) row[i] = a[i] + fy * (b[i] - a[i]);
+    blendRows(a, b, fy, n_row, row.data());
     {
       const size_t base = static_cast<size_t>(y) * v.w;
       for (int x = v.row_hit_first[y]; x <= v.row_hit_last[y]; ++x)
