@@ -7,24 +7,32 @@ namespace vdock {
 
 namespace {
 
-// Half-resolution masks of `channel` at each threshold, in one pass over the label map:
-// a cell is set when any of its 2x2 pixels inside the map's valid region reaches the
-// threshold.
+// Half-resolution masks of `channel` at each threshold: a cell is set when any of its
+// 2x2 pixels inside the map's valid region reaches the threshold, i.e. when the largest
+// of them does; those maxima are taken in one pass over the label map.
 std::vector<cv::Mat> blobMasks(const LabelMap& map, int channel,
                                const std::vector<uint8_t>& thresholds) {
   const cv::Rect valid = map.valid & cv::Rect(0, 0, map.width, map.height);
   const int hw = (map.width + 1) / 2, hh = (map.height + 1) / 2;
-  const int n_thr = static_cast<int>(thresholds.size());
-  std::vector<cv::Mat> masks;
-  for (int k = 0; k < n_thr; ++k) masks.emplace_back(hh, hw, CV_8U, cv::Scalar(0));
-  std::vector<uint8_t*> rows(n_thr);
+  thread_local cv::Mat cell_max;
+  cell_max.create(hh, hw, CV_8U);
+  cell_max.setTo(0);
+  const int stride = map.stride;
   for (int y = valid.y; y < valid.y + valid.height; ++y) {
-    for (int k = 0; k < n_thr; ++k) rows[k] = masks[k].ptr<uint8_t>(y / 2);
-    const uint8_t* d =
-        &map.data[(static_cast<size_t>(y) * map.width + valid.x) * map.stride + channel];
-    for (int x = valid.x; x < valid.x + valid.width; ++x, d += map.stride)
-      for (int k = 0; k < n_thr; ++k)
-        rows[k][x / 2] |= static_cast<uint8_t>(*d >= thresholds[k]);  // no branch on noise
+    uint8_t* __restrict m = cell_max.ptr<uint8_t>(y / 2);
+    const uint8_t* __restrict d =
+        &map.data[(static_cast<size_t>(y) * map.width + valid.x) * stride + channel];
+    for (int x = valid.x; x < valid.x + valid.width; ++x, d += stride)
+      m[x / 2] = std::max(m[x / 2], *d);
+  }
+  std::vector<cv::Mat> masks;
+  for (const uint8_t t : thresholds) {
+    masks.emplace_back(hh, hw, CV_8U);
+    for (int y = 0; y < hh; ++y) {
+      const uint8_t* __restrict m = cell_max.ptr<uint8_t>(y);
+      uint8_t* __restrict out = masks.back().ptr<uint8_t>(y);
+      for (int x = 0; x < hw; ++x) out[x] = m[x] >= t;
+    }
   }
   return masks;
 }
