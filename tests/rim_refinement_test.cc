@@ -14,6 +14,7 @@
 #include "estimate/rmga/rmga_estimator.h"
 #include "estimate/rmga/sphere_axis_rotation.h"
 #include "estimate/rmga/sphere_centre_pull_in.h"
+#include "estimate/rmga/sphere_contrast.h"
 #include "estimate/rmga/sphere_image_centre.h"
 #include "geometry/se3.h"
 #include "sim/scene.h"
@@ -406,6 +407,89 @@ TEST(RmgaEstimator, KeepsAPoseOnGoodRimsAgainstAGlowBiasedBlobTriangulation) {
     const PoseEstimate e = estimator.estimate(pair.left, pair.right);
     EXPECT_TRUE(e.detected) << "frame " << frame;
     EXPECT_LT((e.T_left_marker.translation() - T.translation()).norm(), 10.0) << "frame " << frame;
+  }
+}
+
+// By night (seed 002's currents red 7, green 11, blue 2 mA) at 35 FTU, ~800 mm, the blue
+// LED is too faint for its pixels' hue (fitness scores 0-0.26 where it is, the seen test
+// fails) while its disc stands 35-45 noise sigmas above the water around it in linear
+// light. The case is the accuracy sweep's 35 FTU night pose 2 (render frame ids 1806-1808,
+// GA seed 1, a cold start and two tracking frames as the sweep runs it): without the
+// contrast search the rotation about the red-green axis came from the prior and the last
+// frame was 37 mm / 78 degrees off (measured); with it every frame is within 3 mm and
+// 2 degrees (measured 1.2-1.6 mm, 0.7-0.8 degrees).
+const double kSweep35NightPose2Ypr[3] = {-12.5111, -10.4068, 6.06473};
+const double kSweep35NightPose2Xyz[3] = {43.7337, -27.8366, 794.826};
+const std::vector<std::pair<std::string, double>> kNightLedsMa{
+    {"red", 7}, {"green", 11}, {"blue", 2}};
+
+TEST(RmgaEstimator, FindsTheFaintBlueLedByItsContrastAt35FtuByNight) {
+  RenderedCase rc(35.0, 80.0, &kNightLedsMa);
+  const Eigen::Isometry3d T = markerPose(kSweep35NightPose2Ypr, kSweep35NightPose2Xyz);
+  RmgaOptions with;
+  with.seed = 1;
+  RmgaOptions without = with;
+  without.axis_contrast_search = false;
+  RmgaEstimator searched(rc.scene.rig, rc.scene.marker, with);
+  RmgaEstimator by_prior(rc.scene.rig, rc.scene.marker, without);
+  double last_without_mm = 0.0;
+  for (uint64_t frame = 1806; frame <= 1808; ++frame) {
+    const sim::RenderedPair pair = rc.renderer->render(rc.T_world_left, T, frame);
+    const PoseEstimate a = searched.estimate(pair.left, pair.right);
+    const PoseEstimate b = by_prior.estimate(pair.left, pair.right);
+    EXPECT_TRUE(a.detected) << "frame " << frame;
+    EXPECT_LT((a.T_left_marker.translation() - T.translation()).norm(), 3.0) << "frame " << frame;
+    EXPECT_LT(rotationAngleBetween(a.T_left_marker, T) / kDeg, 2.0) << "frame " << frame;
+    last_without_mm = (b.T_left_marker.translation() - T.translation()).norm();
+  }
+  // The case still holds what it guards: by the prior the last frame is a wrong report.
+  EXPECT_GT(last_without_mm, 20.0);
+}
+
+// The search itself on the first of those frames: from the truth turned 60 degrees about
+// the red-green axis (blue then on empty water, the origin 26 mm off) it comes back
+// within 3 mm and 2 degrees. With the blue LED off the blue sphere is not in the frame
+// (a passive sphere by 80 lx through 35 FTU): nothing passes, not found, and the
+// estimator falls back on its prior rather than on a place of noise.
+TEST(SphereAxisRotation, FindsTheThirdSphereByContrastOnlyWhereTheFrameShowsIt) {
+  const Eigen::Isometry3d T = markerPose(kSweep35NightPose2Ypr, kSweep35NightPose2Xyz);
+  const int red = 0, green = 1, blue = 2;
+  for (const bool blue_on : {true, false}) {
+    std::vector<std::pair<std::string, double>> leds = kNightLedsMa;
+    if (!blue_on) leds.back().second = 0.0;
+    RenderedCase rc(35.0, 80.0, &leds);
+    const MarkerModel& model = rc.scene.marker;
+    ASSERT_EQ(model.colors[model.spheres[blue].color].name, "blue");
+    const sim::RenderedPair pair = rc.renderer->render(rc.T_world_left, T, 1806);
+    // At the truth: the blue disc against its ring, in the weaker view.
+    double weaker = 1e9;
+    for (bool right : {false, true}) {
+      Eigen::Vector2d uv;
+      double radius_px;
+      ASSERT_TRUE(sphereImageInView(rc.scene.rig, model, T, blue, right, &uv, &radius_px));
+      SphereContrast c;
+      ASSERT_TRUE(measureSphereContrast(right ? pair.right : pair.left, uv, radius_px,
+                                        model.colors[model.spheres[blue].color], &c));
+      weaker = std::min(weaker, c.colour >= 0.5 ? c.significance() : 0.0);
+    }
+    const Eigen::Vector3d ca = T * model.spheres[red].center_mm;
+    const Eigen::Vector3d cb = T * model.spheres[green].center_mm;
+    const Eigen::Isometry3d T_turned =
+        turnedAboutAxis(T, 0.5 * (ca + cb), (cb - ca).normalized(), 60.0 * kDeg);
+    ASSERT_GT((T_turned.translation() - T.translation()).norm(), 20.0);
+    const AxisContrastResult r = rotationAboutSphereAxisByContrast(
+        rc.scene.rig, model, T_turned, red, green, pair.left, pair.right);
+    if (blue_on) {
+      EXPECT_GT(weaker, 20.0);  // measured 34-45
+      ASSERT_TRUE(r.found);
+      EXPECT_LT((r.T_left_marker.translation() - T.translation()).norm(), 3.0);
+      EXPECT_LT(rotationAngleBetween(r.T_left_marker, T) / kDeg, 2.0);
+    } else {
+      EXPECT_LT(weaker, 5.0);
+      EXPECT_FALSE(r.found);
+    }
+    std::printf("blue LED %s: weaker view %.1f sigma at the truth, found %d\n",
+                blue_on ? "2 mA" : "off", weaker, r.found);
   }
 }
 

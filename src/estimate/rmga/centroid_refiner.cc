@@ -13,6 +13,7 @@
 #include "camera/sphere_silhouette.h"
 #include "estimate/rmga/linear_light.h"
 #include "estimate/rmga/pose_levenberg_marquardt.h"
+#include "estimate/rmga/sphere_contrast.h"
 #include "estimate/rmga/sphere_image_centre.h"
 #include "geometry/se3.h"
 
@@ -124,20 +125,6 @@ bool halfLevelCrossing(const std::vector<double>& p, double t0, double step, dou
   const double a = p[cross - 1], b = p[cross];
   *t_edge = t0 + (cross - 1 + (a - mid) / (a - b)) * step;
   return true;
-}
-
-// How much the colour difference d (linear light, BGR) between a sphere's inside and
-// its surroundings has the colour of class cls: the class's hue weight of d's hue,
-// zero when d's chroma (max - min channel) is below min_saturation of its largest
-// channel magnitude or the inside is not brighter in any channel. An additive veil or
-// a glow spread evenly over both sides cancels in d, which the pixels' own hue (the
-// label map's membership) does not: there the daylit veil of turbid water greys a
-// far sphere's hue out of its window.
-double contrastColourMembership(const ColorClass& cls, const Eigen::Vector3d& d) {
-  const double mx = d.maxCoeff(), mn = d.minCoeff();
-  if (mx <= 0.0 || mx - mn < cls.min_saturation * std::max(mx, -mn)) return 0.0;
-  const double k = 255.0 / (mx - mn);  // grey removed, full saturation and value
-  return ColorClassifier::membership(cls, k * (d[2] - mn), k * (d[1] - mn), k * (d[0] - mn));
 }
 
 // The rim along a spoke from uv (direction dir, predicted rim at rim_r pixels) on the

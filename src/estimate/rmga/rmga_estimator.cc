@@ -287,14 +287,20 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
     }
   }
   bool observable = true, fully_seen = true;
-  if (options_.resolve_unobservable_rotation && spheresOnBothRims(rim_views) == 2) {
+  bool on_located_centres = false;  // the pose is fitted to every sphere's located centres
+  // Every sphere located on the frames in both views near the pose (sphere_axis_rotation.h),
+  // and the rms of the fit to those centres.
+  bool located = false;
+  double located_rms_px = 0.0;
+  std::vector<int> on_both_rims;  // the spheres the rim fit measured in both views
+  for (size_t s = 0; s < rim_views.size(); ++s)
+    if (rim_views[s] == 2) on_both_rims.push_back(static_cast<int>(s));
+  if (options_.resolve_unobservable_rotation && on_both_rims.size() == 2) {
     // Two spheres on their rims: the rotation about their axis is the GA's. Search it
     // on the image, over the rotations that put another sphere in a view.
-    std::vector<int> measured;
-    for (size_t s = 0; s < rim_views.size(); ++s)
-      if (rim_views[s] == 2) measured.push_back(static_cast<int>(s));
-    const Eigen::Isometry3d T_turned = bestRotationAboutSphereAxis(
-        fitness_, rig_, model_, T, measured[0], measured[1], options_.rotation_search_min_gain);
+    const Eigen::Isometry3d T_turned =
+        bestRotationAboutSphereAxis(fitness_, rig_, model_, T, on_both_rims[0], on_both_rims[1],
+                                    options_.rotation_search_min_gain);
     if (!T_turned.isApprox(T)) {
       T = T_turned;
       f = fitness_.evaluate(T);
@@ -311,7 +317,40 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
     std::sort(seen.begin(), seen.end());
     fully_seen = seen.size() == model_.spheres.size();
     observable = seen.size() >= 2;
-    if (seen.size() == 2 && !fully_seen) {
+    // The two spheres whose axis leaves the rotation open: the two on their rims, else
+    // the two seen. The other spheres are then looked for by their contrast on the frames
+    // (sphere_axis_rotation.h): too faint for their pixels' hue, they may still stand
+    // clearly out of the noise.
+    std::vector<int> pair = on_both_rims;
+    if (pair.size() != 2 && seen.size() == 2 && !fully_seen) pair = seen;
+    bool third_found = false;
+    if (options_.axis_contrast_search && pair.size() == 2 && frame_left_ && frame_right_) {
+      const AxisContrastResult c = rotationAboutSphereAxisByContrast(
+          rig_, model_, T, pair[0], pair[1], *frame_left_, *frame_right_, options_.axis_contrast);
+      if (c.found) {
+        third_found = true;
+        located = true;
+        located_rms_px = c.fit_rms_px;
+        // Where the fitness already saw every sphere, the contrast's rotation is taken
+        // only when it moves another sphere by more than its radius (off the place the
+        // fitness saw it at).
+        double moved = 0.0;
+        for (size_t s = 0; s < model_.spheres.size(); ++s)
+          moved = std::max(moved, (c.T_left_marker * model_.spheres[s].center_mm -
+                                   T * model_.spheres[s].center_mm)
+                                          .norm() /
+                                      model_.spheres[s].radius_mm);
+        if (!fully_seen || moved > 1.0) {
+          on_located_centres = true;
+          T = c.T_left_marker;
+          f = fitness_.evaluate(T);
+          ga_.inject({coding_.encode(T)});
+        }
+        fully_seen = true;
+        observable = true;
+      }
+    }
+    if (!third_found && seen.size() == 2 && !fully_seen) {
       T = resolveRotationAbout(T, seen[0], seen[1]);
       f = fitness_.evaluate(T);
       ga_.inject({coding_.encode(T)});
@@ -334,6 +373,21 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
       const bool refined_blob =
           r.iterations > 0 && (r.T_left_marker.translation() - T_blob.translation()).norm() < 50.0;
       if (refined_blob) T_blob = r.T_left_marker;
+      bool blob_located = false;
+      double blob_located_rms_px = 0.0;
+      // Short of every sphere on its rims, the blob pose is fitted to the spheres'
+      // centres located on the frames, which the glow does not bias.
+      if (options_.axis_contrast_search && frame_left_ && frame_right_ &&
+          !(refined_blob &&
+            spheresOnBothRims(r.sphere_views) == static_cast<long>(model_.spheres.size()))) {
+        const AxisContrastResult c = fitToLocatedSphereCentres(
+            rig_, model_, T_blob, *frame_left_, *frame_right_, options_.axis_contrast);
+        if (c.found) {
+          T_blob = c.T_left_marker;
+          blob_located = true;
+          blob_located_rms_px = c.fit_rms_px;
+        }
+      }
       // A pose on good rims is replaced only by a blob pose whose rims fit better: more
       // spheres on both rims, or all of them with a smaller residual. In turbid water by
       // night the glow biases the blob triangulation 30-40 mm toward the camera, and a
@@ -344,7 +398,12 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
       const bool blob_rims_better =
           refined_blob && (blob_rims > spheresOnBothRims(rim_views) ||
                            (blob_rims == all_spheres && r.rms_px < rim_rms_px));
-      const bool keep_rims = on_good_rims && !blob_rims_better;
+      // A pose fitted to every sphere's centre located on the frames (by contrast, in
+      // both views) rests on the same stereo evidence as the blob pose without the glow's
+      // bias (35 FTU by night, 798 mm: the blob pose 28 mm too close, the located one
+      // within 2 mm); only a blob pose on the rims of every sphere replaces it.
+      const bool keep_located = on_located_centres && !(refined_blob && blob_rims == all_spheres);
+      const bool keep_rims = (on_good_rims && !blob_rims_better) || keep_located;
       if (!keep_rims) {
         T = T_blob;
         f = fitness_.evaluate(T);
@@ -352,6 +411,8 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
         fully_seen = true;
         rim_views = refined_blob ? r.sphere_views : std::vector<int>{};
         rim_rms_px = refined_blob ? r.rms_px : 0.0;
+        on_located_centres = located = blob_located;
+        located_rms_px = blob_located_rms_px;
         ga_.inject({coding_.encode(T)});
       }
     }
@@ -361,7 +422,12 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
   e.fitness_hue = f.hue;
   e.fitness_brightness = f.brightness;
   const bool rims_confirm = rimsConfirm(options_, rim_views, rim_rms_px, f.total);
-  e.detected = observable && (f.total >= options_.threshold || rims_confirm);
+  // Every sphere located on the frames in both views (5 sigma, its colour) and fitted
+  // within the rim confirmation's residual confirms a detection as the rims do.
+  const bool located_confirm = located && options_.rim_confirm_rms_px > 0 &&
+                               located_rms_px <= options_.rim_confirm_rms_px &&
+                               f.total >= options_.rim_confirm_min_fitness;
+  e.detected = observable && (f.total >= options_.threshold || rims_confirm || located_confirm);
   frames_lost_ = e.detected ? 0 : frames_lost_ + 1;
   // The motion since the last detection, kept only across consecutive detections.
   // (last_T_ already holds the prediction when one was applied; compare with the

@@ -28,6 +28,7 @@
 #include "estimate/rmga/genetic_search.h"
 #include "estimate/rmga/marker_fitness.h"
 #include "estimate/rmga/pose_refiner.h"
+#include "estimate/rmga/sphere_axis_rotation.h"
 #include "geometry/chromosome.h"
 #include "vision/label_map.h"
 
@@ -98,6 +99,15 @@ struct RmgaOptions {
   // score ~0.3 where it is put (with 0.02, faint glow by night at 40 FTU, where the
   // 2 mA blue LED is not seen, turned 3 of 20 poses 80-95 degrees off).
   double rotation_search_min_gain = 0.1;
+  // Then, with frames (estimate(), not estimateFromLabels()), when the rotation is open
+  // (two spheres on both rims, or exactly two seen), the other spheres are looked for
+  // by their contrast on the frames (rotationAboutSphereAxisByContrast): the 2 mA blue
+  // LED by night at 35-40 FTU, ~800 mm, scores 0-0.26 in the fitness but stands 16-45
+  // noise sigmas above its surroundings in linear light. Where that finds them in both
+  // views (5 sigma, their colour, one place only) its rotation is taken and they count
+  // as seen; otherwise the prior below.
+  bool axis_contrast_search = true;
+  AxisContrastOptions axis_contrast;
   double seen_score = 0.15;
   bool resolve_unobservable_rotation = true;
   // Consistency with blob triangulation: when blob triangulation matches every sphere

@@ -1,0 +1,141 @@
+#include "estimate/rmga/sphere_contrast.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "estimate/rmga/linear_light.h"
+#include "vision/label_map.h"
+
+namespace vdock {
+
+double contrastColourMembership(const ColorClass& cls, const Eigen::Vector3d& d) {
+  const double mx = d.maxCoeff(), mn = d.minCoeff();
+  if (mx <= 0.0 || mx - mn < cls.min_saturation * std::max(mx, -mn)) return 0.0;
+  const double k = 255.0 / (mx - mn);  // grey removed, full saturation and value
+  return ColorClassifier::membership(cls, k * (d[2] - mn), k * (d[1] - mn), k * (d[0] - mn));
+}
+
+Eigen::Vector3d classColourDirection(const ColorClass& cls) {
+  // HSV to RGB at S = V = 1.
+  const double h = std::fmod(std::fmod(cls.hue_deg, 360.0) + 360.0, 360.0) / 60.0;
+  const double x = 1.0 - std::abs(std::fmod(h, 2.0) - 1.0);
+  double r = 0, g = 0, b = 0;
+  switch (static_cast<int>(h) % 6) {
+    case 0:
+      r = 1, g = x;
+      break;
+    case 1:
+      r = x, g = 1;
+      break;
+    case 2:
+      g = 1, b = x;
+      break;
+    case 3:
+      g = x, b = 1;
+      break;
+    case 4:
+      r = x, b = 1;
+      break;
+    default:
+      r = 1, b = x;
+      break;
+  }
+  return Eigen::Vector3d(b, g, r).normalized();
+}
+
+bool measureSphereContrast(const cv::Mat& bgr, const Eigen::Vector2d& uv, double radius_px,
+                           const ColorClass& cls, SphereContrast* out) {
+  constexpr double kInside = 0.7, kRing0 = 1.3, kRing1 = 1.8;
+  if (!(radius_px > 0.0)) return false;
+  const auto& lin = srgbToLinearTable();
+  const int step = std::max(1, static_cast<int>(radius_px / 10.0));
+  const double r_in = kInside * radius_px, r0 = kRing0 * radius_px, r1 = kRing1 * radius_px;
+  if (uv.x() - r_in < 0.0 || uv.y() - r_in < 0.0 || uv.x() + r_in > bgr.cols - 1.0 ||
+      uv.y() + r_in > bgr.rows - 1.0)
+    return false;
+  Eigen::Vector3d sum_in = Eigen::Vector3d::Zero(), sum_ring = Eigen::Vector3d::Zero(),
+                  sq_ring = Eigen::Vector3d::Zero();
+  int n_in = 0, n_ring = 0, n_ring_all = 0;
+  const int reach = static_cast<int>(std::ceil(r1));
+  const int cx = static_cast<int>(std::lround(uv.x())), cy = static_cast<int>(std::lround(uv.y()));
+  for (int dy = -reach; dy <= reach; dy += step)
+    for (int dx = -reach; dx <= reach; dx += step) {
+      const int x = cx + dx, y = cy + dy;
+      const double d = std::hypot(x - uv.x(), y - uv.y());
+      const bool inside = d <= r_in, ring = d >= r0 && d <= r1;
+      if (!inside && !ring) continue;
+      n_ring_all += ring;
+      if (x < 0 || y < 0 || x >= bgr.cols || y >= bgr.rows) continue;
+      const uint8_t* p = bgr.ptr<uint8_t>(y) + 3 * x;
+      const Eigen::Vector3d c(lin[p[0]], lin[p[1]], lin[p[2]]);
+      if (inside) {
+        sum_in += c;
+        ++n_in;
+      } else {
+        sum_ring += c;
+        sq_ring += c.cwiseProduct(c);
+        ++n_ring;
+      }
+    }
+  if (n_in < 4 || n_ring < 4 || 2 * n_ring < n_ring_all) return false;
+  const Eigen::Vector3d mean_ring = sum_ring / n_ring;
+  const Eigen::Vector3d var_ring =
+      (sq_ring / n_ring - mean_ring.cwiseProduct(mean_ring)).cwiseMax(0.0);
+  const Eigen::Vector3d u = classColourDirection(cls);
+  SphereContrast c;
+  c.difference_bgr = sum_in / n_in - mean_ring;
+  c.signal = c.difference_bgr.dot(u);
+  c.noise = std::sqrt(u.cwiseProduct(u).dot(var_ring) * (1.0 / n_in + 1.0 / n_ring));
+  c.colour = contrastColourMembership(cls, c.difference_bgr);
+  c.inside_samples = n_in;
+  c.ring_samples = n_ring;
+  *out = c;
+  return true;
+}
+
+bool locateSphereByContrast(const cv::Mat& bgr, const Eigen::Vector2d& uv0, double radius_px,
+                            const ColorClass& cls, double reach_px, Eigen::Vector2d* uv,
+                            SphereContrast* contrast) {
+  const auto signalAt = [&](const Eigen::Vector2d& p, SphereContrast* c) {
+    return measureSphereContrast(bgr, p, radius_px, cls, c);
+  };
+  // A grid of a fifth of the radius over the reach, then 3 x 3 neighbourhoods at half
+  // the step down to 1 px: ~100 places measured whatever the radius.
+  double step = std::max(1.0, radius_px / 5.0);
+  bool any = false;
+  Eigen::Vector2d best = uv0;
+  SphereContrast best_c;
+  const int n = static_cast<int>(std::floor(reach_px / step));
+  for (int j = -n; j <= n; ++j)
+    for (int i = -n; i <= n; ++i) {
+      if (step * step * (i * i + j * j) > reach_px * reach_px) continue;
+      const Eigen::Vector2d p = uv0 + step * Eigen::Vector2d(i, j);
+      SphereContrast c;
+      if (signalAt(p, &c) && (!any || c.signal > best_c.signal)) best = p, best_c = c, any = true;
+    }
+  if (!any) return false;
+  while (step > 1.0) {
+    step = std::max(1.0, 0.5 * step);
+    const Eigen::Vector2d centre = best;
+    for (int j = -1; j <= 1; ++j)
+      for (int i = -1; i <= 1; ++i) {
+        SphereContrast c;
+        const Eigen::Vector2d p = centre + step * Eigen::Vector2d(i, j);
+        if ((i || j) && signalAt(p, &c) && c.signal > best_c.signal) best = p, best_c = c;
+      }
+  }
+  Eigen::Vector2d refined = best;
+  for (int axis = 0; axis < 2; ++axis) {
+    Eigen::Vector2d e = Eigen::Vector2d::Zero();
+    e[axis] = 1.0;
+    SphereContrast lo, hi;
+    if (!signalAt(best - e, &lo) || !signalAt(best + e, &hi)) continue;
+    const double denom = lo.signal - 2.0 * best_c.signal + hi.signal;
+    if (denom < 0.0) refined[axis] += std::clamp(0.5 * (lo.signal - hi.signal) / denom, -0.5, 0.5);
+  }
+  *uv = refined;
+  *contrast = best_c;
+  return true;
+}
+
+}  // namespace vdock
