@@ -423,10 +423,11 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
   e.fitness_brightness = f.brightness;
   const bool rims_confirm = rimsConfirm(options_, rim_views, rim_rms_px, f.total);
   // Every sphere located on the frames in both views (5 sigma, its colour) and fitted
-  // within the rim confirmation's residual confirms a detection as the rims do.
-  const bool located_confirm = located && options_.rim_confirm_rms_px > 0 &&
-                               located_rms_px <= options_.rim_confirm_rms_px &&
-                               f.total >= options_.rim_confirm_min_fitness;
+  // within the rim confirmation's residual confirms a detection as the rims do, whatever
+  // the fitness: that evidence is what the fitness (the pixels' own hue) lacks for a
+  // faint sphere (the passive spheres at 800 mm in 30 FTU daylight score F 0.11-0.14).
+  const bool located_confirm =
+      located && options_.rim_confirm_rms_px > 0 && located_rms_px <= options_.rim_confirm_rms_px;
   e.detected = observable && (f.total >= options_.threshold || rims_confirm || located_confirm);
   frames_lost_ = e.detected ? 0 : frames_lost_ + 1;
   // The motion since the last detection, kept only across consecutive detections.
