@@ -104,8 +104,10 @@ struct RmgaOptions {
   // by their contrast on the frames (rotationAboutSphereAxisByContrast): the 2 mA blue
   // LED by night at 35-40 FTU, ~800 mm, scores 0-0.26 in the fitness but stands 16-45
   // noise sigmas above its surroundings in linear light. Where that finds them in both
-  // views (5 sigma, their colour, one place only) its rotation is taken and they count
-  // as seen; otherwise the prior below.
+  // views (5 sigma, their colour, one place only) the pose fitted to every sphere's
+  // located centre is taken and they count as seen; otherwise the prior below. With the
+  // same switch the blob-consistency pose is fitted to located centres, and every sphere
+  // located with a fit rms <= rim_confirm_rms_px confirms a detection whatever F.
   bool axis_contrast_search = true;
   AxisContrastOptions axis_contrast;
   double seen_score = 0.15;
