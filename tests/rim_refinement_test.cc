@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -408,6 +409,59 @@ TEST(RmgaEstimator, KeepsAPoseOnGoodRimsAgainstAGlowBiasedBlobTriangulation) {
     EXPECT_TRUE(e.detected) << "frame " << frame;
     EXPECT_LT((e.T_left_marker.translation() - T.translation()).norm(), 10.0) << "frame " << frame;
   }
+}
+
+// The contrast measure on a synthetic frame with known answers: a disc 15 px in radius
+// whose blue channel is 0.02 (linear) above a background of 0.1, under independent pixel
+// noise of 0.014 per channel (the 35 FTU night frames' figures), encoded to 8-bit sRGB.
+// Its significance is the contrast over the noise of the difference of the two means
+// (~0.0196 / (0.014 sqrt(1/346 + 1/1096)) = 23), its colour is blue and not green; a
+// green disc has no blue colour, and empty water stays within noise.
+TEST(SphereContrast, SignificanceOfAFaintDiscIsItsContrastOverTheNoiseOfTheMeans) {
+  std::mt19937_64 rng(testing::seedFromTestName());
+  std::normal_distribution<double> noise(0.0, 0.014);
+  const auto encode = [](double linear) {
+    linear = std::clamp(linear, 0.0, 1.0);
+    const double v =
+        linear <= 0.0031308 ? 12.92 * linear : 1.055 * std::pow(linear, 1.0 / 2.4) - 0.055;
+    return static_cast<uint8_t>(std::lround(255.0 * v));
+  };
+  const Eigen::Vector2d centre(100.0, 100.0);
+  const double radius_px = 15.0;
+  const auto frame = [&](const Eigen::Vector3d& disc_bgr) {
+    cv::Mat img(200, 200, CV_8UC3);
+    for (int y = 0; y < img.rows; ++y)
+      for (int x = 0; x < img.cols; ++x) {
+        const bool inside = std::hypot(x - centre.x(), y - centre.y()) <= radius_px;
+        for (int c = 0; c < 3; ++c)
+          img.at<cv::Vec3b>(y, x)[c] = encode(0.1 + (inside ? disc_bgr[c] : 0.0) + noise(rng));
+      }
+    return img;
+  };
+  const ColorClass blue = *defaultColorClass("blue"), green = *defaultColorClass("green");
+  SphereContrast c;
+  ASSERT_TRUE(measureSphereContrast(frame({0.02, 0.0, 0.0}), centre, radius_px, blue, &c));
+  EXPECT_NEAR(c.significance(), 23.0, 4.0);
+  EXPECT_NEAR(c.signal, 0.0196, 0.002);
+  EXPECT_GE(c.colour, 0.5);
+  EXPECT_LT(contrastColourMembership(green, c.difference_bgr), 0.5);
+  ASSERT_TRUE(measureSphereContrast(frame({0.0, 0.02, 0.0}), centre, radius_px, blue, &c));
+  EXPECT_LT(c.colour, 0.5);
+  const cv::Mat water = frame({0.0, 0.0, 0.0});
+  ASSERT_TRUE(measureSphereContrast(water, centre, radius_px, blue, &c));
+  EXPECT_LT(std::abs(c.significance()), 4.0);
+  // From 7 px off the disc is found, but only within the plateau of the measure: for a
+  // sharp uniform disc the inside (0.7 radii) and the ring (1.3-1.8) stay on their sides
+  // for any offset up to 0.3 radii (4.5 px here), so the place is that uncertain (the
+  // blurred, glowing spheres of the turbid frames give a peak instead: 0.1-1 px for the
+  // bright ones there).
+  Eigen::Vector2d found;
+  ASSERT_TRUE(locateSphereByContrast(frame({0.02, 0.0, 0.0}), centre + Eigen::Vector2d(6, -4),
+                                     radius_px, blue, radius_px, &found, &c));
+  EXPECT_LT((found - centre).norm(), 0.3 * radius_px + 1.0);
+  EXPECT_GT(c.significance(), 15.0);
+  // A disc leaving the image is not measured.
+  EXPECT_FALSE(measureSphereContrast(water, Eigen::Vector2d(5.0, 100.0), radius_px, blue, &c));
 }
 
 // By night (seed 002's currents red 7, green 11, blue 2 mA) at 35 FTU, ~800 mm, the blue
