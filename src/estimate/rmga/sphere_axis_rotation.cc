@@ -69,8 +69,9 @@ namespace vdock {
 namespace {
 
 // The other spheres' evidence at pose P: the sum over them of the weaker view's
-// significance, and whether every one passed the thresholds in both views. False
-// (unscored) when a view cannot measure one of them.
+// significance, and whether every one passed the thresholds in both views (the score is
+// complete only then: the first view that fails ends the measuring). False (unscored)
+// when a view cannot measure one of them before any failed.
 bool contrastEvidence(const StereoRig& rig, const MarkerModel& model, const Eigen::Isometry3d& P,
                       int a, int b, const cv::Mat& left_bgr, const cv::Mat& right_bgr,
                       const AxisContrastOptions& o, double* score, bool* passed) {
@@ -97,6 +98,11 @@ bool contrastEvidence(const StereoRig& rig, const MarkerModel& model, const Eige
         return false;
       const double z = c.colour >= o.min_colour ? c.significance() : 0.0;
       weaker = std::min(weaker, z);
+      // Failed already: the callers use the score of passing poses only.
+      if (weaker < o.min_significance) {
+        *passed = false;
+        return true;
+      }
     }
     *score += std::max(weaker, 0.0);
     *passed = *passed && weaker >= o.min_significance;

@@ -58,11 +58,14 @@ bool measureSphereContrast(const cv::Mat& bgr, const Eigen::Vector2d& uv, double
   int n_in = 0, n_ring = 0, n_ring_all = 0;
   const int reach = static_cast<int>(std::ceil(r1));
   const int cx = static_cast<int>(std::lround(uv.x())), cy = static_cast<int>(std::lround(uv.y()));
-  for (int dy = -reach; dy <= reach; dy += step)
+  const double r_in2 = r_in * r_in, r02 = r0 * r0, r12 = r1 * r1;
+  for (int dy = -reach; dy <= reach; dy += step) {
+    const double ey = cy + dy - uv.y();
     for (int dx = -reach; dx <= reach; dx += step) {
       const int x = cx + dx, y = cy + dy;
-      const double d = std::hypot(x - uv.x(), y - uv.y());
-      const bool inside = d <= r_in, ring = d >= r0 && d <= r1;
+      const double ex = x - uv.x();
+      const double d2 = ex * ex + ey * ey;
+      const bool inside = d2 <= r_in2, ring = d2 >= r02 && d2 <= r12;
       if (!inside && !ring) continue;
       n_ring_all += ring;
       if (x < 0 || y < 0 || x >= bgr.cols || y >= bgr.rows) continue;
@@ -77,6 +80,7 @@ bool measureSphereContrast(const cv::Mat& bgr, const Eigen::Vector2d& uv, double
         ++n_ring;
       }
     }
+  }
   if (n_in < 4 || n_ring < 4 || 2 * n_ring < n_ring_all) return false;
   const Eigen::Vector3d mean_ring = sum_ring / n_ring;
   const Eigen::Vector3d var_ring =
