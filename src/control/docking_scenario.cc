@@ -398,6 +398,8 @@ DockingScenario parseDockingScenario(const nlohmann::json& root, const std::stri
     s.render.population = static_cast<int>(r.integer("population", s.render.population, 4));
     s.render.predict_motion = r.boolean("predict_motion", s.render.predict_motion);
     s.render.blob_consistency = r.boolean("blob_consistency", s.render.blob_consistency);
+    s.render.axis_contrast_search =
+        r.boolean("axis_contrast_search", s.render.axis_contrast_search);
     r.rejectUnknown();
   }
   {
@@ -663,7 +665,8 @@ nlohmann::json dockingScenarioToJson(const DockingScenario& s) {
   j["estimator"] = {{"generations_per_frame", s.generations_per_frame},
                     {"population", s.render.population},
                     {"predict_motion", s.render.predict_motion},
-                    {"blob_consistency", s.render.blob_consistency}};
+                    {"blob_consistency", s.render.blob_consistency},
+                    {"axis_contrast_search", s.render.axis_contrast_search}};
   j["pool"] = {
       {"size_mm", vec(s.render.pool_size_mm)},
       {"surface_origin_mm", {s.render.surface_origin_mm.x(), s.render.surface_origin_mm.y()}}};

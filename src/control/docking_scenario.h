@@ -74,7 +74,8 @@
 //   "water":   {..., "illuminance_schedule": [{"from_s": 0, "lux": 1280},
 //                                              {"from_s": 12, "lux": 80}]}
 //   "pool":    {"size_mm": [4000, 2500, 1500], "surface_origin_mm": [-1000, 0]}
-//   "estimator": {..., "population": 60, "predict_motion": true, "blob_consistency": true}
+//   "estimator": {..., "population": 60, "predict_motion": true, "blob_consistency": true,
+//                 "axis_contrast_search": true}
 //
 // Relative file paths are taken relative to the scenario file's folder (readDockingScenario).
 // The illuminance schedule is stepwise: from each entry's from_s (strictly increasing) its
@@ -132,6 +133,8 @@ struct DockingRenderSettings {
   int population = 60;                                               // RM-GA population
   bool predict_motion = true;    // RM-GA constant-velocity prediction (rmga_estimator.h)
   bool blob_consistency = true;  // RM-GA blob-triangulation cross-check (rmga_estimator.h)
+  // RM-GA search for a sphere too faint for its hue by its contrast (rmga_estimator.h).
+  bool axis_contrast_search = true;
 };
 
 struct IlluminanceStep {

@@ -95,6 +95,7 @@ RenderedStereoPerception::RenderedStereoPerception(const DockingScenario& scenar
   options.ga.population = scenario_.render.population;
   options.predict_motion = scenario_.render.predict_motion;
   options.blob_consistency = scenario_.render.blob_consistency;
+  options.axis_contrast_search = scenario_.render.axis_contrast_search;
   // The estimator's random stream differs from the camera noise's and the thrusters'.
   options.seed = scenario_.seed * 0x9E3779B97F4A7C15ULL + 0x5EED;
   estimator_ = std::make_unique<RmgaEstimator>(scene_.rig, scene_.marker, options);
