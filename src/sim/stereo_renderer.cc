@@ -866,32 +866,32 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
       poolRowLight(lt, pr.surface.data(), pr.albedo[0].data(), pr.albedo[1].data(),
                    pr.albedo[2].data(), pr.depth_bin.data(), pr.range_bin.data(), n, v.hw, u_row,
                    n_row, w_row);
-    }
-    for (int x = 0; x < v.hw && L.lamp; ++x) {
-      const int32_t surface = pr.surface[x];
-      const float t = pr.t[x];
-      const Eigen::Vector3f dc(rays[x], rays[n + x], rays[2 * n + x]);
-      Bgr j;
-      if (surface < kPoolFloor) {
-        j = j_surface[surface];
-      } else {
-        // Ambient irradiance (floor normal up, walls level), plus the lamp's.
-        Bgr e = L.ambientAt(surface == kPoolFloor ? 1.0f : 0.0f, pr.depth_bin[x]);
-        if (L.lamp) {
+    } else {
+      // With the lamp: its irradiance on the pool and its backscatter, per pixel.
+      for (int x = 0; x < v.hw; ++x) {
+        const int32_t surface = pr.surface[x];
+        const float t = pr.t[x];
+        const Eigen::Vector3f dc(rays[x], rays[n + x], rays[2 * n + x]);
+        Bgr j;
+        if (surface < kPoolFloor) {
+          j = j_surface[surface];
+        } else {
+          // Ambient irradiance (floor normal up, walls level), plus the lamp's.
+          Bgr e = L.ambientAt(surface == kPoolFloor ? 1.0f : 0.0f, pr.depth_bin[x]);
           const Eigen::Vector3f d = R * dc;
           Eigen::Vector3f n = Eigen::Vector3f::Zero();
           const int axis = surface == kPoolFloor ? 2 : surface == kWallX ? 0 : 1;
           n[axis] = axis == 2 ? 1.0f : (d[axis] > 0 ? -1.0f : 1.0f);
           lampIrradiance(t * dc, R.transpose() * n, &e);
+          for (int c = 0; c < 3; ++c) j[c] = pr.albedo[c][x] * e[c] * inv_pi;
         }
-        for (int c = 0; c < 3; ++c) j[c] = pr.albedo[c][x] * e[c] * inv_pi;
-      }
-      const float* tr = L.rangeRow(pr.range_bin[x]);
-      const float lamp_i = L.lamp ? L.lampProfile(dc.dot(lamp_axis)) : 0.0f;
-      for (int c = 0; c < 3; ++c) {
-        u_row[3 * x + c] = j[c] * tr[c] + tr[9 + c] + lamp_i * tr[12 + c];
-        n_row[3 * x + c] = j[c] * tr[3 + c];
-        w_row[3 * x + c] = j[c] * tr[6 + c];
+        const float* tr = L.rangeRow(pr.range_bin[x]);
+        const float lamp_i = L.lampProfile(dc.dot(lamp_axis));
+        for (int c = 0; c < 3; ++c) {
+          u_row[3 * x + c] = j[c] * tr[c] + tr[9 + c] + lamp_i * tr[12 + c];
+          n_row[3 * x + c] = j[c] * tr[3 + c];
+          w_row[3 * x + c] = j[c] * tr[6 + c];
+        }
       }
     }
     // The row's share of the reduced sources (box means; a last partial block, if the

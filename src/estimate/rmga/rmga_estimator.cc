@@ -286,6 +286,12 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
       ga_.inject({coding_.encode(T)});
     }
   }
+  // A pose the later checks settle on: its fitness, and a gene of it for the next frame.
+  const auto adopt = [&](const Eigen::Isometry3d& P) {
+    T = P;
+    f = fitness_.evaluate(T);
+    ga_.inject({coding_.encode(T)});
+  };
   bool observable = true, fully_seen = true;
   bool on_located_centres = false;  // the pose is fitted to every sphere's located centres
   // Every sphere located on the frames in both views near the pose (sphere_axis_rotation.h),
@@ -301,11 +307,7 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
     const Eigen::Isometry3d T_turned =
         bestRotationAboutSphereAxis(fitness_, rig_, model_, T, on_both_rims[0], on_both_rims[1],
                                     options_.rotation_search_min_gain);
-    if (!T_turned.isApprox(T)) {
-      T = T_turned;
-      f = fitness_.evaluate(T);
-      ga_.inject({coding_.encode(T)});
-    }
+    if (!T_turned.isApprox(T)) adopt(T_turned);
   }
   if (options_.resolve_unobservable_rotation) {
     std::vector<int> seen = seenSpheres(T);
@@ -342,18 +344,14 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
                                       model_.spheres[s].radius_mm);
         if (!fully_seen || moved > 1.0) {
           on_located_centres = true;
-          T = c.T_left_marker;
-          f = fitness_.evaluate(T);
-          ga_.inject({coding_.encode(T)});
+          adopt(c.T_left_marker);
         }
         fully_seen = true;
         observable = true;
       }
     }
     if (!third_found && seen.size() == 2 && !fully_seen) {
-      T = resolveRotationAbout(T, seen[0], seen[1]);
-      f = fitness_.evaluate(T);
-      ga_.inject({coding_.encode(T)});
+      adopt(resolveRotationAbout(T, seen[0], seen[1]));
     }
   }
   if (options_.blob_consistency) {

@@ -62,10 +62,6 @@ Eigen::Isometry3d bestRotationAboutSphereAxis(const MarkerFitness& fitness, cons
   return best_f >= fitness_T + min_gain ? turned(best_deg) : T;
 }
 
-}  // namespace vdock
-
-namespace vdock {
-
 namespace {
 
 // The other spheres' evidence at pose P: the sum over them of the weaker view's
