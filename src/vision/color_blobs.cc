@@ -156,16 +156,15 @@ uint8_t clampedThreshold(int threshold) {
 
 std::vector<ColorBlob> findColorBlobs(const LabelMap& map, int channel,
                                       const BlobOptions& options) {
-  // Components are found on a half-resolution mask (a cell is set when any of its 2x2
-  // pixels is), four times fewer pixels to label; centroid, area and mass are then
-  // measured on the component's pixels at full resolution.
-  const uint8_t threshold = clampedThreshold(options.threshold);
-  return blobsOfMask(map, channel, blobMasks(map, channel, {threshold})[0], threshold, options);
+  return findColorBlobsAtThresholds(map, channel, {options.threshold}, options)[0];
 }
 
 std::vector<std::vector<ColorBlob>> findColorBlobsAtThresholds(const LabelMap& map, int channel,
                                                                const std::vector<int>& thresholds,
                                                                const BlobOptions& options) {
+  // Components are found on a half-resolution mask (a cell is set when any of its 2x2
+  // pixels is), four times fewer pixels to label; centroid, area and mass are then
+  // measured on the component's pixels at full resolution.
   std::vector<uint8_t> t;
   for (int v : thresholds) t.push_back(clampedThreshold(v));
   const std::vector<cv::Mat> masks = blobMasks(map, channel, t);
