@@ -1,6 +1,7 @@
 #include "estimate/rmga/sphere_axis_rotation.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -150,9 +151,23 @@ struct LocatedFit {
 // darker than the water, say) keeps the place T gives it, at the weight of the clearest
 // located centre. Not ok when another sphere is not located in both views or the fitted
 // pose's evidence no longer passes.
+// A sphere's image located in one view: whether it passed, where, its predicted radius
+// and its contrast there.
+struct LocatedImage {
+  bool done = false, in_view = false, measured = false;
+  Eigen::Vector2d uv = Eigen::Vector2d::Zero(), found = Eigen::Vector2d::Zero();
+  double radius_px = 0.0;
+  SphereContrast contrast;
+};
+
+// The located images of a and b, which every turn about their axis leaves in place, so
+// the candidates of one search share them (index 2 * (sphere is b) + view).
+using AxisSphereImages = std::array<LocatedImage, 4>;
+
 LocatedFit locateAndFit(const StereoRig& rig, const MarkerModel& model, const Eigen::Isometry3d& T,
                         const Eigen::Isometry3d& T_turned, int a, int b, const cv::Mat& left_bgr,
-                        const cv::Mat& right_bgr, const AxisContrastOptions& o) {
+                        const cv::Mat& right_bgr, const AxisContrastOptions& o,
+                        AxisSphereImages* axis_images = nullptr) {
   LocatedFit fit;
   struct Target {
     int sphere;
@@ -165,15 +180,24 @@ LocatedFit locateAndFit(const StereoRig& rig, const MarkerModel& model, const Ei
   double clearest = 0.0;
   for (int s = 0; s < n; ++s)
     for (bool right : {false, true}) {
-      Eigen::Vector2d uv, found;
-      double radius_px = 0.0;
-      SphereContrast contrast;
-      const bool measured = sphereImageInView(rig, model, T_turned, s, right, &uv, &radius_px) &&
-                            locateSphereByContrast(right ? right_bgr : left_bgr, uv, radius_px,
-                                                   model.colors[model.spheres[s].color], radius_px,
-                                                   &found, &contrast) &&
-                            contrast.colour >= o.min_colour &&
-                            contrast.significance() >= o.min_significance;
+      LocatedImage own;
+      LocatedImage& im =
+          axis_images && (s == a || s == b) ? (*axis_images)[2 * (s == b) + right] : own;
+      if (!im.done) {
+        im.done = true;
+        im.in_view = sphereImageInView(rig, model, T_turned, s, right, &im.uv, &im.radius_px);
+        im.measured = im.in_view &&
+                      locateSphereByContrast(right ? right_bgr : left_bgr, im.uv, im.radius_px,
+                                             model.colors[model.spheres[s].color], im.radius_px,
+                                             &im.found, &im.contrast) &&
+                      im.contrast.colour >= o.min_colour &&
+                      im.contrast.significance() >= o.min_significance;
+      }
+      Eigen::Vector2d uv = im.uv;
+      const Eigen::Vector2d& found = im.found;
+      const double radius_px = im.radius_px;
+      const SphereContrast& contrast = im.contrast;
+      const bool measured = im.measured;
       if (measured) {
         targets.push_back({s, right, found, contrast.significance()});
         clearest = std::max(clearest, contrast.significance());
@@ -293,8 +317,9 @@ AxisContrastResult rotationAboutSphereAxisByContrast(const StereoRig& rig, const
     if (candidates.size() == 3) break;
   }
   std::vector<LocatedFit> fits;
+  AxisSphereImages axis_images;
   for (const Eigen::Isometry3d& C : candidates) {
-    LocatedFit f = locateAndFit(rig, model, T, C, a, b, left_bgr, right_bgr, o);
+    LocatedFit f = locateAndFit(rig, model, T, C, a, b, left_bgr, right_bgr, o, &axis_images);
     if (f.ok) fits.push_back(f);
   }
   if (fits.empty()) return result;
