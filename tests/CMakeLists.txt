@@ -13,7 +13,7 @@ target_link_libraries(make_example_pair PRIVATE vdock_test_support vdock_core op
 
 vdock_add_test(cli_test SOURCES cli_test.cc DEPS vdock_core)
 target_compile_definitions(cli_test PRIVATE VDOCK_BINARY="$<TARGET_FILE:vdock>"
-  VDOCK_MAKE_EXAMPLE="$<TARGET_FILE:make_example_pair>")
+  VDOCK_MAKE_EXAMPLE="$<TARGET_FILE:make_example_pair>" VDOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_test vdock make_example_pair)
 target_include_directories(cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 

@@ -188,6 +188,32 @@ TEST_F(Cli, ExperimentFitnessTurbidityQuickWritesTheSeedBesideOurs) {
     EXPECT_GT(std::filesystem::file_size(out / f), 500u) << f;
 }
 
+TEST_F(Cli, ExperimentDockingSpeedQuickTimesAHoldRun) {
+  const std::filesystem::path out = dir_ / "speed";
+  const CliRun r = vdock("experiment docking-speed --quick --scenario " VDOCK_SOURCE_DIR
+                         "/data/scenarios/pool_clear_1280lx.json --out " +
+                             out.string(),
+                         dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json s = nlohmann::json::parse(slurp(out / "summary.json"));
+  ASSERT_EQ(s["groups"].size(), 1u);
+  const nlohmann::json& g = s["groups"][0];
+  EXPECT_EQ(g["kind"], "hold");
+  EXPECT_EQ(g["docked"].get<int>(), 0);  // the approach is out of reach in a hold run
+  EXPECT_NEAR(g["simulated_s_median"].get<double>(), 2.0, 0.05);
+  EXPECT_GT(g["realtime_ratio_cpu_median"].get<double>(), 0.0);
+  EXPECT_GT(g["render_ms_per_frame_median"].get<double>(), 0.0);
+  EXPECT_NE(slurp(out / "runs.csv").find("pool_clear_1280lx,hold,0,"), std::string::npos);
+  EXPECT_GT(std::filesystem::file_size(out / "docking_speed.png"), 1000u);
+}
+
+TEST_F(Cli, ExperimentDockingSpeedRefusesAMissingScenario) {
+  const CliRun r = vdock("experiment docking-speed --scenario " + (dir_ / "nope.json").string() +
+                             " --out " + (dir_ / "sp").string(),
+                         dir_);
+  expectOneLineError(r, "nope.json");
+}
+
 TEST_F(Cli, LedOptimizeNeedsBothWaterAndLight) {
   const CliRun r = vdock("experiment led-optimize --ftu 40 --out " + (dir_ / "lo").string(), dir_);
   expectOneLineError(r, "--lux");

@@ -1,8 +1,10 @@
 // `vdock experiment docking-lighting --out DIR [--quick] [--scenario FILE]` (seed 000 Figs.
 // 10-12: 17 consecutive dockings at 40 FTU, 1280 -> 80 lx) and
 // `vdock experiment docking-sweep --out DIR [--runs N] [--seed S] [--quick]` (beyond the seed:
-// random starts +-150 mm / +-20 deg, a 0.1 m/s current, 0-50 FTU).
-// See src/experiment/docking_trials.h.
+// random starts +-150 mm / +-20 deg, a 0.1 m/s current, 0-50 FTU) and
+// `vdock experiment docking-speed --out DIR [--repeats N] [--hold S] [--scenario FILE ...]`
+// (issue 4's speed: 30 s simulated on one core). See src/experiment/docking_trials.h and
+// docking_speed.h.
 
 #include <algorithm>
 #include <chrono>
@@ -11,12 +13,15 @@
 #include <functional>
 #include <iostream>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
 #include "apps/vdock/command.h"
 #include "core/error.h"
 #include "core/json_file.h"
+#include "experiment/docking_speed.h"
 #include "experiment/docking_trials.h"
 #include "experiment/gnuplot_plot.h"
 
@@ -128,6 +133,71 @@ void runSweep(const SweepArgs& a) {
       "docking_sweep.png}\n",
       static_cast<long>(docked), runs.size(), j["docked_percent"].get<double>(), a.out.c_str());
 }
+
+struct SpeedArgs {
+  std::string out;
+  std::vector<std::string> scenarios;
+  int repeats = 3;
+  double hold_s = 30;
+  bool no_docks = false;
+  bool quick = false;
+};
+
+void runSpeed(const SpeedArgs& a) {
+  requireGnuplot();
+  DockingSpeedOptions o;
+  if (!a.scenarios.empty()) o.scenarios.assign(a.scenarios.begin(), a.scenarios.end());
+  o.repeats = a.repeats;
+  o.hold_s = a.hold_s;
+  o.docks = !a.no_docks;
+  if (a.quick) {
+    o.scenarios.resize(1);
+    o.repeats = 1;
+    o.hold_s = 2;
+    o.docks = false;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const auto runs = runDockingSpeed(o, [&](const DockingSpeedRun& r, size_t total) {
+    const DockingTrialOutcome& t = r.outcome;
+    std::printf(
+        "[%3d/%3zu] %-22s %-4s %5.1f s sim in %5.2f s CPU (%.2fx), %5.2f s wall (%.2fx); "
+        "render %.2f, estimate %.2f ms a frame%s (total %.0f s)\n",
+        t.index + 1, total, r.scenario.c_str(), r.kind.c_str(), t.simulated_s, t.cpu_s,
+        t.simulated_s / std::max(1e-9, t.cpu_s), t.wall_s, t.simulated_s / std::max(1e-9, t.wall_s),
+        t.render_ms_per_frame, t.estimate_ms_per_frame, t.docked ? ", docked" : "",
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    std::fflush(stdout);
+  });
+  const auto j = writeDockingSpeed(a.out, o, runs);
+  for (const auto& g : j["groups"])
+    std::printf(
+        "%-22s %-4s median %.2fx real time on one core (CPU; min %.2f, max %.2f; wall "
+        "%.2fx)%s\n",
+        g["scenario"].get<std::string>().c_str(), g["kind"].get<std::string>().c_str(),
+        g["realtime_ratio_cpu_median"].get<double>(), g["realtime_ratio_cpu_min"].get<double>(),
+        g["realtime_ratio_cpu_max"].get<double>(), g["realtime_ratio_median"].get<double>(),
+        g["meets_target"].get<bool>() ? "" : "  BELOW the target");
+  std::printf(
+      "target %.1fx: %s\nwrote %s/{runs.csv, summary.json, docking_speed.png}\n", o.target_ratio,
+      j["all_groups_meet_target"].get<bool>() ? "met by every group" : "NOT met", a.out.c_str());
+}
+
+const ExperimentRegistration kSpeed("docking-speed", [](CLI::App& experiment) {
+  auto* cmd = experiment.add_subcommand(
+      "docking-speed",
+      "Issue 4's speed: 30 s runs holding on the marker and the shipped docks, one core");
+  auto a = std::make_shared<SpeedArgs>();
+  cmd->add_option("--out", a->out, "output folder")->required();
+  cmd->add_option("--scenario", a->scenarios,
+                  "docking scenarios (default: the three of data/scenarios/)");
+  cmd->add_option("--repeats", a->repeats, "runs of each kind per scenario (default 3)")
+      ->check(CLI::Range(1, 1000));
+  cmd->add_option("--hold", a->hold_s, "simulated seconds of each hold run (default 30)")
+      ->check(CLI::Range(0.5, 3600.0));
+  cmd->add_flag("--no-docks", a->no_docks, "only the hold runs");
+  cmd->add_flag("--quick", a->quick, "one hold run of 2 s of the first scenario");
+  cmd->callback([a] { runSpeed(*a); });
+});
 
 const ExperimentRegistration kLighting("docking-lighting", [](CLI::App& experiment) {
   auto* cmd = experiment.add_subcommand(
