@@ -539,6 +539,7 @@ DockingScenario parseDockingScenario(const nlohmann::json& root, const std::stri
     if (d.search_sweep > M_PI)
       throw InputError(source, r.field("search_sweep_deg"), "expected at most 180");
     d.search_sweep_period_s = r.positive("search_sweep_period_s", d.search_sweep_period_s);
+    d.search_sweep_after_creep = r.boolean("search_sweep_after_creep", d.search_sweep_after_creep);
     if (r.has("search_heading_deg")) {
       d.search_heading = r.number("search_heading_deg", 0.0) * kDegToRad;
       if (!(std::abs(d.search_heading) <= M_PI))
@@ -727,6 +728,7 @@ nlohmann::json dockingScenarioToJson(const DockingScenario& s) {
                   {"search_heading_hold_v_per_rad", d.search_heading_hold_v_per_rad},
                   {"search_sweep_deg", d.search_sweep / kDegToRad},
                   {"search_sweep_period_s", d.search_sweep_period_s},
+                  {"search_sweep_after_creep", d.search_sweep_after_creep},
                   {"gate_position_mm", d.gate_position_mm},
                   {"gate_speed_mm_s", d.gate_speed_mm_s},
                   {"gate_yaw_deg", d.gate_yaw / kDegToRad},

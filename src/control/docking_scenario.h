@@ -40,7 +40,8 @@
 //               "depth_hold_v_per_mm": 0, "search_surge_offset_v": 0, "search_creep_s": 20,
 //               "search_heading_hold_v_per_rad": 0, "search_creep_ramp_after_s": 3,
 //               "search_creep_ramp_v_per_s": 0, "search_creep_max_v": 0.4,
-//               "search_brake_fitness": 0, "search_brake_hold_s": 1}
+//               "search_brake_fitness": 0, "search_brake_hold_s": 1,
+//               "search_sweep_after_creep": false}
 // }
 // (search_creep_ramp_* and search_brake_*: the creep's ramp and brake, off at 0,
 // docking_state_machine.h; search_creep_max_v must exceed search_surge_offset_v when the

@@ -232,21 +232,20 @@ TEST(DockingScenario, ReadsCandidateSteeringFacingCreepAndApproachHoldAndRejects
   const DockingScenario plain = parseDockingScenario(j, "a");
   EXPECT_EQ(plain.thresholds.search_candidate_fitness, 0);  // all off unless given
   EXPECT_EQ(plain.thresholds.search_creep_facing, 0);
+  EXPECT_FALSE(plain.thresholds.search_sweep_after_creep);
   EXPECT_EQ(plain.thresholds.approach_hold_periods, 0);
   EXPECT_EQ(plain.thresholds.approach_resume_s, 0);
-  j["docking"] = {{"search_candidate_fitness", 0.15},
-                  {"search_candidate_hold_s", 1.5},
-                  {"search_candidate_surge_v", 0.25},
-                  {"search_candidate_close_mm", 80},
-                  {"search_creep_facing_deg", 10},
-                  {"approach_hold_periods", 15},
-                  {"approach_resume_s", 2}};
+  j["docking"] = {{"search_candidate_fitness", 0.15}, {"search_candidate_hold_s", 1.5},
+                  {"search_candidate_surge_v", 0.25}, {"search_candidate_close_mm", 80},
+                  {"search_creep_facing_deg", 10},    {"search_sweep_after_creep", true},
+                  {"approach_hold_periods", 15},      {"approach_resume_s", 2}};
   j["tracker"] = {{"enabled", true}};
   const DockingScenario a = parseDockingScenario(j, "a");
   EXPECT_EQ(a.thresholds.search_candidate_fitness, 0.15);
   EXPECT_EQ(a.thresholds.search_candidate_hold_s, 1.5);
   EXPECT_EQ(a.thresholds.search_candidate_surge_v, 0.25);
   EXPECT_EQ(a.thresholds.search_candidate_close_mm, 80);
+  EXPECT_TRUE(a.thresholds.search_sweep_after_creep);
   EXPECT_NEAR(a.thresholds.search_creep_facing, 10 * M_PI / 180, 1e-12);
   EXPECT_EQ(a.thresholds.approach_hold_periods, 15);
   EXPECT_EQ(a.thresholds.approach_resume_s, 2);
@@ -259,7 +258,7 @@ TEST(DockingScenario, ReadsCandidateSteeringFacingCreepAndApproachHoldAndRejects
       {"search_candidate_hold_s", 0},    {"search_candidate_surge_v", 3},
       {"search_candidate_close_mm", -1}, {"search_creep_facing_deg", 200},
       {"approach_hold_periods", -1},     {"approach_hold_periods", 1.5},
-      {"approach_resume_s", -1}};
+      {"approach_resume_s", -1},         {"search_sweep_after_creep", 1}};
   for (const auto& [key, value] : bad_values) {
     nlohmann::json bad = j;
     bad["docking"][key] = value;

@@ -197,9 +197,15 @@ void DockingStateMachine::searchAids(double t, bool usable, const NavigationRead
       double wanted = search_heading_;
       if (steering)
         wanted = candidate_heading_;
-      else if (thresholds_.search_sweep > 0 && thresholds_.search_sweep_period_s > 0)
-        wanted += thresholds_.search_sweep *
-                  std::sin(2 * M_PI * (t - state_entered_s_) / thresholds_.search_sweep_period_s);
+      else if (thresholds_.search_sweep > 0 && thresholds_.search_sweep_period_s > 0) {
+        // The sweep's start: entering Search, or the end of the first creep's window.
+        double sweep_from = state_entered_s_;
+        if (thresholds_.search_sweep_after_creep && !ever_detected_)
+          sweep_from = std::max(sweep_from, start_time_s_ + thresholds_.search_creep_s);
+        if (t >= sweep_from)
+          wanted += thresholds_.search_sweep *
+                    std::sin(2 * M_PI * (t - sweep_from) / thresholds_.search_sweep_period_s);
+      }
       // A heading to the right of the wanted one (larger) needs a left turn (below neutral).
       yaw_v += thresholds_.search_heading_hold_v_per_rad *
                std::remainder(wanted - navigation->heading, 2 * M_PI);

@@ -51,6 +51,12 @@
 //     along it from within the docking funnel puts the marker near the image centre
 //     whatever heading the vehicle arrived with), plus a sweep of +-search_sweep
 //     (sinusoidal, period search_sweep_period_s) that scans the cameras' view across it;
+//     with search_sweep_after_creep the first creep (below) looks straight along the
+//     heading: the sweep starts, from phase 0, once the creep window search_creep_s is
+//     over without a detection, and in every Search after a first detection (a loss);
+//     the sweep of a vehicle that starts facing a dock too far to see in turbid water
+//     turns the marker out of view while the current carries it aside (docking-sweep's
+//     never-detected runs at 45-48 FTU, docs/docking.md "Session 8");
 //   - creep: before the marker was ever detected the vehicle, pointed at the station by
 //     whatever brought it there, creeps forward at search_surge_offset_v for at most
 //     search_creep_s from the start; after a loss it does not creep.
@@ -159,6 +165,7 @@ struct DockingThresholds {
   double search_candidate_surge_v = 0.3;
   double search_candidate_close_mm = 100;  // no surge once x <= servo x + this
   double search_creep_facing = 0.0;        // rad; 0: the ramp ignores where the sweep looks
+  bool search_sweep_after_creep = false;   // no sweep during the first creep (see above)
   double search_heading_hold_v_per_rad = 0.0;
   double search_sweep = 0.0;  // rad, amplitude of the heading sweep
   double search_sweep_period_s = 8.0;

@@ -479,6 +479,43 @@ TEST_F(DockingStateMachineTest, SearchSweepsTheHeadingAroundItsStart) {
   EXPECT_NEAR(m.update(unseen(3.0), &nav).voltages_v[kYawChannel], 2.5 - 2.0 * 0.5, 1e-9);
 }
 
+TEST_F(DockingStateMachineTest, SweepAfterCreepLooksAheadDuringTheFirstCreepOnly) {
+  thresholds.search_heading_hold_v_per_rad = 2.0;
+  thresholds.search_sweep = 0.5;
+  thresholds.search_sweep_period_s = 4.0;
+  thresholds.search_surge_offset_v = 0.4;
+  thresholds.search_creep_s = 10.0;
+  thresholds.has_search_heading = true;
+  thresholds.search_heading = 0.0;
+  thresholds.search_sweep_after_creep = true;
+  DockingStateMachine m(thresholds, controller);
+  NavigationReading nav;
+  nav.has_heading = true;
+  nav.heading = 0.1;
+  // Creeping: the heading hold alone (the sweep would want +0.5 at t = 1 s).
+  EXPECT_NEAR(m.update(unseen(0.0), &nav).voltages_v[kYawChannel], 2.5 - 2.0 * 0.1, 1e-9);
+  DockingCommand c = m.update(unseen(1.0), &nav);
+  EXPECT_NEAR(c.voltages_v[kYawChannel], 2.5 - 2.0 * 0.1, 1e-9);
+  EXPECT_NEAR(c.voltages_v[kSurgeChannel], 2.9, 1e-9);
+  // The creep window over: the sweep from phase 0, a quarter period later +0.5.
+  EXPECT_NEAR(m.update(unseen(10.0), &nav).voltages_v[kYawChannel], 2.5 - 2.0 * 0.1, 1e-9);
+  c = m.update(unseen(11.0), &nav);
+  EXPECT_NEAR(c.voltages_v[kYawChannel], 2.5 + 2.0 * 0.4, 1e-9);
+  EXPECT_DOUBLE_EQ(c.voltages_v[kSurgeChannel], 2.5);
+  // Seen early, then lost: the next Search sweeps at once (from entering it).
+  DockingStateMachine n(thresholds, controller);
+  n.update(unseen(0.0), &nav);
+  n.update(seen(0.5, 700, 15, -20), &nav);
+  double t_lost = 0.5;
+  for (int k = 0; k < thresholds.missed_periods_to_lose; ++k)
+    n.update(unseen(t_lost += kPeriod), &nav);
+  ASSERT_EQ(n.state(), DockingState::kLostTarget);
+  t_lost += thresholds.lost_hold_s + kPeriod;
+  ASSERT_EQ(n.update(unseen(t_lost), &nav).state, DockingState::kSearch);
+  nav.heading = 0.0;
+  EXPECT_NEAR(n.update(unseen(t_lost + 1.0), &nav).voltages_v[kYawChannel], 2.5 + 2.0 * 0.5, 1e-6);
+}
+
 TEST_F(DockingStateMachineTest, SearchHoldsAndSweepsAroundTheGivenHeadingNotTheStartOne) {
   thresholds.search_heading_hold_v_per_rad = 2.0;
   thresholds.search_sweep = 0.5;
