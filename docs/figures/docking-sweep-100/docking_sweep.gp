@@ -2,7 +2,7 @@ set terminal pngcairo size 1300,500 font 'Sans,10'
 set output 'docking_sweep.png'
 set grid
 set key top left box opaque font 'Sans,9'
-set multiplot layout 1,2 title '100 seeded docking runs: start +-150 mm, +-20 deg, current 0.1 m/s, 0-50 FTU, 80-1280 lx: 95 docked'
+set multiplot layout 1,2 title '100 seeded docking runs: start +-150 mm, +-20 deg, current 0.1 m/s, 0-50 FTU, 80-1280 lx: 100 docked'
 set title 'Outcome against turbidity and start yaw offset'
 set xlabel 'turbidity [FTU]'
 set ylabel 'start yaw offset [deg]'
