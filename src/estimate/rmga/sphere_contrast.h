@@ -52,7 +52,7 @@ bool measureSphereContrast(const cv::Mat& bgr, const Eigen::Vector2d& uv, double
                            const ColorClass& cls, SphereContrast* out);
 
 // The place near uv0 (within reach_px) where the sphere stands out most: the largest
-// signal of measureSphereContrast on a grid of a fifth of the radius, then in 3 x 3
+// signal of measureSphereContrast on a grid of a third of the radius, then in 3 x 3
 // neighbourhoods at half the step down to 1 px, and a parabola through the best and its
 // neighbours in each direction. False when no place
 // could be measured.
