@@ -3,23 +3,17 @@ set datafile missing NaN
 set terminal pngcairo size 1000,1400 font 'Sans,10'
 set output 'docking_time_series.png'
 set arrow 1 from 0.0675, graph 0 to 0.0675, graph 1 nohead dt 2 lc rgb '#808080'
-set arrow 2 from 1.635, graph 0 to 1.635, graph 1 nohead dt 2 lc rgb '#808080'
-set arrow 3 from 11.2675, graph 0 to 11.2675, graph 1 nohead dt 2 lc rgb '#808080'
-set arrow 4 from 11.4, graph 0 to 11.4, graph 1 nohead dt 2 lc rgb '#808080'
-set arrow 5 from 12.8, graph 0 to 12.8, graph 1 nohead dt 2 lc rgb '#808080'
-set arrow 6 from 22.935, graph 0 to 22.935, graph 1 nohead dt 2 lc rgb '#808080'
+set arrow 2 from 1.3, graph 0 to 1.3, graph 1 nohead dt 2 lc rgb '#808080'
+set arrow 3 from 11.435, graph 0 to 11.435, graph 1 nohead dt 2 lc rgb '#808080'
 set multiplot layout 5,1 title "Docking run: pool_40ftu_1280lx.json [trial 17, 80 lx]  (40 FTU)" noenhanced
 set grid
-set xrange [0:22.935]
+set xrange [0:11.435]
 set key outside right top
 set lmargin 12
 set rmargin 22
 set label 1 "VisualServoing" at 0.0675, graph 1.03 rotate by 15 font 'Sans,8'
-set label 2 "DockingApproach" at 1.635, graph 1.1 rotate by 15 font 'Sans,8'
-set label 3 "LostTarget" at 11.2675, graph 1.17 rotate by 15 font 'Sans,8'
-set label 4 "VisualServoing" at 11.4, graph 1.03 rotate by 15 font 'Sans,8'
-set label 5 "DockingApproach" at 12.8, graph 1.1 rotate by 15 font 'Sans,8'
-set label 6 "Docked" at 22.935, graph 1.17 rotate by 15 font 'Sans,8'
+set label 2 "DockingApproach" at 1.3, graph 1.1 rotate by 15 font 'Sans,8'
+set label 3 "Docked" at 11.435, graph 1.17 rotate by 15 font 'Sans,8'
 set tmargin 4
 set ylabel 'fitness F'
 set yrange [0:1.4]
@@ -49,6 +43,6 @@ set grid
 set view 62, 35
 set ticslevel 0
 set key top left
-splot 'docking_plot.dat' u 12:13:(-$14) w l lw 2 lc rgb '#1f77b4' t 'vehicle origin', '' every ::0::0 u 12:13:(-$14) w p pt 7 ps 1.5 lc rgb '#2ca02c' t 'start', '' every ::688::688 u 12:13:(-$14) w p pt 9 ps 1.8 lc rgb '#ff7f0e' t 'end', '-' u 1:2:3 w p pt 5 ps 2 lc rgb '#d62728' t 'marker'
+splot 'docking_plot.dat' u 12:13:(-$14) w l lw 2 lc rgb '#1f77b4' t 'vehicle origin', '' every ::0::0 u 12:13:(-$14) w p pt 7 ps 1.5 lc rgb '#2ca02c' t 'start', '' every ::343::343 u 12:13:(-$14) w p pt 9 ps 1.8 lc rgb '#ff7f0e' t 'end', '-' u 1:2:3 w p pt 5 ps 2 lc rgb '#d62728' t 'marker'
 1150 15 -980
 e
