@@ -110,29 +110,41 @@ TEST(DockingLoop, NeverSeenTargetEndsAtTimeoutUndocked) {
 
 TEST(DockingLoop, BlindSearchCreepsThenStopsAndSweepsTheHeading) {
   DockingScenario scenario = poolScenario();
-  scenario.thresholds.timeout_s = 26.0;
+  // The shipped search looks ahead during the creep and sweeps after it: one whole sweep
+  // period after the creep's window.
+  ASSERT_TRUE(scenario.thresholds.search_sweep_after_creep);
+  scenario.thresholds.timeout_s =
+      scenario.thresholds.search_creep_s + scenario.thresholds.search_sweep_period_s + 1.0;
   ASSERT_GT(scenario.thresholds.search_sweep, 0);
   ASSERT_GT(scenario.thresholds.search_surge_offset_v, 0);
+  ASSERT_TRUE(scenario.thresholds.has_search_heading);
   scenario.pool_limits = false;  // see the creep's full length
   testing::TruthProjectionNoise blind;
   blind.dropout_probability = 1.0;
   testing::TruthProjectionPerceptionForTests perception(scenario, blind, 1);
   const DockingRunResult run = DockingLoop(scenario, perception).run();
   EXPECT_EQ(run.final_state, DockingState::kAborted);
-  double min_yaw = 1e9, max_yaw = -1e9;
+  double min_yaw = 1e9, max_yaw = -1e9, creep_off = 0;
+  const double heading = scenario.thresholds.search_heading;  // world yaw = heading here
   Eigen::Vector3d at_creep_end = Eigen::Vector3d::Zero();
   for (const DockingLogRow& row : run.log) {
-    min_yaw = std::min(min_yaw, row.yaw_world);
-    max_yaw = std::max(max_yaw, row.yaw_world);
-    if (row.time_s <= scenario.thresholds.search_creep_s + 1e-9)
+    if (row.time_s <= scenario.thresholds.search_creep_s + 1e-9) {
       at_creep_end = row.p_world_vehicle_mm;
+      // Creeping: the heading held on the search heading (turned to it from the start's).
+      if (row.time_s > 3.0) creep_off = std::max(creep_off, std::abs(row.yaw_world - heading));
+    } else {
+      min_yaw = std::min(min_yaw, row.yaw_world);
+      max_yaw = std::max(max_yaw, row.yaw_world);
+    }
   }
-  // The heading swept about +-search_sweep around the start (truth checked in the test only).
-  const double start = scenario.start.yaw, sweep = scenario.thresholds.search_sweep;
-  EXPECT_LT(min_yaw, start - 0.7 * sweep);
-  EXPECT_GT(max_yaw, start + 0.7 * sweep);
-  EXPECT_GT(min_yaw, start - 1.5 * sweep);
-  EXPECT_LT(max_yaw, start + 1.5 * sweep);
+  const double sweep = scenario.thresholds.search_sweep;
+  EXPECT_LT(creep_off, 0.2 * sweep);
+  // After the creep the heading swept about +-search_sweep around the search heading (truth
+  // checked in the test only).
+  EXPECT_LT(min_yaw, heading - 0.7 * sweep);
+  EXPECT_GT(max_yaw, heading + 0.7 * sweep);
+  EXPECT_GT(min_yaw, heading - 1.5 * sweep);
+  EXPECT_LT(max_yaw, heading + 1.5 * sweep);
   // It crept forward, then (after search_creep_s) slowed to a stop.
   const Eigen::Vector3d p0 = scenario.start.p_world_m * 1000;
   EXPECT_GT((at_creep_end - p0).head<2>().norm(), 200);
