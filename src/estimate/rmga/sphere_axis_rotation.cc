@@ -136,6 +136,20 @@ struct LocatedFit {
   std::vector<double> radius_px;    // predicted radii, same order
 };
 
+// A sphere's image located in one view: where the pose puts it (uv, radius_px), whether
+// it was located there with its colour and significance (measured), where (found) and
+// its contrast.
+struct LocatedImage {
+  bool done = false, measured = false;
+  Eigen::Vector2d uv = Eigen::Vector2d::Zero(), found = Eigen::Vector2d::Zero();
+  double radius_px = 0.0;
+  SphereContrast contrast;
+};
+
+// The located images of a and b, which every turn about their axis leaves in place, so
+// the candidates of one search share them (index 2 * (sphere is b) + view).
+using AxisSphereImages = std::array<LocatedImage, 4>;
+
 // The turn puts the other spheres near their images, but only as near as the axis
 // allows: its direction in depth rests on the two spheres' disparities (at 850 mm a
 // pixel of disparity is 9 mm of depth), and the two-sphere rim fit's disparities were
@@ -151,19 +165,6 @@ struct LocatedFit {
 // darker than the water, say) keeps the place T gives it, at the weight of the clearest
 // located centre. Not ok when another sphere is not located in both views or the fitted
 // pose's evidence no longer passes.
-// A sphere's image located in one view: whether it passed, where, its predicted radius
-// and its contrast there.
-struct LocatedImage {
-  bool done = false, in_view = false, measured = false;
-  Eigen::Vector2d uv = Eigen::Vector2d::Zero(), found = Eigen::Vector2d::Zero();
-  double radius_px = 0.0;
-  SphereContrast contrast;
-};
-
-// The located images of a and b, which every turn about their axis leaves in place, so
-// the candidates of one search share them (index 2 * (sphere is b) + view).
-using AxisSphereImages = std::array<LocatedImage, 4>;
-
 LocatedFit locateAndFit(const StereoRig& rig, const MarkerModel& model, const Eigen::Isometry3d& T,
                         const Eigen::Isometry3d& T_turned, int a, int b, const cv::Mat& left_bgr,
                         const cv::Mat& right_bgr, const AxisContrastOptions& o,
@@ -185,8 +186,7 @@ LocatedFit locateAndFit(const StereoRig& rig, const MarkerModel& model, const Ei
           axis_images && (s == a || s == b) ? (*axis_images)[2 * (s == b) + right] : own;
       if (!im.done) {
         im.done = true;
-        im.in_view = sphereImageInView(rig, model, T_turned, s, right, &im.uv, &im.radius_px);
-        im.measured = im.in_view &&
+        im.measured = sphereImageInView(rig, model, T_turned, s, right, &im.uv, &im.radius_px) &&
                       locateSphereByContrast(right ? right_bgr : left_bgr, im.uv, im.radius_px,
                                              model.colors[model.spheres[s].color], im.radius_px,
                                              &im.found, &im.contrast) &&

@@ -106,8 +106,8 @@ bool locateSphereByContrast(const cv::Mat& bgr, const Eigen::Vector2d& uv0, doub
   // A grid of a third of the radius over the reach (its places within 0.24 radii of any
   // centre, inside the measure's plateau: a sharp disc keeps its inside and ring on their
   // sides up to 0.3 radii off, a blurred one falls slowly), then 3 x 3 neighbourhoods at
-  // half the step down to 1 px: 50-65 places measured whatever the radius (a fifth of the
-  // radius measured 90-110 for the same places: docs/docking.md "Session 8").
+  // half the step down to 1 px: 50-65 places measured at 9-27 px radius (a grid of a fifth
+  // of the radius: 90-110; docs/docking.md "Session 8").
   double step = std::max(1.0, radius_px / 3.0);
   bool any = false;
   Eigen::Vector2d best = uv0;
