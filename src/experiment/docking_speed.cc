@@ -7,6 +7,8 @@
 #include <map>
 #include <sstream>
 
+#include <opencv2/core.hpp>
+
 #include "core/json_file.h"
 #include "experiment/gnuplot_plot.h"
 
@@ -105,7 +107,7 @@ nlohmann::json writeDockingSpeed(const std::filesystem::path& out, const Docking
       {"realtime_ratio", o.target_ratio}};
   j["hold_s"] = o.hold_s;
   j["repeats"] = o.repeats;
-  j["threads"] = 1;
+  j["threads"] = cv::getNumThreads();  // OpenCV's; the command sets 1: the figure is per core
   nlohmann::json gs = nlohmann::json::array();
   std::ostringstream dat;
   dat << "# index median_ratio_cpu min max median_ratio_wall label\n";
@@ -127,11 +129,11 @@ nlohmann::json writeDockingSpeed(const std::filesystem::path& out, const Docking
       docked += t->docked;
     }
     const double med = median(rc);
+    const auto [lo, hi] = std::minmax_element(rc.begin(), rc.end());
     const bool meets = med >= o.target_ratio;
     all_meet = all_meet && meets;
     worst_median = std::min(worst_median, med);
-    top = std::max(top, *std::max_element(rc.begin(), rc.end()));
-    top = std::max(top, *std::max_element(rw.begin(), rw.end()));
+    top = std::max({top, *hi, *std::max_element(rw.begin(), rw.end())});
     const double est_render = median(render) > 0 ? median(estimate) / median(render) : NAN;
     gs.push_back({{"scenario", order[i].first},
                   {"kind", order[i].second},
@@ -141,17 +143,16 @@ nlohmann::json writeDockingSpeed(const std::filesystem::path& out, const Docking
                   {"wall_s_median", median(wall)},
                   {"cpu_s_median", median(cpu)},
                   {"realtime_ratio_cpu_median", med},
-                  {"realtime_ratio_cpu_min", *std::min_element(rc.begin(), rc.end())},
-                  {"realtime_ratio_cpu_max", *std::max_element(rc.begin(), rc.end())},
+                  {"realtime_ratio_cpu_min", *lo},
+                  {"realtime_ratio_cpu_max", *hi},
                   {"realtime_ratio_median", median(rw)},
                   {"render_ms_per_frame_median", median(render)},
                   {"estimate_ms_per_frame_median", median(estimate)},
                   {"estimate_to_render",
                    std::isfinite(est_render) ? nlohmann::json(est_render) : nlohmann::json()},
                   {"meets_target", meets}});
-    dat << i << " " << fmt(med) << " " << fmt(*std::min_element(rc.begin(), rc.end())) << " "
-        << fmt(*std::max_element(rc.begin(), rc.end())) << " " << fmt(median(rw)) << " "
-        << gnuplotQuoted(order[i].first + " " + order[i].second) << "\n";
+    dat << i << " " << fmt(med) << " " << fmt(*lo) << " " << fmt(*hi) << " " << fmt(median(rw))
+        << " " << gnuplotQuoted(order[i].first + " " + order[i].second) << "\n";
   }
   j["groups"] = gs;
   j["worst_group_median_ratio_cpu"] =
