@@ -50,6 +50,27 @@ TEST_F(Cli, EstimateFindsTheExampleMarker) {
     EXPECT_TRUE(j.contains(key)) << key;
 }
 
+TEST_F(Cli, EstimateReportsAnUncertaintyWhenDetectedAndAReasonWhenNot) {
+  const CliRun r = vdock(pair(), dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j["detected"].get<bool>());
+  EXPECT_GT(j["position_sigma_mm"].get<double>(), 0.0);
+  EXPECT_LT(j["position_sigma_mm"].get<double>(), 10.0);
+  EXPECT_GT(j["rotation_sigma_deg"].get<double>(), 0.0);
+  EXPECT_FALSE(j.contains("reason"));
+  // The same left image twice: no pose explains both views (no disparity fits).
+  const CliRun same = vdock("estimate --calib " + (dir_ / "stereo.yaml").string() + " --marker " +
+                                (dir_ / "marker.json").string() + " --left " +
+                                (dir_ / "L.png").string() + " --right " +
+                                (dir_ / "L.png").string(),
+                            dir_);
+  ASSERT_EQ(same.exit_code, 0) << same.err;
+  const auto k = nlohmann::json::parse(same.out);
+  EXPECT_FALSE(k["detected"].get<bool>());
+  EXPECT_FALSE(k["reason"].get<std::string>().empty());
+}
+
 TEST_F(Cli, BlobsMethodAlsoFindsIt) {
   const CliRun r = vdock(pair() + " --method blobs", dir_);
   ASSERT_EQ(r.exit_code, 0) << r.err;

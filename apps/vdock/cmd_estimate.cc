@@ -105,9 +105,14 @@ nlohmann::json toJson(const PoseEstimate& e, const std::string& method) {
     j["refined"] = e.refined;
     j["fitness_before_refine"] = e.fitness_before_refine;
   }
-  if (e.covariance) {
+  if (!e.detected && !e.reason.empty()) j["reason"] = e.reason;
+  if (e.detected && std::isfinite(e.position_sigma_mm)) {
+    j["position_sigma_mm"] = e.position_sigma_mm;
+    j["rotation_sigma_deg"] = e.rotation_sigma_deg;
+  }
+  if (e.covariance) {  // the refinement's own covariance per camera axis (not calibrated)
     const auto& C = *e.covariance;
-    j["position_sigma_mm"] = {std::sqrt(C(0, 0)), std::sqrt(C(1, 1)), std::sqrt(C(2, 2))};
+    j["refinement_sigma_mm"] = {std::sqrt(C(0, 0)), std::sqrt(C(1, 1)), std::sqrt(C(2, 2))};
   }
   return j;
 }

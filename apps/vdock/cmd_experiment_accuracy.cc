@@ -18,6 +18,7 @@
 #include "apps/vdock/command.h"
 #include "core/error.h"
 #include "core/json_file.h"
+#include "experiment/accuracy_images.h"
 #include "experiment/accuracy_sweep.h"
 #include "geometry/se3.h"
 
@@ -38,11 +39,28 @@ nlohmann::json summaryJson(const std::vector<AccuracySummaryRow>& s) {
                     {"leds", r.leds ? "on" : "off"},
                     {"frames", r.frames},
                     {"detection_rate", r.detection_rate},
+                    {"false_detection_rate", r.false_detection_rate},
+                    {"within_3_sigma_rate", number(r.within_3_sigma_rate)},
                     {"position_error_mm_median", number(r.position_error_mm_median)},
                     {"position_error_mm_p95", number(r.position_error_mm_p95)},
                     {"rotation_error_deg_median", number(r.rotation_error_deg_median)},
                     {"rotation_error_deg_p95", number(r.rotation_error_deg_p95)}});
   return {{"rows", rows}};
+}
+
+// Per method over every frame: the headline figures of an image-set run.
+nlohmann::json totalsJson(const std::vector<AccuracyRow>& rows) {
+  std::vector<AccuracyRow> all = rows;
+  for (auto& r : all) r.ftu = -1, r.lighting = "all", r.leds = true;
+  nlohmann::json t = nlohmann::json::object();
+  for (const auto& s : experiment::summarise(all))
+    t[s.method] = {{"frames", s.frames},
+                   {"detection_rate", s.detection_rate},
+                   {"false_detection_rate", s.false_detection_rate},
+                   {"within_3_sigma_rate", number(s.within_3_sigma_rate)},
+                   {"position_error_mm_median", number(s.position_error_mm_median)},
+                   {"rotation_error_deg_median", number(s.rotation_error_deg_median)}};
+  return t;
 }
 
 std::string resultsCsv(const std::vector<AccuracyRow>& rows) {
@@ -51,7 +69,7 @@ std::string resultsCsv(const std::vector<AccuracyRow>& rows) {
     << "method,ftu,lighting,lux,leds,pose,distance_mm,truth_x_mm,truth_y_mm,truth_z_mm,"
        "truth_yaw_deg,truth_pitch_deg,truth_roll_deg,est_x_mm,est_y_mm,est_z_mm,est_yaw_deg,"
        "est_pitch_deg,est_roll_deg,reported,position_error_mm,rotation_error_deg,detected,"
-       "fitness,time_ms\n";
+       "fitness,time_ms,set,frame,reason,position_sigma_mm,rotation_sigma_deg\n";
   const double k = 180.0 / 3.14159265358979323846;
   for (const auto& r : rows) {
     const Eigen::Vector3d t = r.T_left_marker_truth.translation(),
@@ -63,14 +81,17 @@ std::string resultsCsv(const std::vector<AccuracyRow>& rows) {
       << t.y() << "," << t.z() << "," << yt.x() << "," << yt.y() << "," << yt.z() << "," << e.x()
       << "," << e.y() << "," << e.z() << "," << ye.x() << "," << ye.y() << "," << ye.z() << ","
       << r.reported << "," << r.position_error_mm << "," << r.rotation_error_deg << ","
-      << r.detected << "," << r.fitness << "," << r.time_ms << "\n";
+      << r.detected << "," << r.fitness << "," << r.time_ms << "," << r.set << "," << r.frame_id
+      << ",\"" << r.reason << "\"," << r.position_sigma_mm << "," << r.rotation_sigma_deg << "\n";
   }
   return o.str();
 }
 
 // One data file per (method, lighting, leds) for gnuplot: ftu rate median_mm. The
 // script's paths are relative to `out` (run gnuplot there: `cd out && gnuplot accuracy.gp`).
-void writePlots(const std::filesystem::path& out, const std::vector<AccuracySummaryRow>& s) {
+void writePlots(const std::filesystem::path& out, const std::vector<AccuracySummaryRow>& s,
+                const std::string& what_was_seen, const std::string& day_label,
+                const std::string& night_label) {
   const std::vector<std::string> methods = {"rmga", "rmga_norefine", "blobs", "apriltag"};
   const std::vector<std::string> colours = {"#c03020", "#e09020", "#2060c0", "#208040"};
   std::ostringstream gp;
@@ -95,7 +116,7 @@ void writePlots(const std::filesystem::path& out, const std::vector<AccuracySumm
        << "set multiplot layout 2,2 title '"
        << (what == "detection" ? "Detection rate (pose within 20 mm of truth)"
                                : "Median position error of detections")
-       << " against turbidity, seed marker 400-900 mm'\n"
+       << " against turbidity, " << what_was_seen << "'\n"
        << "set grid\nset xlabel 'turbidity (FTU)'\nset xrange [-2:62]\n"
        << "set datafile missing 'nan'\n";
     if (what == "detection")
@@ -106,7 +127,7 @@ void writePlots(const std::filesystem::path& out, const std::vector<AccuracySumm
     const int col = what == "detection" ? 2 : 3;
     for (const std::string light : {"day", "night"})
       for (const bool leds : {true, false}) {
-        gp << "set title '" << (light == "day" ? "day 1280 lx" : "night 80 lx") << ", LEDs "
+        gp << "set title '" << (light == "day" ? day_label : night_label) << ", LEDs "
            << (leds ? "on" : "off") << "'\nplot ";
         for (size_t i = 0; i < methods.size(); ++i) {
           const std::string name = methods[i] + "_" + light + (leds ? "_on" : "_off") + ".dat";
@@ -123,7 +144,7 @@ void writePlots(const std::filesystem::path& out, const std::vector<AccuracySumm
   if (std::system(cmd.c_str()) != 0) std::cerr << "experiment accuracy: gnuplot failed\n";
 }
 
-void runAccuracy(const std::string& out_dir, bool quick, int poses, uint64_t seed,
+void runAccuracy(const std::string& out_dir, bool quick, int poses, uint64_t seed, bool verify,
                  const std::vector<double>& leds_day, const std::vector<double>& leds_night,
                  const std::vector<double>& ftu) {
   const std::filesystem::path out(out_dir);
@@ -132,6 +153,7 @@ void runAccuracy(const std::string& out_dir, bool quick, int poses, uint64_t see
   if (ec) throw InputError(out_dir, "", "cannot create output folder: " + ec.message());
   experiment::AccuracySweepOptions o;
   o.seed = seed;
+  o.verify = verify;
   if (quick) {
     o.ftu = {0, 20, 40, 60};
     o.poses = 4;
@@ -165,6 +187,7 @@ void runAccuracy(const std::string& out_dir, bool quick, int poses, uint64_t see
       {"blobs_apriltag", "single frame (the first render of the pose)"},
       {"apriltag", {{"family", "tag36h11"}, {"id", o.tag_id}, {"size_mm", o.tag_size_mm}}},
       {"detection", "reported and position error < 20 mm; errors over detections only"},
+      {"verify", verify},
       {"seed", seed}};
   writeJsonFile(out / "protocol.json", protocol);
   std::cout << "experiment accuracy: " << o.ftu.size() << " turbidities x 2 lightings x 2 LED "
@@ -185,9 +208,57 @@ void runAccuracy(const std::string& out_dir, bool quick, int poses, uint64_t see
                   const double d = r.T_left_marker_truth.translation().norm();
                   return d >= 500 && d <= 700;
                 })));
-  writePlots(out, summary);
+  writePlots(out, summary, "seed marker 400-900 mm", "day 1280 lx", "night 80 lx");
   std::cout << "wrote " << (out / "results.csv").string() << ", summary.json, "
             << "summary_600mm.json, detection.png, position_error.png\n";
+}
+
+void runAccuracyOnImageSets(const std::string& images, const std::string& out_dir,
+                            const experiment::ImageAccuracyOptions& o) {
+  const auto sets = experiment::readStereoImageSets(images);  // every input read before output
+  const std::filesystem::path out(out_dir);
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec) throw InputError(out_dir, "", "cannot create output folder: " + ec.message());
+  int frames = 0;
+  nlohmann::json set_names = nlohmann::json::array();
+  for (const auto& s : sets) frames += static_cast<int>(s.frames.size()), set_names.push_back(s.name);
+  const nlohmann::json protocol = {
+      {"images", images},
+      {"sets", set_names},
+      {"frames", frames},
+      {"methods", o.methods},
+      {"rmga", o.budget_ms > 0 ? "cold start per frame, budget " + std::to_string(o.budget_ms) + " ms"
+                               : "cold start per frame, " + std::to_string(o.generations) +
+                                     " generations"},
+      {"detection", "reported and position error < 20 mm; errors over detections only"},
+      {"false_detection", "reported and position error >= 20 mm, over all frames"},
+      {"verify", o.verify},
+      {"seed", o.seed}};
+  writeJsonFile(out / "protocol.json", protocol);
+  std::cout << "experiment accuracy: " << sets.size() << " image set(s), " << frames
+            << " frames, methods";
+  for (const auto& m : o.methods) std::cout << " " << m;
+  std::cout << "\n" << std::flush;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto rows =
+      experiment::runAccuracyOnImages(sets, o, [&](int done, int total, const std::string& l) {
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        std::cout << "[" << done << "/" << total << ", " << std::fixed << std::setprecision(0) << s
+                  << " s] " << std::defaultfloat << l << "\n"
+                  << std::flush;
+      });
+  writeTextFile(out / "results.csv", resultsCsv(rows));
+  const auto summary = experiment::summarise(rows);
+  nlohmann::json sj = summaryJson(summary);
+  sj["totals"] = totalsJson(rows);
+  writeJsonFile(out / "summary.json", sj);
+  writePlots(out, summary, "image sets " + set_names.dump(), "day", "night");
+  for (const auto& [method, t] : sj["totals"].items())
+    std::cout << method << ": detection_rate " << t["detection_rate"] << ", false_detection_rate "
+              << t["false_detection_rate"] << " over " << t["frames"] << " frames\n";
+  std::cout << "wrote " << (out / "results.csv").string() << ", summary.json, detection.png, "
+            << "position_error.png\n";
 }
 
 const ExperimentRegistration kAccuracy("accuracy", [](CLI::App& experiment) {
@@ -215,7 +286,38 @@ const ExperimentRegistration kAccuracy("accuracy", [](CLI::App& experiment) {
   auto ftu = std::make_shared<std::vector<double>>();
   cmd->add_option("--ftu", *ftu, "turbidities to sweep (FTU; default 0 5 ... 60)")
       ->check(CLI::Range(0.0, 200.0));
-  cmd->callback([=] { runAccuracy(*out, *quick, *poses, *seed, *leds_day, *leds_night, *ftu); });
+  auto images = std::make_shared<std::string>();
+  cmd->add_option("--images", *images,
+                  "score an image set folder (truth.json, stereo.yaml, marker.json; or a folder of "
+                  "such sets) instead of rendering the sweep");
+  auto methods = std::make_shared<std::vector<std::string>>();
+  cmd->add_option("--methods", *methods, "with --images: methods to run (default rmga blobs)");
+  auto budget = std::make_shared<double>(500.0);
+  cmd->add_option("--budget-ms", *budget,
+                  "with --images: RM-GA wall-time budget per frame (ms; 0 = use --generations)")
+      ->check(CLI::Range(0.0, 60000.0));
+  auto generations = std::make_shared<int>(0);
+  cmd->add_option("--generations", *generations,
+                  "with --images: RM-GA generations per frame (deterministic; sets --budget-ms 0)")
+      ->check(CLI::Range(1, 1000000));
+  auto verify = std::make_shared<std::string>("on");
+  cmd->add_option("--verify", *verify, "the RM-GA's verification stage: on (default) or off")
+      ->check(CLI::IsMember({"on", "off"}));
+  cmd->callback([=] {
+    if (images->empty()) {
+      runAccuracy(*out, *quick, *poses, *seed, *verify == "on", *leds_day, *leds_night, *ftu);
+      return;
+    }
+    experiment::ImageAccuracyOptions o;
+    if (!methods->empty()) o.methods = *methods;
+    o.budget_ms = *generations > 0 ? 0.0 : *budget;
+    o.generations = *generations;
+    o.seed = *seed;
+    o.verify = *verify == "on";
+    if (o.budget_ms <= 0 && o.generations <= 0)
+      throw InputError("--budget-ms", "", "0 needs --generations N");
+    runAccuracyOnImageSets(*images, *out, o);
+  });
 });
 
 }  // namespace

@@ -70,6 +70,7 @@ std::vector<AccuracyRow> runAccuracySweep(
   RmgaOptions ro;
   ro.generations = o.generations;
   ro.seed = o.seed;
+  ro.verify = o.verify;
   RmgaOptions ro_plain = ro;
   ro_plain.refine = false;
   RmgaEstimator rmga(scene.rig, scene.marker, ro), rmga_plain(scene.rig, scene.marker, ro_plain);
@@ -111,6 +112,9 @@ std::vector<AccuracyRow> runAccuracySweep(
             r.detected = e.detected && r.position_error_mm < o.detection_limit_mm;
             r.fitness = e.fitness;
             r.time_ms = e.time_ms;
+            r.reason = e.reason;
+            r.position_sigma_mm = e.position_sigma_mm;
+            r.rotation_sigma_deg = e.rotation_sigma_deg;
             det[method] += r.detected;
             rows.push_back(r);
           };
@@ -162,9 +166,21 @@ std::vector<AccuracySummaryRow> summarise(const std::vector<AccuracyRow>& rows,
     std::tie(s.method, s.ftu, s.lighting, s.leds) = k;
     s.frames = static_cast<int>(g.size());
     std::vector<double> pe, re;
-    for (const AccuracyRow* r : g)
+    int false_reports = 0, with_sigma = 0, within = 0;
+    for (const AccuracyRow* r : g) {
       if (r->detected) pe.push_back(r->position_error_mm), re.push_back(r->rotation_error_deg);
-    s.detection_rate = static_cast<double>(pe.size()) / std::max<size_t>(g.size(), 1);
+      if (r->reported && !r->detected) ++false_reports;
+      if (r->reported && std::isfinite(r->position_sigma_mm) &&
+          std::isfinite(r->rotation_sigma_deg)) {
+        ++with_sigma;
+        within += r->position_error_mm <= 3.0 * r->position_sigma_mm &&
+                  r->rotation_error_deg <= 3.0 * r->rotation_sigma_deg;
+      }
+    }
+    const double n = static_cast<double>(std::max<size_t>(g.size(), 1));
+    s.detection_rate = static_cast<double>(pe.size()) / n;
+    s.false_detection_rate = false_reports / n;
+    if (with_sigma > 0) s.within_3_sigma_rate = static_cast<double>(within) / with_sigma;
     s.position_error_mm_median = quantile(pe, 0.5);
     s.position_error_mm_p95 = quantile(pe, 0.95);
     s.rotation_error_deg_median = quantile(re, 0.5);

@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -43,10 +44,12 @@ struct AccuracySweepOptions {
   double tag_size_mm = 50.0;
   double detection_limit_mm = 20.0;
   uint64_t seed = 1;
+  bool verify = true;  // the RM-GA's verification stage (pose_verification.h)
 };
 
 struct AccuracyRow {  // one frame and method
   std::string method, lighting;
+  std::string set, frame_id;  // image sets only (runAccuracyOnImages)
   double ftu = 0, lux = 0;
   bool leds = false;
   int pose_index = 0;
@@ -55,6 +58,10 @@ struct AccuracyRow {  // one frame and method
   double position_error_mm = 0, rotation_error_deg = 0;
   bool detected = false;  // reported and within the detection limit
   double fitness = 0, time_ms = 0;
+  std::string reason;  // why the estimator did not report the pose (empty when it did)
+  // The estimator's 1-sigma uncertainty of a reported pose (NaN when it gives none).
+  double position_sigma_mm = std::numeric_limits<double>::quiet_NaN();
+  double rotation_sigma_deg = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct AccuracySummaryRow {
@@ -62,7 +69,12 @@ struct AccuracySummaryRow {
   double ftu = 0;
   bool leds = false;
   int frames = 0;
-  double detection_rate = 0;
+  double detection_rate = 0;  // reported and within the detection limit, over all frames
+  // Reported but off by the detection limit or more, over all frames.
+  double false_detection_rate = 0;
+  // Of the reported frames with an uncertainty: position and rotation error both within
+  // 3 sigma (NaN when none).
+  double within_3_sigma_rate = std::numeric_limits<double>::quiet_NaN();
   // Over the detected frames (NaN when none).
   double position_error_mm_median = 0, position_error_mm_p95 = 0;
   double rotation_error_deg_median = 0, rotation_error_deg_p95 = 0;

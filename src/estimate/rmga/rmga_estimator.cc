@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/error.h"
+#include "estimate/rmga/pose_verification.h"
 #include "estimate/rmga/sphere_axis_rotation.h"
 #include "geometry/se3.h"
 
@@ -38,7 +40,11 @@ RmgaEstimator::RmgaEstimator(const StereoRig& rig, const MarkerModel& model,
       refiner_(rig, model, options.refinement),
       centroid_refiner_(rig, model),
       blobs_(rig, model, options.blobs),
-      ga_(options.ga, options.seed) {}
+      ga_(options.ga, options.seed) {
+  if (const std::string err = options.verification.validate(); !err.empty())
+    throw InputError("estimator options", "verification." + err.substr(0, err.find(':')),
+                     err.substr(err.find(':') + 2));
+}
 
 void RmgaEstimator::reset() {
   ga_ = GeneticSearch(options_.ga, options_.seed);
@@ -427,6 +433,26 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
   const bool located_confirm =
       located && options_.rim_confirm_rms_px > 0 && located_rms_px <= options_.rim_confirm_rms_px;
   e.detected = observable && (f.total >= options_.threshold || rims_confirm || located_confirm);
+  if (!e.detected)
+    e.reason = !observable ? "fewer than two spheres seen: the pose is not observable"
+                           : "fitness " + std::to_string(f.total) +
+                                 " below the threshold and no rim or located-centre fit confirms it";
+  if (e.detected && options_.verify && frame_left_ && frame_right_) {
+    // The stage that decides `detected`: the pose must explain both images.
+    const VerificationResult v =
+        verifyMarkerPose(rig_, model_, T, *frame_left_, *frame_right_, options_.verification);
+    e.detected = v.verified;
+    e.reason = v.reason;
+    if (v.verified) {
+      if (v.corrected) adopt(v.T_left_marker);
+      e.T_left_marker = T;
+      e.fitness = f.total;
+      e.fitness_hue = f.hue;
+      e.fitness_brightness = f.brightness;
+      e.position_sigma_mm = v.position_sigma_mm;
+      e.rotation_sigma_deg = v.rotation_sigma_deg;
+    }
+  }
   frames_lost_ = e.detected ? 0 : frames_lost_ + 1;
   // The motion since the last detection, kept only across consecutive detections.
   // (last_T_ already holds the prediction when one was applied; compare with the

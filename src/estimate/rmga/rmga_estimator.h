@@ -28,6 +28,7 @@
 #include "estimate/rmga/genetic_search.h"
 #include "estimate/rmga/marker_fitness.h"
 #include "estimate/rmga/pose_refiner.h"
+#include "estimate/rmga/pose_verification.h"
 #include "estimate/rmga/sphere_axis_rotation.h"
 #include "geometry/chromosome.h"
 #include "vision/label_map.h"
@@ -117,6 +118,10 @@ struct RmgaOptions {
   // the GA's, the triangulated pose (refined) is taken instead.
   bool blob_consistency = true;
   double blob_disagreement_mm = 20.0;
+  // Verification (pose_verification.h): with frames (estimate()), a pose is reported
+  // detected only when it explains both images.
+  bool verify = true;
+  VerificationOptions verification;
   LabelMapOptions labels;
   RefineOptions refinement;
   BlobTriangulationOptions blobs;

@@ -1,0 +1,298 @@
+#include "estimate/rmga/pose_verification.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+#include "estimate/rmga/pose_levenberg_marquardt.h"
+#include "estimate/rmga/sphere_contrast.h"
+#include "estimate/rmga/sphere_image_centre.h"
+
+namespace vdock {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Upper quantile z of the standard normal (P(Z > z) = p), Acklam's rational approximation
+// refined by one Halley step (relative error < 1e-9).
+double normalUpperQuantile(double p) {
+  const double q = 1.0 - p;
+  static const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
+                             1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
+  static const double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
+                             6.680131188771972e+01,  -1.328068155288572e+01};
+  static const double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
+                             -2.549732539343734e+00, 4.374664141464968e+00,  2.938163982698783e+00};
+  static const double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
+                             3.754408661907416e+00};
+  double x;
+  if (q > 1 - 0.02425) {
+    const double t = std::sqrt(-2 * std::log(1 - q));
+    x = -(((((c[0] * t + c[1]) * t + c[2]) * t + c[3]) * t + c[4]) * t + c[5]) /
+        ((((d[0] * t + d[1]) * t + d[2]) * t + d[3]) * t + 1);
+  } else if (q < 0.02425) {
+    const double t = std::sqrt(-2 * std::log(q));
+    x = (((((c[0] * t + c[1]) * t + c[2]) * t + c[3]) * t + c[4]) * t + c[5]) /
+        ((((d[0] * t + d[1]) * t + d[2]) * t + d[3]) * t + 1);
+  } else {
+    const double t = q - 0.5, r = t * t;
+    x = (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * t /
+        (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1);
+  }
+  const double e = 0.5 * std::erfc(-x / std::sqrt(2.0)) - q;
+  const double u = e * std::sqrt(2 * kPi) * std::exp(x * x / 2);
+  return x - u / (1 + x * u / 2);
+}
+
+// Chi-square quantile with k degrees of freedom exceeded with probability p
+// (Wilson-Hilferty; within 1 % of the exact value for k >= 3 and p >= 1e-4).
+double chiSquareUpperQuantile(int k, double p) {
+  const double z = normalUpperQuantile(p);
+  const double h = 2.0 / (9.0 * k);
+  return k * std::pow(1.0 - h + z * std::sqrt(h), 3);
+}
+
+// Step 1: where the pose puts every sphere's image, and which views are expected.
+std::vector<SphereViewEvidence> predictViews(const StereoRig& rig, const MarkerModel& model,
+                                             const Eigen::Isometry3d& T,
+                                             const VerificationOptions& o) {
+  const int n = static_cast<int>(model.spheres.size());
+  std::vector<SphereViewEvidence> views;
+  std::vector<bool> projected;
+  for (int s = 0; s < n; ++s)
+    for (bool right : {false, true}) {
+      SphereViewEvidence v;
+      v.sphere = s;
+      v.right = right;
+      Eigen::Vector3d c;
+      const bool ok = sphereImageCentreInView(rig, model.spheres[s], T, right, &v.predicted, &c);
+      if (ok) {
+        const PinholeCamera& cam = right ? rig.right : rig.left;
+        const double r = model.spheres[s].radius_mm;
+        v.radius_px = cam.fx() * r / std::sqrt(std::max(c.squaredNorm() - r * r, 1e-9));
+        v.expected = cam.inImage(v.predicted, (1.0 + o.margin_radii) * v.radius_px);
+      }
+      projected.push_back(ok);
+      views.push_back(v);
+    }
+  // A disc overlapping another sphere's disc in the same view is not fully visible.
+  for (size_t i = 0; i < views.size(); ++i)
+    for (size_t k = 0; k < views.size(); ++k)
+      if (i != k && views[i].right == views[k].right && projected[i] && projected[k] &&
+          (views[i].predicted - views[k].predicted).norm() <
+              (1.0 + o.margin_radii) * (views[i].radius_px + views[k].radius_px))
+        views[i].expected = false;
+  return views;
+}
+
+// Step 2: each expected view looked for by its contrast near the prediction.
+void locateViews(const MarkerModel& model, const cv::Mat& left_bgr, const cv::Mat& right_bgr,
+                 const VerificationOptions& o, std::vector<SphereViewEvidence>* views) {
+  for (SphereViewEvidence& v : *views) {
+    if (!v.expected) continue;
+    SphereContrast c;
+    Eigen::Vector2d uv;
+    const ColorClass& cls = model.colors[model.spheres[v.sphere].color];
+    if (!locateSphereByContrast(v.right ? right_bgr : left_bgr, v.predicted, v.radius_px, cls,
+                                o.reach_radii * v.radius_px, &uv, &c))
+      continue;
+    v.found = uv;
+    v.significance = c.significance();
+    v.colour = c.colour;
+    v.located = v.significance >= o.min_significance && v.colour >= o.min_colour;
+    const double noise_px = o.centre_sigma_noise_gain * v.radius_px / std::max(v.significance, 1.0);
+    v.sigma_px = std::sqrt(std::pow(o.centre_sigma_floor_px, 2) +
+                           std::pow(o.centre_sigma_per_radius * v.radius_px, 2) +
+                           noise_px * noise_px);
+  }
+}
+
+// Normalised residuals (predicted minus located, over sigma) of the located views at P.
+bool normalisedResiduals(const StereoRig& rig, const MarkerModel& model,
+                         const std::vector<const SphereViewEvidence*>& used,
+                         const Eigen::Isometry3d& P, Eigen::VectorXd* r) {
+  r->resize(2 * static_cast<Eigen::Index>(used.size()));
+  for (size_t i = 0; i < used.size(); ++i) {
+    Eigen::Vector2d uv;
+    Eigen::Vector3d c;
+    if (!sphereImageCentreInView(rig, model.spheres[used[i]->sphere], P, used[i]->right, &uv, &c))
+      return false;
+    r->segment<2>(2 * static_cast<Eigen::Index>(i)) = (uv - used[i]->found) / used[i]->sigma_px;
+  }
+  return true;
+}
+
+// Step 3's test on the residuals at one pose: chi^2 and the largest normalised residual.
+struct ResidualTest {
+  bool evaluated = false, passed = false;
+  double chi2 = 0.0, worst = 0.0, rms_px = 0.0;
+  size_t worst_index = 0;
+};
+
+ResidualTest testResiduals(const StereoRig& rig, const MarkerModel& model,
+                           const std::vector<const SphereViewEvidence*>& used,
+                           const Eigen::Isometry3d& P, double chi2_limit, double max_residual) {
+  ResidualTest t;
+  Eigen::VectorXd r;
+  if (!normalisedResiduals(rig, model, used, P, &r)) return t;
+  t.evaluated = true;
+  t.chi2 = r.squaredNorm();
+  double sum_px = 0.0;
+  for (size_t i = 0; i < used.size(); ++i) {
+    const double z = r.segment<2>(2 * static_cast<Eigen::Index>(i)).norm();
+    sum_px += std::pow(z * used[i]->sigma_px, 2);
+    if (z > t.worst) t.worst = z, t.worst_index = i;
+  }
+  t.rms_px = std::sqrt(sum_px / static_cast<double>(used.size()));
+  t.passed = t.chi2 <= chi2_limit && t.worst <= max_residual;
+  return t;
+}
+
+// Step 4: the covariance of P from the residuals' Jacobian in (origin mm, rotation about
+// the origin rad), scaled by chi^2 / dof when the residuals are larger than modelled.
+bool poseCovariance(const StereoRig& rig, const MarkerModel& model,
+                    const std::vector<const SphereViewEvidence*>& used, const Eigen::Isometry3d& P,
+                    double chi2, int dof, Matrix6d* cov) {
+  Eigen::VectorXd r0;
+  if (!normalisedResiduals(rig, model, used, P, &r0)) return false;
+  Eigen::MatrixXd J(r0.size(), 6);
+  for (int k = 0; k < 6; ++k) {
+    const double h = k < 3 ? 1e-3 : 1e-6;
+    Eigen::Isometry3d Q = P;
+    if (k < 3) {
+      Q.translation()[k] += h;
+    } else {
+      Q.linear() = Eigen::AngleAxisd(h, Eigen::Vector3d::Unit(k - 3)).toRotationMatrix() *
+                   P.linear();
+    }
+    Eigen::VectorXd rk;
+    if (!normalisedResiduals(rig, model, used, Q, &rk)) return false;
+    J.col(k) = (rk - r0) / h;
+  }
+  const Matrix6d H = J.transpose() * J;
+  Eigen::LDLT<Matrix6d> ldlt(H);
+  if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return false;
+  *cov = ldlt.solve(Matrix6d::Identity());
+  if (!cov->allFinite() || (cov->diagonal().array() <= 0).any()) return false;
+  if (dof > 0) *cov *= std::max(1.0, chi2 / dof);
+  return true;
+}
+
+std::string viewName(const MarkerModel& model, const SphereViewEvidence& v) {
+  return model.colors[model.spheres[v.sphere].color].name + " sphere in the " +
+         (v.right ? "right" : "left") + " image";
+}
+
+}  // namespace
+
+std::string VerificationOptions::validate() const {
+  if (!(margin_radii >= 0 && margin_radii <= 2)) return "margin_radii: expected 0..2";
+  if (!(reach_radii > 0 && reach_radii <= 3)) return "reach_radii: expected (0, 3]";
+  if (!(min_significance > 0)) return "min_significance: expected > 0";
+  if (!(min_colour >= 0 && min_colour <= 1)) return "min_colour: expected 0..1";
+  if (!(centre_sigma_floor_px > 0)) return "centre_sigma_floor_px: expected > 0";
+  if (!(centre_sigma_per_radius >= 0)) return "centre_sigma_per_radius: expected >= 0";
+  if (!(centre_sigma_noise_gain >= 0)) return "centre_sigma_noise_gain: expected >= 0";
+  if (!(max_normalised_residual > 0)) return "max_normalised_residual: expected > 0";
+  if (!(chi2_false_alarm > 0 && chi2_false_alarm < 0.5)) return "chi2_false_alarm: expected (0, 0.5)";
+  if (min_spheres < 3) return "min_spheres: expected >= 3";
+  if (min_stereo_spheres < 1 || min_stereo_spheres > min_spheres)
+    return "min_stereo_spheres: expected 1..min_spheres";
+  if (!(max_correction_mm > 0)) return "max_correction_mm: expected > 0";
+  return "";
+}
+
+VerificationResult verifyMarkerPose(const StereoRig& rig, const MarkerModel& model,
+                                    const Eigen::Isometry3d& T, const cv::Mat& left_bgr,
+                                    const cv::Mat& right_bgr, const VerificationOptions& o) {
+  VerificationResult out;
+  out.T_left_marker = T;
+  out.views = predictViews(rig, model, T, o);
+  locateViews(model, left_bgr, right_bgr, o, &out.views);
+
+  // Test 1: every expected view located.
+  for (const SphereViewEvidence& v : out.views)
+    if (v.expected && !v.located) {
+      std::ostringstream why;
+      why << "the " << viewName(model, v) << " is not where the pose puts it (contrast "
+          << std::fixed;
+      why.precision(1);
+      why << v.significance << " sigma, colour " << v.colour << ")";
+      out.reason = why.str();
+      return out;
+    }
+  // Test 2: enough spheres, enough of them in both views.
+  const int n = static_cast<int>(model.spheres.size());
+  std::vector<const SphereViewEvidence*> used;
+  int spheres = 0, stereo = 0;
+  for (int s = 0; s < n; ++s) {
+    const int k = out.views[2 * s].located + out.views[2 * s + 1].located;
+    spheres += k > 0;
+    stereo += k == 2;
+    for (int v = 0; v < 2; ++v)
+      if (out.views[2 * s + v].located) used.push_back(&out.views[2 * s + v]);
+  }
+  if (spheres < o.min_spheres || stereo < o.min_stereo_spheres) {
+    out.reason = std::to_string(spheres) + " spheres located (" + std::to_string(stereo) +
+                 " in both views); the pose needs " + std::to_string(o.min_spheres) + " (" +
+                 std::to_string(o.min_stereo_spheres) + ")";
+    return out;
+  }
+  // Test 3: the located centres fit one pose.
+  out.dof = 2 * static_cast<int>(used.size()) - 6;
+  const double chi2_limit = chiSquareUpperQuantile(out.dof, o.chi2_false_alarm);
+  ResidualTest given = testResiduals(rig, model, used, T, chi2_limit, o.max_normalised_residual);
+  Eigen::Isometry3d P = T;
+  ResidualTest at = given;
+  if (!given.passed) {
+    Eigen::VectorXd r;
+    if (normalisedResiduals(rig, model, used, P, &r)) {
+      const auto residuals = [&](const Eigen::Isometry3d& Q, Eigen::VectorXd* rq) {
+        return normalisedResiduals(rig, model, used, Q, rq);
+      };
+      const auto solve = [](const Matrix6d& H, const Vector6d& g, double lambda) {
+        Matrix6d A = H;
+        A.diagonal() += lambda * (H.diagonal().array() + 1e-9).matrix();
+        return Vector6d(-A.ldlt().solve(g));
+      };
+      levenbergMarquardtPose(residuals, solve, 30, &P, &r);
+      at = testResiduals(rig, model, used, P, chi2_limit, o.max_normalised_residual);
+    }
+    const double moved = (P.translation() - T.translation()).norm();
+    if (!at.passed || moved > o.max_correction_mm) {
+      const ResidualTest& shown = at.evaluated ? at : given;
+      std::ostringstream why;
+      why << std::fixed;
+      why.precision(1);
+      if (at.passed)
+        why << "the located spheres fit a pose " << moved << " mm from the estimate";
+      else
+        why << "the located spheres fit no single pose: chi2 " << shown.chi2 << " > "
+            << chi2_limit << " (" << out.dof << " dof) or the "
+            << viewName(model, *used[shown.worst_index]) << " " << shown.worst
+            << " sigma off (rms " << shown.rms_px << " px)";
+      out.reason = why.str();
+      return out;
+    }
+    out.corrected = true;
+  }
+  // Step 4: the reported pose's uncertainty.
+  if (!poseCovariance(rig, model, used, P, at.chi2, out.dof, &out.covariance)) {
+    out.reason = "the located spheres leave the pose undetermined";
+    return out;
+  }
+  out.verified = true;
+  out.T_left_marker = P;
+  out.chi2 = at.chi2;
+  out.rms_px = at.rms_px;
+  out.position_sigma_mm = std::sqrt(out.covariance.topLeftCorner<3, 3>().trace());
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(out.covariance.bottomRightCorner<3, 3>());
+  out.rotation_sigma_deg = std::sqrt(std::max(eig.eigenvalues().maxCoeff(), 0.0)) * 180.0 / kPi;
+  return out;
+}
+
+}  // namespace vdock

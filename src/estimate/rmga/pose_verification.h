@@ -1,0 +1,91 @@
+#pragma once
+// Verification of a marker pose against the two frames: does the pose explain both
+// images? The stage that decides `detected` (issue: a confident wrong pose is the
+// worst output an estimator can give).
+//
+// For every sphere and view the pose predicts the image's centre and radius
+// (sphere_image_centre.h). A view is *expected* when the sphere's disc, grown by
+// margin_radii, lies inside the image and clear of every other sphere's disc; only
+// expected views are used, nothing is assumed of the others (cut by a border,
+// occluded, out of view). In each expected view the sphere is looked for by its
+// contrast with its surroundings (sphere_contrast.h: inside minus ring in linear light,
+// significance against the ring's own pixel noise, the difference's colour) within
+// reach_radii of the prediction. The pose is then tested on what was found:
+//   1. every expected view located (significance >= min_significance, colour >=
+//      min_colour); otherwise not verified, the reason names the sphere and view;
+//   2. at least min_spheres spheres located, min_stereo_spheres of them in both views;
+//   3. the located centres fit one pose: with each centre's localisation error modelled
+//      from the frame's noise as sigma_i^2 = centre_sigma_floor_px^2 +
+//      (centre_sigma_per_radius * radius_i)^2 + (centre_sigma_noise_gain * radius_i /
+//      significance_i)^2 (the last term: the pixel noise measured around the sphere,
+//      over its contrast),
+//      the pose fitted to them (Levenberg-Marquardt on the reprojection of the sphere
+//      images' centres) has chi^2 = sum |r_i / sigma_i|^2 within the chi-square
+//      quantile 1 - chi2_false_alarm for 2 n - 6 degrees of freedom, and no centre off
+//      by more than max_normalised_residual sigmas.
+// The given pose is kept when its own residuals pass 3; else the fitted pose is taken
+// when it passes and stays within max_correction_mm of it. The covariance of the
+// reported pose follows from the fit's Jacobian (Gauss-Newton, (J^T W J)^-1, scaled by
+// chi^2 / dof when that exceeds 1), in the parametrisation (marker origin in the left
+// camera frame, mm; rotation about the marker origin, rad).
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "camera/stereo_rig.h"
+#include "estimate/pose_estimate.h"
+#include "target/marker_model.h"
+
+namespace vdock {
+
+struct VerificationOptions {
+  double margin_radii = 0.3;          // [0, 2]: clearance of an expected disc, in radii
+  double reach_radii = 1.0;           // (0, 3]: search radius around the prediction
+  double min_significance = 5.0;      // > 0: contrast in noise sigmas (one-sided)
+  double min_colour = 0.5;            // [0, 1]: contrastColourMembership of the difference
+  double centre_sigma_floor_px = 0.4;  // > 0: localisation error floor (px)
+  double centre_sigma_per_radius = 0.06;  // >= 0: localisation error per image radius
+  double centre_sigma_noise_gain = 1.0;   // >= 0: radii of error per unit of 1/significance
+  double max_normalised_residual = 4.0;   // > 0: largest |r_i| / sigma_i
+  double chi2_false_alarm = 1e-3;         // (0, 0.5): false rejection rate of the chi^2 test
+  int min_spheres = 3;                    // >= 3
+  int min_stereo_spheres = 2;             // >= 1, <= min_spheres
+  double max_correction_mm = 30.0;        // > 0: largest move of the refit pose
+
+  // Empty when valid, else the first offending field and what it needs.
+  std::string validate() const;
+};
+
+struct SphereViewEvidence {
+  int sphere = 0;
+  bool right = false;
+  bool expected = false;  // disc fully inside the view and clear of the others
+  bool located = false;
+  Eigen::Vector2d predicted = Eigen::Vector2d::Zero(), found = Eigen::Vector2d::Zero();
+  double radius_px = 0.0, significance = 0.0, colour = 0.0;
+  double sigma_px = 0.0;  // modelled localisation error of `found`
+};
+
+struct VerificationResult {
+  bool verified = false;
+  std::string reason;  // why not verified ("" when verified)
+  Eigen::Isometry3d T_left_marker = Eigen::Isometry3d::Identity();  // the reported pose
+  bool corrected = false;  // the refit pose replaced the given one
+  double chi2 = 0.0;
+  int dof = 0;
+  double rms_px = 0.0;  // of the located centres at the reported pose
+  Matrix6d covariance = Matrix6d::Zero();  // (translation mm, rotation rad), see above
+  double position_sigma_mm = 0.0;          // sqrt of the translation block's trace
+  double rotation_sigma_deg = 0.0;         // sqrt of the rotation block's largest eigenvalue
+  std::vector<SphereViewEvidence> views;   // sphere-major, left then right
+};
+
+VerificationResult verifyMarkerPose(const StereoRig& rig, const MarkerModel& model,
+                                    const Eigen::Isometry3d& T_left_marker,
+                                    const cv::Mat& left_bgr, const cv::Mat& right_bgr,
+                                    const VerificationOptions& options);
+
+}  // namespace vdock

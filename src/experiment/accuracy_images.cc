@@ -1,0 +1,95 @@
+#include "experiment/accuracy_images.h"
+
+#include <memory>
+#include <sstream>
+
+#include "core/error.h"
+#include "estimate/blob_estimator.h"
+#include "estimate/rmga/rmga_estimator.h"
+#include "geometry/se3.h"
+#include "io/image_source.h"
+
+namespace vdock::experiment {
+
+namespace {
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+std::unique_ptr<MarkerPoseEstimator> makeEstimator(const std::string& method,
+                                                   const StereoImageSet& set,
+                                                   const ImageAccuracyOptions& o) {
+  if (method == "rmga") {
+    RmgaOptions ro;
+    ro.budget_ms = o.budget_ms;
+    if (o.budget_ms <= 0) ro.generations = o.generations;
+    ro.seed = o.seed;
+    ro.verify = o.verify;
+    return std::make_unique<RmgaEstimator>(set.rig, set.marker, ro);
+  }
+  if (method == "blobs") return std::make_unique<BlobEstimator>(set.rig, set.marker);
+  throw InputError("--methods", "", "unknown method '" + method + "' (expected rmga, blobs)");
+}
+
+cv::Mat readFrameImage(const std::filesystem::path& path, const PinholeCamera& cam) {
+  cv::Mat img = readImageBgr(path.string());
+  if (img.cols != cam.width() || img.rows != cam.height())
+    throw InputError(path.string(), "",
+                     "image is " + std::to_string(img.cols) + "x" + std::to_string(img.rows) +
+                         ", the calibration says " + std::to_string(cam.width()) + "x" +
+                         std::to_string(cam.height()));
+  return img;
+}
+}  // namespace
+
+std::vector<AccuracyRow> runAccuracyOnImages(
+    const std::vector<StereoImageSet>& sets, const ImageAccuracyOptions& o,
+    const std::function<void(int, int, const std::string&)>& progress) {
+  int total = 0, done = 0;
+  for (const auto& s : sets) total += static_cast<int>(s.frames.size());
+  std::vector<AccuracyRow> rows;
+  for (const auto& set : sets) {
+    std::vector<std::unique_ptr<MarkerPoseEstimator>> estimators;
+    for (const auto& m : o.methods) estimators.push_back(makeEstimator(m, set, o));
+    for (size_t i = 0; i < set.frames.size(); ++i) {
+      const StereoSetFrame& fr = set.frames[i];
+      const cv::Mat left = readFrameImage(fr.left, set.rig.left);
+      const cv::Mat right = readFrameImage(fr.right, set.rig.right);
+      std::ostringstream line;
+      line << set.name << "/" << fr.id << " " << fr.ftu << " FTU " << fr.lighting << " LEDs "
+           << (fr.leds ? "on" : "off") << ":";
+      for (size_t m = 0; m < estimators.size(); ++m) {
+        estimators[m]->reset();
+        const PoseEstimate e = estimators[m]->estimate(left, right);
+        AccuracyRow r;
+        r.method = o.methods[m];
+        r.set = set.name;
+        r.frame_id = fr.id;
+        r.lighting = fr.lighting;
+        r.ftu = fr.ftu;
+        r.lux = fr.lux;
+        r.leds = fr.leds;
+        r.pose_index = static_cast<int>(i);
+        r.T_left_marker_truth = fr.T_left_marker;
+        r.T_left_marker_estimate = e.T_left_marker;
+        r.reported = e.detected;
+        r.position_error_mm =
+            (e.T_left_marker.translation() - fr.T_left_marker.translation()).norm();
+        r.rotation_error_deg = rotationAngleBetween(e.T_left_marker, fr.T_left_marker) / kDeg;
+        r.detected = e.detected && r.position_error_mm < o.detection_limit_mm;
+        r.fitness = e.fitness;
+        r.time_ms = e.time_ms;
+        r.reason = e.reason;
+        r.position_sigma_mm = e.position_sigma_mm;
+        r.rotation_sigma_deg = e.rotation_sigma_deg;
+        line << " " << r.method << " "
+             << (r.detected ? "ok" : r.reported ? "WRONG" : "not detected") << " ("
+             << static_cast<int>(r.position_error_mm) << " mm)";
+        rows.push_back(r);
+      }
+      ++done;
+      if (progress) progress(done, total, line.str());
+    }
+  }
+  return rows;
+}
+
+}  // namespace vdock::experiment

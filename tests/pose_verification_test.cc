@@ -1,0 +1,118 @@
+// The verification stage (pose_verification.h) on synthetic pairs with known truth:
+// it accepts the true pose with an uncertainty that covers the error, and refuses poses
+// that do not explain the images, naming why.
+
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "core/testing.h"
+#include "estimate/rmga/pose_verification.h"
+#include "estimate/rmga/rmga_estimator.h"
+#include "geometry/se3.h"
+#include "support/synthetic_stereo.h"
+
+namespace vdock {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+struct Pair {
+  StereoRig rig = testing::exampleRig();
+  MarkerModel model = seedMarker();
+  Eigen::Isometry3d truth;
+  cv::Mat left, right;
+};
+
+Pair makePair(const Eigen::Isometry3d& truth, uint64_t seed) {
+  Pair p;
+  p.truth = truth;
+  testing::SyntheticOptions o;
+  o.seed = seed;
+  std::tie(p.left, p.right) = testing::synthesizeStereoPair(p.rig, p.model, truth, o);
+  return p;
+}
+
+TEST(PoseVerification, TruePoseIsVerifiedAndItsErrorIsWithinThreeSigma) {
+  std::mt19937_64 rng(testing::seedFromTestName());
+  std::uniform_real_distribution<double> u(-1, 1);
+  int within = 0;
+  const int n = 12;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Isometry3d truth = makePose(
+        Eigen::Quaterniond(rotationFromYawPitchRoll(20 * kDeg * u(rng), 20 * kDeg * u(rng), 0)),
+        {60 + 60 * u(rng), 30 * u(rng), 650 + 200 * u(rng)});
+    const Pair p = makePair(truth, 100 + i);
+    // Start 3 mm off: the verification refits to the located centres when needed.
+    Eigen::Isometry3d start = truth;
+    start.translation() += Eigen::Vector3d(2, -2, 1);
+    const VerificationResult v = verifyMarkerPose(p.rig, p.model, start, p.left, p.right, {});
+    ASSERT_TRUE(v.verified) << "pose " << i << ": " << v.reason;
+    EXPECT_GT(v.position_sigma_mm, 0.0);
+    EXPECT_LT(v.position_sigma_mm, 10.0);
+    const double pe = (v.T_left_marker.translation() - truth.translation()).norm();
+    const double re = rotationAngleBetween(v.T_left_marker, truth) / kDeg;
+    EXPECT_LT(pe, 8.0) << "pose " << i;
+    within += pe <= 3 * v.position_sigma_mm && re <= 3 * v.rotation_sigma_deg;
+  }
+  EXPECT_GE(within, n - 1);
+}
+
+TEST(PoseVerification, PoseOffBySeveralRadiiIsRefusedWithAReason) {
+  const Pair p = makePair(makePose(Eigen::Quaterniond::Identity(), {60, 0, 700}), 7);
+  Eigen::Isometry3d wrong = p.truth;
+  wrong.translation().x() += 80;  // four radii: every sphere's disc on background
+  const VerificationResult v = verifyMarkerPose(p.rig, p.model, wrong, p.left, p.right, {});
+  EXPECT_FALSE(v.verified);
+  EXPECT_NE(v.reason.find("not where the pose puts it"), std::string::npos) << v.reason;
+}
+
+TEST(PoseVerification, RotationThatMovesOneSphereOffItsImageIsRefused) {
+  const Pair p = makePair(makePose(Eigen::Quaterniond::Identity(), {60, 0, 650}), 8);
+  // Turned 60 degrees about the red-green axis: red and green stay, blue moves away.
+  const Eigen::Vector3d a = p.truth * p.model.spheres[0].center_mm;
+  const Eigen::Vector3d b = p.truth * p.model.spheres[1].center_mm;
+  Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
+  turn.linear() = Eigen::AngleAxisd(60 * kDeg, (b - a).normalized()).toRotationMatrix();
+  turn.translation() = 0.5 * (a + b) - turn.linear() * (0.5 * (a + b));
+  const VerificationResult v = verifyMarkerPose(p.rig, p.model, turn * p.truth, p.left, p.right, {});
+  EXPECT_FALSE(v.verified);
+  EXPECT_NE(v.reason.find("blue"), std::string::npos) << v.reason;
+}
+
+TEST(PoseVerification, EmptyFramesVerifyNothing) {
+  const Pair p = makePair(makePose(Eigen::Quaterniond::Identity(), {60, 0, 650}), 9);
+  cv::Mat blank_l(p.left.size(), p.left.type(), cv::Scalar(95, 105, 70));
+  cv::Mat blank_r = blank_l.clone();
+  const VerificationResult v = verifyMarkerPose(p.rig, p.model, p.truth, blank_l, blank_r, {});
+  EXPECT_FALSE(v.verified);
+  EXPECT_FALSE(v.reason.empty());
+}
+
+TEST(PoseVerification, SphereCutByTheBorderIsNotRequired) {
+  // The marker at the left border: the red sphere (x = -50) leaves the left view.
+  const StereoRig rig = testing::exampleRig();
+  const Eigen::Isometry3d truth = makePose(Eigen::Quaterniond::Identity(), {-265, 0, 600});
+  const Pair p = makePair(truth, 10);
+  const VerificationResult v = verifyMarkerPose(p.rig, p.model, truth, p.left, p.right, {});
+  int unexpected = 0;
+  for (const auto& view : v.views) unexpected += !view.expected;
+  EXPECT_GE(unexpected, 1);
+  EXPECT_TRUE(v.verified) << v.reason;
+}
+
+TEST(PoseVerification, InvalidOptionsNameTheField) {
+  VerificationOptions o;
+  EXPECT_TRUE(o.validate().empty());
+  o.min_spheres = 2;
+  EXPECT_NE(o.validate().find("min_spheres"), std::string::npos);
+  o = {};
+  o.chi2_false_alarm = 0.7;
+  EXPECT_NE(o.validate().find("chi2_false_alarm"), std::string::npos);
+  RmgaOptions ro;
+  ro.verification.reach_radii = 0;
+  EXPECT_THROW(RmgaEstimator(testing::exampleRig(), seedMarker(), ro), std::exception);
+}
+
+}  // namespace
+}  // namespace vdock
