@@ -122,12 +122,16 @@ void runDock(const DockArgs& args) {
   char line[512];
   std::snprintf(
       line, sizeof line,
-      "%s at t = %.2f s (final state %s); %.1f s simulated in %.1f s wall: %.2fx "
+      "%s at t = %.2f s (final state %s; by the estimate: %s%s); %.1f s simulated in %.1f s wall: "
+      "%.2fx "
       "real time (render %.1f ms, RM-GA %.1f ms per frame, wall)\n"
       "CPU: %.1f s = %.2fx real time on one core (render %.1f ms, RM-GA %.1f ms per frame, "
       "CPU)\n",
-      result.docked ? "DOCKED" : "NOT docked",
+      result.docked ? "DOCKED (true pose within the dock's tolerance)"
+                    : "NOT docked (true pose outside the dock's tolerance)",
       result.docked ? result.dock_time_s : result.simulated_s, dockingStateName(result.final_state),
+      result.docked_by_estimate ? "docked" : "not docked",
+      result.docked == result.docked_by_estimate ? "" : ", DISAGREES with the true pose",
       result.simulated_s, cost.wall_s, summary["realtime_ratio"].get<double>(),
       summary["render_ms_per_frame"].get<double>(), summary["estimate_ms_per_frame"].get<double>(),
       cost.cpu_s, summary["realtime_ratio_cpu"].get<double>(),

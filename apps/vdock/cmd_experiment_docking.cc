@@ -1,7 +1,8 @@
 // `vdock experiment docking-lighting --out DIR [--quick] [--scenario FILE]` (seed 000 Figs.
 // 10-12: 17 consecutive dockings at 40 FTU, 1280 -> 80 lx) and
-// `vdock experiment docking-sweep --out DIR [--runs N] [--seed S] [--quick]` (beyond the seed:
-// random starts +-150 mm / +-20 deg, a 0.1 m/s current, 0-50 FTU) and
+// `vdock experiment docking-sweep --out DIR [--runs N] [--seed S] [--survey-error-deg E]
+// [--quick]` (beyond the seed: random starts +-150 mm / +-20 deg, a 0.1 m/s current, 0-50 FTU,
+// a search heading surveyed to +-10 deg) and
 // `vdock experiment docking-speed --out DIR [--repeats N] [--hold S] [--scenario FILE ...]`
 // (issue 4's speed: 30 s simulated on one core). See src/experiment/docking_trials.h and
 // docking_speed.h.
@@ -36,11 +37,14 @@ void requireGnuplot() {
 
 void printTrial(const DockingTrialOutcome& t, int total, double elapsed_s) {
   std::printf(
-      "[%3d/%3d] %4.1f FTU %6.0f lx  %-10s %s  (%.1f s sim in %.1f s wall, %.2fx; total %.0f "
+      "[%3d/%3d] %4.1f FTU %6.0f lx  %-10s %s%s  (%.1f s sim in %.1f s wall, %.2fx; total %.0f "
       "s)%s%s\n",
       t.index + 1, total, t.scenario.turbidity_ftu, t.scenario.illuminanceAt(0),
       t.docked ? "DOCKED" : "NOT docked",
       t.docked ? ("at " + std::to_string(t.dock_time_s).substr(0, 5) + " s").c_str() : "",
+      t.docked == t.docked_by_estimate
+          ? ""
+          : (t.docked_by_estimate ? " [the estimate says docked]" : " [the estimate says not]"),
       t.simulated_s, t.wall_s, t.simulated_s / std::max(1e-9, t.wall_s), elapsed_s,
       t.failure.empty() ? "" : ": ", t.failure.c_str());
   std::fflush(stdout);
@@ -81,8 +85,10 @@ void runLighting(const LightingArgs& a) {
       runTrials(scenarios, [&](size_t i) { return i == 0 || i + 1 == scenarios.size(); });
   const auto j = writeDockingLighting(a.out, o, trials);
   std::cout << j["docked"].get<int>() << " of " << j["trials"].get<int>()
-            << " docked (seed 000: 17 of 17); dock times " << j["dock_time_s"].dump()
-            << " s\nwrote " << a.out
+            << " docked by the true pose (seed 000: 17 of 17), " << j["within_25_s"].get<int>()
+            << " within 25 s; by the estimate " << j["docked_by_estimate"].get<int>()
+            << ", disagreements " << j["disagreements"].get<int>() << "; dock times "
+            << j["dock_time_s"].dump() << " s\nwrote " << a.out
             << "/{trials.csv, summary.json, docking_lighting.png, trial_*/}\n";
 }
 
@@ -93,6 +99,7 @@ struct SweepArgs {
   bool quick = false;
   bool write_scenarios = false;
   double timeout_s = 0;
+  double survey_error_deg = 10;
 };
 
 void runSweep(const SweepArgs& a) {
@@ -102,6 +109,7 @@ void runSweep(const SweepArgs& a) {
   o.runs = a.runs;
   o.seed = a.seed;
   o.timeout_s = a.timeout_s;
+  o.survey_error_deg = a.survey_error_deg;
   if (a.quick) {
     o.runs = 2;
     o.timeout_s = 6;
@@ -129,9 +137,10 @@ void runSweep(const SweepArgs& a) {
       std::count_if(runs.begin(), runs.end(), [](const auto& t) { return t.docked; });
   const auto j = writeDockingSweep(a.out, o, runs);
   std::printf(
-      "%ld of %zu docked (%.1f %%; target >= 95 %%)\nwrote %s/{runs.csv, summary.json, "
-      "docking_sweep.png}\n",
-      static_cast<long>(docked), runs.size(), j["docked_percent"].get<double>(), a.out.c_str());
+      "%ld of %zu docked by the true pose (%.1f %%; target >= 95 %%); by the estimate %d, "
+      "disagreements %d\nwrote %s/{runs.csv, summary.json, docking_sweep.png}\n",
+      static_cast<long>(docked), runs.size(), j["docked_percent"].get<double>(),
+      j["docked_by_estimate"].get<int>(), j["disagreements"].get<int>(), a.out.c_str());
 }
 
 struct SpeedArgs {
@@ -220,6 +229,10 @@ const ExperimentRegistration kSweep("docking-sweep", [](CLI::App& experiment) {
   cmd->add_option("--seed", a->seed, "seed of the random starts, currents and waters");
   cmd->add_option("--timeout", a->timeout_s, "per-run timeout in s (default: the scenario's)")
       ->check(CLI::Range(0.1, 3600.0));
+  cmd->add_option("--survey-error-deg", a->survey_error_deg,
+                  "bound of the uniform error of the surveyed dock heading the search holds "
+                  "(default 10; 0: the dock's true facing)")
+      ->check(CLI::Range(0.0, 180.0));
   cmd->add_flag("--quick", a->quick, "2 runs of 6 s (seconds)");
   cmd->add_flag("--write-scenarios", a->write_scenarios,
                 "only write each run's scenario as OUT/run_NN.json (for vdock dock), run nothing");

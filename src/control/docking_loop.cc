@@ -14,6 +14,16 @@ Eigen::Isometry3d trueLeftMarkerPose(const DockingScenario& scenario, const Vehi
   return (state.T_world_vehicle() * scenario.T_vehicle_left).inverse() * scenario.T_world_marker();
 }
 
+void judgeDockingRun(const DockingScenario& scenario, DockingRunResult& result) {
+  result.docked_by_estimate =
+      !result.log.empty() && result.log.back().state == DockingState::kDocked;
+  result.estimate_dock_time_s = result.docked_by_estimate ? result.log.back().time_s : 0;
+  result.docked = !result.log.empty() &&
+                  withinDockTolerance(scenario.dock_tolerance, dockSeat(scenario.thresholds),
+                                      result.log.back().true_relative);
+  result.dock_time_s = result.docked ? result.log.back().time_s : 0;
+}
+
 DockingLoop::DockingLoop(const DockingScenario& scenario, Perception& perception)
     : scenario_(scenario), perception_(perception) {}
 
@@ -76,8 +86,7 @@ DockingRunResult DockingLoop::run(const std::function<void(const DockingLogRow&)
     rov.step(voltages, dt);
   }
   result.final_state = machine.state();
-  result.docked = machine.state() == DockingState::kDocked;
-  if (result.docked) result.dock_time_s = machine.dockedTime();
+  judgeDockingRun(scenario_, result);
   result.simulated_s = result.log.empty() ? 0 : result.log.back().time_s;
   return result;
 }

@@ -9,8 +9,17 @@
 // command reaches the thrusters control_latency_s later (the scenario's
 // timing.control_latency_s: the time to grab, estimate and send; 0 applies it at once).
 //
-// The loop knows the marker's world pose from the scenario for one use only: logging
-// the true relative pose beside the estimate. It never passes it to control.
+// The loop knows the marker's world pose from the scenario for two uses only: logging the
+// true relative pose beside the estimate, and judging the run's outcome once it is over.
+// It never passes either to control.
+//
+// The outcome is judged from outside (dock_tolerance.h): a run is docked when the vehicle's
+// TRUE relative pose at the run's last control period (the one that entered Docked or
+// Aborted) is within the scenario's dock_tolerance about dockSeat(thresholds). The state
+// machine's own verdict (it entered Docked on its estimates) is reported beside it as
+// docked_by_estimate; the two disagree when the estimate was wrong at the seat (docked by
+// estimate only) or when the vehicle sat in the seat while the machine never judged it
+// docked before the timeout (docked by truth only).
 
 #include <filesystem>
 #include <functional>
@@ -40,8 +49,12 @@ struct DockingLogRow {
 };
 
 struct DockingRunResult {
-  bool docked = false;
-  double dock_time_s = 0;  // time of the control period that entered Docked
+  bool docked = false;              // the true final pose is within the dock's tolerance
+  bool docked_by_estimate = false;  // the state machine entered Docked
+  // When docked: the time of the final pose judged (the period that entered Docked, or the
+  // last period before the timeout when only the truth says docked); 0 otherwise.
+  double dock_time_s = 0;
+  double estimate_dock_time_s = 0;  // when docked_by_estimate: the period that entered Docked
   DockingState final_state = DockingState::kSearch;
   double simulated_s = 0;
   std::vector<DockingLogRow> log;  // one row per control period
@@ -58,6 +71,10 @@ class DockingLoop {
   DockingScenario scenario_;
   Perception& perception_;
 };
+
+// The verdicts of a finished run from its log (docked, docked_by_estimate, the times; the
+// log's last row is the final pose). Sets only those four fields of `result`.
+void judgeDockingRun(const DockingScenario& scenario, DockingRunResult& result);
 
 // The true T_left_marker for a vehicle state: (T_world_vehicle T_vehicle_left)^-1 T_world_marker.
 Eigen::Isometry3d trueLeftMarkerPose(const DockingScenario& scenario, const VehicleState& state);

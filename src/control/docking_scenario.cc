@@ -559,6 +559,16 @@ DockingScenario parseDockingScenario(const nlohmann::json& root, const std::stri
     d.approach_hold_periods =
         static_cast<int>(r.integer("approach_hold_periods", d.approach_hold_periods, 0));
     d.approach_resume_s = r.nonNegative("approach_resume_s", d.approach_resume_s);
+    if (r.has("tolerance")) {
+      ObjectReader t = r.child("tolerance");
+      DockTolerance& tol = s.dock_tolerance;
+      tol.x_mm = t.positive("x_mm", tol.x_mm);
+      tol.y_mm = t.positive("y_mm", tol.y_mm);
+      tol.z_mm = t.positive("z_mm", tol.z_mm);
+      tol.yaw = t.positive("yaw_deg", tol.yaw / kDegToRad) * kDegToRad;
+      if (tol.yaw >= M_PI) throw InputError(source, t.field("yaw_deg"), "expected below 180");
+      t.rejectUnknown();
+    }
     r.rejectUnknown();
   }
   if (top.has("tracker")) {
@@ -740,6 +750,10 @@ nlohmann::json dockingScenarioToJson(const DockingScenario& s) {
                   {"approach_hold_periods", d.approach_hold_periods},
                   {"approach_resume_s", d.approach_resume_s}};
   if (d.has_search_heading) j["docking"]["search_heading_deg"] = d.search_heading / kDegToRad;
+  j["docking"]["tolerance"] = {{"x_mm", s.dock_tolerance.x_mm},
+                               {"y_mm", s.dock_tolerance.y_mm},
+                               {"z_mm", s.dock_tolerance.z_mm},
+                               {"yaw_deg", s.dock_tolerance.yaw / kDegToRad}};
   if (d.tracker.enabled) {
     const RelativePoseTrackerConfig& c = d.tracker;
     j["tracker"] = {{"enabled", true},

@@ -41,11 +41,18 @@
 //               "search_heading_hold_v_per_rad": 0, "search_creep_ramp_after_s": 3,
 //               "search_creep_ramp_v_per_s": 0, "search_creep_max_v": 0.4,
 //               "search_brake_fitness": 0, "search_brake_hold_s": 1,
-//               "search_sweep_after_creep": false}
+//               "search_sweep_after_creep": false,
+//               "tolerance": {"x_mm": 50, "y_mm": 50, "z_mm": 50, "yaw_deg": 10}}
 // }
 // (search_creep_ramp_* and search_brake_*: the creep's ramp and brake, off at 0,
 // docking_state_machine.h; search_creep_max_v must exceed search_surge_offset_v when the
 // ramp is on.)
+// docking.tolerance is the docking station's mechanical tolerance (dock_tolerance.h): the
+// box about the seat (x = approach_end_x_mm, y = servo_y_mm, z = servo_z_mm, yaw =
+// servo_yaw_deg) inside which the station takes the vehicle in. x_mm, y_mm, z_mm: > 0, per
+// axis; yaw_deg: > 0 and below 180. It judges the runs' outcome from the vehicle's TRUE final
+// pose (docking_loop.h); the state machine never reads it. Defaults: 50, 50, 50 mm and
+// 10 deg (docs/docking.md, "Docking judged from outside").
 //
 // Optional (unset unless present): "docking": {..., "search_heading_deg": 0}, the heading
 // (heading sensor frame, within +-180) the search holds and sweeps around instead of the
@@ -104,6 +111,7 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
+#include "control/dock_tolerance.h"
 #include "control/docking_state_machine.h"
 #include "control/relative_pose.h"
 #include "control/seed_p_controller.h"
@@ -181,6 +189,9 @@ struct DockingScenario {
   SeedPControllerConfig controller;
   Eigen::Matrix3d R_marker_dock = RelativePoseAxes::forwardCameraRotation().transpose();
   DockingThresholds thresholds;
+  // The station's mechanical tolerance about dockSeat(thresholds), for judging runs from the
+  // true pose (docking.tolerance); not part of the thresholds: control never sees it.
+  DockTolerance dock_tolerance;
 
   // The BlueROV2 Heavy with this scenario's water, thrusters, current and noise seed.
   RovConfig rovConfig() const;

@@ -190,6 +190,53 @@ TEST(DockingScenario, SearchHeadingIsOptionalCheckedAndRoundTrips) {
   EXPECT_EQ(rejectedField(j), "docking.search_heading_deg");
 }
 
+TEST(DockingScenario, DockToleranceDefaultsReadsRoundTripsAndRejectsBadValuesNamingTheField) {
+  nlohmann::json j = minimal();
+  const DockingScenario plain = parseDockingScenario(j, "test.json");
+  EXPECT_EQ(plain.dock_tolerance.x_mm, 50);
+  EXPECT_EQ(plain.dock_tolerance.y_mm, 50);
+  EXPECT_EQ(plain.dock_tolerance.z_mm, 50);
+  EXPECT_NEAR(plain.dock_tolerance.yaw, 10 * M_PI / 180, 1e-12);
+  j["docking"] = {{"tolerance", {{"x_mm", 30}, {"y_mm", 25}, {"z_mm", 20}, {"yaw_deg", 5}}}};
+  const DockingScenario a = parseDockingScenario(j, "test.json");
+  EXPECT_EQ(a.dock_tolerance.x_mm, 30);
+  EXPECT_EQ(a.dock_tolerance.y_mm, 25);
+  EXPECT_EQ(a.dock_tolerance.z_mm, 20);
+  EXPECT_NEAR(a.dock_tolerance.yaw, 5 * M_PI / 180, 1e-12);
+  // The state machine's thresholds do not carry it.
+  EXPECT_EQ(a.thresholds.align_tolerance_y_mm, plain.thresholds.align_tolerance_y_mm);
+  const nlohmann::json written = dockingScenarioToJson(a);
+  EXPECT_NEAR(written["docking"]["tolerance"]["yaw_deg"].get<double>(), 5, 1e-9);
+  EXPECT_EQ(dockingScenarioToJson(parseDockingScenario(written, "b")), written);
+  j["docking"] = {{"tolerance", {{"y_mm", 40}}}};  // a partial object keeps the other defaults
+  EXPECT_EQ(parseDockingScenario(j, "test.json").dock_tolerance.x_mm, 50);
+  EXPECT_EQ(parseDockingScenario(j, "test.json").dock_tolerance.y_mm, 40);
+
+  const std::vector<std::pair<nlohmann::json, std::string>> bad = {
+      {{{"x_mm", 0}}, "docking.tolerance.x_mm"},
+      {{{"y_mm", -5}}, "docking.tolerance.y_mm"},
+      {{{"z_mm", "wide"}}, "docking.tolerance.z_mm"},
+      {{{"yaw_deg", 180}}, "docking.tolerance.yaw_deg"},
+      {{{"yaw_deg", 0}}, "docking.tolerance.yaw_deg"},
+      {{{"roll_deg", 5}}, "docking.tolerance.roll_deg"},
+      {nlohmann::json::array({50, 50, 50}), "docking.tolerance"}};
+  for (const auto& [value, field] : bad) {
+    nlohmann::json b = minimal();
+    b["docking"] = {{"tolerance", value}};
+    EXPECT_EQ(rejectedField(b), field) << value.dump();
+  }
+  // One clear message naming the file and the field.
+  nlohmann::json b = minimal();
+  b["docking"] = {{"tolerance", {{"x_mm", -1}}}};
+  try {
+    parseDockingScenario(b, "pool.json");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "pool.json: field 'docking.tolerance.x_mm': expected a positive number");
+  }
+}
+
 TEST(DockingScenario, ReadsTheCreepRampAndBrakeAndRejectsBadValues) {
   nlohmann::json j = minimal();
   const DockingScenario plain = parseDockingScenario(j, "a");

@@ -5,7 +5,8 @@ set(VDOCK_DOCKING_SOURCES rendered_stereo_perception.cc gnuplot_plot.cc docking_
 # Seed experiments on the still marker (fitness-turbidity, led-current, led-optimize).
 set(VDOCK_RECOGNITION_SOURCES marker_recognition.cc fitness_turbidity.cc led_current.cc
   led_optimize.cc)
-set(VDOCK_DOCKING_TESTS rendered_docking_test.cc marker_recognition_test.cc)
+set(VDOCK_DOCKING_TESTS rendered_docking_test.cc marker_recognition_test.cc
+  docking_trials_test.cc)
 # The accuracy sweep of issue 3 (vdock experiment accuracy).
 set(VDOCK_ACCURACY_SOURCES accuracy_sweep.cc)
 set(VDOCK_ACCURACY_TESTS accuracy_sweep_test.cc apriltag_estimator_test.cc

@@ -11,7 +11,18 @@ nlohmann::json dockingSummaryJson(const DockingScenario& scenario, const Docking
   nlohmann::json j;
   j["scenario"] = scenario.source;
   j["docked"] = result.docked;
+  j["docked_by_estimate"] = result.docked_by_estimate;
+  j["disagreement"] = result.docked != result.docked_by_estimate;
+  j["judged_by"] =
+      "docked: the vehicle's true final pose within docking.tolerance about the seat; "
+      "docked_by_estimate: the state machine entered Docked";
+  const DockTolerance& tol = scenario.dock_tolerance;
+  j["tolerance"] = {
+      {"x_mm", tol.x_mm}, {"y_mm", tol.y_mm}, {"z_mm", tol.z_mm}, {"yaw_deg", tol.yaw * kDeg}};
   j["dock_time_s"] = result.docked ? nlohmann::json(result.dock_time_s) : nlohmann::json(nullptr);
+  j["estimate_dock_time_s"] = result.docked_by_estimate
+                                  ? nlohmann::json(result.estimate_dock_time_s)
+                                  : nlohmann::json(nullptr);
   j["final_state"] = dockingStateName(result.final_state);
   j["timeout_s"] = scenario.timeout_s;
   j["periods"] = result.log.size();
@@ -22,6 +33,9 @@ nlohmann::json dockingSummaryJson(const DockingScenario& scenario, const Docking
                        {"lateral_y_error_mm", t.y - sp.y},
                        {"vertical_z_error_mm", t.z - sp.z},
                        {"yaw_error_deg", (t.yaw - sp.yaw) * kDeg}};
+    const RelativePose d = offsetFromSeat(dockSeat(scenario.thresholds), t);
+    j["final_true_from_seat"] = {
+        {"x_mm", d.x}, {"y_mm", d.y}, {"z_mm", d.z}, {"yaw_deg", d.yaw * kDeg}};
     if (last.has_estimate) {
       const RelativePose& e = last.estimated;
       j["final_estimated"] = {{"x_mm", e.x},

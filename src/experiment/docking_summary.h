@@ -1,8 +1,11 @@
 #pragma once
-// summary.json of one docking run: the outcome (docked, dock time, final state), the
-// TRUE errors at the end against the servo set-point (lateral y, vertical z, yaw) and the
-// final depth x, the estimator's last view of the same, and the run's cost (wall time,
-// simulated time, realtime ratio = simulated / wall).
+// summary.json of one docking run: the outcome judged from outside (docked: the true final
+// pose within the scenario's docking.tolerance, docking_loop.h) beside the state machine's
+// own verdict (docked_by_estimate) and whether they disagree, the tolerance, the dock times,
+// the final state, the TRUE errors at the end against the servo set-point (lateral y,
+// vertical z, yaw), the final depth x and the offsets from the seat, the estimator's last
+// view of the same, and the run's cost (wall time, simulated time, realtime ratio =
+// simulated / wall).
 
 #include <nlohmann/json.hpp>
 

@@ -41,6 +41,30 @@ void addTimeTotals(const std::vector<DockingTrialOutcome>& trials, nlohmann::jso
   (*j)["realtime_ratio_cpu"] = cpu > 0 ? sim / cpu : 0.0;
 }
 
+nlohmann::json toleranceJson(const DockTolerance& t) {
+  return {{"x_mm", t.x_mm}, {"y_mm", t.y_mm}, {"z_mm", t.z_mm}, {"yaw_deg", t.yaw * kDeg}};
+}
+
+// The trials whose two verdicts differ: index (key, counted from first), both verdicts, the
+// true final pose's offsets from the seat and the failure reason.
+nlohmann::json disagreementsJson(const std::vector<DockingTrialOutcome>& trials,
+                                 const std::string& key, int first) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& t : trials) {
+    if (t.docked == t.docked_by_estimate) continue;
+    list.push_back({{key, t.index + first},
+                    {"docked", t.docked},
+                    {"docked_by_estimate", t.docked_by_estimate},
+                    {"final_true_from_seat",
+                     {{"x_mm", number(t.final_x_mm - t.scenario.thresholds.approach_end_x_mm)},
+                      {"y_mm", number(t.final_y_error_mm)},
+                      {"z_mm", number(t.final_z_error_mm)},
+                      {"yaw_deg", number(t.final_yaw_error_deg)}}},
+                    {"reason", t.failure}});
+  }
+  return list;
+}
+
 void setTimeout(DockingScenario& s, double timeout_s) {
   if (timeout_s <= 0) return;
   s.timeout_s = timeout_s;
@@ -51,13 +75,21 @@ void setTimeout(DockingScenario& s, double timeout_s) {
 std::string dockingFailureReason(const DockingScenario& scenario, const DockingRunResult& result) {
   if (result.docked) return "";
   const auto& log = result.log;
+  char b[256];
+  if (result.docked_by_estimate && !log.empty()) {
+    const RelativePose d = offsetFromSeat(dockSeat(scenario.thresholds), log.back().true_relative);
+    std::snprintf(b, sizeof b,
+                  "docked by estimate only: true pose outside the tolerance (x %+.0f, y %+.0f, "
+                  "z %+.0f mm, yaw %+.1f deg from the seat)",
+                  d.x, d.y, d.z, d.yaw * kDeg);
+    return b;
+  }
   const DockingLogRow* last_estimate = nullptr;
   bool approached = false;
   for (const auto& r : log) {
     if (r.has_estimate) last_estimate = &r;
     if (r.state == DockingState::kDockingApproach) approached = true;
   }
-  char b[256];
   if (!last_estimate) return "marker never detected";
   const DockingState final_state = result.final_state;
   const DockingState before_abort = log.size() >= 2 ? log[log.size() - 2].state : final_state;
@@ -105,6 +137,7 @@ DockingTrialOutcome runDockingTrial(int index, const DockingScenario& scenario, 
   o.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   o.cpu_s = processCpuSeconds() - cpu0;
   o.docked = r.docked;
+  o.docked_by_estimate = r.docked_by_estimate;
   o.dock_time_s = r.docked ? r.dock_time_s : NAN;
   o.final_state = dockingStateName(r.final_state);
   o.simulated_s = r.simulated_s;
@@ -127,10 +160,34 @@ DockingTrialOutcome runDockingTrial(int index, const DockingScenario& scenario, 
   return o;
 }
 
+DockingVerdictCounts countDockingVerdicts(const std::vector<DockingTrialOutcome>& trials) {
+  DockingVerdictCounts c;
+  for (const auto& t : trials) {
+    ++c.trials;
+    c.docked += t.docked;
+    c.docked_by_estimate += t.docked_by_estimate;
+    c.estimate_only += t.docked_by_estimate && !t.docked;
+    c.truth_only += t.docked && !t.docked_by_estimate;
+  }
+  return c;
+}
+
+void addDockingVerdicts(const DockingVerdictCounts& c, nlohmann::json* j) {
+  (*j)["docked"] = c.docked;
+  (*j)["docked_by_estimate"] = c.docked_by_estimate;
+  (*j)["disagreements"] = c.disagreements();
+  (*j)["docked_by_estimate_only"] = c.estimate_only;
+  (*j)["docked_by_truth_only"] = c.truth_only;
+  (*j)["judged_by"] =
+      "docked: the vehicle's true final pose within the scenario's docking.tolerance about the "
+      "seat; docked_by_estimate: the state machine entered Docked";
+}
+
 std::string dockingTrialsCsv(const std::vector<DockingTrialOutcome>& trials) {
   std::ostringstream c;
   c << "trial,seed,ftu,lux,start_x_mm,start_y_mm,start_z_mm,start_yaw_deg,current_x_mps,"
-       "current_y_mps,docked,dock_time_s,final_state,simulated_s,wall_s,realtime_ratio,cpu_s,"
+       "current_y_mps,docked,docked_by_estimate,disagreement,search_heading_error_deg,"
+       "dock_time_s,final_state,simulated_s,wall_s,realtime_ratio,cpu_s,"
        "detected_fraction,render_ms_per_frame,estimate_ms_per_frame,final_x_mm,"
        "final_y_error_mm,final_z_error_mm,final_yaw_error_deg,failure\n";
   for (const auto& t : trials) {
@@ -140,9 +197,15 @@ std::string dockingTrialsCsv(const std::vector<DockingTrialOutcome>& trials) {
       << "," << csvNumber(p.x()) << "," << csvNumber(p.y()) << "," << csvNumber(p.z()) << ","
       << csvNumber(s.start.yaw * kDeg) << "," << csvNumber(s.current_world_mps.x()) << ","
       << csvNumber(s.current_world_mps.y()) << "," << (t.docked ? 1 : 0) << ","
-      << csvNumber(t.dock_time_s) << "," << t.final_state << "," << csvNumber(t.simulated_s) << ","
-      << csvNumber(t.wall_s) << "," << csvNumber(t.simulated_s / std::max(1e-9, t.wall_s)) << ","
-      << csvNumber(t.cpu_s) << "," << csvNumber(t.detected_fraction) << ","
+      << (t.docked_by_estimate ? 1 : 0) << "," << (t.docked != t.docked_by_estimate ? 1 : 0) << ","
+      << (s.thresholds.has_search_heading
+              ? csvNumber(
+                    std::remainder(s.thresholds.search_heading - s.marker_facing_yaw, 2 * M_PI) *
+                    kDeg)
+              : std::string())
+      << "," << csvNumber(t.dock_time_s) << "," << t.final_state << "," << csvNumber(t.simulated_s)
+      << "," << csvNumber(t.wall_s) << "," << csvNumber(t.simulated_s / std::max(1e-9, t.wall_s))
+      << "," << csvNumber(t.cpu_s) << "," << csvNumber(t.detected_fraction) << ","
       << csvNumber(t.render_ms_per_frame) << "," << csvNumber(t.estimate_ms_per_frame) << ","
       << csvNumber(t.final_x_mm) << "," << csvNumber(t.final_y_error_mm) << ","
       << csvNumber(t.final_z_error_mm) << "," << csvNumber(t.final_yaw_error_deg) << ",\""
@@ -169,6 +232,11 @@ std::vector<DockingScenario> dockingLightingTrials(const DockingLightingOptions&
   return trials;
 }
 
+double surveyedDockHeading(double true_facing, double survey_error_deg, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  return std::remainder(true_facing + survey_error_deg / kDeg * u(rng), 2 * M_PI);
+}
+
 std::vector<DockingScenario> dockingSweepRuns(const DockingSweepOptions& o) {
   const DockingScenario base = readDockingScenario(o.base_scenario);
   std::vector<DockingScenario> runs;
@@ -187,6 +255,9 @@ std::vector<DockingScenario> dockingSweepRuns(const DockingSweepOptions& o) {
     s.turbidity_ftu = o.max_ftu * u01(rng);
     s.illuminance_lux = o.min_lux * std::pow(o.max_lux / o.min_lux, u01(rng));
     s.illuminance_schedule.clear();
+    // Drawn last, so that the draws above are those of a sweep without a survey error.
+    const double surveyed = surveyedDockHeading(base.marker_facing_yaw, o.survey_error_deg, rng);
+    if (base.thresholds.has_search_heading) s.thresholds.search_heading = surveyed;
     setTimeout(s, o.timeout_s);
     runs.push_back(s);
   }
@@ -201,10 +272,8 @@ nlohmann::json writeDockingLighting(const std::filesystem::path& out,
   std::vector<std::vector<double>> table;
   nlohmann::json times = nlohmann::json::array(), lux = nlohmann::json::array(),
                  failures = nlohmann::json::array();
-  int docked = 0;
   double worst = 0;
   for (const auto& t : trials) {
-    docked += t.docked;
     if (t.docked) worst = std::max(worst, t.dock_time_s);
     times.push_back(number(t.dock_time_s));
     lux.push_back(t.scenario.illuminanceAt(0));
@@ -253,13 +322,16 @@ nlohmann::json writeDockingLighting(const std::filesystem::path& out,
   j["base_scenario"] = o.base_scenario.string();
   j["ftu"] = o.ftu;
   j["trials"] = trials.size();
-  j["docked"] = docked;
+  const DockingVerdictCounts verdicts = countDockingVerdicts(trials);
+  addDockingVerdicts(verdicts, &j);
+  if (!trials.empty()) j["tolerance"] = toleranceJson(trials.front().scenario.dock_tolerance);
   j["dock_time_s"] = times;
   j["lux"] = lux;
-  j["worst_dock_time_s"] = docked ? nlohmann::json(worst) : nlohmann::json();
+  j["worst_dock_time_s"] = verdicts.docked ? nlohmann::json(worst) : nlohmann::json();
   j["within_25_s"] = std::count_if(trials.begin(), trials.end(),
                                    [](const auto& t) { return t.docked && t.dock_time_s <= 25.0; });
   j["failures"] = failures;
+  j["disagreeing_trials"] = disagreementsJson(trials, "trial", 1);
   j["seed000"] = {{"trials", 17},
                   {"docked", 17},
                   {"dock_time_s_at_1280_lx", 20},
@@ -281,7 +353,7 @@ nlohmann::json writeDockingSweep(const std::filesystem::path& out, const Docking
   std::vector<double> times;
   // Bands of 10 FTU.
   const int bands = std::max(1, static_cast<int>(std::ceil(o.max_ftu / 10.0 - 1e-9)));
-  std::vector<int> band_runs(bands, 0), band_docked(bands, 0);
+  std::vector<int> band_runs(bands, 0), band_docked(bands, 0), band_by_estimate(bands, 0);
   nlohmann::json failures = nlohmann::json::array();
   for (const auto& t : runs) {
     const DockingScenario& s = t.scenario;
@@ -292,6 +364,7 @@ nlohmann::json writeDockingSweep(const std::filesystem::path& out, const Docking
     (t.docked ? ok : bad).push_back(row);
     const int b = std::min(bands - 1, static_cast<int>(s.turbidity_ftu / 10.0));
     ++band_runs[b];
+    band_by_estimate[b] += t.docked_by_estimate;
     if (t.docked) {
       ++docked;
       ++band_docked[b];
@@ -334,14 +407,16 @@ nlohmann::json writeDockingSweep(const std::filesystem::path& out, const Docking
   j["experiment"] = "docking-sweep";
   j["base_scenario"] = o.base_scenario.string();
   j["runs"] = runs.size();
-  j["docked"] = docked;
+  addDockingVerdicts(countDockingVerdicts(runs), &j);
   j["docked_percent"] = runs.empty() ? 0.0 : 100.0 * docked / runs.size();
+  j["tolerance"] = toleranceJson(base.dock_tolerance);
   j["target_percent"] = 95;
   j["settings"] = {{"seed", o.seed},
                    {"start_offset_mm", o.start_offset_mm},
                    {"start_yaw_deg", o.start_yaw_deg},
                    {"current_mps", o.current_mps},
                    {"max_ftu", o.max_ftu},
+                   {"survey_error_deg", o.survey_error_deg},
                    {"lux_range", {o.min_lux, o.max_lux}}};
   if (!times.empty()) {
     std::sort(times.begin(), times.end());
@@ -353,9 +428,11 @@ nlohmann::json writeDockingSweep(const std::filesystem::path& out, const Docking
     by.push_back({{"ftu_from", 10 * b},
                   {"ftu_to", std::min(o.max_ftu, 10.0 * (b + 1))},
                   {"runs", band_runs[b]},
-                  {"docked", band_docked[b]}});
+                  {"docked", band_docked[b]},
+                  {"docked_by_estimate", band_by_estimate[b]}});
   j["by_turbidity"] = by;
   j["failures"] = failures;
+  j["disagreeing_runs"] = disagreementsJson(runs, "run", 0);
   addTimeTotals(runs, &j);
   writeJsonFile(out / "summary.json", j);
   return j;

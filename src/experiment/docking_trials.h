@@ -18,11 +18,21 @@
 // current and water from a generator seeded by s + i, so run i + 1 of seed s and run i
 // of seed s + 1 share start, current and water; their noise seeds (s * 1000 + i) differ.
 //
-// Each run's failure is classified from its log (dockingFailureReason).
+// The search heading (docking.search_heading_deg, when the base scenario has one) is not the
+// dock's true facing: a survey gave it, with an error uniform in +-survey_error_deg, drawn by
+// the same generator after the water (so the draws above are those of a sweep without it,
+// and run i + 1 of seed s and run i of seed s + 1 share the survey error too).
+//
+// Every trial is judged from outside (control/dock_tolerance.h, docking_loop.h): docked when
+// the vehicle's true final pose is within the scenario's docking.tolerance about the seat;
+// the state machine's verdict is kept beside it (docked_by_estimate) and the two are
+// compared (DockingVerdictCounts). Each run's failure is classified from its log
+// (dockingFailureReason).
 
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -35,9 +45,10 @@ namespace vdock {
 
 struct DockingTrialOutcome {
   int index = 0;
-  DockingScenario scenario;  // as run
-  bool docked = false;
-  double dock_time_s = NAN;
+  DockingScenario scenario;         // as run
+  bool docked = false;              // by the true final pose (docking_loop.h)
+  bool docked_by_estimate = false;  // by the state machine
+  double dock_time_s = NAN;         // when docked (by the truth)
   std::string final_state;
   double simulated_s = 0, wall_s = 0;
   double cpu_s = 0;  // process CPU time of the run
@@ -50,10 +61,24 @@ struct DockingTrialOutcome {
   std::vector<DockingLogRow> log;  // kept when asked
 };
 
-// Why a run did not dock, from its log: "marker never detected", "lost the target
-// (last estimate at t = ...)", "never aligned: ... out of tolerance", "approach not
-// completed", or "" when it docked.
+// Why a run did not dock, from its log: "docked by estimate only: true pose outside the
+// tolerance (...)", "marker never detected", "lost the target (last estimate at t = ...)",
+// "never aligned: ... out of tolerance", "approach not completed", or "" when it docked.
 std::string dockingFailureReason(const DockingScenario& scenario, const DockingRunResult& result);
+
+// The two verdicts over a series of trials. disagreements = estimate_only + truth_only.
+struct DockingVerdictCounts {
+  int trials = 0;
+  int docked = 0;              // by the true final pose
+  int docked_by_estimate = 0;  // by the state machine
+  int estimate_only = 0;       // the machine said docked, the true pose is outside the tolerance
+  int truth_only = 0;          // in the tolerance, the machine never said docked
+  int disagreements() const { return estimate_only + truth_only; }
+};
+DockingVerdictCounts countDockingVerdicts(const std::vector<DockingTrialOutcome>& trials);
+// {"docked", "docked_by_estimate", "disagreements", "docked_by_estimate_only",
+//  "docked_by_truth_only", "judged_by"}, added to a summary object.
+void addDockingVerdicts(const DockingVerdictCounts& counts, nlohmann::json* summary);
 
 DockingTrialOutcome runDockingTrial(int index, const DockingScenario& scenario, bool keep_log);
 
@@ -67,7 +92,8 @@ struct DockingLightingOptions {
 };
 std::vector<DockingScenario> dockingLightingTrials(const DockingLightingOptions& options);
 
-// trials.csv, summary.json ({"trials", "docked", "dock_time_s": [...], ...}), figures
+// trials.csv, summary.json ({"trials", "docked", "docked_by_estimate", "disagreements",
+// "dock_time_s": [...], ...}), figures
 // docking_lighting.png (Fig. 10: illuminance per trial, and dock time per trial), and for
 // the first and the last trial a folder with log.csv and the Fig. 11/12-style plots.
 nlohmann::json writeDockingLighting(const std::filesystem::path& out,
@@ -83,17 +109,24 @@ struct DockingSweepOptions {
   double current_mps = 0.1;
   double max_ftu = 50;
   double min_lux = 80, max_lux = 1280;
-  double timeout_s = 0;  // 0: the scenario's
+  double survey_error_deg = 10;  // the search heading's survey error bound (0: the true facing)
+  double timeout_s = 0;          // 0: the scenario's
 };
+// The dock's facing as a survey gives it: true_facing plus an error uniform in
+// +-survey_error_deg (deg; rad out, wrapped to +-pi), one draw from rng.
+double surveyedDockHeading(double true_facing, double survey_error_deg, std::mt19937_64& rng);
 std::vector<DockingScenario> dockingSweepRuns(const DockingSweepOptions& options);
 
-// runs.csv, summary.json (runs, docked, docked_percent, by turbidity band, failures),
+// runs.csv, summary.json (runs, docked, docked_percent, docked_by_estimate, disagreements,
+// by turbidity band, failures),
 // docking_sweep.png (outcome against turbidity and start offsets, dock times).
 nlohmann::json writeDockingSweep(const std::filesystem::path& out,
                                  const DockingSweepOptions& options,
                                  const std::vector<DockingTrialOutcome>& runs);
 
-// One CSV line per run (header first) shared by both experiments.
+// One CSV line per run (header first) shared by both experiments: the scenario, docked (by the
+// truth), docked_by_estimate, disagreement (0/1), search_heading_error_deg (the search
+// heading less the dock's true facing; empty without one), times, costs, true final errors.
 std::string dockingTrialsCsv(const std::vector<DockingTrialOutcome>& trials);
 
 }  // namespace vdock
