@@ -14,8 +14,8 @@
 //
 // Scenario key (docking_scenario.h): "docking": {"tolerance": {"x_mm": 50, "y_mm": 50,
 // "z_mm": 50, "yaw_deg": 10}}; each value must be > 0 (yaw below 180 deg). The defaults are a
-// funnel's capture for this vehicle and marker, chosen in docs/docking.md ("Docking judged
-// from outside").
+// funnel's capture for this vehicle and marker, chosen in docs/docking.md (the section
+// "docking judged from outside").
 
 #include <cmath>
 

@@ -52,7 +52,7 @@
 // servo_yaw_deg) inside which the station takes the vehicle in. x_mm, y_mm, z_mm: > 0, per
 // axis; yaw_deg: > 0 and below 180. It judges the runs' outcome from the vehicle's TRUE final
 // pose (docking_loop.h); the state machine never reads it. Defaults: 50, 50, 50 mm and
-// 10 deg (docs/docking.md, "Docking judged from outside").
+// 10 deg (docs/docking.md, the section "docking judged from outside").
 //
 // Optional (unset unless present): "docking": {..., "search_heading_deg": 0}, the heading
 // (heading sensor frame, within +-180) the search holds and sweeps around instead of the
