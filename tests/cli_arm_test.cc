@@ -3,10 +3,12 @@
 // of different sizes, a malformed pose list, an unknown detector) ends with one line on
 // stderr naming the culprit and a non-zero exit, never a crash.
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -43,6 +45,23 @@ class CliArm : public ::testing::Test {
   void write(const std::string& name, const std::string& text) {
     std::ofstream(dir_ / name) << text;
   }
+  // A one-view RGB-D image set (evaluate-connector --images) of a render-connector frame.
+  std::filesystem::path renderedSet(const std::string& name) {
+    const auto frame = render(name);
+    const auto truth = nlohmann::json::parse(slurp(frame / "truth.json"));
+    const nlohmann::json set = {{"r0",
+                                 {{"color", "colour.png"},
+                                  {"depth", "depth.png"},
+                                  {"T_camera_connector", truth["T_camera_connector"]},
+                                  {"in_seed_range", true},
+                                  {"conditions", {{"finish", "vdock"}, {"bore", "dark"}}}}}};
+    std::ofstream(frame / "truth.json") << set.dump();
+    return frame;
+  }
+  std::string evaluateImages(const std::filesystem::path& set, const std::filesystem::path& out) {
+    return "evaluate-connector --detectors classic --images " + set.string() + " --out " +
+           out.string();
+  }
   std::filesystem::path dir_;
 };
 
@@ -76,6 +95,92 @@ TEST_F(CliArm, EstimateConnectorRefusesDepthOfAnotherSizeThanTheColourImage) {
   expectOneLineError(r, depth);
   EXPECT_NE(r.err.find("320x240"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("640x480"), std::string::npos) << r.err;
+}
+
+TEST_F(CliArm, EvaluateConnectorImagesFindsAVdockRenderWithinAMillimetre) {
+  const auto set = renderedSet("set");
+  const CliRun r = vdock(evaluateImages(set, dir_ / "out"), dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto s = nlohmann::json::parse(slurp(dir_ / "out" / "summary.json"));
+  EXPECT_EQ(nlohmann::json::parse(r.out), s);
+  const auto& all = s["detectors"]["classic"]["all"];
+  EXPECT_EQ(all["views"], 1);
+  EXPECT_EQ(all["within_10mm"], 1) << s.dump(1);
+  EXPECT_DOUBLE_EQ(all["recall"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(all["false_detection_rate"].get<double>(), 0.0);
+  EXPECT_LT(all["position_error_mm"]["median"].get<double>(), 1.0);
+  EXPECT_LT(all["attitude_error_deg"]["median"].get<double>(), 0.5);
+  EXPECT_EQ(s["detectors"]["classic"]["inside_seed_range"]["views"], 1);
+  EXPECT_EQ(s["detectors"]["classic"]["outside_seed_range"]["views"], 0);
+  const std::string csv = slurp(dir_ / "out" / "results.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 2) << csv;  // header + 1 row
+  EXPECT_NE(csv.find("r0,classic,1,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",vdock,dark,1,"), std::string::npos) << csv;
+}
+
+// The committed fixture: three views of the Cycles set (two inside seed 003's range, one
+// outside); the summary's counts must match the rows of results.csv.
+TEST_F(CliArm, EvaluateConnectorImagesScoresTheCyclesFixtureConsistently) {
+  const std::filesystem::path set = kSource + "/tests/fixtures/cycles_rgbd_3views";
+  const CliRun r = vdock(evaluateImages(set, dir_ / "out"), dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto s = nlohmann::json::parse(slurp(dir_ / "out" / "summary.json"));
+  const auto& c = s["detectors"]["classic"];
+  EXPECT_EQ(s["views"], 3);
+  EXPECT_EQ(s["inside_seed_range"], 2);
+  EXPECT_EQ(c["inside_seed_range"]["views"], 2);
+  EXPECT_EQ(c["outside_seed_range"]["views"], 1);
+  std::stringstream csv(slurp(dir_ / "out" / "results.csv"));
+  std::string line;
+  std::getline(csv, line);
+  int rows = 0, detected = 0, within = 0, false_detections = 0;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+    ASSERT_GE(f.size(), 13u) << line;
+    ++rows;
+    detected += f[6] == "1";
+    within += f[11] == "1";
+    false_detections += f[12] == "1";
+  }
+  EXPECT_EQ(rows, 3);
+  EXPECT_EQ(c["all"]["detected"], detected);
+  EXPECT_EQ(c["all"]["within_10mm"], within);
+  EXPECT_EQ(c["all"]["false_detections"], false_detections);
+  EXPECT_EQ(c["all"]["detected"].get<int>(),
+            c["all"]["within_10mm"].get<int>() + c["all"]["false_detections"].get<int>());
+  EXPECT_DOUBLE_EQ(c["all"]["recall"].get<double>(), within / 3.0);
+}
+
+TEST_F(CliArm, EvaluateConnectorImagesRefusesBadSetsInOneLineWritingNothing) {
+  const auto set = renderedSet("set");
+  const std::filesystem::path out = dir_ / "out";
+  const std::string good = slurp(set / "truth.json");
+  const auto withTruth = [&](const std::string& from, const std::string& to) {
+    std::string t = good;
+    const size_t at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    t.replace(at, from.size(), to);
+    std::ofstream(set / "truth.json") << t;
+  };
+  withTruth("\"depth.png\"", "\"no_such_depth.png\"");
+  CliRun r = vdock(evaluateImages(set, out), dir_);
+  expectOneLineError(r, "no_such_depth.png");
+  EXPECT_NE(r.err.find("r0.depth"), std::string::npos) << r.err;
+  withTruth("\"quaternion_wxyz\"", "\"quaternion\"");
+  r = vdock(evaluateImages(set, out), dir_);
+  expectOneLineError(r, "truth.json");
+  EXPECT_NE(r.err.find("r0.T_camera_connector.quaternion_wxyz"), std::string::npos) << r.err;
+  withTruth("\"in_seed_range\":true", "\"in_seed_range\":\"yes\"");
+  expectOneLineError(vdock(evaluateImages(set, out), dir_), "r0.in_seed_range");
+  std::ofstream(set / "truth.json") << good;
+  std::ofstream(set / "depth.png") << "not a png";
+  expectOneLineError(vdock(evaluateImages(set, out), dir_), "depth.png");
+  std::filesystem::remove(set / "camera.yaml");
+  expectOneLineError(vdock(evaluateImages(set, out), dir_), "camera.yaml");
+  EXPECT_FALSE(std::filesystem::exists(out));
+  expectOneLineError(vdock("evaluate-connector --images " + set.string(), dir_), "--out");
 }
 
 TEST_F(CliArm, HandEyeRefusesAMalformedPoseListNamingTheField) {

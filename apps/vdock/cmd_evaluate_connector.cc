@@ -1,13 +1,27 @@
-// `vdock evaluate-connector`: the classic detector and the connector pose on seeded
-// rendered frames over a platform range; prints recall, pose errors against the
-// simulator's truth and timing as one JSON object (the figures of issue 5).
+// `vdock evaluate-connector`: connector detection and pose scored against ground truth.
+//  - synthetic (default): seeded frames of vdock's RGB-D renderer over a platform range,
+//    one detector (--detector); prints recall, pose errors and timing as one JSON object
+//    (the figures of issue 5) and, with --out, writes results.csv and summary.json as
+//    the images mode does;
+//  - --images DIR --out OUT: every view of an RGB-D image set
+//    (experiment/connector_image_set.h, e.g. data/validation/cycles_rgbd_connector),
+//    each view cold, with each detector of --detectors; writes OUT/results.csv (a row
+//    per view and detector) and OUT/summary.json (per detector: all views, inside and
+//    outside seed 003's range) and prints the summary as one JSON line. Bad input
+//    (a missing file, a malformed field) ends with one line naming the file and field
+//    before anything is written.
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <ctime>
 #include <iostream>
+#include <map>
 #include <numbers>
 #include <optional>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include <filesystem>
@@ -16,7 +30,10 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "apps/vdock/command.h"
+#include "core/error.h"
+#include "core/json_file.h"
 #include "estimate/connector_pose.h"
+#include "experiment/connector_image_set.h"
 #include "learn/learned_connector_detector.h"
 #include "sim/connector_trials.h"
 #include "sim/rgbd_renderer.h"
@@ -34,7 +51,133 @@ struct EvaluateArgs {
   std::string failures_dir;
   std::string detector = "classic", model;
   int threads = 1;
+  std::string images, out, detectors = "classic,learned";
 };
+
+using experiment::ConnectorViewScore;
+
+struct CsvRow {
+  std::string view, detector, finish, bore;
+  double distance_mm = 0;
+  ConnectorViewScore score;
+};
+
+std::string csvField(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string q = "\"";
+  for (char c : text) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string resultsCsv(const std::vector<CsvRow>& rows) {
+  std::string out =
+      "view,detector,in_seed_range,distance_mm,finish,bore,detected,depth_used,"
+      "position_error_mm,attitude_error_deg,axis_error_deg,within_10mm,false_detection,time_ms,"
+      "cpu_ms,est_x_mm,est_y_mm,est_z_mm,true_x_mm,true_y_mm,true_z_mm\n";
+  char buf[512];
+  for (const CsvRow& r : rows) {
+    const ConnectorViewScore& s = r.score;
+    const Eigen::Vector3d e = s.T_estimate.translation(), t = s.T_truth.translation();
+    out += csvField(r.view) + "," + csvField(r.detector) + ",";
+    if (s.detected)
+      std::snprintf(buf, sizeof buf,
+                    "%d,%.2f,%s,%s,1,%d,%.4f,%.4f,%.4f,%d,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,"
+                    "%.3f\n",
+                    s.in_seed_range, r.distance_mm, csvField(r.finish).c_str(),
+                    csvField(r.bore).c_str(), s.depth_used, s.position_error_mm,
+                    s.attitude_error_deg, s.axis_error_deg, s.withinTolerance(), s.falseDetection(),
+                    s.time_ms, s.cpu_ms, e.x(), e.y(), e.z(), t.x(), t.y(), t.z());
+    else
+      std::snprintf(buf, sizeof buf, "%d,%.2f,%s,%s,0,0,,,,0,0,%.3f,%.3f,,,,%.3f,%.3f,%.3f\n",
+                    s.in_seed_range, r.distance_mm, csvField(r.finish).c_str(),
+                    csvField(r.bore).c_str(), s.time_ms, s.cpu_ms, t.x(), t.y(), t.z());
+    out += buf;
+  }
+  return out;
+}
+
+// Writes OUT/results.csv and OUT/summary.json (each atomically).
+void writeResults(const std::string& out_dir, const std::vector<CsvRow>& rows,
+                  const nlohmann::json& summary) {
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw InputError(out_dir, "", "cannot create the output directory: " + ec.message());
+  writeTextFile(std::filesystem::path(out_dir) / "results.csv", resultsCsv(rows));
+  writeJsonFile(std::filesystem::path(out_dir) / "summary.json", summary);
+}
+
+std::string conditionString(const nlohmann::json& conditions, const char* field) {
+  return conditions.contains(field) && conditions[field].is_string()
+             ? conditions[field].get<std::string>()
+             : std::string();
+}
+
+// --images DIR: every view of the set with each detector; nothing is written before
+// every view has been read and scored.
+void evaluateImageSet(const EvaluateArgs& a) {
+  if (a.out.empty())
+    throw InputError("--out", "", "required with --images (results.csv, summary.json)");
+  std::vector<std::string> names;
+  {
+    std::stringstream ss(a.detectors);
+    for (std::string n; std::getline(ss, n, ',');) {
+      if (n != "classic" && n != "learned")
+        throw InputError("--detectors", "", "unknown detector '" + n + "' (classic, learned)");
+      if (std::find(names.begin(), names.end(), n) != names.end())
+        throw InputError("--detectors", "", "detector '" + n + "' given twice");
+      names.push_back(n);
+    }
+    if (names.empty()) throw InputError("--detectors", "", "expected classic, learned or both");
+  }
+  const experiment::ConnectorImageSet set = experiment::readConnectorImageSet(a.images);
+  std::optional<LearnedConnectorDetector> learned;
+  if (std::find(names.begin(), names.end(), "learned") != names.end()) {
+    setTorchThreads(a.threads);
+    learned = LearnedConnectorDetector::load(a.model.empty() ? defaultConnectorDetectorPath()
+                                                             : std::filesystem::path(a.model));
+  }
+  const ConnectorModel& model = set.model;
+  std::map<std::string, std::vector<ConnectorViewScore>> scores;
+  std::vector<CsvRow> rows;
+  for (const experiment::ConnectorImageView& v : set.views) {
+    const experiment::RgbdImagePair images = experiment::readConnectorViewImages(set, v);
+    for (const std::string& name : names) {
+      const experiment::ConnectorDetectFn detect =
+          name == "learned" ? experiment::ConnectorDetectFn(
+                                  [&](const cv::Mat& img) { return learned->detect(img, model); })
+                            : experiment::ConnectorDetectFn([&](const cv::Mat& img) {
+                                return detectConnectorClassic(img, model);
+                              });
+      ConnectorViewScore s =
+          experiment::scoreConnectorView(detect, images, set.camera, model, v.T_camera_connector);
+      s.view_id = v.id;
+      s.in_seed_range = v.in_seed_range;
+      scores[name].push_back(s);
+      rows.push_back({v.id, name, conditionString(v.conditions, "finish"),
+                      conditionString(v.conditions, "bore"), v.T_camera_connector.translation().z(),
+                      s});
+    }
+  }
+  nlohmann::json summary = {
+      {"images", a.images},
+      {"views", set.views.size()},
+      {"inside_seed_range", std::count_if(set.views.begin(), set.views.end(),
+                                          [](const auto& v) { return v.in_seed_range; })},
+      {"definitions",
+       {{"recall", "views detected with a position error below 10 mm / all views"},
+        {"false_detection_rate", "views reported detected but 10 mm or more off / all views"},
+        {"errors", "over the detected views; attitude: full rotation modulo the slot symmetry"},
+        {"percentiles", "median; p95 = nearest rank"},
+        {"views", "each view cold: the detector and estimateConnectorPose (with depth) alone"}}}};
+  for (const std::string& name : names)
+    summary["detectors"][name] = experiment::summarizeConnectorScoresByRange(scores[name]);
+  if (learned) {
+    summary["model"] = learned->path().string();
+    summary["torch_threads"] = a.threads;
+  }
+  writeResults(a.out, rows, summary);
+  std::cout << summary.dump() << "\n";
+}
 
 nlohmann::json stats(std::vector<double> v) {
   if (v.empty()) return nullptr;
@@ -73,10 +216,18 @@ const CommandRegistration kEvaluate("evaluate-connector", [](CLI::App& root) {
                   "weights of the learned detector (default: data/models/connector_detector.pt)");
   cmd->add_option("--threads", a->threads, "torch threads of the learned detector")
       ->check(CLI::Range(1, 64));
+  cmd->add_option("--images", a->images,
+                  "score the views of this RGB-D image set (camera.yaml, connector.json, "
+                  "truth.json, images; tools/cycles/rgbd/README.md) instead of rendering");
+  cmd->add_option("--out", a->out,
+                  "write results.csv and summary.json here (required with --images)");
+  cmd->add_option("--detectors", a->detectors,
+                  "with --images: comma-separated detectors (default classic,learned)");
   cmd->add_option("--failures", a->failures_dir,
                   "write the overlay of every missed frame, or of a fused pose off by more than "
                   "1 mm or 1 deg, into this directory");
   cmd->callback([a] {
+    if (!a->images.empty()) return evaluateImageSet(*a);
     const ConnectorModel model = seedConnector();
     const RgbdRenderer renderer(d435iSensor(a->width));
     const auto trials = seedRangeConnectorTrials(a->trials, a->seed, a->range, model);
@@ -90,6 +241,9 @@ const CommandRegistration kEvaluate("evaluate-connector", [](CLI::App& root) {
     std::vector<double> pos, att, axis, pnp_pos, pnp_att, ms, detect_ms;
     if (!a->failures_dir.empty()) std::filesystem::create_directories(a->failures_dir);
     nlohmann::json failures = nlohmann::json::array();
+    const bool in_seed_range = a->range.translation_mm <= 100.0 && a->range.tilt_deg <= 5.0;
+    std::vector<ConnectorViewScore> scores;
+    std::vector<CsvRow> rows;
     for (size_t i = 0; i < trials.size(); ++i) {
       const ConnectorTrial& t = trials[i];
       const RgbdFrame f = renderer.render(t.scene, t.lighting, t.noise_seed);
@@ -97,6 +251,8 @@ const CommandRegistration kEvaluate("evaluate-connector", [](CLI::App& root) {
       const bool visible =
           projectConnector(model, f.T_camera_connector, renderer.sensor().color).detected;
       in_view += visible;
+      timespec c0{}, c1{};
+      clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
       const auto t0 = std::chrono::steady_clock::now();
       ConnectorDetection d;
       if (learned) {
@@ -112,6 +268,15 @@ const CommandRegistration kEvaluate("evaluate-connector", [](CLI::App& root) {
           estimateConnectorPose(d, f.color, f.depth, renderer.sensor().color, model);
       ms.push_back(
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      ConnectorViewScore score = experiment::scoreConnectorPose(d, p, model, f.T_camera_connector);
+      score.view_id = "trial_" + std::to_string(i);
+      score.in_seed_range = in_seed_range;
+      score.time_ms = ms.back();
+      clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1);
+      score.cpu_ms = (c1.tv_sec - c0.tv_sec) * 1e3 + (c1.tv_nsec - c0.tv_nsec) * 1e-6;
+      scores.push_back(score);
+      rows.push_back(
+          {score.view_id, a->detector, "", "", f.T_camera_connector.translation().z(), score});
       auto fail = [&](const std::string& why) {
         failures.push_back({{"trial", i}, {"why", why}, {"centre_in_view", visible}});
         if (a->failures_dir.empty()) return;
@@ -155,6 +320,7 @@ const CommandRegistration kEvaluate("evaluate-connector", [](CLI::App& root) {
                           {"time_ms", stats(ms)},
                           {"detect_time_ms", stats(detect_ms)},
                           {"failures", failures},
+                          {"scored", experiment::summarizeConnectorScores(scores)},
                           {"range",
                            {{"standoff_mm", a->range.standoff_mm},
                             {"translation_mm", a->range.translation_mm},
@@ -165,6 +331,14 @@ const CommandRegistration kEvaluate("evaluate-connector", [](CLI::App& root) {
       out["model"] = learned->path().string();
       out["refined"] = refined;  // detections from the sub-pixel edges (else the network's)
       out["torch_threads"] = a->threads;
+    }
+    if (!a->out.empty()) {
+      nlohmann::json summary = {{"rendered", out}};
+      summary["detectors"][a->detector] = experiment::summarizeConnectorScoresByRange(scores);
+      summary["detectors"][a->detector]["in_seed_range_means"] =
+          "every trial counts as inside when --translation <= 100 and --tilt <= 5";
+      summary["rendered"].erase("failures");
+      writeResults(a->out, rows, summary);
     }
     std::cout << out.dump() << "\n";
   });

@@ -13,13 +13,13 @@ set(VDOCK_ACCURACY_TESTS accuracy_sweep_test.cc apriltag_estimator_test.cc
 # Closed-loop arm docking onto the refuelling connector and the seed-003 experiments
 # (vdock experiment arm-position|arm-pose|arm-time|arm-range).
 set(VDOCK_ARM_SOURCES connector_detectors.cc simulated_hand_eye.cc arm_docking_trial.cc
-  seed003_table.cc arm_experiment.cc)
+  seed003_table.cc arm_experiment.cc connector_image_set.cc)
 set(VDOCK_ARM_TESTS arm_docking_trial_test.cc)
 
 vdock_add_library(vdock_experiment SOURCES ${VDOCK_DOCKING_SOURCES} ${VDOCK_ACCURACY_SOURCES}
   ${VDOCK_ARM_SOURCES} ${VDOCK_RECOGNITION_SOURCES}
   DEPS vdock_control vdock_vehicle vdock_sim vdock_estimate vdock_vision vdock_io vdock_geometry
-       vdock_core opencv_core opencv_videoio)
+       vdock_core opencv_core opencv_videoio opencv_imgcodecs)
 vdock_add_test(experiment_test SOURCES ${VDOCK_DOCKING_TESTS} ${VDOCK_ACCURACY_TESTS}
   DEPS vdock_experiment)
 vdock_add_test(experiment_arm_test SOURCES ${VDOCK_ARM_TESTS} DEPS vdock_experiment)

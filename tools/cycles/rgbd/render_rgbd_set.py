@@ -3,7 +3,7 @@
 Run (Debian's blender 3.4, CPU, one thread):
   blender -b -t 1 -P tools/cycles/rgbd/render_rgbd_set.py -- \
       --out DIR --connector data/connector/connector.json --camera data/connector/camera.yaml \
-      --views 150 --seed 16 [--samples 32] [--first 0] [--only v0003,v0007]
+      --views 150 --seed 16 [--samples 4] [--first 0] [--only v0003,v0007]
 
 Writes into DIR, per view ID (v0000, v0001, ...): ID_color.jpg, ID_depth.png (16-bit mm,
 0 = no data), and ID.json (its truth and conditions); after every view it rewrites
@@ -107,7 +107,7 @@ def _micro_bump(nt, p, scale, strength):
     tc = nt.nodes.new("ShaderNodeTexCoord")
     noise = nt.nodes.new("ShaderNodeTexNoise")
     noise.inputs["Scale"].default_value = scale
-    noise.inputs["Detail"].default_value = 8
+    noise.inputs["Detail"].default_value = 2  # procedural octaves dominate the render cost
     nt.links.new(tc.outputs["Object"], noise.inputs["Vector"])
     bump = nt.nodes.new("ShaderNodeBump")
     bump.inputs["Strength"].default_value = strength
@@ -115,6 +115,14 @@ def _micro_bump(nt, p, scale, strength):
     nt.links.new(noise.outputs["Fac"], bump.inputs["Height"])
     nt.links.new(bump.outputs["Normal"], p.inputs["Normal"])
     return tc
+
+
+def _seeded_coords(nt, coords, seed):
+    """Object coordinates shifted by a seed-dependent offset (a different noise per view)."""
+    mapping = nt.nodes.new("ShaderNodeMapping")
+    mapping.inputs["Location"].default_value = (137.0 * seed, 71.0 * seed, 13.0 * seed)
+    nt.links.new(coords, mapping.inputs["Vector"])
+    return mapping.outputs["Vector"]
 
 
 def rim_material(m):
@@ -137,11 +145,9 @@ def rim_material(m):
     tc = nt.nodes.new("ShaderNodeTexCoord")
     noise = nt.nodes.new("ShaderNodeTexNoise")
     noise.inputs["Scale"].default_value = m["wear_scale"]
-    noise.inputs["Detail"].default_value = 10
+    noise.inputs["Detail"].default_value = 4
     noise.inputs["Roughness"].default_value = 0.65
-    noise.inputs["W"].default_value = m["seed"]
-    noise.noise_dimensions = "4D"
-    nt.links.new(tc.outputs["Object"], noise.inputs["Vector"])
+    nt.links.new(_seeded_coords(nt, tc.outputs["Object"], m["seed"]), noise.inputs["Vector"])
     ramp = nt.nodes.new("ShaderNodeValToRGB")  # 1 = bare metal where the noise is high
     ramp.color_ramp.elements[0].position = 0.62 - 0.25 * m["wear"]
     ramp.color_ramp.elements[1].position = 0.64 - 0.25 * m["wear"]
@@ -177,11 +183,9 @@ def tank_material(t):
     colour = None
     if pattern in ("mottled", "rusty", "dirty"):
         noise = nt.nodes.new("ShaderNodeTexNoise")
-        noise.noise_dimensions = "4D"
-        noise.inputs["W"].default_value = t["seed"]
         noise.inputs["Scale"].default_value = s
-        noise.inputs["Detail"].default_value = 6
-        nt.links.new(coords, noise.inputs["Vector"])
+        noise.inputs["Detail"].default_value = 3
+        nt.links.new(_seeded_coords(nt, coords, t["seed"]), noise.inputs["Vector"])
         ramp = nt.nodes.new("ShaderNodeValToRGB")
         lo, hi = {"mottled": (0.35, 0.65), "rusty": (0.55, 0.6), "dirty": (0.45, 0.7)}[pattern]
         ramp.color_ramp.elements[0].position = lo
@@ -220,7 +224,7 @@ def tank_material(t):
         wave.wave_type = "BANDS"
         wave.inputs["Scale"].default_value = t["scratch_scale"] / 100.0
         wave.inputs["Distortion"].default_value = 25
-        wave.inputs["Detail"].default_value = 6
+        wave.inputs["Detail"].default_value = 2
         wave.inputs["Phase Offset"].default_value = t["seed"]
         nt.links.new(coords, wave.inputs["Vector"])
         ramp = nt.nodes.new("ShaderNodeValToRGB")
@@ -493,11 +497,11 @@ def setup_scene(camera, samples, seed):
     scene.cycles.samples = samples
     scene.cycles.use_adaptive_sampling = True
     scene.cycles.adaptive_threshold = 0.05
-    scene.cycles.adaptive_min_samples = 4
+    scene.cycles.adaptive_min_samples = max(2, samples // 2)
     scene.cycles.use_denoising = False
-    scene.cycles.max_bounces = 4
-    scene.cycles.diffuse_bounces = 2
-    scene.cycles.glossy_bounces = 3
+    scene.cycles.max_bounces = 3
+    scene.cycles.diffuse_bounces = 1
+    scene.cycles.glossy_bounces = 2
     scene.cycles.sample_clamp_indirect = 5.0
     scene.cycles.transmission_bounces = 0
     scene.cycles.transparent_max_bounces = 2
@@ -611,9 +615,10 @@ def render_view(view, model, camera, samples, out_dir):
     make_tool(view["tool"], R, t, model, camera)
     make_lights(view, T, irradiance)
 
-    t0 = time.time()
+    t0, c0 = time.time(), time.process_time()
     bpy.ops.render.render(write_still=False)
     seconds = time.time() - t0
+    render_cpu_s = time.process_time() - c0
     rgb = load_exr(os.path.join(tmpdir, "rgb_0001.exr"), 3)
     z = load_exr(os.path.join(tmpdir, "z_0001.exr"), 1)[..., 0]
     ir = load_exr(os.path.join(tmpdir, "ir_0001.exr"), 1)[..., 0]
@@ -632,6 +637,7 @@ def render_view(view, model, camera, samples, out_dir):
     os.replace(os.path.join(out_dir, color_name + ".tmp"), os.path.join(out_dir, color_name))
     os.replace(os.path.join(out_dir, depth_name + ".tmp"), os.path.join(out_dir, depth_name))
     entry = truth_entry(view, color_name, depth_name, seconds, samples)
+    entry["conditions"]["render_cpu_s"] = round(render_cpu_s, 1)
     with open(os.path.join(out_dir, vid + ".json.tmp"), "w") as f:
         json.dump(entry, f, indent=1)
     os.replace(os.path.join(out_dir, vid + ".json.tmp"), os.path.join(out_dir, vid + ".json"))
@@ -697,7 +703,7 @@ def main():
     ap.add_argument("--views", type=int, default=150)
     ap.add_argument("--first", type=int, default=0)
     ap.add_argument("--seed", type=int, default=16)
-    ap.add_argument("--samples", type=int, default=32)
+    ap.add_argument("--samples", type=int, default=4)
     ap.add_argument("--only", default="", help="comma-separated view ids")
     a = ap.parse_args(argv)
     os.makedirs(a.out, exist_ok=True)
@@ -714,11 +720,13 @@ def main():
         if all(os.path.exists(os.path.join(a.out, vid + s))
                for s in ("_color.jpg", "_depth.png", ".json")):
             continue
+        c0 = time.process_time()
         seconds = render_view(view, model, camera, a.samples, a.out)
         write_truth(a.out)
-        print("view %s rendered in %.1f s (in_seed_range %s, finish %s, bore %s)" %
-              (vid, seconds, view["in_seed_range"], view["rim"]["finish"], view["bore"]["kind"]),
-              flush=True)
+        print("view %s rendered in %.1f s wall, %.1f s CPU for the whole view (in_seed_range %s, "
+              "finish %s, bore %s)" % (vid, seconds, time.process_time() - c0,
+                                       view["in_seed_range"], view["rim"]["finish"],
+                                       view["bore"]["kind"]), flush=True)
     write_truth(a.out)
 
 

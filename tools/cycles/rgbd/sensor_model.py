@@ -4,6 +4,8 @@ Colour (a rolling-shutter CMOS colour camera such as the D435's RGB imager):
   1. auto exposure: gain so the image's mean luminance is 0.18 * 2^exposure_ev of full
      scale (exposure_ev is the per-view error of the camera's exposure control);
   2. white balance error: per-channel gains wb_gain (1 = perfect white balance);
+  2b. optics: a Gaussian point spread of OPTICS_BLUR_PX (lens, anti-alias filter and
+     demosaicing of a small-pixel CMOS; it also softens the render's sampling noise);
   3. shot noise (Gaussian approximation of Poisson with full_well electrons at full
      scale) plus read noise (sigma read_noise of full scale); clip to [0, 1];
   4. gamma 1/gamma, 8 bits; the caller writes JPEG at jpeg_quality.
@@ -23,8 +25,8 @@ diffuse albedo for paint, low for polished metal and dark surfaces).
   4. Dark and specular surfaces: hole probability clip((IR_HOLE_FULL + IR_HOLE_SPAN -
      ir) / IR_HOLE_SPAN, 0, 1), drawn from a smoothed random field so holes come in blobs.
   5. Noise: RMS sigma(Z) = Z^2 * SUBPIXEL / (FOCAL_PX * BASELINE_MM) (stereo depth
-     error of a disparity error of SUBPIXEL px), half of its variance independent per
-     pixel, half correlated over ~5 px (the matcher's window).
+     error of a disparity error of SUBPIXEL px), correlated over ~5 px (the stereo
+     matcher's window: neighbouring pixels share most of their matching cost).
   6. Random dropouts (DROPOUT_P per pixel), then rounding to 1 mm steps, uint16.
 """
 
@@ -40,6 +42,7 @@ EDGE_HOLE_P = 0.5
 IR_HOLE_FULL = 0.05
 IR_HOLE_SPAN = 0.25
 DROPOUT_P = 0.002
+OPTICS_BLUR_PX = 0.6
 
 
 def depth_noise_rms_mm(z_mm):
@@ -64,12 +67,22 @@ def _normal_cdf(x):
     return 0.5 * (1.0 + np.tanh(0.7978845608 * (x + 0.044715 * x ** 3)))
 
 
+def _gaussian_blur(img, sigma):
+    r = max(1, int(3 * sigma + 0.5))
+    k = np.exp(-0.5 * (np.arange(-r, r + 1) / sigma) ** 2)
+    k /= k.sum()
+    p = np.pad(img, ((r, r), (r, r), (0, 0)), mode="edge")
+    h, w = img.shape[:2]
+    rows = sum(k[i] * p[i:i + h, :, :] for i in range(2 * r + 1))
+    return sum(k[j] * rows[:, j:j + w, :] for j in range(2 * r + 1))
+
+
 def colour_from_linear(rgb_linear, s, rng):
     """rgb_linear: HxWx3 float (scene-linear). Returns HxWx3 uint8 RGB."""
     rgb = np.clip(np.nan_to_num(rgb_linear.astype(np.float64)), 0, None)
     lum = 0.2126 * rgb[..., 0] + 0.7152 * rgb[..., 1] + 0.0722 * rgb[..., 2]
     gain = 0.18 * 2.0 ** s["exposure_ev"] / max(lum.mean(), 1e-9)
-    x = rgb * gain * np.asarray(s["wb_gain"])[None, None, :]
+    x = _gaussian_blur(rgb * gain * np.asarray(s["wb_gain"])[None, None, :], OPTICS_BLUR_PX)
     x = x + rng.standard_normal(x.shape) * np.sqrt(np.clip(x, 0, 1) / s["full_well"])
     x = x + rng.standard_normal(x.shape) * s["read_noise"]
     x = np.clip(x, 0, 1) ** (1.0 / s["gamma"])
@@ -109,7 +122,7 @@ def depth_from_z(z_mm, ir, rng):
 
     # 5. Noise.
     sigma = depth_noise_rms_mm(z)
-    n = (rng.standard_normal(z.shape) + _smooth_normal_field(rng, z.shape, 2)) / np.sqrt(2.0)
+    n = _smooth_normal_field(rng, z.shape, 2)
     z = z + sigma * n
 
     # 6. Dropouts, 1 mm steps.

@@ -275,10 +275,10 @@ def plan_view(set_seed, index, model, camera):
         "sensor": {
             "exposure_ev": rng.uniform(-1.0, 0.8),
             "wb_gain": [rng.uniform(0.85, 1.15), 1.0, rng.uniform(0.85, 1.15)],
-            "read_noise": rng.uniform(0.002, 0.01),
-            "full_well": rng.uniform(800, 4000),
+            "read_noise": rng.uniform(0.002, 0.006),
+            "full_well": rng.uniform(2000, 8000),
             "gamma": rng.uniform(2.0, 2.4),
-            "jpeg_quality": rng.randint(75, 92),
+            "jpeg_quality": rng.randint(60, 85),
             "noise_seed": rng.randrange(2 ** 31),
         },
     }

@@ -1,0 +1,195 @@
+#include "experiment/connector_image_set.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <numbers>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "camera/stereo_rig.h"
+#include "core/error.h"
+#include "core/json_file.h"
+#include "estimate/connector_pose.h"
+#include "estimate/pose_json.h"
+#include "sim/connector_trials.h"
+
+namespace vdock::experiment {
+namespace {
+
+std::filesystem::path requireImageFile(const nlohmann::json& entry, const std::string& field,
+                                       const std::string& id, const std::filesystem::path& dir,
+                                       const std::string& source) {
+  if (!entry.contains(field) || !entry[field].is_string() ||
+      entry[field].get<std::string>().empty())
+    throw InputError(source, id + "." + field, "expected the image's file name (a string)");
+  const std::filesystem::path path = dir / entry[field].get<std::string>();
+  if (!std::filesystem::is_regular_file(path))
+    throw InputError(path.string(), "",
+                     "file not found (named by " + source + ", field '" + id + "." + field + "')");
+  return path;
+}
+
+double cpuMsNow() {
+  timespec c{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c);
+  return c.tv_sec * 1e3 + c.tv_nsec * 1e-6;
+}
+
+nlohmann::json stats(std::vector<double> v) {
+  if (v.empty()) return nullptr;
+  std::sort(v.begin(), v.end());
+  double sum = 0;
+  for (double x : v) sum += x;
+  const auto at = [&](double q) {
+    return v[std::min(v.size() - 1, static_cast<size_t>(std::ceil(q * v.size())) - 1)];
+  };
+  return {
+      {"median", v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2])},
+      {"p95", at(0.95)},
+      {"mean", sum / v.size()},
+      {"max", v.back()}};
+}
+
+}  // namespace
+
+ConnectorImageSet readConnectorImageSet(const std::filesystem::path& dir) {
+  if (!std::filesystem::is_directory(dir))
+    throw InputError(dir.string(), "", "not a directory (expected an RGB-D image set)");
+  ConnectorImageSet set;
+  set.dir = dir;
+  for (const char* name : {"camera.yaml", "connector.json", "truth.json"})
+    if (!std::filesystem::is_regular_file(dir / name))
+      throw InputError((dir / name).string(), "", "file not found (every image set has one)");
+  set.camera = readCamera(dir / "camera.yaml");
+  set.model = readConnectorModel(dir / "connector.json");
+  const std::string source = (dir / "truth.json").string();
+  const nlohmann::json truth = readJsonFile(dir / "truth.json");
+  if (!truth.is_object() || truth.empty())
+    throw InputError(source, "", "expected an object mapping each view id to its truth");
+  for (const auto& [id, entry] : truth.items()) {
+    if (!entry.is_object())
+      throw InputError(source, id, "expected an object (color, depth, T_camera_connector, ...)");
+    ConnectorImageView v;
+    v.id = id;
+    v.color_path = requireImageFile(entry, "color", id, dir, source);
+    v.depth_path = requireImageFile(entry, "depth", id, dir, source);
+    v.T_camera_connector = requirePose(entry, "T_camera_connector", source, id + ".");
+    if (!entry.contains("in_seed_range") || !entry["in_seed_range"].is_boolean())
+      throw InputError(source, id + ".in_seed_range", "expected true or false");
+    v.in_seed_range = entry["in_seed_range"].get<bool>();
+    if (entry.contains("conditions")) {
+      if (!entry["conditions"].is_object())
+        throw InputError(source, id + ".conditions", "expected an object");
+      v.conditions = entry["conditions"];
+    }
+    set.views.push_back(std::move(v));
+  }
+  return set;  // nlohmann::json objects iterate in key order: views sorted by id
+}
+
+RgbdImagePair readConnectorViewImages(const ConnectorImageSet& set,
+                                      const ConnectorImageView& view) {
+  RgbdImagePair p;
+  const std::string cpath = view.color_path.string(), dpath = view.depth_path.string();
+  p.color = cv::imread(cpath, cv::IMREAD_UNCHANGED);
+  if (p.color.empty()) throw InputError(cpath, "", "cannot read as an image");
+  if (p.color.depth() != CV_8U) throw InputError(cpath, "", "expected an 8-bit colour image");
+  if (p.color.channels() == 4) cv::cvtColor(p.color, p.color, cv::COLOR_BGRA2BGR);
+  if (p.color.channels() != 3 && p.color.channels() != 1)
+    throw InputError(cpath, "", "expected a colour (3-channel) or grey image");
+  if (p.color.cols != set.camera.width() || p.color.rows != set.camera.height())
+    throw InputError(cpath, "",
+                     "image is " + std::to_string(p.color.cols) + "x" +
+                         std::to_string(p.color.rows) + " but camera.yaml is calibrated for " +
+                         std::to_string(set.camera.width()) + "x" +
+                         std::to_string(set.camera.height()));
+  p.depth = cv::imread(dpath, cv::IMREAD_UNCHANGED);
+  if (p.depth.empty()) throw InputError(dpath, "", "cannot read as an image");
+  if (p.depth.channels() != 1 || p.depth.depth() != CV_16U)
+    throw InputError(dpath, "", "expected a single-channel 16-bit depth image in mm");
+  if (p.depth.size() != p.color.size())
+    throw InputError(dpath, "",
+                     "depth image is " + std::to_string(p.depth.cols) + "x" +
+                         std::to_string(p.depth.rows) + " but the colour image is " +
+                         std::to_string(p.color.cols) + "x" + std::to_string(p.color.rows) +
+                         " (depth must be aligned to colour)");
+  return p;
+}
+
+ConnectorViewScore scoreConnectorPose(const ConnectorDetection& detection,
+                                      const ConnectorPose& pose, const ConnectorModel& model,
+                                      const Eigen::Isometry3d& T_camera_connector_truth) {
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  ConnectorViewScore s;
+  s.T_truth = T_camera_connector_truth;
+  s.detected = detection.detected && pose.valid;
+  if (!s.detected) return s;
+  s.depth_used = pose.depth_used;
+  s.T_estimate = pose.T_camera_connector;
+  s.position_error_mm = (s.T_estimate.translation() - s.T_truth.translation()).norm();
+  s.attitude_error_deg = connectorAttitudeError(s.T_estimate, s.T_truth, model) * kDeg;
+  s.axis_error_deg = std::acos(std::clamp(
+                         s.T_estimate.linear().col(2).dot(s.T_truth.linear().col(2)), -1.0, 1.0)) *
+                     kDeg;
+  return s;
+}
+
+ConnectorViewScore scoreConnectorView(const ConnectorDetectFn& detect, const RgbdImagePair& images,
+                                      const PinholeCamera& camera, const ConnectorModel& model,
+                                      const Eigen::Isometry3d& T_camera_connector_truth) {
+  const double c0 = cpuMsNow();
+  const auto t0 = std::chrono::steady_clock::now();
+  const ConnectorDetection d = detect(images.color);
+  const ConnectorPose pose = estimateConnectorPose(d, images.color, images.depth, camera, model);
+  const double time_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu_ms = cpuMsNow() - c0;
+  ConnectorViewScore s = scoreConnectorPose(d, pose, model, T_camera_connector_truth);
+  s.time_ms = time_ms;
+  s.cpu_ms = cpu_ms;
+  return s;
+}
+
+nlohmann::json summarizeConnectorScores(const std::vector<ConnectorViewScore>& scores) {
+  int detected = 0, within = 0, false_detections = 0, depth_used = 0;
+  std::vector<double> pos, att, axis, ms, cpu;
+  for (const ConnectorViewScore& s : scores) {
+    ms.push_back(s.time_ms);
+    cpu.push_back(s.cpu_ms);
+    if (!s.detected) continue;
+    ++detected;
+    within += s.withinTolerance();
+    false_detections += s.falseDetection();
+    depth_used += s.depth_used;
+    pos.push_back(s.position_error_mm);
+    att.push_back(s.attitude_error_deg);
+    axis.push_back(s.axis_error_deg);
+  }
+  const double n = static_cast<double>(scores.size());
+  return {{"views", scores.size()},
+          {"detected", detected},
+          {"within_10mm", within},
+          {"recall", scores.empty() ? nlohmann::json(nullptr) : nlohmann::json(within / n)},
+          {"false_detections", false_detections},
+          {"false_detection_rate",
+           scores.empty() ? nlohmann::json(nullptr) : nlohmann::json(false_detections / n)},
+          {"depth_used", depth_used},
+          {"position_error_mm", stats(pos)},
+          {"attitude_error_deg", stats(att)},
+          {"axis_error_deg", stats(axis)},
+          {"time_ms", stats(ms)},
+          {"cpu_ms", stats(cpu)}};
+}
+
+nlohmann::json summarizeConnectorScoresByRange(const std::vector<ConnectorViewScore>& scores) {
+  std::vector<ConnectorViewScore> inside, outside;
+  for (const ConnectorViewScore& s : scores) (s.in_seed_range ? inside : outside).push_back(s);
+  return {{"all", summarizeConnectorScores(scores)},
+          {"inside_seed_range", summarizeConnectorScores(inside)},
+          {"outside_seed_range", summarizeConnectorScores(outside)}};
+}
+
+}  // namespace vdock::experiment

@@ -1,0 +1,113 @@
+#pragma once
+// A folder of RGB-D views of the refuelling connector with their ground truth, and the
+// scores of a connector detector on them (`vdock evaluate-connector --images DIR`).
+//
+// Folder (tools/cycles/rgbd/README.md):
+//   camera.yaml     the colour camera (readCamera: image_width, image_height, K, D);
+//                   depth is aligned to it
+//   connector.json  the connector model (target/connector_model.h)
+//   truth.json      {"<view id>": {"color": "<file>", "depth": "<file>",
+//                    "T_camera_connector": {"position_mm": [x, y, z],
+//                                           "quaternion_wxyz": [w, x, y, z]},
+//                    "in_seed_range": true|false, "conditions": {...}}, ...}
+//                   file names relative to the folder; "conditions" is optional and
+//                   free-form (its string fields "finish" and "bore" are copied into
+//                   the results)
+//   the images      colour: 8-bit BGR or grey (JPEG, PNG); depth: 16-bit PNG, mm,
+//                   0 = no data, the colour image's size.
+//
+// Scoring (one view, cold: nothing carried over from other views): the detector on the
+// colour image, then estimateConnectorPose with the depth. A view is `detected` when
+// the detector and the pose both succeed; `within_10mm` when detected and the position
+// error is below 10 mm; a `false_detection` when detected but 10 mm or more off.
+// Attitude error is the full rotation error up to the slots' symmetry
+// (connectorAttitudeError).
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
+#include "camera/pinhole_camera.h"
+#include "estimate/connector_pose.h"
+#include "target/connector_model.h"
+#include "vision/connector_detector.h"
+
+namespace vdock::experiment {
+
+struct ConnectorImageView {
+  std::string id;
+  std::filesystem::path color_path, depth_path;
+  Eigen::Isometry3d T_camera_connector = Eigen::Isometry3d::Identity();
+  bool in_seed_range = true;
+  nlohmann::json conditions = nlohmann::json::object();
+};
+
+struct ConnectorImageSet {
+  std::filesystem::path dir;
+  PinholeCamera camera;
+  ConnectorModel model;
+  std::vector<ConnectorImageView> views;  // sorted by id
+};
+
+// Reads the folder's camera, model and truth, and checks that every image file named
+// in truth.json exists. Throws InputError naming the file and the field (e.g.
+// "DIR/truth.json: field 'v0003.T_camera_connector.quaternion_wxyz': ...") on a
+// missing file, a malformed or missing field, or an empty truth.json.
+ConnectorImageSet readConnectorImageSet(const std::filesystem::path& dir);
+
+struct RgbdImagePair {
+  cv::Mat color;  // CV_8UC3 BGR or CV_8UC1
+  cv::Mat depth;  // CV_16UC1, mm
+};
+
+// Reads one view's images. Throws InputError naming the image file when it cannot be
+// read, has the wrong type, or its size differs from the camera's or the colour's.
+RgbdImagePair readConnectorViewImages(const ConnectorImageSet& set, const ConnectorImageView& view);
+
+using ConnectorDetectFn = std::function<ConnectorDetection(const cv::Mat& image)>;
+
+struct ConnectorViewScore {
+  std::string view_id;
+  bool in_seed_range = true;
+  bool detected = false;
+  bool depth_used = false;
+  double position_error_mm = 0;   // when detected
+  double attitude_error_deg = 0;  // when detected; full attitude modulo the slot symmetry
+  double axis_error_deg = 0;      // when detected; connector z axis only
+  double time_ms = 0;             // detection + pose, wall clock
+  double cpu_ms = 0;              // detection + pose, process CPU time
+  Eigen::Isometry3d T_estimate = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d T_truth = Eigen::Isometry3d::Identity();
+
+  bool withinTolerance(double mm = 10.0) const { return detected && position_error_mm < mm; }
+  bool falseDetection(double mm = 10.0) const { return detected && position_error_mm >= mm; }
+};
+
+// The score of a detection and the pose estimated from it (no timing).
+ConnectorViewScore scoreConnectorPose(const ConnectorDetection& detection,
+                                      const ConnectorPose& pose, const ConnectorModel& model,
+                                      const Eigen::Isometry3d& T_camera_connector_truth);
+
+// Runs `detect` and estimateConnectorPose on the view and scores them, with timing.
+ConnectorViewScore scoreConnectorView(const ConnectorDetectFn& detect, const RgbdImagePair& images,
+                                      const PinholeCamera& camera, const ConnectorModel& model,
+                                      const Eigen::Isometry3d& T_camera_connector_truth);
+
+// Headline figures of a group of scored views:
+//   {"views", "detected", "within_10mm", "recall" (within_10mm / views),
+//    "false_detections", "false_detection_rate" (false_detections / views), "depth_used",
+//    "position_error_mm": {"median", "p95", "mean", "max"} over the detected views (null
+//    when none), "attitude_error_deg": {...}, "axis_error_deg": {...},
+//    "time_ms": {...}, "cpu_ms": {...}}.
+nlohmann::json summarizeConnectorScores(const std::vector<ConnectorViewScore>& scores);
+
+// summarizeConnectorScores of all views, of those in_seed_range and of the others:
+// {"all": {...}, "inside_seed_range": {...}, "outside_seed_range": {...}}.
+nlohmann::json summarizeConnectorScoresByRange(const std::vector<ConnectorViewScore>& scores);
+
+}  // namespace vdock::experiment
