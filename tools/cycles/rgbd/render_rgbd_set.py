@@ -3,12 +3,14 @@
 Run (Debian's blender 3.4, CPU, one thread):
   blender -b -t 1 -P tools/cycles/rgbd/render_rgbd_set.py -- \
       --out DIR --connector data/connector/connector.json --camera data/connector/camera.yaml \
-      --views 150 --seed 16 [--samples 4] [--first 0] [--only v0003,v0007]
+      --views 150 --seed 16 [--samples 3] [--first 0] [--only v0003,v0007]
 
 Writes into DIR, per view ID (v0000, v0001, ...): ID_color.jpg, ID_depth.png (16-bit mm,
 0 = no data), and ID.json (its truth and conditions); after every view it rewrites
-truth.json (all views found in DIR) and copies camera.yaml and connector.json beside
-them. Views whose three files exist are skipped, so an interrupted run resumes.
+truth.json (its views merged with every ID.json in DIR) and copies camera.yaml and
+connector.json beside them. Views whose images exist and that truth.json or an ID.json
+lists are skipped, so an interrupted run resumes. --pack removes the ID.json files at
+the end (truth.json holds them all).
 The scene is modelled from the connector file and physics (tools/cycles/rgbd/README.md);
 what varies per view comes from view_plan.py, the sensor from sensor_model.py.
 """
@@ -499,7 +501,7 @@ def setup_scene(camera, samples, seed):
     scene.cycles.adaptive_threshold = 0.05
     scene.cycles.adaptive_min_samples = max(2, samples // 2)
     scene.cycles.use_denoising = False
-    scene.cycles.max_bounces = 3
+    scene.cycles.max_bounces = 2
     scene.cycles.diffuse_bounces = 1
     scene.cycles.glossy_bounces = 2
     scene.cycles.sample_clamp_indirect = 5.0
@@ -683,11 +685,18 @@ def truth_entry(view, color_name, depth_name, seconds, samples):
     }
 
 
-def write_truth(out_dir):
-    views = {}
+def read_truth(out_dir):
+    """The views of truth.json merged with every ID.json in the folder (ID.json wins)."""
+    path = os.path.join(out_dir, "truth.json")
+    views = json.load(open(path)) if os.path.exists(path) else {}
     for name in sorted(os.listdir(out_dir)):
         if re.fullmatch(r"v\d{4}\.json", name):
             views[name[:-5]] = json.load(open(os.path.join(out_dir, name)))
+    return dict(sorted(views.items()))
+
+
+def write_truth(out_dir):
+    views = read_truth(out_dir)
     tmp = os.path.join(out_dir, "truth.json.tmp")
     with open(tmp, "w") as f:
         json.dump(views, f, indent=1)
@@ -703,8 +712,10 @@ def main():
     ap.add_argument("--views", type=int, default=150)
     ap.add_argument("--first", type=int, default=0)
     ap.add_argument("--seed", type=int, default=16)
-    ap.add_argument("--samples", type=int, default=4)
+    ap.add_argument("--samples", type=int, default=3)
     ap.add_argument("--only", default="", help="comma-separated view ids")
+    ap.add_argument("--pack", action="store_true",
+                    help="at the end, remove the per-view ID.json files (truth.json has them all)")
     a = ap.parse_args(argv)
     os.makedirs(a.out, exist_ok=True)
     model = read_connector(a.connector)
@@ -717,8 +728,8 @@ def main():
         vid = view["id"]
         if only and vid not in only:
             continue
-        if all(os.path.exists(os.path.join(a.out, vid + s))
-               for s in ("_color.jpg", "_depth.png", ".json")):
+        if (all(os.path.exists(os.path.join(a.out, vid + s)) for s in ("_color.jpg", "_depth.png"))
+                and vid in read_truth(a.out)):
             continue
         c0 = time.process_time()
         seconds = render_view(view, model, camera, a.samples, a.out)
@@ -728,6 +739,10 @@ def main():
                                        view["in_seed_range"], view["rim"]["finish"],
                                        view["bore"]["kind"]), flush=True)
     write_truth(a.out)
+    if a.pack:
+        for name in os.listdir(a.out):
+            if re.fullmatch(r"v\d{4}\.json", name):
+                os.remove(os.path.join(a.out, name))
 
 
 if __name__ == "__main__":
