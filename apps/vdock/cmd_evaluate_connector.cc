@@ -241,7 +241,6 @@ const CommandRegistration kEvaluate("evaluate-connector", [](CLI::App& root) {
     std::vector<double> pos, att, axis, pnp_pos, pnp_att, ms, detect_ms;
     if (!a->failures_dir.empty()) std::filesystem::create_directories(a->failures_dir);
     nlohmann::json failures = nlohmann::json::array();
-    const bool in_seed_range = a->range.translation_mm <= 100.0 && a->range.tilt_deg <= 5.0;
     std::vector<ConnectorViewScore> scores;
     std::vector<CsvRow> rows;
     for (size_t i = 0; i < trials.size(); ++i) {
@@ -270,7 +269,7 @@ const CommandRegistration kEvaluate("evaluate-connector", [](CLI::App& root) {
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       ConnectorViewScore score = experiment::scoreConnectorPose(d, p, model, f.T_camera_connector);
       score.view_id = "trial_" + std::to_string(i);
-      score.in_seed_range = in_seed_range;
+      score.in_seed_range = experiment::inSeed003Range(f.T_camera_connector);
       score.time_ms = ms.back();
       clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1);
       score.cpu_ms = (c1.tv_sec - c0.tv_sec) * 1e3 + (c1.tv_nsec - c0.tv_nsec) * 1e-6;
@@ -335,8 +334,9 @@ const CommandRegistration kEvaluate("evaluate-connector", [](CLI::App& root) {
     if (!a->out.empty()) {
       nlohmann::json summary = {{"rendered", out}};
       summary["detectors"][a->detector] = experiment::summarizeConnectorScoresByRange(scores);
-      summary["detectors"][a->detector]["in_seed_range_means"] =
-          "every trial counts as inside when --translation <= 100 and --tilt <= 5";
+      summary["in_seed_range_means"] =
+          "|dx|, |dy|, |dz - 400| <= 100 mm and the axis tilts rx, ry within 5 deg "
+          "(experiment::inSeed003Range)";
       summary["rendered"].erase("failures");
       writeResults(a->out, rows, summary);
     }

@@ -119,6 +119,16 @@ RgbdImagePair readConnectorViewImages(const ConnectorImageSet& set,
   return p;
 }
 
+bool inSeed003Range(const Eigen::Isometry3d& T_camera_connector, double nominal_z_mm) {
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  const Eigen::Vector3d d =
+      T_camera_connector.translation() - Eigen::Vector3d(0.0, 0.0, nominal_z_mm);
+  const Eigen::Vector3d a = T_camera_connector.linear().col(2);
+  const double rx = std::atan2(-a.y(), a.z()) * kDeg;
+  const double ry = std::asin(std::clamp(a.x(), -1.0, 1.0)) * kDeg;
+  return d.cwiseAbs().maxCoeff() <= 100.0 && std::abs(rx) <= 5.0 && std::abs(ry) <= 5.0;
+}
+
 ConnectorViewScore scoreConnectorPose(const ConnectorDetection& detection,
                                       const ConnectorPose& pose, const ConnectorModel& model,
                                       const Eigen::Isometry3d& T_camera_connector_truth) {

@@ -69,6 +69,13 @@ struct RgbdImagePair {
 // read, has the wrong type, or its size differs from the camera's or the colour's.
 RgbdImagePair readConnectorViewImages(const ConnectorImageSet& set, const ConnectorImageView& view);
 
+// Seed 003's platform range around its origin pose (the connector face-parallel on the
+// optical axis, nominal_z_mm ahead): |dx|, |dy|, |dz| <= 100 mm and both tilts of the
+// connector axis a = R e_z within 5 deg, rx = atan2(-a_y, a_z), ry = asin(a_x) (the
+// angles of R = Rx(rx) Ry(ry) Rz(slot yaw), the slot yaw being free), as the
+// in_seed_range flag of tools/cycles/rgbd sets is defined.
+bool inSeed003Range(const Eigen::Isometry3d& T_camera_connector, double nominal_z_mm = 400.0);
+
 using ConnectorDetectFn = std::function<ConnectorDetection(const cv::Mat& image)>;
 
 struct ConnectorViewScore {
