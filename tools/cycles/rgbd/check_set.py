@@ -9,7 +9,7 @@ the depth image there must equal their camera-frame Z (median difference, fracti
 within 3 sigma + 1 mm); (2) the tank check: every pixel's depth against the tank
 plane z = protrusion_mm of the connector frame, intersected along the pixel's ray, in
 the image's centre and its four corner regions (a radial-distance Z pass instead of the
-planar one shows as a difference growing toward the corners, ~+20 % at 600 mm). With
+planar one shows as a difference growing toward the corners, ~+16 % in the corner regions). With
 --overlay, writes the colour image with the projected rim, bore and slots drawn.
 """
 
