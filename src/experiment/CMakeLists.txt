@@ -14,7 +14,7 @@ set(VDOCK_ACCURACY_TESTS accuracy_sweep_test.cc apriltag_estimator_test.cc
 # (vdock experiment arm-position|arm-pose|arm-time|arm-range).
 set(VDOCK_ARM_SOURCES connector_detectors.cc simulated_hand_eye.cc arm_docking_trial.cc
   seed003_table.cc arm_experiment.cc connector_image_set.cc)
-set(VDOCK_ARM_TESTS arm_docking_trial_test.cc)
+set(VDOCK_ARM_TESTS arm_docking_trial_test.cc connector_image_set_test.cc)
 
 vdock_add_library(vdock_experiment SOURCES ${VDOCK_DOCKING_SOURCES} ${VDOCK_ACCURACY_SOURCES}
   ${VDOCK_ARM_SOURCES} ${VDOCK_RECOGNITION_SOURCES}
