@@ -7,6 +7,8 @@ vdock_add_test(marker_estimation_test SOURCES marker_estimation_test.cc
   DEPS vdock_estimate vdock_test_support)
 # The RM-GA's refinement on rendered turbid frames (simulator + estimator).
 vdock_add_test(rim_refinement_test SOURCES rim_refinement_test.cc DEPS vdock_estimate vdock_sim)
+# The fitness map's axes, and its peak at the true pose on a rendered pair.
+vdock_add_test(fitness_map_test SOURCES fitness_map_test.cc DEPS vdock_estimate vdock_sim)
 
 add_executable(make_example_pair support/make_example_pair.cc)
 target_link_libraries(make_example_pair PRIVATE vdock_test_support vdock_core opencv_imgcodecs)

@@ -1,6 +1,7 @@
 // The vdock tool end to end: a good run prints the pose; every kind of bad input ends
 // with one line on stderr naming the culprit and a non-zero exit, never a crash.
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -217,6 +218,86 @@ TEST_F(Cli, ExperimentDockingSpeedRefusesAMissingScenario) {
 TEST_F(Cli, LedOptimizeNeedsBothWaterAndLight) {
   const CliRun r = vdock("experiment led-optimize --ftu 40 --out " + (dir_ / "lo").string(), dir_);
   expectOneLineError(r, "--lux");
+}
+
+// vdock fitness-map on the example pair: the map around the estimator's pose peaks at the
+// true position, and every file is there.
+TEST_F(Cli, FitnessMapPeaksAtTheTruthAndWritesMapAndFigures) {
+  const std::filesystem::path out = dir_ / "fm";
+  const std::string args = "fitness-map --calib " + (dir_ / "stereo.yaml").string() + " --marker " +
+                           (dir_ / "marker.json").string() + " --left " +
+                           (dir_ / "L.png").string() + " --right " + (dir_ / "R.png").string() +
+                           " --truth " + (dir_ / "truth.json").string() + " --out " + out.string();
+  const CliRun r = vdock(args, dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto truth = nlohmann::json::parse(slurp(dir_ / "truth.json"));
+  const auto& t = truth["T_left_marker"]["position_mm"];
+  EXPECT_NEAR(j["peak"]["at"]["x_mm"].get<double>(), t[0].get<double>(), 1.5) << r.out;
+  EXPECT_NEAR(j["peak"]["at"]["y_mm"].get<double>(), t[1].get<double>(), 1.5) << r.out;
+  EXPECT_GT(j["peak"]["fitness"].get<double>(), 0.8);
+  EXPECT_EQ(j["grid"]["count"], nlohmann::json({101, 101}));
+  EXPECT_EQ(j["centre"]["from"], "estimate");
+  EXPECT_TRUE(j["estimate"]["detected"].get<bool>());
+  EXPECT_NEAR(j["truth"]["at"]["x_mm"].get<double>(), t[0].get<double>(), 1e-9);
+  const std::string csv = slurp(out / "map.csv");
+  EXPECT_EQ(csv.rfind("x_mm,y_mm,fitness,fitness_hue,fitness_brightness\n", 0), 0u);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 101 * 101 + 1);
+  for (const char* f : {"fitness_map_surface.png", "fitness_map_heat.png"})
+    EXPECT_GT(std::filesystem::file_size(out / f), 10000u) << f;
+  EXPECT_EQ(nlohmann::json::parse(slurp(out / "fitness_map.json"))["peak"], j["peak"]);
+  // Nothing left beside it.
+  for (const auto& e : std::filesystem::directory_iterator(dir_))
+    EXPECT_EQ(e.path().filename().string().find(".fm.partial"), std::string::npos);
+}
+
+TEST_F(Cli, FitnessMapOverAngleAxesAroundAGivenPose) {
+  const std::filesystem::path out = dir_ / "fm_angles";
+  const CliRun r = vdock("fitness-map --calib " + (dir_ / "stereo.yaml").string() + " --marker " +
+                             (dir_ / "marker.json").string() + " --left " +
+                             (dir_ / "L.png").string() + " --right " + (dir_ / "R.png").string() +
+                             " --around 35,-20,620,7,-4,3 --axes yaw,red-green --range 20 60 "
+                             "--step 1 3 --out " +
+                             out.string(),
+                         dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["centre"]["from"], "--around");
+  EXPECT_EQ(j["grid"]["count"], nlohmann::json({41, 41}));
+  EXPECT_TRUE(j["peak"]["at"].contains("turn_red_green_deg")) << r.out;
+  EXPECT_EQ(slurp(out / "map.csv").rfind("yaw_deg,turn_red_green_deg,", 0), 0u);
+}
+
+// Each bad input: one line naming the option, file or field, and no output folder.
+TEST_F(Cli, FitnessMapRefusesBadInputsWritingNothing) {
+  write("no_pose.json", R"({"frames": [{"index": 0}]})");
+  write("a_file", "not a folder");
+  const std::string base = "fitness-map --calib " + (dir_ / "stereo.yaml").string() + " --marker " +
+                           (dir_ / "marker.json").string() + " --right " +
+                           (dir_ / "R.png").string();
+  const std::string left = " --left " + (dir_ / "L.png").string();
+  const std::string out = " --out " + (dir_ / "fm_bad").string();
+  const std::pair<std::string, std::string> cases[] = {
+      {base + " --left " + (dir_ / "nope.png").string() + out, "nope.png"},
+      {base + left + " --axes x,q" + out, "--axes"},
+      {base + left + " --axes x,x" + out, "--axes"},
+      {base + left + " --axes red-purple,x" + out, "--axes"},
+      {base + left + " --range 50 -5" + out, "--range"},
+      {base + left + " --step 1 0" + out, "--step"},
+      {base + left + " --step 0.001 1" + out, "--step"},
+      {base + left + " --around 1,2,3" + out, "--around"},
+      {base + left + " --around 0,0,-600,0,0,0" + out, "--around"},
+      {base + left + " --truth " + (dir_ / "no_pose.json").string() + out,
+       "frames[0].T_left_marker"},
+      {base + left + " --truth " + (dir_ / "missing.json").string() + out, "missing.json"},
+      {base + left + " --out " + (dir_ / "a_file").string(), "a_file"},
+  };
+  for (const auto& [args, mentions] : cases) {
+    SCOPED_TRACE(args);
+    expectOneLineError(vdock(args, dir_), mentions);
+    EXPECT_FALSE(std::filesystem::exists(dir_ / "fm_bad"));
+  }
 }
 
 }  // namespace

@@ -4,7 +4,7 @@ set(VDOCK_DOCKING_SOURCES rendered_stereo_perception.cc gnuplot_plot.cc docking_
   docking_summary.cc docking_video.cc docking_trials.cc docking_speed.cc)
 # Seed experiments on the still marker (fitness-turbidity, led-current, led-optimize).
 set(VDOCK_RECOGNITION_SOURCES marker_recognition.cc fitness_turbidity.cc led_current.cc
-  led_optimize.cc)
+  led_optimize.cc fitness_map_figure.cc)
 set(VDOCK_DOCKING_TESTS rendered_docking_test.cc marker_recognition_test.cc)
 # The accuracy sweep of issue 3 (vdock experiment accuracy).
 set(VDOCK_ACCURACY_SOURCES accuracy_sweep.cc)

@@ -1,11 +1,14 @@
 #include "experiment/led_current.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
 #include "core/json_file.h"
 #include "experiment/gnuplot_plot.h"
+#include "sim/scene.h"
+#include "vision/label_map.h"
 
 namespace vdock {
 
@@ -64,26 +67,113 @@ LedCurrentResult runLedCurrent(const LedCurrentOptions& o,
         progress(line);
       }
     }
+  RecognitionOptions table_recognition = o.recognition;
+  table_recognition.keep_last_frame = true;
+  const MarkerModel& marker = probe.scene().marker;
+  const ColorClassifier classifier(marker.colors);
+  MarkerFitness fitness(probe.scene().rig, marker);
   for (const SeedTable3Row& s : seed002TableIII()) {
     RecognitionCondition c;
     c.ftu = o.table_ftu;
     c.lux = o.lux;
     c.led_current_ma = ledCurrents({s.red_ma, s.green_ma, s.blue_ma});
     c.T_left_marker = RecognitionCondition::defaultMarkerPose(o.distance_mm);
-    LedTableRow row{s, probe.measure(c, o.recognition)};
+    LedTableRow row{s, probe.measure(c, table_recognition), {}, {}};
+    // Fig. 13: the map of the last scored frame on the estimator's label maps (whole frames).
+    LabelMap left, right;
+    computeLabelMap(row.result.last_left, classifier, LabelMapOptions{}, &left);
+    computeLabelMap(row.result.last_right, classifier, LabelMapOptions{}, &right);
+    fitness.setFrame(&left, &right);
+    FitnessMapSpec spec;
+    spec.T_centre = c.T_left_marker;
+    spec.axes = parsePoseAxisPair("z,x", marker, "led-current Fig. 13");
+    spec.half_range = {o.map_half_depth_mm, o.map_half_lateral_mm};
+    spec.step = {o.map_step_depth_mm, o.map_step_lateral_mm};
+    row.map = computeFitnessMap(fitness, spec);
+    const PoseEstimate& e = row.result.last_estimate;
+    row.marks = {
+        fitnessMapMark(row.map, fitness, e.T_left_marker, FitnessMapMark::Kind::kEstimate,
+                       e.detected ? "RM-GA on this frame" : "RM-GA on this frame (not detected)"),
+        fitnessMapPeakMark(row.map),
+        fitnessMapMark(row.map, fitness, c.T_left_marker, FitnessMapMark::Kind::kTruth,
+                       "true pose (the setup)")};
+    fitness.setFrame(nullptr, nullptr);
+    row.result.last_left.release();
+    row.result.last_right.release();
     res.table.push_back(row);
     if (progress) {
       std::snprintf(line, sizeof line,
-                    "Table III %c (%g/%g/%g mA): RM-GA F %.3f x %.1f y %.1f mm   seed F %.4f x "
-                    "%.0f y %.0f",
+                    "Table III %c (%g/%g/%g mA): RM-GA F %.3f x %.1f y %.1f mm; map peak F %.3f x "
+                    "%.0f y %.0f mm   seed F %.4f x %.0f y %.0f",
                     s.combination, s.red_ma, s.green_ma, s.blue_ma, row.result.fitness,
-                    row.result.mean_estimate.x, row.result.mean_estimate.y, s.fitness, s.x_mm,
+                    row.result.mean_estimate.x, row.result.mean_estimate.y, row.map.peak.total,
+                    row.map.u[row.map.peak_i], row.map.v[row.map.peak_j], s.fitness, s.x_mm,
                     s.y_mm);
       progress(line);
     }
   }
   return res;
 }
+
+namespace {
+
+// Fig. 13 (II) per Table III combination (surface and heat map), and the nine heat maps
+// side by side on one colour scale.
+void writeFig13(const std::filesystem::path& out, const LedCurrentOptions& o,
+                const LedCurrentResult& res) {
+  const std::string x_label = "x = depth (left camera z) [mm]";
+  const std::string y_label = "y = lateral (left camera x) [mm]";
+  double fmax = 0.1;
+  for (const auto& r : res.table) {
+    fmax = std::max(fmax, r.map.peak.total);
+    char title[200];
+    std::snprintf(title, sizeof title,
+                  "seed 002 Fig. 13 (II): combination %c (red %g, green %g, blue %g mA), %g FTU, "
+                  "%g lx, marker %g mm ahead",
+                  r.seed.combination, r.seed.red_ma, r.seed.green_ma, r.seed.blue_ma, o.table_ftu,
+                  o.lux, o.distance_mm);
+    FitnessMapFigureOptions fo;
+    fo.title = title;
+    fo.u_label = x_label;
+    fo.v_label = y_label;
+    fo.stem = std::string("fig13_") + r.seed.combination;
+    fo.csv_name = fo.stem + "_map.csv";
+    writeFitnessMapFiles(out, r.map, r.marks, fo);
+  }
+  const double ztop = std::ceil(fmax * 10.0 + 0.5) / 10.0;
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size 1500,1250 font 'Sans,10'\nset output 'fig13_heat_all.png'\n"
+     << "set palette defined (0 '#000004', 0.25 '#3b0f70', 0.5 '#b5367a', 0.75 '#fb8861', 1 "
+        "'#fcfdbf')\nset cbrange [0:"
+     << ztop << "]\nset grid front lc rgb '#808080'\nunset key\n"
+     << "set multiplot layout 3,3 title 'seed 002 Fig. 13 (II) for the Table III combinations, "
+     << o.table_ftu << " FTU, " << o.lux
+     << " lx: F over x (depth) and y (lateral). o RM-GA on the "
+        "frame, x grid maximum, triangle the true pose'\n";
+  for (const auto& r : res.table) {
+    const std::string stem = std::string("fig13_") + r.seed.combination;
+    char title[160];
+    std::snprintf(title, sizeof title, "%c (%g/%g/%g mA): peak F %.3f at x %.0f, y %.0f mm",
+                  r.seed.combination, r.seed.red_ma, r.seed.green_ma, r.seed.blue_ma,
+                  r.map.peak.total, r.map.u[r.map.peak_i], r.map.v[r.map.peak_j]);
+    gp << "set title '" << title
+       << "'\nset xlabel 'x (depth) [mm]'\nset ylabel 'y (lateral) [mm]'\n"
+       << "set xrange [" << r.map.u.front() << ":" << r.map.u.back() << "]\nset yrange ["
+       << r.map.v.front() << ":" << r.map.v.back() << "]\n"
+       << "plot '" << stem << ".dat' u 1:2:3 w image";
+    const int pt[3] = {6, 2, 8};
+    const char* colour[3] = {"#ffffff", "#000000", "#ff00ff"};
+    for (int k = 0; k < 3 && k < static_cast<int>(r.marks.size()); ++k)
+      gp << ", '+' u (" << r.marks[k].u << "):(" << r.marks[k].v << ") every ::0::0 w p pt "
+         << pt[k] << " ps 2 lw 2 lc rgb '" << colour[k] << "'";
+    gp << "\n";
+  }
+  gp << "unset multiplot\n";
+  writeTextFile(out / "fig13_heat_all.gp", gp.str());
+  runGnuplotScript(out / "fig13_heat_all.gp");
+}
+
+}  // namespace
 
 nlohmann::json writeLedCurrent(const std::filesystem::path& out, const LedCurrentOptions& o,
                                const LedCurrentResult& res) {
@@ -104,14 +194,22 @@ nlohmann::json writeLedCurrent(const std::filesystem::path& out, const LedCurren
   std::ostringstream t3;
   t3 << "combination,red_ma,green_ma,blue_ma,seed_fitness,seed_x_mm,seed_y_mm,"
         "ours_seed_faithful_fitness,ours_rmga_fitness,ours_est_x_mm,ours_est_y_mm,"
-        "ours_true_x_mm,ours_true_y_mm,ours_detection_rate\n";
-  for (const auto& r : res.table)
+        "ours_true_x_mm,ours_true_y_mm,ours_detection_rate,ours_map_peak_fitness,"
+        "ours_map_peak_x_mm,ours_map_peak_y_mm,ours_map_frame_rmga_fitness,"
+        "ours_map_frame_rmga_x_mm,ours_map_frame_rmga_y_mm,ours_map_frame_rmga_detected\n";
+  for (const auto& r : res.table) {
+    // The map's axes are the left camera's z (the seed's x, depth) and x (the seed's y).
+    const FitnessMapMark& est = r.marks[0];
     t3 << r.seed.combination << "," << r.seed.red_ma << "," << r.seed.green_ma << ","
        << r.seed.blue_ma << "," << r.seed.fitness << "," << r.seed.x_mm << "," << r.seed.y_mm << ","
        << csvNumber(r.result.seed_fitness) << "," << csvNumber(r.result.fitness) << ","
        << csvNumber(r.result.mean_estimate.x) << "," << csvNumber(r.result.mean_estimate.y) << ","
        << csvNumber(r.result.truth.x) << "," << csvNumber(r.result.truth.y) << ","
-       << csvNumber(r.result.detection_rate) << "\n";
+       << csvNumber(r.result.detection_rate) << "," << csvNumber(r.map.peak.total) << ","
+       << csvNumber(r.map.u[r.map.peak_i]) << "," << csvNumber(r.map.v[r.map.peak_j]) << ","
+       << csvNumber(r.result.last_estimate.fitness) << "," << csvNumber(est.u) << ","
+       << csvNumber(est.v) << "," << (r.result.last_estimate.detected ? 1 : 0) << "\n";
+  }
   writeTextFile(out / "results_table3.csv", t3.str());
 
   // Figures: per LED, F, F_hue, F_Bd (seed-faithful solid, RM-GA dashed) against current.
@@ -157,8 +255,8 @@ nlohmann::json writeLedCurrent(const std::filesystem::path& out, const LedCurren
   std::vector<std::vector<double>> tt;
   for (size_t i = 0; i < res.table.size(); ++i)
     tt.push_back({static_cast<double>(i), res.table[i].seed.fitness, res.table[i].result.fitness,
-                  res.table[i].result.seed_fitness});
-  writeGnuplotTable(out / "led_table3.dat", {"i", "seed", "rmga", "seed_faithful"}, tt);
+                  res.table[i].result.seed_fitness, res.table[i].map.peak.total});
+  writeGnuplotTable(out / "led_table3.dat", {"i", "seed", "rmga", "seed_faithful", "map_peak"}, tt);
   gp << "set terminal pngcairo size 900,500 font 'Sans,11'\nset output 'led_table3.png'\n"
      << "set title 'Seed 002 Table III combinations (red 7 mA; green 9-11, blue 2-4 mA), "
      << o.table_ftu << " FTU, " << o.lux << " lx'\n"
@@ -171,12 +269,14 @@ nlohmann::json writeLedCurrent(const std::filesystem::path& out, const LedCurren
        << i;
   }
   gp << ")\nset key top right box opaque\nset style fill solid 0.6\n"
-     << "plot 'led_table3.dat' u ($1-0.27):2:(0.25) w boxes lc rgb '#909090' t 'seed 002 Table "
+     << "plot 'led_table3.dat' u ($1-0.3):2:(0.19) w boxes lc rgb '#909090' t 'seed 002 Table "
         "III',\\\n"
-     << " '' u 1:3:(0.25) w boxes lc rgb '#2060c0' t 'vdock RM-GA',\\\n"
-     << " '' u ($1+0.27):4:(0.25) w boxes lc rgb '#d08000' t 'seed-faithful (true pose)'\n";
+     << " '' u ($1-0.1):3:(0.19) w boxes lc rgb '#2060c0' t 'vdock RM-GA',\\\n"
+     << " '' u ($1+0.1):4:(0.19) w boxes lc rgb '#d08000' t 'seed-faithful (true pose)',\\\n"
+     << " '' u ($1+0.3):5:(0.19) w boxes lc rgb '#a02080' t 'vdock fitness-map peak (Fig. 13)'\n";
   writeTextFile(out / "led_current.gp", gp.str());
   runGnuplotScript(out / "led_current.gp");
+  writeFig13(out, o, res);
 
   nlohmann::json j;
   j["experiment"] = "led-current";
@@ -207,9 +307,23 @@ nlohmann::json writeLedCurrent(const std::filesystem::path& out, const LedCurren
            {"est_y_mm", number(r.result.mean_estimate.y)},
            {"true_x_mm", r.result.truth.x},
            {"true_y_mm", r.result.truth.y},
-           {"detection_rate", r.result.detection_rate}}}});
+           {"detection_rate", r.result.detection_rate},
+           {"fig13_map",
+            {{"peak_fitness", r.map.peak.total},
+             {"peak_x_mm", r.map.u[r.map.peak_i]},
+             {"peak_y_mm", r.map.v[r.map.peak_j]},
+             {"frame_rmga",
+              {{"fitness", r.result.last_estimate.fitness},
+               {"detected", r.result.last_estimate.detected},
+               {"x_mm", r.marks[0].u},
+               {"y_mm", r.marks[0].v}}},
+             {"true_pose_fitness", r.marks[2].fitness}}}}}});
     if (r.result.fitness > best_ours) best_ours = r.result.fitness, best_comb = r.seed.combination;
   }
+  j["fig13_grid"] = {{"axes", "x = depth (left camera z), y = lateral (left camera x)"},
+                     {"centre", "the setup pose: 600 mm ahead, facing the camera"},
+                     {"half_range_mm", {o.map_half_depth_mm, o.map_half_lateral_mm}},
+                     {"step_mm", {o.map_step_depth_mm, o.map_step_lateral_mm}}};
   j["table_iii"] = {{"ftu", o.table_ftu},
                     {"rows", table},
                     {"seed_best", "G"},

@@ -11,8 +11,16 @@
 // 9-11, blue 2-4 mA, from its Figs. 9-11; the figures' curves are not in the text) and
 // Table III's fitness and peak positions (shared/seed-tables/002_table_III.csv).
 //
+// Fig. 13 (II), per Table III combination: the fitness map (estimate/rmga/fitness_map.h)
+// of the last scored frame over the seed's x-y plane (x depth = the left camera's z, y
+// lateral = its x) around the setup pose (600 mm ahead, facing the camera; the other
+// four coordinates held there), +-150 mm in depth and +-100 mm laterally on a 101 x 101
+// grid; its peak F and position beside the RM-GA's and the seed's.
+//
 // Writes results_sweep.csv, results_table3.csv, led_current_{red,green,blue}.png (F, F_hue,
-// F_Bd against current), led_table3.png, their data and script, and summary.json.
+// F_Bd against current), led_table3.png, fig13_<A..I>_{surface,heat}.png with
+// fig13_<A..I>_map.csv, fig13_heat_all.png (the nine heat maps), their data and scripts,
+// and summary.json.
 
 #include <array>
 #include <filesystem>
@@ -22,6 +30,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "estimate/rmga/fitness_map.h"
+#include "experiment/fitness_map_figure.h"
 #include "experiment/marker_recognition.h"
 
 namespace vdock {
@@ -33,6 +43,9 @@ struct LedCurrentOptions {
   double distance_mm = 600;
   double max_current_ma = 16, step_ma = 1;
   std::array<double, 3> initial_ma = {6, 6, 1};  // red, green, blue (seed 002 Table I)
+  // Fig. 13's grid around the setup pose: half ranges and steps in depth and laterally.
+  double map_half_depth_mm = 150, map_half_lateral_mm = 100;
+  double map_step_depth_mm = 3, map_step_lateral_mm = 2;
   RecognitionOptions recognition;
 };
 
@@ -52,6 +65,10 @@ const std::vector<SeedTable3Row>& seed002TableIII();
 struct LedTableRow {
   SeedTable3Row seed;
   RecognitionResult result;
+  // Fig. 13: the map of the last scored frame (axes z, x of the left camera) and its
+  // marks: the RM-GA's estimate on that frame, the grid maximum, the setup (true) pose.
+  FitnessMap map;
+  std::vector<FitnessMapMark> marks;
 };
 
 struct LedCurrentResult {

@@ -60,6 +60,11 @@ RecognitionResult MarkerRecognitionProbe::measure(const RecognitionCondition& c,
     r.fitness += e.fitness;
     r.fitness_hue += e.fitness_hue;
     r.fitness_bd += e.fitness_brightness;
+    if (o.keep_last_frame && k + 1 == o.warmup_frames + o.frames) {
+      r.last_left = pair.left;
+      r.last_right = pair.right;
+      r.last_estimate = e;
+    }
     const double err = (e.T_left_marker.translation() - c.T_left_marker.translation()).norm();
     if (e.detected && err < o.detection_limit_mm) {
       errors.push_back(err);

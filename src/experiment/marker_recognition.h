@@ -18,8 +18,10 @@
 #include <vector>
 
 #include <Eigen/Geometry>
+#include <opencv2/core.hpp>
 
 #include "control/relative_pose.h"
+#include "estimate/pose_estimate.h"
 
 namespace vdock {
 namespace sim {
@@ -47,6 +49,9 @@ struct RecognitionOptions {
   int generations = 9;    // RM-GA generations per frame
   double detection_limit_mm = 20.0;
   uint64_t seed = 1;  // camera noise and RM-GA streams
+  // Keep the last scored frame's images and the RM-GA's estimate on it in the result
+  // (for a fitness map of that frame).
+  bool keep_last_frame = false;
 };
 
 struct RecognitionResult {
@@ -61,6 +66,9 @@ struct RecognitionResult {
   // z vertical, mm; yaw rad); NaN if none.
   RelativePose mean_estimate{NAN, NAN, NAN, NAN, NAN};
   RelativePose truth;  // the same for the true pose
+  // With keep_last_frame: the last scored frame and the RM-GA's estimate on it.
+  cv::Mat last_left, last_right;
+  PoseEstimate last_estimate;
 };
 
 // Holds one renderer and one RM-GA estimator (both built once: the renderer's ray tables
@@ -71,6 +79,8 @@ class MarkerRecognitionProbe {
   ~MarkerRecognitionProbe();
   RecognitionResult measure(const RecognitionCondition& condition,
                             const RecognitionOptions& options);
+  // The scene rendered (its rig and marker are the estimator's).
+  const sim::Scene& scene() const { return *scene_; }
 
  private:
   std::unique_ptr<sim::Scene> scene_;

@@ -1,0 +1,155 @@
+#include "experiment/fitness_map_figure.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "core/json_file.h"
+#include "experiment/gnuplot_plot.h"
+
+namespace vdock {
+
+namespace {
+
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+// Point type, colour and size of each kind of mark (drawn over a dark-to-light palette).
+struct MarkStyle {
+  int point_type;
+  const char* colour;
+  double size;
+};
+MarkStyle styleOf(FitnessMapMark::Kind kind) {
+  switch (kind) {
+    case FitnessMapMark::Kind::kEstimate:
+      return {6, "#ffffff", 2.6};  // open circle
+    case FitnessMapMark::Kind::kPeak:
+      return {2, "#000000", 2.6};  // cross
+    case FitnessMapMark::Kind::kTruth:
+      return {8, "#ff00ff", 2.4};  // open triangle
+  }
+  return {1, "#000000", 2};
+}
+
+}  // namespace
+
+FitnessMapMark fitnessMapMark(const FitnessMap& map, const MarkerFitness& fitness,
+                              const Eigen::Isometry3d& T, FitnessMapMark::Kind kind,
+                              const std::string& label) {
+  FitnessMapMark m;
+  m.kind = kind;
+  m.label = label;
+  m.u = poseCoordinate(map.spec.axes[0], fitness.model(), map.spec.T_centre, T);
+  m.v = poseCoordinate(map.spec.axes[1], fitness.model(), map.spec.T_centre, T);
+  m.fitness = fitness.evaluate(T).total;
+  return m;
+}
+
+FitnessMapMark fitnessMapPeakMark(const FitnessMap& map) {
+  FitnessMapMark m;
+  m.kind = FitnessMapMark::Kind::kPeak;
+  m.label = "grid maximum";
+  m.u = map.u[map.peak_i];
+  m.v = map.v[map.peak_j];
+  m.fitness = map.peak.total;
+  return m;
+}
+
+std::vector<std::string> writeFitnessMapFiles(const std::filesystem::path& dir,
+                                              const FitnessMap& map,
+                                              const std::vector<FitnessMapMark>& marks,
+                                              const FitnessMapFigureOptions& o) {
+  const int nu = static_cast<int>(map.u.size()), nv = static_cast<int>(map.v.size());
+  std::ostringstream csv, dat;
+  csv << map.spec.axes[0].columnName() << "," << map.spec.axes[1].columnName()
+      << ",fitness,fitness_hue,fitness_brightness\n";
+  dat << "# " << map.spec.axes[0].columnName() << " " << map.spec.axes[1].columnName()
+      << " fitness fitness_hue fitness_brightness\n";
+  for (int j = 0; j < nv; ++j) {
+    for (int i = 0; i < nu; ++i) {
+      const FitnessValue& f = map.at(i, j);
+      const std::string row = num(map.u[i]) + "," + num(map.v[j]) + "," + num(f.total) + "," +
+                              num(f.hue) + "," + num(f.brightness);
+      csv << row << "\n";
+      dat << num(map.u[i]) << " " << num(map.v[j]) << " " << num(f.total) << " " << num(f.hue)
+          << " " << num(f.brightness) << "\n";
+    }
+    dat << "\n";  // gnuplot: one block per row of the grid
+  }
+  const std::string dat_name = o.stem + ".dat", gp_name = o.stem + ".gp";
+  const std::string surface = o.stem + "_surface.png", heat = o.stem + "_heat.png";
+  writeTextFile(dir / o.csv_name, csv.str());
+  writeTextFile(dir / dat_name, dat.str());
+
+  const std::string ul = o.u_label.empty() ? map.spec.axes[0].label() : o.u_label;
+  const std::string vl = o.v_label.empty() ? map.spec.axes[1].label() : o.v_label;
+  char peak_line[200];
+  std::snprintf(peak_line, sizeof peak_line, "grid maximum F = %.4f at %s = %.4g, %s = %.4g",
+                map.peak.total, map.spec.axes[0].name.c_str(), map.u[map.peak_i],
+                map.spec.axes[1].name.c_str(), map.v[map.peak_j]);
+  // Two lines: the caller's title, then the peak ("\n" inside a double-quoted string).
+  std::string title = gnuplotQuoted(peak_line);
+  if (!o.title.empty()) {
+    std::string first = gnuplotQuoted(o.title);
+    first.pop_back();
+    title = first + "\\n" + title.substr(1);
+  }
+  double fmax = 0;
+  for (const FitnessValue& f : map.values) fmax = std::max(fmax, f.total);
+  for (const FitnessMapMark& m : marks) fmax = std::max(fmax, m.fitness);
+  const double ztop = std::max(0.1, std::ceil(fmax * 10.0 + 0.5) / 10.0);
+
+  std::ostringstream gp;
+  gp << "# The fitness map (" << dat_name << ") as a surface and a heat map; written by vdock.\n";
+  gp << "$marks << EOD\n";
+  for (const FitnessMapMark& m : marks)
+    gp << num(m.u) << " " << num(m.v) << " " << num(m.fitness) << "\n";
+  gp << "EOD\n";
+  gp << "set palette defined (0 '#000004', 0.25 '#3b0f70', 0.5 '#b5367a', 0.75 '#fb8861', 1 "
+        "'#fcfdbf')\n"
+     << "set cbrange [0:" << num(ztop) << "]\nset cblabel 'fitness F'\n"
+     << "set xrange [" << num(map.u.front()) << ":" << num(map.u.back()) << "]\n"
+     << "set yrange [" << num(map.v.front()) << ":" << num(map.v.back()) << "]\n"
+     << "set xlabel " << gnuplotQuoted(ul) << "\nset ylabel " << gnuplotQuoted(vl) << "\n"
+     << "set title " << title << " noenhanced\n";
+  const auto markPlots = [&](bool three_d) {
+    std::string s;
+    for (size_t k = 0; k < marks.size(); ++k) {
+      const MarkStyle st = styleOf(marks[k].kind);
+      char label[160];
+      std::snprintf(label, sizeof label, "%s (F %.3f)", marks[k].label.c_str(), marks[k].fitness);
+      const std::string every = " every ::" + std::to_string(k) + "::" + std::to_string(k);
+      if (three_d) s += ", $marks u 1:2:3" + every + " w impulses lw 2 lc rgb '#404040' notitle";
+      // A black outline under each mark so that it reads on light and dark cells.
+      s += std::string(", $marks u 1:2") + (three_d ? ":3" : "") + every + " w p pt " +
+           std::to_string(st.point_type) + " ps " + num(st.size) + " lw 5 lc rgb '#000000' notitle";
+      s += std::string(", $marks u 1:2") + (three_d ? ":3" : "") + every + " w p pt " +
+           std::to_string(st.point_type) + " ps " + num(st.size) + " lw 2 lc rgb '" + st.colour +
+           "' t " + gnuplotQuoted(label);
+    }
+    return s;
+  };
+  // The surface: seed 002 Fig. 13 (II).
+  gp << "set terminal pngcairo size 1100,800 font 'Sans,11'\nset output '" << surface << "'\n"
+     << "set zlabel 'fitness F' rotate parallel\nset zrange [0:" << num(ztop) << "]\n"
+     << "set ticslevel 0\nset view 58, 32\nset grid x y z\nset pm3d depthorder border lc rgb "
+        "'#00000000' lw 0.2\n"
+     << "set key at screen 0.98, screen 0.06 right bottom box opaque noenhanced\n"
+     << "splot '" << dat_name << "' u 1:2:3 w pm3d notitle" << markPlots(true) << "\n";
+  // The heat map: the same seen from straight above.
+  gp << "unset pm3d\nunset zlabel\nset terminal pngcairo size 1000,800 font 'Sans,11'\n"
+     << "set output '" << heat << "'\nset grid front lc rgb '#808080'\n"
+     << "set key outside below box opaque noenhanced\n"
+     << "plot '" << dat_name << "' u 1:2:3 w image notitle" << markPlots(false) << "\n";
+  writeTextFile(dir / gp_name, gp.str());
+  if (o.draw) runGnuplotScript(dir / gp_name);
+  std::vector<std::string> files = {o.csv_name, dat_name, gp_name};
+  if (o.draw) files.insert(files.end(), {surface, heat});
+  return files;
+}
+
+}  // namespace vdock
