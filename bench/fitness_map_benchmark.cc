@@ -58,12 +58,10 @@ FitnessMapSpec spec101(const char* axes, double half_u, double half_v) {
 
 void reportPeak(benchmark::State& state, const FitnessMap& map) {
   const Pair& p = pair();
-  const bool angles = map.spec.axes[0].isAngle();
-  const double e0 = map.u[map.peak_i] -
-                    poseCoordinate(map.spec.axes[0], p.scene.marker, map.spec.T_centre, p.truth);
-  const double e1 = map.v[map.peak_j] -
-                    poseCoordinate(map.spec.axes[1], p.scene.marker, map.spec.T_centre, p.truth);
-  state.counters[angles ? "peak_err_deg" : "peak_err_mm"] = std::hypot(e0, e1);
+  const bool angles = map.spec.axes[0].isAngle() && map.spec.axes[1].isAngle();
+  const Eigen::Vector2d truth = fitnessMapCoordinates(map.spec, p.scene.marker, p.truth);
+  state.counters[angles ? "peak_err_deg" : "peak_err_mm"] =
+      std::hypot(map.u[map.peak_i] - truth[0], map.v[map.peak_j] - truth[1]);
   state.counters["peak_F"] = map.peak.total;
   state.counters["points"] = static_cast<double>(map.values.size());
 }

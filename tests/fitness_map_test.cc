@@ -99,41 +99,47 @@ TEST(FitnessMapSpec, RefusesBadRangesAndStepsNamingTheField) {
   expectInvalid(s, "axes");
 }
 
-// Every grid pose's coordinates on the two axes are the centre's plus the offsets (the
-// turn: the offset), and the other four coordinates stay the centre's.
+// Every grid pose's coordinates on the map (fitnessMapCoordinates) are the centre's plus
+// the offsets (a turn: the offset): exact for every pair but an Euler angle with a turn,
+// where they are exact on the two lines through the centre.
 TEST(FitnessMapPose, PutsTheGridPointWhereItsAxesSay) {
   const MarkerModel model = seedMarker();
   const Eigen::Isometry3d centre = markerPose(40, -25, 620, 12, -8, 5);
-  const char* pairs[] = {"x,y", "z,x", "yaw,pitch", "roll,z", "red-green,x", "yaw,green-blue"};
+  const char* pairs[] = {"x,y",         "z,x",          "yaw,pitch",     "roll,z",
+                         "red-green,x", "z,green-blue", "yaw,green-blue"};
   for (const char* p : pairs) {
     FitnessMapSpec spec;
     spec.T_centre = centre;
     spec.axes = parsePoseAxisPair(p, model, "--axes");
-    for (double du : {-30.0, 7.5, 45.0})
+    const bool euler_and_turn =
+        spec.axes[0].isAngle() && spec.axes[1].isAngle() &&
+        (spec.axes[0].kind == PoseAxis::Kind::kTurn || spec.axes[1].kind == PoseAxis::Kind::kTurn);
+    const Eigen::Vector2d c0 = fitnessMapCoordinates(spec, model, centre);
+    for (int k = 0; k < 2; ++k)
+      if (spec.axes[k].kind == PoseAxis::Kind::kTurn) EXPECT_NEAR(c0[k], 0.0, 1e-9) << p;
+    for (double du : {-30.0, 0.0, 7.5, 45.0})
       for (double dv : {-12.0, 0.0, 33.0}) {
+        if (euler_and_turn && du != 0.0 && dv != 0.0) continue;
         const Eigen::Isometry3d T = fitnessMapPose(spec, model, du, dv);
         ASSERT_TRUE(isValidPose(T)) << p;
-        const double c0 = spec.axes[0].kind == PoseAxis::Kind::kTurn
-                              ? 0.0
-                              : poseCoordinate(spec.axes[0], model, centre, centre);
-        const double c1 = spec.axes[1].kind == PoseAxis::Kind::kTurn
-                              ? 0.0
-                              : poseCoordinate(spec.axes[1], model, centre, centre);
-        EXPECT_NEAR(poseCoordinate(spec.axes[0], model, centre, T), c0 + du, 1e-6) << p;
-        EXPECT_NEAR(poseCoordinate(spec.axes[1], model, centre, T), c1 + dv, 1e-6) << p;
-        // The turn keeps both spheres' centres where they were (with the translation
-        // offset added to them).
-        for (const PoseAxis& a : spec.axes)
-          if (a.kind == PoseAxis::Kind::kTurn && (spec.axes[0].kind == PoseAxis::Kind::kX ||
-                                                  spec.axes[1].kind == PoseAxis::Kind::kX)) {
-            const double dx = spec.axes[0].kind == PoseAxis::Kind::kX ? du : dv;
-            for (int s : {a.sphere_a, a.sphere_b})
-              EXPECT_NEAR((T * model.spheres[s].center_mm -
-                           (centre * model.spheres[s].center_mm + Eigen::Vector3d(dx, 0, 0)))
-                              .norm(),
-                          0.0, 1e-6)
-                  << p;
-          }
+        const Eigen::Vector2d c = fitnessMapCoordinates(spec, model, T);
+        EXPECT_NEAR(c[0], c0[0] + du, 1e-6) << p << " " << du << " " << dv;
+        EXPECT_NEAR(c[1], c0[1] + dv, 1e-6) << p << " " << du << " " << dv;
+        // A turn keeps both spheres' centres where they were, shifted by the translation.
+        for (int k = 0; k < 2; ++k) {
+          const PoseAxis& a = spec.axes[k];
+          if (a.kind != PoseAxis::Kind::kTurn || spec.axes[1 - k].isAngle()) continue;
+          Eigen::Vector3d shift = Eigen::Vector3d::Zero();
+          shift[static_cast<int>(spec.axes[1 - k].kind)] = k == 0 ? dv : du;
+          for (int s : {a.sphere_a, a.sphere_b})
+            EXPECT_LT((T * model.spheres[s].center_mm - centre * model.spheres[s].center_mm - shift)
+                          .norm(),
+                      1e-6)
+                << p;
+        }
+        // The coordinates the map does not move stay the centre's.
+        if (spec.axes[0].isAngle() || spec.axes[1].isAngle()) continue;
+        EXPECT_LT(rotationAngleBetween(T, centre), 1e-9) << p;
       }
   }
 }

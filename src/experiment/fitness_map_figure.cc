@@ -43,8 +43,9 @@ FitnessMapMark fitnessMapMark(const FitnessMap& map, const MarkerFitness& fitnes
   FitnessMapMark m;
   m.kind = kind;
   m.label = label;
-  m.u = poseCoordinate(map.spec.axes[0], fitness.model(), map.spec.T_centre, T);
-  m.v = poseCoordinate(map.spec.axes[1], fitness.model(), map.spec.T_centre, T);
+  const Eigen::Vector2d uv = fitnessMapCoordinates(map.spec, fitness.model(), T);
+  m.u = uv[0];
+  m.v = uv[1];
   m.fitness = fitness.evaluate(T).total;
   return m;
 }

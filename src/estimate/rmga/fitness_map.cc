@@ -195,6 +195,24 @@ double poseCoordinate(const PoseAxis& axis, const MarkerModel& model,
   return 0.0;
 }
 
+Eigen::Vector2d fitnessMapCoordinates(const FitnessMapSpec& spec, const MarkerModel& model,
+                                      const Eigen::Isometry3d& T) {
+  Eigen::Vector2d c;
+  for (int k = 0; k < 2; ++k) c[k] = poseCoordinate(spec.axes[k], model, spec.T_centre, T);
+  const int kt = spec.axes[0].kind == PoseAxis::Kind::kTurn
+                     ? 0
+                     : (spec.axes[1].kind == PoseAxis::Kind::kTurn ? 1 : -1);
+  if (kt < 0 || spec.axes[1 - kt].isAngle()) return c;
+  // Undo the turn: the translation offset is T's origin less the turned centre's.
+  const int ko = 1 - kt;
+  const Eigen::Isometry3d turned =
+      fitnessMapPose(spec, model, kt == 0 ? c[0] : 0.0, kt == 1 ? c[1] : 0.0);
+  const PoseAxis::Kind kind = spec.axes[ko].kind;
+  const int i = kind == PoseAxis::Kind::kX ? 0 : (kind == PoseAxis::Kind::kY ? 1 : 2);
+  c[ko] = spec.T_centre.translation()[i] + (T.translation() - turned.translation())[i];
+  return c;
+}
+
 int FitnessMapSpec::count(int k) const {
   return 2 * static_cast<int>(std::floor(half_range[k] / step[k] + 1e-9)) + 1;
 }

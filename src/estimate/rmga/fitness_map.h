@@ -62,11 +62,9 @@ PoseAxis parsePoseAxis(const std::string& text, const MarkerModel& model,
 std::array<PoseAxis, 2> parsePoseAxisPair(const std::string& text, const MarkerModel& model,
                                           const std::string& source);
 
-// T's coordinate on `axis` as the map draws it (mm or deg). Euler angles are unwrapped to
-// within 180 deg of the centre's; the turn is the twist of T's rotation relative to the
-// centre's about the sphere axis where the centre puts it, in (-180, 180]. For a pose
-// that differs from the centre in other coordinates too, this is its projection on the
-// map.
+// T's coordinate on `axis` taken alone (mm or deg): its translation, its Euler angle
+// unwrapped to within 180 deg of the centre's, or (a turn) the twist of T's rotation
+// relative to the centre's about the sphere axis where the centre puts it, in (-180, 180].
 double poseCoordinate(const PoseAxis& axis, const MarkerModel& model,
                       const Eigen::Isometry3d& T_centre, const Eigen::Isometry3d& T);
 
@@ -91,18 +89,28 @@ struct FitnessMapSpec {
 Eigen::Isometry3d fitnessMapPose(const FitnessMapSpec& spec, const MarkerModel& model, double du,
                                  double dv);
 
+// Where T lies on the map's two axes (to mark the estimator's or the true pose): the
+// inverse of fitnessMapPose for poses on the grid's plane, as coordinates (centre + offset;
+// a turn: its offset). With a turn and a translation axis, the translation is read after
+// undoing the turn (which moves the marker origin unless it lies on the sphere axis). With
+// a turn and an Euler angle (whose rotations do not commute) the two are poseCoordinate()
+// taken separately: exact on the two lines through the centre, approximate elsewhere. A
+// pose off the plane (other coordinates than the centre's) is projected onto it.
+Eigen::Vector2d fitnessMapCoordinates(const FitnessMapSpec& spec, const MarkerModel& model,
+                                      const Eigen::Isometry3d& T);
+
 struct FitnessMap {
   FitnessMapSpec spec;
   // Offsets from the centre (mm or deg) of the columns (axis 0) and rows (axis 1).
   std::vector<double> du, dv;
-  // The axes' coordinates of the columns and rows as poseCoordinate() gives them:
-  // centre + offset (the turn: the offset).
+  // The axes' coordinates of the columns and rows (fitnessMapCoordinates): centre + offset
+  // (the turn: the offset).
   std::vector<double> u, v;
   // Row-major: values[j * du.size() + i] at (du[i], dv[j]).
   std::vector<FitnessValue> values;
   // The highest F on the grid. Where several points share it exactly (the fitness is a
   // mean of 8-bit labels sampled at whole pixels, so a plateau is common near a clean
-  // match), the point of the plateau nearest the plateau's mean position.
+  // match), the point of the plateau nearest the plateau's mean position in grid steps.
   int peak_i = 0, peak_j = 0;
   FitnessValue peak;
   Eigen::Isometry3d T_peak = Eigen::Isometry3d::Identity();
