@@ -116,7 +116,9 @@ TEST(FitnessMapPose, PutsTheGridPointWhereItsAxesSay) {
         (spec.axes[0].kind == PoseAxis::Kind::kTurn || spec.axes[1].kind == PoseAxis::Kind::kTurn);
     const Eigen::Vector2d c0 = fitnessMapCoordinates(spec, model, centre);
     for (int k = 0; k < 2; ++k)
-      if (spec.axes[k].kind == PoseAxis::Kind::kTurn) EXPECT_NEAR(c0[k], 0.0, 1e-9) << p;
+      if (spec.axes[k].kind == PoseAxis::Kind::kTurn) {
+        EXPECT_NEAR(c0[k], 0.0, 1e-9) << p;
+      }
     for (double du : {-30.0, 0.0, 7.5, 45.0})
       for (double dv : {-12.0, 0.0, 33.0}) {
         if (euler_and_turn && du != 0.0 && dv != 0.0) continue;
