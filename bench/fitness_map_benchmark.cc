@@ -2,8 +2,8 @@
 // one rendered 640x480 pair (the simulator's default scene, marker at a tilted pose 610 mm
 // ahead) over x-y, over depth and the turn about the red-green axis, over yaw-pitch, and
 // the x-y map with the label maps of both images computed first (what `vdock fitness-map`
-// does after the estimate). The peak's distance from the truth is a counter (peak_err_mm
-// for position axes, peak_err_deg for angles), so that speed is never quoted without it.
+// does after the estimate). The peak less the truth on each axis is a counter (mm or deg),
+// so that speed is never quoted without it.
 // Run: build/bench/fitness_map_benchmark --benchmark_repetitions=5
 //      --benchmark_report_aggregates_only=true
 
@@ -58,10 +58,10 @@ FitnessMapSpec spec101(const char* axes, double half_u, double half_v) {
 
 void reportPeak(benchmark::State& state, const FitnessMap& map) {
   const Pair& p = pair();
-  const bool angles = map.spec.axes[0].isAngle() && map.spec.axes[1].isAngle();
   const Eigen::Vector2d truth = fitnessMapCoordinates(map.spec, p.scene.marker, p.truth);
-  state.counters[angles ? "peak_err_deg" : "peak_err_mm"] =
-      std::hypot(map.u[map.peak_i] - truth[0], map.v[map.peak_j] - truth[1]);
+  // The peak less the truth on each axis, in the axis' unit (mm or deg).
+  state.counters["peak_minus_truth_u"] = map.u[map.peak_i] - truth[0];
+  state.counters["peak_minus_truth_v"] = map.v[map.peak_j] - truth[1];
   state.counters["peak_F"] = map.peak.total;
   state.counters["points"] = static_cast<double>(map.values.size());
 }

@@ -30,6 +30,10 @@ int sphereIndex(const MarkerModel& model, const std::string& name) {
   return -1;
 }
 
+int eulerIndex(PoseAxis::Kind kind) {
+  return kind == PoseAxis::Kind::kYaw ? 0 : (kind == PoseAxis::Kind::kPitch ? 1 : 2);
+}
+
 double wrapDeg(double deg) {
   double w = std::fmod(deg + 180.0, 360.0);
   if (w <= 0) w += 360.0;
@@ -195,6 +199,58 @@ double poseCoordinate(const PoseAxis& axis, const MarkerModel& model,
   return 0.0;
 }
 
+namespace {
+
+// An Euler angle e and a turn about the sphere axis d (marker frame): the grid's rotations
+// are R = R_e A(theta, d) (the turn about R_e d, conjugated), so R_T A(-theta, d) must have
+// the centre's other two angles. theta is the turn that makes it closest (a whole turn in
+// 1 degree steps, then golden-section search around the best); the angle is then read off.
+Eigen::Vector2d eulerAndTurnCoordinates(const FitnessMapSpec& spec, const MarkerModel& model,
+                                        int k_euler, int k_turn, const Eigen::Isometry3d& T) {
+  const PoseAxis& turn = spec.axes[k_turn];
+  const int e = eulerIndex(spec.axes[k_euler].kind);
+  const Eigen::Vector3d ypr0 = yawPitchRoll(spec.T_centre.linear());
+  const Eigen::Vector3d d =
+      (model.spheres[turn.sphere_b].center_mm - model.spheres[turn.sphere_a].center_mm)
+          .normalized();
+  const Eigen::Matrix3d R_T = T.linear();
+  const auto untwisted = [&](double theta_deg) {
+    return Eigen::Matrix3d(R_T * Eigen::AngleAxisd(-theta_deg * kDeg, d).toRotationMatrix());
+  };
+  const auto offPlane = [&](double theta_deg) {
+    const Eigen::Matrix3d M = untwisted(theta_deg);
+    Eigen::Vector3d ypr = ypr0;
+    ypr[e] = yawPitchRoll(M)[e];
+    // Squared Frobenius distance (smooth at 0, unlike the angle's acos).
+    return (M - rotationFromYawPitchRoll(ypr[0], ypr[1], ypr[2])).squaredNorm();
+  };
+  // Where the turn's axis is the Euler angle's own (the red-green axis and roll at a pose
+  // facing the camera) every turn fits: the smallest one is taken.
+  double best_err = INFINITY;
+  for (int deg = -179; deg <= 180; ++deg) best_err = std::min(best_err, offPlane(deg));
+  double best = 180.0;
+  for (int deg = -179; deg <= 180; ++deg)
+    if (offPlane(deg) <= best_err + 1e-9 && std::abs(deg) < std::abs(best)) best = deg;
+  double lo = best - 1.0, hi = best + 1.0;
+  if (offPlane(best) < 1e-20) lo = hi = best;  // exact already (and so where every turn fits)
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  for (int it = 0; it < 60 && hi > lo; ++it) {
+    const double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
+    if (offPlane(a) < offPlane(b))
+      hi = b;
+    else
+      lo = a;
+  }
+  const double theta = wrapDeg(0.5 * (lo + hi));
+  const double c = ypr0[e] / kDeg;
+  Eigen::Vector2d out;
+  out[k_turn] = theta;
+  out[k_euler] = c + wrapDeg(yawPitchRoll(untwisted(theta))[e] / kDeg - c);
+  return out;
+}
+
+}  // namespace
+
 Eigen::Vector2d fitnessMapCoordinates(const FitnessMapSpec& spec, const MarkerModel& model,
                                       const Eigen::Isometry3d& T) {
   Eigen::Vector2d c;
@@ -202,9 +258,12 @@ Eigen::Vector2d fitnessMapCoordinates(const FitnessMapSpec& spec, const MarkerMo
   const int kt = spec.axes[0].kind == PoseAxis::Kind::kTurn
                      ? 0
                      : (spec.axes[1].kind == PoseAxis::Kind::kTurn ? 1 : -1);
-  if (kt < 0 || spec.axes[1 - kt].isAngle()) return c;
-  // Undo the turn: the translation offset is T's origin less the turned centre's.
+  if (kt < 0) return c;
   const int ko = 1 - kt;
+  if (spec.axes[ko].isAngle()) return eulerAndTurnCoordinates(spec, model, ko, kt, T);
+  // A turn and a translation: the grid's rotation is the centre's turned about the axis
+  // (so the twist is exact), and the translation offset is T's origin less the turned
+  // centre's (the turn moves the origin unless it lies on the sphere axis).
   const Eigen::Isometry3d turned =
       fitnessMapPose(spec, model, kt == 0 ? c[0] : 0.0, kt == 1 ? c[1] : 0.0);
   const PoseAxis::Kind kind = spec.axes[ko].kind;

@@ -91,11 +91,13 @@ Eigen::Isometry3d fitnessMapPose(const FitnessMapSpec& spec, const MarkerModel& 
 
 // Where T lies on the map's two axes (to mark the estimator's or the true pose): the
 // inverse of fitnessMapPose for poses on the grid's plane, as coordinates (centre + offset;
-// a turn: its offset). With a turn and a translation axis, the translation is read after
-// undoing the turn (which moves the marker origin unless it lies on the sphere axis). With
-// a turn and an Euler angle (whose rotations do not commute) the two are poseCoordinate()
-// taken separately: exact on the two lines through the centre, approximate elsewhere. A
-// pose off the plane (other coordinates than the centre's) is projected onto it.
+// a turn: its offset). Two axes of one kind: poseCoordinate() of each. A turn and a
+// translation: the twist, then the translation read after undoing the turn (which moves
+// the marker origin unless it lies on the sphere axis). A turn and an Euler angle (whose
+// rotations do not commute): the turn that, undone, leaves a rotation closest to the
+// grid's (a whole turn in 1 degree steps, then a golden-section search), then the angle
+// of what remains. A pose off the plane (other coordinates than the centre's) is so
+// projected onto it.
 Eigen::Vector2d fitnessMapCoordinates(const FitnessMapSpec& spec, const MarkerModel& model,
                                       const Eigen::Isometry3d& T);
 
