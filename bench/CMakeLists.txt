@@ -5,3 +5,5 @@ vdock_add_benchmark(render_hash SOURCES render_hash.cc DEPS vdock_sim)
 # A 101 x 101 fitness map of one rendered pair (vdock fitness-map; issue 20).
 vdock_add_benchmark(fitness_map_benchmark SOURCES fitness_map_benchmark.cc
   DEPS vdock_estimate vdock_sim)
+# Where the fitness map's peak lies against the truth on rendered pairs (docs/fitness_map.md).
+vdock_add_benchmark(fitness_map_peaks SOURCES fitness_map_peaks.cc DEPS vdock_estimate vdock_sim)

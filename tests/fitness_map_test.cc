@@ -190,8 +190,9 @@ TEST(FitnessMapOnARenderedPair, PeaksAtTheTruePositionFromAnOffCentre) {
   spec.step = {1, 1};
   const FitnessMap map = computeFitnessMap(*p.fitness, spec);
   ASSERT_EQ(map.u.size(), 81u);
-  // Within 4 mm (~4.6 px): F's top is a few mm wide on these renders (the peak lay 0-3.5 mm
-  // off the truth laterally over 4 poses at 500-650 mm, 2 noise draws, day and night).
+  // Within 4 mm (~4.6 px): F's top is a few mm wide on these renders (the peak of an x-y
+  // map lay 0-3.5 mm off the truth on each axis over 4 poses at 500-650 mm, 2 noise
+  // draws, day and night: bench/fitness_map_peaks).
   EXPECT_NEAR(map.u[map.peak_i], p.truth.translation().x(), 4.0);
   EXPECT_NEAR(map.v[map.peak_j], p.truth.translation().y(), 4.0);
   EXPECT_GT(map.peak.total, 0.9);
@@ -201,9 +202,10 @@ TEST(FitnessMapOnARenderedPair, PeaksAtTheTruePositionFromAnOffCentre) {
             0.5 * map.peak.total);
 }
 
-// Depth is F's weak axis: its top is wide and sits closer than the truth (the glow
-// widens the spheres' images; 4-15 mm closer over the same poses and draws, with
-// exceptions to +11 mm), so the depth is held to 20 mm, half the centre's offset.
+// Depth is F's weak axis: its top is 20-40 mm wide (the peak of a depth-x map lay 15.5 mm
+// closer to 26.5 mm farther than the truth over 4 poses at 500-650 mm, 2 noise draws, day
+// and night: bench/fitness_map_peaks), so the depth is held to 20 mm, half the centre's
+// offset; the turn to 4 deg (-3.5..+4 deg in the same scan of pitch and the turn).
 TEST(FitnessMapOnARenderedPair, PeaksNearTheTrueDepthAndAtTheTrueTurn) {
   const RenderedPair& p = renderedPair();
   FitnessMapSpec spec;
