@@ -17,22 +17,24 @@ std::string num(double v) {
   return b;
 }
 
-// Point type, colour and size of each kind of mark (drawn over a dark-to-light palette).
+// Point type, colours and size of each kind of mark: colours that read on the palette
+// (black to light yellow) and on the key's white, each over an outline of the other shade.
 struct MarkStyle {
   int point_type;
   const char* colour;
+  const char* outline;
   double size;
 };
 MarkStyle styleOf(FitnessMapMark::Kind kind) {
   switch (kind) {
     case FitnessMapMark::Kind::kEstimate:
-      return {6, "#ffffff", 2.6};  // open circle
+      return {6, "#00d8ff", "#000000", 2.6};  // circle
     case FitnessMapMark::Kind::kPeak:
-      return {2, "#000000", 2.6};  // cross
+      return {2, "#000000", "#ffffff", 2.6};  // cross
     case FitnessMapMark::Kind::kTruth:
-      return {8, "#ff00ff", 2.4};  // open triangle
+      return {8, "#20d020", "#000000", 2.4};  // triangle
   }
-  return {1, "#000000", 2};
+  return {1, "#000000", "#ffffff", 2};
 }
 
 }  // namespace
@@ -88,10 +90,12 @@ std::vector<std::string> writeFitnessMapFiles(const std::filesystem::path& dir,
 
   const std::string ul = o.u_label.empty() ? map.spec.axes[0].label() : o.u_label;
   const std::string vl = o.v_label.empty() ? map.spec.axes[1].label() : o.v_label;
-  char peak_line[200];
-  std::snprintf(peak_line, sizeof peak_line, "grid maximum F = %.4f at %s = %.4g, %s = %.4g",
-                map.peak.total, map.spec.axes[0].name.c_str(), map.u[map.peak_i],
-                map.spec.axes[1].name.c_str(), map.v[map.peak_j]);
+  const std::string un = o.u_name.empty() ? map.spec.axes[0].name : o.u_name;
+  const std::string vn = o.v_name.empty() ? map.spec.axes[1].name : o.v_name;
+  char peak_line[240];
+  std::snprintf(peak_line, sizeof peak_line, "grid maximum F = %.4f at %s = %.4g %s, %s = %.4g %s",
+                map.peak.total, un.c_str(), map.u[map.peak_i], map.spec.axes[0].unit(), vn.c_str(),
+                map.v[map.peak_j], map.spec.axes[1].unit());
   // Two lines: the caller's title, then the peak ("\n" inside a double-quoted string).
   std::string title = gnuplotQuoted(peak_line);
   if (!o.title.empty()) {
@@ -124,13 +128,18 @@ std::vector<std::string> writeFitnessMapFiles(const std::filesystem::path& dir,
       char label[160];
       std::snprintf(label, sizeof label, "%s (F %.3f)", marks[k].label.c_str(), marks[k].fitness);
       const std::string every = " every ::" + std::to_string(k) + "::" + std::to_string(k);
-      if (three_d) s += ", $marks u 1:2:3" + every + " w impulses lw 2 lc rgb '#404040' notitle";
-      // A black outline under each mark so that it reads on light and dark cells.
-      s += std::string(", $marks u 1:2") + (three_d ? ":3" : "") + every + " w p pt " +
-           std::to_string(st.point_type) + " ps " + num(st.size) + " lw 5 lc rgb '#000000' notitle";
-      s += std::string(", $marks u 1:2") + (three_d ? ":3" : "") + every + " w p pt " +
-           std::to_string(st.point_type) + " ps " + num(st.size) + " lw 2 lc rgb '" + st.colour +
-           "' t " + gnuplotQuoted(label);
+      const std::string point = " w p pt " + std::to_string(st.point_type) + " ps " + num(st.size);
+      if (three_d) {
+        // At F, then a dashed line up to a flag at the top of the F axis.
+        s += ", $marks u 1:2:3" + every + point + " lw 2 lc rgb '" + st.colour + "' notitle";
+        s += ", $marks u 1:2:3:(0):(0):(" + num(ztop) + "-$3)" + every +
+             " w vectors nohead lw 1.5 dt 2 lc rgb '#202020' notitle";
+      }
+      const std::string at = three_d ? "1:2:(" + num(ztop) + ")" : "1:2";
+      // An outline under each mark so that it reads on light and dark cells.
+      s += ", $marks u " + at + every + point + " lw 5 lc rgb '" + st.outline + "' notitle";
+      s += ", $marks u " + at + every + point + " lw 2 lc rgb '" + st.colour + "' t " +
+           gnuplotQuoted(label);
     }
     return s;
   };
@@ -139,12 +148,14 @@ std::vector<std::string> writeFitnessMapFiles(const std::filesystem::path& dir,
      << "set zlabel 'fitness F' rotate parallel\nset zrange [0:" << num(ztop) << "]\n"
      << "set ticslevel 0\nset view 58, 32\nset grid x y z\nset pm3d depthorder border lc rgb "
         "'#00000000' lw 0.2\n"
-     << "set key at screen 0.98, screen 0.06 right bottom box opaque noenhanced\n"
+     << "set xlabel offset 0,-1\nset ylabel offset 1,-1\n"
+     << "set key at screen 0.02, screen 0.9 left top box opaque noenhanced\n"
      << "splot '" << dat_name << "' u 1:2:3 w pm3d notitle" << markPlots(true) << "\n";
   // The heat map: the same seen from straight above.
-  gp << "unset pm3d\nunset zlabel\nset terminal pngcairo size 1000,800 font 'Sans,11'\n"
-     << "set output '" << heat << "'\nset grid front lc rgb '#808080'\n"
-     << "set key outside below box opaque noenhanced\n"
+  gp << "unset pm3d\nunset zlabel\nset xlabel offset 0,0\nset ylabel offset 0,0\n"
+     << "set terminal pngcairo size 1000,850 font 'Sans,11'\nset output '" << heat << "'\n"
+     << "set grid front lc rgb '#808080'\nset bmargin at screen 0.17\n"
+     << "set key at screen 0.5, screen 0.01 center bottom horizontal box opaque noenhanced\n"
      << "plot '" << dat_name << "' u 1:2:3 w image notitle" << markPlots(false) << "\n";
   writeTextFile(dir / gp_name, gp.str());
   if (o.draw) runGnuplotScript(dir / gp_name);

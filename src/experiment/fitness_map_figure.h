@@ -6,7 +6,8 @@
 //                       distribution in the x-y plane");
 //   <stem>_heat.png     the same seen from straight above, a heat map.
 // Both mark the given poses (the estimator's, the grid's maximum, the truth) with a key;
-// the surface draws each mark at the height of F at that pose, on a stalk from the floor.
+// the surface draws each mark at the height of F at that pose and again as a flag at the
+// top of the F axis, joined by a line (a mark under a higher neighbour stays visible).
 //
 // Files, in `dir` (which must exist), each written atomically: the CSV (one row per grid
 // point, columns <axis0 column>, <axis1 column>, fitness, fitness_hue, fitness_brightness;
@@ -32,6 +33,7 @@ struct FitnessMapMark {
 struct FitnessMapFigureOptions {
   std::string title;             // figure title (a second line gives the peak)
   std::string u_label, v_label;  // axis labels; empty: the axes' label()
+  std::string u_name, v_name;    // the axes in the title's peak line; empty: their names
   std::string stem = "fitness_map";
   std::string csv_name = "map.csv";
   bool draw = true;  // run gnuplot (false: data and script only)

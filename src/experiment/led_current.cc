@@ -136,6 +136,8 @@ void writeFig13(const std::filesystem::path& out, const LedCurrentOptions& o,
     fo.title = title;
     fo.u_label = x_label;
     fo.v_label = y_label;
+    fo.u_name = "x";
+    fo.v_name = "y";
     fo.stem = std::string("fig13_") + r.seed.combination;
     fo.csv_name = fo.stem + "_map.csv";
     writeFitnessMapFiles(out, r.map, r.marks, fo);
@@ -146,10 +148,10 @@ void writeFig13(const std::filesystem::path& out, const LedCurrentOptions& o,
      << "set palette defined (0 '#000004', 0.25 '#3b0f70', 0.5 '#b5367a', 0.75 '#fb8861', 1 "
         "'#fcfdbf')\nset cbrange [0:"
      << ztop << "]\nset grid front lc rgb '#808080'\nunset key\n"
-     << "set multiplot layout 3,3 title 'seed 002 Fig. 13 (II) for the Table III combinations, "
+     << "set multiplot layout 3,3 title \"seed 002 Fig. 13 (II) for the Table III combinations, "
      << o.table_ftu << " FTU, " << o.lux
-     << " lx: F over x (depth) and y (lateral). o RM-GA on the "
-        "frame, x grid maximum, triangle the true pose'\n";
+     << " lx: F over x (depth) and y (lateral)\\ncyan circle: RM-GA on the frame, black cross: "
+        "grid maximum, green triangle: the true pose\"\n";
   for (const auto& r : res.table) {
     const std::string stem = std::string("fig13_") + r.seed.combination;
     char title[160];
@@ -162,7 +164,7 @@ void writeFig13(const std::filesystem::path& out, const LedCurrentOptions& o,
        << r.map.v.front() << ":" << r.map.v.back() << "]\n"
        << "plot '" << stem << ".dat' u 1:2:3 w image";
     const int pt[3] = {6, 2, 8};
-    const char* colour[3] = {"#ffffff", "#000000", "#ff00ff"};
+    const char* colour[3] = {"#00d8ff", "#000000", "#20d020"};
     for (int k = 0; k < 3 && k < static_cast<int>(r.marks.size()); ++k)
       gp << ", '+' u (" << r.marks[k].u << "):(" << r.marks[k].v << ") every ::0::0 w p pt "
          << pt[k] << " ps 2 lw 2 lc rgb '" << colour[k] << "'";
