@@ -1,5 +1,6 @@
 // `vdock experiment led-current --out DIR [--quick] [--frames N] [--seed S]`: seed 002's LED
-// current sweep (Figs. 9-11) and its Table III combinations (src/experiment/led_current.h).
+// current sweep (Figs. 9-11), its Table III combinations and their fitness maps (Fig. 13)
+// (src/experiment/led_current.h).
 
 #include <chrono>
 #include <cstdio>
@@ -48,12 +49,13 @@ void run(const Args& a) {
             << "\nseed 002: red 7, green 9-11, blue 2-4 mA; Table III best G (7/11/2), ours best "
             << j["table_iii"]["ours_best"].get<std::string>() << "\nwrote " << a.out
             << "/{results_sweep.csv, results_table3.csv, summary.json, "
-               "led_current_{red,green,blue}.png, led_table3.png}\n";
+               "led_current_{red,green,blue}.png, led_table3.png, fig13_<A..I>_{surface,heat}.png, "
+               "fig13_<A..I>_map.csv, fig13_heat_all.png}\n";
 }
 
 const ExperimentRegistration kReg("led-current", [](CLI::App& experiment) {
   auto* cmd = experiment.add_subcommand(
-      "led-current", "Seed 002 Figs. 9-11 and Table III: fitness against each LED's current");
+      "led-current", "Seed 002 Figs. 9-11, 13 and Table III: fitness against each LED's current");
   auto a = std::make_shared<Args>();
   cmd->add_option("--out", a->out, "output folder")->required();
   cmd->add_flag("--quick", a->quick, "4 mA steps, 1 frame each (seconds)");
