@@ -14,7 +14,7 @@
 //                     (directed from a to b, right-handed; both centres stay where they
 //                     are), deg, 0 at the centre pose.
 // The grid point at offsets (du, dv) from the centre is built in this order: the Euler
-// offsets applied to the centre's angles (the third angle kept), then the turn about the
+// offsets added to the centre's angles (the others kept), then the turn about the
 // axis through the two spheres where that pose puts them, then the translation offsets
 // added. Each axis has offsets k * step for |k * step| <= half_range, so the centre is a
 // grid point and an axis has 2 floor(half_range / step) + 1 values.
