@@ -48,8 +48,8 @@ int main() {
           spec.step = {0.5, 0.5};
           const FitnessMap map = computeFitnessMap(fitness, spec);
           const Eigen::Vector2d t = fitnessMapCoordinates(spec, scene.marker, T);
-          std::printf("%.0f,%.0f %.0f %.0f,%d,\"%s\",%.4f,%.4f,%+.1f,%+.1f\n", lux, q[0], q[1], q[2],
-                      draw, axes, map.peak.total, fitness.evaluate(T).total,
+          std::printf("%.0f,%.0f %.0f %.0f,%d,\"%s\",%.4f,%.4f,%+.1f,%+.1f\n", lux, q[0], q[1],
+                      q[2], draw, axes, map.peak.total, fitness.evaluate(T).total,
                       map.u[map.peak_i] - t[0], map.v[map.peak_j] - t[1]);
         }
       }
