@@ -52,7 +52,7 @@ TEST_F(Cli, EstimateFindsTheExampleMarker) {
 }
 
 TEST_F(Cli, EstimateReportsAnUncertaintyWhenDetectedAndAReasonWhenNot) {
-  const CliRun r = vdock(pair(), dir_);
+  const CliRun r = vdock(pair() + " --verify on", dir_);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_TRUE(j["detected"].get<bool>());
@@ -64,7 +64,7 @@ TEST_F(Cli, EstimateReportsAnUncertaintyWhenDetectedAndAReasonWhenNot) {
   const CliRun same = vdock("estimate --calib " + (dir_ / "stereo.yaml").string() + " --marker " +
                                 (dir_ / "marker.json").string() + " --left " +
                                 (dir_ / "L.png").string() + " --right " +
-                                (dir_ / "L.png").string(),
+                                (dir_ / "L.png").string() + " --verify on",
                             dir_);
   ASSERT_EQ(same.exit_code, 0) << same.err;
   const auto k = nlohmann::json::parse(same.out);

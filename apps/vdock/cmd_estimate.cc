@@ -31,7 +31,7 @@ struct EstimateArgs {
   uint64_t seed = 1;
   std::vector<double> search_box;
   double threshold = 0.4;
-  std::string refine = "on", white_balance = "on", smart_start = "on";
+  std::string refine = "on", white_balance = "on", smart_start = "on", verify = "off";
 };
 
 bool onOff(const std::string& v, const std::string& option) {
@@ -146,6 +146,7 @@ void run(const EstimateArgs& a) {
   opt.threshold = a.threshold;
   opt.refine = onOff(a.refine, "--refine");
   opt.smart_start = onOff(a.smart_start, "--smart-start");
+  opt.verify = onOff(a.verify, "--verify");
   opt.labels.white_balance = onOff(a.white_balance, "--white-balance");
   if (opt.ga.population < 4) throw InputError("--population", "", "must be at least 4");
   if (opt.ga.elites >= opt.ga.population) opt.ga.elites = std::max(1, opt.ga.population / 10);
@@ -228,6 +229,9 @@ const CommandRegistration kEstimate("estimate", [](CLI::App& root) {
   cmd->add_option("--refine", a->refine, "local refinement on soft label maps: on|off");
   cmd->add_option("--white-balance", a->white_balance, "grey-world white balance: on|off");
   cmd->add_option("--smart-start", a->smart_start, "blob-based seeding when lost: on|off");
+  cmd->add_option("--verify", a->verify,
+                  "verification stage (detected only when the pose explains both images, with "
+                  "position_sigma_mm, rotation_sigma_deg or a reason): on|off (default off)");
   cmd->add_option("--overlay", a->overlay_dir, "write overlay_NNNN.png images to this folder");
   cmd->callback([a] { run(*a); });
 });

@@ -300,8 +300,8 @@ const ExperimentRegistration kAccuracy("accuracy", [](CLI::App& experiment) {
   cmd->add_option("--generations", *generations,
                   "with --images: RM-GA generations per frame (deterministic; sets --budget-ms 0)")
       ->check(CLI::Range(1, 1000000));
-  auto verify = std::make_shared<std::string>("on");
-  cmd->add_option("--verify", *verify, "the RM-GA's verification stage: on (default) or off")
+  auto verify = std::make_shared<std::string>("off");
+  cmd->add_option("--verify", *verify, "the RM-GA's verification stage: on or off (default)")
       ->check(CLI::IsMember({"on", "off"}));
   cmd->callback([=] {
     if (images->empty()) {

@@ -26,7 +26,7 @@ struct ImageAccuracyOptions {
   int generations = 0;
   double detection_limit_mm = 20.0;
   uint64_t seed = 1;  // the GA's stream, the same for every frame
-  bool verify = true;  // the RM-GA's verification stage (pose_verification.h)
+  bool verify = false;  // the RM-GA's verification stage (pose_verification.h)
 };
 
 // Rows in set and frame order, one per frame and method; progress(done, total, line)

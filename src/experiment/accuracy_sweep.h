@@ -44,7 +44,7 @@ struct AccuracySweepOptions {
   double tag_size_mm = 50.0;
   double detection_limit_mm = 20.0;
   uint64_t seed = 1;
-  bool verify = true;  // the RM-GA's verification stage (pose_verification.h)
+  bool verify = false;  // the RM-GA's verification stage (pose_verification.h)
 };
 
 struct AccuracyRow {  // one frame and method

@@ -119,8 +119,9 @@ struct RmgaOptions {
   bool blob_consistency = true;
   double blob_disagreement_mm = 20.0;
   // Verification (pose_verification.h): with frames (estimate()), a pose is reported
-  // detected only when it explains both images.
-  bool verify = true;
+  // detected only when it explains both images, with an uncertainty. Off by default:
+  // it still refuses right poses whose LEDs saturate (docs/estimator.md, verification).
+  bool verify = false;
   VerificationOptions verification;
   LabelMapOptions labels;
   RefineOptions refinement;
