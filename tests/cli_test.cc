@@ -61,11 +61,11 @@ TEST_F(Cli, EstimateReportsAnUncertaintyWhenDetectedAndAReasonWhenNot) {
   EXPECT_GT(j["rotation_sigma_deg"].get<double>(), 0.0);
   EXPECT_FALSE(j.contains("reason"));
   // The same left image twice: no pose explains both views (no disparity fits).
-  const CliRun same = vdock("estimate --calib " + (dir_ / "stereo.yaml").string() + " --marker " +
-                                (dir_ / "marker.json").string() + " --left " +
-                                (dir_ / "L.png").string() + " --right " +
-                                (dir_ / "L.png").string() + " --verify on",
-                            dir_);
+  const CliRun same =
+      vdock("estimate --calib " + (dir_ / "stereo.yaml").string() + " --marker " +
+                (dir_ / "marker.json").string() + " --left " + (dir_ / "L.png").string() +
+                " --right " + (dir_ / "L.png").string() + " --verify on",
+            dir_);
   ASSERT_EQ(same.exit_code, 0) << same.err;
   const auto k = nlohmann::json::parse(same.out);
   EXPECT_FALSE(k["detected"].get<bool>());

@@ -2,8 +2,8 @@
 // it accepts the true pose with an uncertainty that covers the error, and refuses poses
 // that do not explain the images, naming why.
 
-#include <random>
 #include <iostream>
+#include <random>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -91,7 +91,8 @@ TEST(PoseVerification, RotationThatMovesOneSphereOffItsImageIsRefused) {
   Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
   turn.linear() = Eigen::AngleAxisd(60 * kDeg, (b - a).normalized()).toRotationMatrix();
   turn.translation() = 0.5 * (a + b) - turn.linear() * (0.5 * (a + b));
-  const VerificationResult v = verifyMarkerPose(p.rig, p.model, turn * p.truth, p.left, p.right, {});
+  const VerificationResult v =
+      verifyMarkerPose(p.rig, p.model, turn * p.truth, p.left, p.right, {});
   EXPECT_FALSE(v.verified);
   EXPECT_NE(v.reason.find("blue"), std::string::npos) << v.reason;
 }
@@ -107,7 +108,6 @@ TEST(PoseVerification, EmptyFramesVerifyNothing) {
 
 TEST(PoseVerification, SphereCutByTheBorderIsNotRequired) {
   // The marker left of the rig: the red sphere (x = -50) is in the left view only.
-  const StereoRig rig = testing::exampleRig();
   const Eigen::Isometry3d truth = makePose(Eigen::Quaterniond::Identity(), {-80, 0, 600});
   const Pair p = makePair(truth, 10);
   const VerificationResult v = verifyMarkerPose(p.rig, p.model, truth, p.left, p.right, {});

@@ -222,15 +222,16 @@ void runAccuracyOnImageSets(const std::string& images, const std::string& out_di
   if (ec) throw InputError(out_dir, "", "cannot create output folder: " + ec.message());
   int frames = 0;
   nlohmann::json set_names = nlohmann::json::array();
-  for (const auto& s : sets) frames += static_cast<int>(s.frames.size()), set_names.push_back(s.name);
+  for (const auto& s : sets)
+    frames += static_cast<int>(s.frames.size()), set_names.push_back(s.name);
   const nlohmann::json protocol = {
       {"images", images},
       {"sets", set_names},
       {"frames", frames},
       {"methods", o.methods},
-      {"rmga", o.budget_ms > 0 ? "cold start per frame, budget " + std::to_string(o.budget_ms) + " ms"
-                               : "cold start per frame, " + std::to_string(o.generations) +
-                                     " generations"},
+      {"rmga", o.budget_ms > 0
+                   ? "cold start per frame, budget " + std::to_string(o.budget_ms) + " ms"
+                   : "cold start per frame, " + std::to_string(o.generations) + " generations"},
       {"detection", "reported and position error < 20 mm; errors over detections only"},
       {"false_detection", "reported and position error >= 20 mm, over all frames"},
       {"verify", o.verify},
@@ -243,7 +244,8 @@ void runAccuracyOnImageSets(const std::string& images, const std::string& out_di
   const auto t0 = std::chrono::steady_clock::now();
   const auto rows =
       experiment::runAccuracyOnImages(sets, o, [&](int done, int total, const std::string& l) {
-        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         std::cout << "[" << done << "/" << total << ", " << std::fixed << std::setprecision(0) << s
                   << " s] " << std::defaultfloat << l << "\n"
                   << std::flush;

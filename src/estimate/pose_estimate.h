@@ -19,7 +19,7 @@ struct PoseEstimate {
   // when the estimator gives none.
   double position_sigma_mm = std::numeric_limits<double>::quiet_NaN();
   double rotation_sigma_deg = std::numeric_limits<double>::quiet_NaN();
-  double fitness = 0.0;   // F = F_hue + F_Bd - F_hue * F_Bd, in [0, 1]
+  double fitness = 0.0;  // F = F_hue + F_Bd - F_hue * F_Bd, in [0, 1]
   double fitness_hue = 0.0;
   double fitness_brightness = 0.0;
   Eigen::Isometry3d T_left_marker = Eigen::Isometry3d::Identity();

@@ -81,8 +81,10 @@ std::vector<AccuracyRow> runAccuracyOnImages(
         r.position_sigma_mm = e.position_sigma_mm;
         r.rotation_sigma_deg = e.rotation_sigma_deg;
         line << " " << r.method << " "
-             << (r.detected ? "ok" : r.reported ? "WRONG" : "not detected") << " ("
-             << static_cast<int>(r.position_error_mm) << " mm)";
+             << (r.detected   ? "ok"
+                 : r.reported ? "WRONG"
+                              : "not detected")
+             << " (" << static_cast<int>(r.position_error_mm) << " mm)";
         rows.push_back(r);
       }
       ++done;

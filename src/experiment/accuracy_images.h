@@ -25,7 +25,7 @@ struct ImageAccuracyOptions {
   double budget_ms = 500.0;
   int generations = 0;
   double detection_limit_mm = 20.0;
-  uint64_t seed = 1;  // the GA's stream, the same for every frame
+  uint64_t seed = 1;    // the GA's stream, the same for every frame
   bool verify = false;  // the RM-GA's verification stage (pose_verification.h)
 };
 

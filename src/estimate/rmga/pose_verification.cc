@@ -21,10 +21,10 @@ constexpr double kPi = 3.14159265358979323846;
 // refined by one Halley step (relative error < 1e-9).
 double normalUpperQuantile(double p) {
   const double q = 1.0 - p;
-  static const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
+  static const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,  -2.759285104469687e+02,
                              1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
   static const double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
-                             6.680131188771972e+01,  -1.328068155288572e+01};
+                             6.680131188771972e+01, -1.328068155288572e+01};
   static const double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
                              -2.549732539343734e+00, 4.374664141464968e+00,  2.938163982698783e+00};
   static const double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
@@ -105,9 +105,9 @@ void locateViews(const MarkerModel& model, const cv::Mat& left_bgr, const cv::Ma
     v.colour = c.colour;
     v.located = v.significance >= o.min_significance && v.colour >= o.min_colour;
     const double noise_px = o.centre_sigma_noise_gain * v.radius_px / std::max(v.significance, 1.0);
-    v.sigma_px = std::sqrt(std::pow(o.centre_sigma_floor_px, 2) +
-                           std::pow(o.centre_sigma_per_radius * v.radius_px, 2) +
-                           noise_px * noise_px);
+    v.sigma_px =
+        std::sqrt(std::pow(o.centre_sigma_floor_px, 2) +
+                  std::pow(o.centre_sigma_per_radius * v.radius_px, 2) + noise_px * noise_px);
   }
 }
 
@@ -166,8 +166,8 @@ bool poseCovariance(const StereoRig& rig, const MarkerModel& model,
     if (k < 3) {
       Q.translation()[k] += h;
     } else {
-      Q.linear() = Eigen::AngleAxisd(h, Eigen::Vector3d::Unit(k - 3)).toRotationMatrix() *
-                   P.linear();
+      Q.linear() =
+          Eigen::AngleAxisd(h, Eigen::Vector3d::Unit(k - 3)).toRotationMatrix() * P.linear();
     }
     Eigen::VectorXd rk;
     if (!normalisedResiduals(rig, model, used, Q, &rk)) return false;
@@ -198,7 +198,8 @@ std::string VerificationOptions::validate() const {
   if (!(centre_sigma_per_radius >= 0)) return "centre_sigma_per_radius: expected >= 0";
   if (!(centre_sigma_noise_gain >= 0)) return "centre_sigma_noise_gain: expected >= 0";
   if (!(max_normalised_residual > 0)) return "max_normalised_residual: expected > 0";
-  if (!(chi2_false_alarm > 0 && chi2_false_alarm < 0.5)) return "chi2_false_alarm: expected (0, 0.5)";
+  if (!(chi2_false_alarm > 0 && chi2_false_alarm < 0.5))
+    return "chi2_false_alarm: expected (0, 0.5)";
   if (min_spheres < 3) return "min_spheres: expected >= 3";
   if (min_stereo_spheres < 1 || min_stereo_spheres > min_spheres)
     return "min_stereo_spheres: expected 1..min_spheres";
@@ -271,10 +272,9 @@ VerificationResult verifyMarkerPose(const StereoRig& rig, const MarkerModel& mod
       if (at.passed)
         why << "the located spheres fit a pose " << moved << " mm from the estimate";
       else
-        why << "the located spheres fit no single pose: chi2 " << shown.chi2 << " > "
-            << chi2_limit << " (" << out.dof << " dof) or the "
-            << viewName(model, *used[shown.worst_index]) << " " << shown.worst
-            << " sigma off (rms " << shown.rms_px << " px)";
+        why << "the located spheres fit no single pose: chi2 " << shown.chi2 << " > " << chi2_limit
+            << " (" << out.dof << " dof) or the " << viewName(model, *used[shown.worst_index])
+            << " " << shown.worst << " sigma off (rms " << shown.rms_px << " px)";
       out.reason = why.str();
       return out;
     }

@@ -42,11 +42,11 @@
 namespace vdock {
 
 struct VerificationOptions {
-  double margin_radii = 0.3;          // [0, 2]: clearance of an expected disc, in radii
-  double reach_radii = 1.0;           // (0, 3]: search radius around the prediction
-  double min_significance = 5.0;      // > 0: contrast in noise sigmas (one-sided)
-  double min_colour = 0.5;            // [0, 1]: contrastColourMembership of the difference
-  double centre_sigma_floor_px = 0.4;  // > 0: localisation error floor (px)
+  double margin_radii = 0.3;              // [0, 2]: clearance of an expected disc, in radii
+  double reach_radii = 1.0;               // (0, 3]: search radius around the prediction
+  double min_significance = 5.0;          // > 0: contrast in noise sigmas (one-sided)
+  double min_colour = 0.5;                // [0, 1]: contrastColourMembership of the difference
+  double centre_sigma_floor_px = 0.4;     // > 0: localisation error floor (px)
   double centre_sigma_per_radius = 0.06;  // >= 0: localisation error per image radius
   double centre_sigma_noise_gain = 1.0;   // >= 0: radii of error per unit of 1/significance
   double max_normalised_residual = 4.0;   // > 0: largest |r_i| / sigma_i
@@ -76,7 +76,7 @@ struct VerificationResult {
   bool corrected = false;  // the refit pose replaced the given one
   double chi2 = 0.0;
   int dof = 0;
-  double rms_px = 0.0;  // of the located centres at the reported pose
+  double rms_px = 0.0;                     // of the located centres at the reported pose
   Matrix6d covariance = Matrix6d::Zero();  // (translation mm, rotation rad), see above
   double position_sigma_mm = 0.0;          // sqrt of the translation block's trace
   double rotation_sigma_deg = 0.0;         // sqrt of the rotation block's largest eigenvalue
@@ -84,8 +84,7 @@ struct VerificationResult {
 };
 
 VerificationResult verifyMarkerPose(const StereoRig& rig, const MarkerModel& model,
-                                    const Eigen::Isometry3d& T_left_marker,
-                                    const cv::Mat& left_bgr, const cv::Mat& right_bgr,
-                                    const VerificationOptions& options);
+                                    const Eigen::Isometry3d& T_left_marker, const cv::Mat& left_bgr,
+                                    const cv::Mat& right_bgr, const VerificationOptions& options);
 
 }  // namespace vdock

@@ -434,9 +434,10 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
       located && options_.rim_confirm_rms_px > 0 && located_rms_px <= options_.rim_confirm_rms_px;
   e.detected = observable && (f.total >= options_.threshold || rims_confirm || located_confirm);
   if (!e.detected)
-    e.reason = !observable ? "fewer than two spheres seen: the pose is not observable"
-                           : "fitness " + std::to_string(f.total) +
-                                 " below the threshold and no rim or located-centre fit confirms it";
+    e.reason = !observable
+                   ? "fewer than two spheres seen: the pose is not observable"
+                   : "fitness " + std::to_string(f.total) +
+                         " below the threshold and no rim or located-centre fit confirms it";
   if (e.detected && options_.verify && frame_left_ && frame_right_) {
     // The stage that decides `detected`: the pose must explain both images.
     const VerificationResult v =
