@@ -6,13 +6,11 @@
 #include "core/error.h"
 #include "estimate/blob_estimator.h"
 #include "estimate/rmga/rmga_estimator.h"
-#include "geometry/se3.h"
 #include "io/image_source.h"
 
 namespace vdock::experiment {
 
 namespace {
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 std::unique_ptr<MarkerPoseEstimator> makeEstimator(const std::string& method,
                                                    const StereoImageSet& set,
@@ -68,18 +66,7 @@ std::vector<AccuracyRow> runAccuracyOnImages(
         r.lux = fr.lux;
         r.leds = fr.leds;
         r.pose_index = static_cast<int>(i);
-        r.T_left_marker_truth = fr.T_left_marker;
-        r.T_left_marker_estimate = e.T_left_marker;
-        r.reported = e.detected;
-        r.position_error_mm =
-            (e.T_left_marker.translation() - fr.T_left_marker.translation()).norm();
-        r.rotation_error_deg = rotationAngleBetween(e.T_left_marker, fr.T_left_marker) / kDeg;
-        r.detected = e.detected && r.position_error_mm < o.detection_limit_mm;
-        r.fitness = e.fitness;
-        r.time_ms = e.time_ms;
-        r.reason = e.reason;
-        r.position_sigma_mm = e.position_sigma_mm;
-        r.rotation_sigma_deg = e.rotation_sigma_deg;
+        scoreEstimate(e, fr.T_left_marker, o.detection_limit_mm, &r);
         line << " " << r.method << " "
              << (r.detected   ? "ok"
                  : r.reported ? "WRONG"

@@ -37,6 +37,21 @@ std::string lightingName(double lux) {
   return "dark";
 }
 
+void scoreEstimate(const PoseEstimate& e, const Eigen::Isometry3d& T_truth,
+                   double detection_limit_mm, AccuracyRow* r) {
+  r->T_left_marker_truth = T_truth;
+  r->T_left_marker_estimate = e.T_left_marker;
+  r->reported = e.detected;
+  r->position_error_mm = (e.T_left_marker.translation() - T_truth.translation()).norm();
+  r->rotation_error_deg = rotationAngleBetween(e.T_left_marker, T_truth) / kDeg;
+  r->detected = e.detected && r->position_error_mm < detection_limit_mm;
+  r->fitness = e.fitness;
+  r->time_ms = e.time_ms;
+  r->reason = e.reason;
+  r->position_sigma_mm = e.position_sigma_mm;
+  r->rotation_sigma_deg = e.rotation_sigma_deg;
+}
+
 std::vector<Eigen::Isometry3d> sweepPoses(const AccuracySweepOptions& o) {
   std::mt19937_64 rng(o.seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -104,17 +119,7 @@ std::vector<AccuracyRow> runAccuracySweep(
             r.lux = lux;
             r.leds = leds;
             r.pose_index = static_cast<int>(i);
-            r.T_left_marker_truth = T_truth;
-            r.T_left_marker_estimate = e.T_left_marker;
-            r.reported = e.detected;
-            r.position_error_mm = (e.T_left_marker.translation() - T_truth.translation()).norm();
-            r.rotation_error_deg = rotationAngleBetween(e.T_left_marker, T_truth) / kDeg;
-            r.detected = e.detected && r.position_error_mm < o.detection_limit_mm;
-            r.fitness = e.fitness;
-            r.time_ms = e.time_ms;
-            r.reason = e.reason;
-            r.position_sigma_mm = e.position_sigma_mm;
-            r.rotation_sigma_deg = e.rotation_sigma_deg;
+            scoreEstimate(e, T_truth, o.detection_limit_mm, &r);
             det[method] += r.detected;
             rows.push_back(r);
           };

@@ -18,6 +18,8 @@
 
 #include <Eigen/Geometry>
 
+#include "estimate/pose_estimate.h"
+
 namespace vdock::experiment {
 
 struct AccuracySweepOptions {
@@ -81,6 +83,11 @@ struct AccuracySummaryRow {
 };
 
 std::string lightingName(double lux);  // "day" (>= 500 lx), "night" (> 0), "dark"
+
+// The row fields that come from an estimate scored against the truth: the poses, the
+// errors, reported / detected (within detection_limit_mm), fitness, time, reason and sigmas.
+void scoreEstimate(const PoseEstimate& e, const Eigen::Isometry3d& T_truth,
+                   double detection_limit_mm, AccuracyRow* row);
 
 // The seeded poses of the sweep (T_left_marker).
 std::vector<Eigen::Isometry3d> sweepPoses(const AccuracySweepOptions& o);
