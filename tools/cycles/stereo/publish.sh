@@ -8,7 +8,7 @@ for d in "$src"/*/; do
   s=$(basename "$d")
   [[ -f "$d/truth.json" ]] || continue
   mkdir -p "$dst/$s/left" "$dst/$s/right"
-  cp "$d/stereo.yaml" "$d/marker.json" "$d/plan.json" "$d/truth.json" "$dst/$s/"
+  cp "$d/stereo.yaml" "$d/marker.json" "$d/plan.json" "$d/truth.json" "$d/frame_conditions.json" "$dst/$s/"
   /usr/bin/python3 - "$d" "$dst/$s" <<'PY'
 import json, os, shutil, sys
 src, dst = sys.argv[1], sys.argv[2]
