@@ -4,13 +4,21 @@
 # Usage: scripts/test.sh [--no-sanitize]
 set -euo pipefail
 cd "$(dirname "$0")/.."
+start=$SECONDS
+stage() { echo "test.sh: $1 done at $((SECONDS - start)) s"; }
 bash scripts/setup.sh
+stage setup
 bash scripts/build.sh
+stage "Release build"
 (cd build && ctest --output-on-failure -j"$(nproc)")
+stage "Release tests"
 if [[ "${1:-}" != "--no-sanitize" ]]; then
+  # -g1: line tables only (what the sanitizers' stack traces need), for a faster build.
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVDOCK_SANITIZE=ON \
-    -DVDOCK_BUILD_BENCHMARKS=OFF >/dev/null
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" -DVDOCK_BUILD_BENCHMARKS=OFF >/dev/null
   cmake --build build-asan -j"$(nproc)"
+  stage "sanitizer build"
   (cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --output-on-failure -j"$(nproc)" -LE slow)
+  stage "sanitizer tests"
 fi

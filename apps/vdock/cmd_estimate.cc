@@ -19,12 +19,13 @@
 #include "io/image_source.h"
 #include "io/marker_overlay.h"
 #include "target/marker_model.h"
+#include "vision/label_map.h"
 
 namespace vdock::app {
 namespace {
 
 struct EstimateArgs {
-  std::string calib, marker, left, right, method = "rmga", config, overlay_dir;
+  std::string calib, marker, left, right, method = "rmga", config, overlay_dir, labels_dir;
   int generations = 9;
   double budget_ms = 0;
   int population = 60;
@@ -126,6 +127,31 @@ void checkSize(const cv::Mat& img, const PinholeCamera& cam, const std::string& 
                          "x" + std::to_string(cam.height()) + " for the " + which + " camera");
 }
 
+// The label maps of one view as a picture: each pixel the sum of the colour classes'
+// display colours (HSV at the class's hue) weighted by their membership, above the
+// brightness membership in grey.
+cv::Mat labelPicture(const LabelMap& m, const MarkerModel& model) {
+  cv::Mat out(2 * m.height, m.width, CV_8UC3, cv::Scalar(0, 0, 0));
+  std::vector<cv::Vec3d> colour;
+  for (const ColorClass& c : model.colors) {
+    const double h = c.hue_deg / 60.0, x = 1.0 - std::abs(std::fmod(h, 2.0) - 1.0);
+    const int i = static_cast<int>(h) % 6;
+    const double rgb[6][3] = {{1, x, 0}, {x, 1, 0}, {0, 1, x}, {0, x, 1}, {x, 0, 1}, {1, 0, x}};
+    colour.emplace_back(255 * rgb[i][2], 255 * rgb[i][1], 255 * rgb[i][0]);  // BGR
+  }
+  for (int y = 0; y < m.height; ++y)
+    for (int x = 0; x < m.width; ++x) {
+      cv::Vec3d v(0, 0, 0);
+      for (size_t c = 0; c < colour.size(); ++c) v += colour[c] * (m.at(x, y, c) / 255.0);
+      out.at<cv::Vec3b>(y, x) =
+          cv::Vec3b(cv::saturate_cast<uint8_t>(v[0]), cv::saturate_cast<uint8_t>(v[1]),
+                    cv::saturate_cast<uint8_t>(v[2]));
+      const uint8_t b = m.at(x, y, m.brightness_channel);
+      out.at<cv::Vec3b>(m.height + y, x) = cv::Vec3b(b, b, b);
+    }
+  return out;
+}
+
 void run(const EstimateArgs& a) {
   const StereoRig rig = readStereoRig(a.calib);
   const MarkerModel model = readMarkerModel(a.marker);
@@ -163,6 +189,8 @@ void run(const EstimateArgs& a) {
   auto right = openImageSource(a.right, "--right");
   const bool stream = left->frameCount() != 1 || right->frameCount() != 1;
   if (!a.overlay_dir.empty()) std::filesystem::create_directories(a.overlay_dir);
+  if (!a.labels_dir.empty()) std::filesystem::create_directories(a.labels_dir);
+  const ColorClassifier classifier(model.colors);
 
   SourceFrame fl, fr;
   int frame = 0;
@@ -199,6 +227,16 @@ void run(const EstimateArgs& a) {
       cv::imwrite((std::filesystem::path(a.overlay_dir) / name).string(),
                   sideBySide(l, r, caption));
     }
+    if (!a.labels_dir.empty() && !missing) {
+      LabelMap lm, rm;
+      computeLabelMap(fl.bgr, classifier, opt.labels, &lm);
+      computeLabelMap(fr.bgr, classifier, opt.labels, &rm);
+      char name[64];
+      std::snprintf(name, sizeof name, "labels_%04d.png", frame);
+      cv::imwrite((std::filesystem::path(a.labels_dir) / name).string(),
+                  sideBySide(labelPicture(lm, model), labelPicture(rm, model),
+                             "colour classes (top), brightness (bottom)"));
+    }
     ++frame;
   }
   if (frame == 0) throw InputError("--left", "", "the sources gave no frame");
@@ -233,6 +271,8 @@ const CommandRegistration kEstimate("estimate", [](CLI::App& root) {
                   "verification stage (detected only when the pose explains both images, with "
                   "position_sigma_mm, rotation_sigma_deg or a reason): on|off (default off)");
   cmd->add_option("--overlay", a->overlay_dir, "write overlay_NNNN.png images to this folder");
+  cmd->add_option("--label-maps", a->labels_dir,
+                  "write labels_NNNN.png (the colour-class and brightness maps) to this folder");
   cmd->callback([a] { run(*a); });
 });
 

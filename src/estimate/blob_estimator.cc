@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include "core/error.h"
+
 namespace vdock {
 
 BlobEstimator::BlobEstimator(const StereoRig& rig, const MarkerModel& model, double threshold,
@@ -10,7 +12,11 @@ BlobEstimator::BlobEstimator(const StereoRig& rig, const MarkerModel& model, dou
       fitness_(rig, model),
       blobs_(rig, model, options),
       label_options_(labels),
-      threshold_(threshold) {}
+      threshold_(threshold) {
+  if (const std::string err = labels.validate(); !err.empty())
+    throw InputError("estimator options", "labels." + err.substr(0, err.find(':')),
+                     err.substr(err.find(':') + 2));
+}
 
 PoseEstimate BlobEstimator::estimate(const cv::Mat& left_bgr, const cv::Mat& right_bgr) {
   const auto t0 = std::chrono::steady_clock::now();

@@ -6,6 +6,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include <opencv2/imgproc.hpp>
+
 namespace vdock {
 
 namespace {
@@ -66,7 +68,113 @@ void labelRegion(const cv::Mat& bgr, const ColorClassifier& classifier,
   }
 }
 
+// Clipped cores take their halo's colour (see the header). `corrected_lin[c][v]` maps
+// a raw 8-bit value of channel c (B, G, R) to white-balanced linear light, as the labels
+// see it.
+void labelClippedCores(const cv::Mat& bgr, const ColorClassifier& classifier,
+                       const LabelMapOptions& options,
+                       const std::array<std::array<float, 256>, 3>& corrected_lin,
+                       const cv::Rect& region, LabelMap* out) {
+  // Step 1: the clipped pixels of the region.
+  cv::Mat clipped(region.size(), CV_8U);
+  int n_clipped = 0;
+  const int lvl = options.clip_level;
+  for (int y = 0; y < region.height; ++y) {
+    const uint8_t* p = bgr.ptr<uint8_t>(region.y + y) + 3 * region.x;
+    uint8_t* m = clipped.ptr<uint8_t>(y);
+    for (int x = 0; x < region.width; ++x, p += 3) {
+      m[x] = (p[0] >= lvl || p[1] >= lvl || p[2] >= lvl) ? 255 : 0;
+      n_clipped += m[x] != 0;
+    }
+  }
+  if (n_clipped == 0) return;
+
+  // Step 2: its blobs.
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(clipped, labels, stats, centroids, 8, CV_32S);
+  const double max_area = options.max_clipped_area_fraction * bgr.cols * bgr.rows;
+  const int nc = classifier.numClasses();
+  for (int k = 1; k < n; ++k) {
+    const int area = stats.at<int>(k, cv::CC_STAT_AREA);
+    if (area < 4 || area > max_area) continue;
+    // Step 3: the halo ring (w pixels outside the blob) and the local background (a
+    // ring 2w + 2 to 3w + 4 pixels outside), unclipped pixels only.
+    const int w = std::max(2, static_cast<int>(std::lround(0.25 * std::sqrt(area / M_PI))));
+    const int reach = 3 * w + 4;
+    const cv::Rect box(stats.at<int>(k, cv::CC_STAT_LEFT), stats.at<int>(k, cv::CC_STAT_TOP),
+                       stats.at<int>(k, cv::CC_STAT_WIDTH), stats.at<int>(k, cv::CC_STAT_HEIGHT));
+    const cv::Rect roi =
+        cv::Rect(box.x - reach, box.y - reach, box.width + 2 * reach, box.height + 2 * reach) &
+        cv::Rect(0, 0, region.width, region.height);
+    cv::Mat blob = labels(roi) == k;
+    cv::Mat ring, inner_bg, outer_bg;
+    cv::dilate(blob, ring, cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * w + 1, 2 * w + 1}));
+    const int r1 = 2 * w + 2;
+    cv::dilate(blob, inner_bg,
+               cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * r1 + 1, 2 * r1 + 1}));
+    cv::dilate(blob, outer_bg,
+               cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * reach + 1, 2 * reach + 1}));
+    double ring_sum[3] = {0, 0, 0};
+    int ring_n = 0;
+    std::array<std::array<int, 256>, 3> bg_hist{};
+    int bg_n = 0;
+    for (int y = 0; y < roi.height; ++y) {
+      const uint8_t* p = bgr.ptr<uint8_t>(region.y + roi.y + y) + 3 * (region.x + roi.x);
+      const uint8_t* cm = clipped.ptr<uint8_t>(roi.y + y) + roi.x;
+      const uint8_t* rm = ring.ptr<uint8_t>(y);
+      const uint8_t* im = inner_bg.ptr<uint8_t>(y);
+      const uint8_t* om = outer_bg.ptr<uint8_t>(y);
+      for (int x = 0; x < roi.width; ++x, p += 3) {
+        if (cm[x]) continue;
+        if (rm[x]) {
+          for (int c = 0; c < 3; ++c) ring_sum[c] += corrected_lin[c][p[c]];
+          ++ring_n;
+        } else if (om[x] && !im[x]) {
+          for (int c = 0; c < 3; ++c) ++bg_hist[c][p[c]];
+          ++bg_n;
+        }
+      }
+    }
+    if (ring_n < 4 || bg_n < 8) continue;
+    // Step 4: the halo's colour, normalised to full brightness.
+    double halo[3];
+    for (int c = 0; c < 3; ++c)
+      halo[c] = ring_sum[c] / ring_n - corrected_lin[c][histogramQuantile(bg_hist[c], bg_n, 0.5)];
+    const double peak = std::max({halo[0], halo[1], halo[2]});
+    if (!(peak > 0.0)) continue;
+    int q[3];
+    for (int c = 0; c < 3; ++c)
+      q[c] = ColorClassifier::quantise(linearToSrgb(std::max(0.0, halo[c]) / peak));
+    const uint8_t* e = classifier.entry(q[2], q[1], q[0]);
+    bool any = false;
+    for (int c = 0; c < nc; ++c) any = any || e[c] > 0;
+    if (!any) continue;
+    // Step 5: the blob's pixels keep the larger membership.
+    for (int y = box.y; y < box.y + box.height; ++y) {
+      const int* lab = labels.ptr<int>(y);
+      uint8_t* o =
+          &out->data[(static_cast<size_t>(region.y + y) * out->width + region.x) * out->stride];
+      for (int x = box.x; x < box.x + box.width; ++x) {
+        if (lab[x] != k) continue;
+        uint8_t* px = o + static_cast<size_t>(x) * out->stride;
+        for (int c = 0; c < nc; ++c) px[c] = std::max(px[c], e[c]);
+      }
+    }
+  }
+}
+
 }  // namespace
+
+std::string LabelMapOptions::validate() const {
+  if (!(max_white_balance_gain >= 1.0)) return "max_white_balance_gain: expected >= 1";
+  if (!(dehaze_keep >= 0.0 && dehaze_keep <= 1.0)) return "dehaze_keep: expected 0..1";
+  if (!(min_transmission > 0.0 && min_transmission <= 1.0))
+    return "min_transmission: expected (0, 1]";
+  if (clip_level < 1 || clip_level > 255) return "clip_level: expected 1..255";
+  if (!(max_clipped_area_fraction > 0.0 && max_clipped_area_fraction <= 1.0))
+    return "max_clipped_area_fraction: expected (0, 1]";
+  return "";
+}
 
 int ColorClassifier::quantise(double v) {
   const double t = std::sqrt(std::clamp(v, 0.0, 255.0) / 255.0);
@@ -296,6 +404,15 @@ void computeLabelMap(const cv::Mat& bgr, const ColorClassifier& classifier,
     labelRegion<4>(bgr, classifier, qb, qg, qr, bright, region, out);
   else
     labelRegion<8>(bgr, classifier, qb, qg, qr, bright, region, out);
+
+  if (options.clipped_core_colour) {
+    std::array<std::array<float, 256>, 3> corrected_lin;
+    for (int v = 0; v < 256; ++v)
+      for (int c = 0; c < 3; ++c)
+        corrected_lin[c][v] =
+            static_cast<float>(srgbToLinear(std::min(255.0, v * out->gain_bgr[c])));
+    labelClippedCores(bgr, classifier, options, corrected_lin, region, out);
+  }
 }
 
 }  // namespace vdock

@@ -25,6 +25,7 @@
 // term carries it then).
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -43,6 +44,15 @@ struct LabelMapOptions {
   bool dehaze = true;
   double dehaze_keep = 0.95;
   double min_transmission = 0.1;
+  // Clipped-core colour (see above). A pixel is clipped when a channel reaches
+  // clip_level (0..255); blobs larger than max_clipped_area_fraction of the image
+  // (0..1) are a lit surface, not an LED, and keep their own labels.
+  bool clipped_core_colour = true;
+  int clip_level = 250;
+  double max_clipped_area_fraction = 0.02;
+
+  // Empty when valid, else the offending field and its range.
+  std::string validate() const;
 };
 
 // Colour classification table for a set of colour classes (at most 7).

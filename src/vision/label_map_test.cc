@@ -1,5 +1,7 @@
 #include "vision/label_map.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
@@ -167,6 +169,63 @@ TEST(LabelMap, BilinearSampleInterpolatesAndHasGradient) {
   EXPECT_NEAR(du, 1.0, 1e-3);
   EXPECT_NEAR(dv, 0.0, 1e-6);
   EXPECT_EQ(map.sample(-3, 5, 0), 0.f);
+}
+
+// A clipped LED as a camera sees it: in linear light a disc of radius 12 px at 3x the
+// sensor's full scale with a glow falling off outside it (scale 4 px; none if !glow),
+// the LED's colour (B, G, R) = (0.5, 1, 0.15) (a green LED also lights the blue
+// pixels), over a dark blue-green background; clipped at full scale, sRGB-encoded. Its
+// core clips to cyan-white.
+cv::Mat clippedGreenLed(bool glow) {
+  cv::Mat img(240, 320, CV_8UC3);
+  const double led[3] = {0.5, 1.0, 0.15}, bg[3] = {0.02, 0.015, 0.003};
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) {
+      const double r = std::hypot(x - 80.0, y - 60.0);
+      const double i = r < 12.0 ? 3.0 : (glow ? 0.6 * std::exp(-(r - 12.0) / 4.0) : 0.0);
+      for (int c = 0; c < 3; ++c) {
+        const double l = std::min(1.0, bg[c] + led[c] * i);
+        img.at<cv::Vec3b>(y, x)[c] = cv::saturate_cast<uint8_t>(
+            255.0 * (l <= 0.0031308 ? 12.92 * l : 1.055 * std::pow(l, 1 / 2.4) - 0.055));
+      }
+    }
+  return img;
+}
+
+TEST(LabelMap, ClippedCoreTakesItsHalosColour) {
+  const ColorClassifier cls({kRed, kGreen, kBlue});
+  LabelMapOptions o;
+  o.white_balance = false;
+  LabelMap map;
+  computeLabelMap(clippedGreenLed(true), cls, o, &map);
+  EXPECT_GT(map.at(80, 60, 1), 150);  // green, from the glow
+  EXPECT_EQ(map.at(80, 60, 0), 0);    // not red
+  EXPECT_LT(map.at(80, 60, 2), 60);   // nor blue
+  // Without the pass the core has no green.
+  o.clipped_core_colour = false;
+  computeLabelMap(clippedGreenLed(true), cls, o, &map);
+  EXPECT_LT(map.at(80, 60, 1), 60);
+}
+
+TEST(LabelMap, ClippedCoreWithoutColouredHaloKeepsItsOwnLabels) {
+  const ColorClassifier cls({kRed, kGreen, kBlue});
+  LabelMap with, without;
+  LabelMapOptions on, off;
+  on.white_balance = off.white_balance = false;
+  off.clipped_core_colour = false;
+  computeLabelMap(clippedGreenLed(false), cls, on, &with);
+  computeLabelMap(clippedGreenLed(false), cls, off, &without);
+  for (int c = 0; c < 3; ++c) EXPECT_LE(with.at(80, 60, c), without.at(80, 60, c) + 40) << c;
+}
+
+TEST(LabelMapOptions, ValidateNamesTheField) {
+  LabelMapOptions o;
+  EXPECT_EQ(o.validate(), "");
+  o.clip_level = 0;
+  EXPECT_EQ(o.validate().rfind("clip_level", 0), 0u);
+  o = {};
+  o.max_clipped_area_fraction = 0;
+  EXPECT_EQ(o.validate().rfind("max_clipped_area_fraction", 0), 0u);
 }
 
 }  // namespace

@@ -103,7 +103,14 @@ void locateViews(const MarkerModel& model, const cv::Mat& left_bgr, const cv::Ma
     v.found = uv;
     v.significance = c.significance();
     v.colour = c.colour;
-    v.located = v.significance >= o.min_significance && v.colour >= o.min_colour;
+    // Its colour: the class's own, and more its own than any other class's (identity,
+    // whatever the camera's colour rendering).
+    v.identified = v.colour >= o.min_colour;
+    for (size_t k = 0; k < model.colors.size() && v.identified; ++k)
+      if (static_cast<int>(k) != model.spheres[v.sphere].color &&
+          contrastColourMembership(model.colors[k], c.colourEvidence()) > v.colour)
+        v.identified = false;
+    v.located = v.significance >= o.min_significance && v.identified;
     const double noise_px = o.centre_sigma_noise_gain * v.radius_px / std::max(v.significance, 1.0);
     v.sigma_px =
         std::sqrt(std::pow(o.centre_sigma_floor_px, 2) +
@@ -201,6 +208,7 @@ std::string VerificationOptions::validate() const {
   if (!(chi2_false_alarm > 0 && chi2_false_alarm < 0.5))
     return "chi2_false_alarm: expected (0, 0.5)";
   if (min_spheres < 3) return "min_spheres: expected >= 3";
+  if (!(max_position_sigma_mm > 0)) return "max_position_sigma_mm: expected > 0";
   if (min_stereo_spheres < 1 || min_stereo_spheres > min_spheres)
     return "min_stereo_spheres: expected 1..min_spheres";
   if (!(max_correction_mm > 0)) return "max_correction_mm: expected > 0";
@@ -222,7 +230,8 @@ VerificationResult verifyMarkerPose(const StereoRig& rig, const MarkerModel& mod
       why << "the " << viewName(model, v) << " is not where the pose puts it (contrast "
           << std::fixed;
       why.precision(1);
-      why << v.significance << " sigma, colour " << v.colour << ")";
+      why << v.significance << " sigma, colour " << v.colour
+          << (v.located || v.identified ? "" : ", not its class's") << ")";
       out.reason = why.str();
       return out;
     }
@@ -243,13 +252,11 @@ VerificationResult verifyMarkerPose(const StereoRig& rig, const MarkerModel& mod
                  std::to_string(o.min_stereo_spheres) + ")";
     return out;
   }
-  // Test 3: the located centres fit one pose.
+  // Test 3: the located centres fit one pose P (Levenberg-Marquardt from the given pose).
   out.dof = 2 * static_cast<int>(used.size()) - 6;
   const double chi2_limit = chiSquareUpperQuantile(out.dof, o.chi2_false_alarm);
-  ResidualTest given = testResiduals(rig, model, used, T, chi2_limit, o.max_normalised_residual);
   Eigen::Isometry3d P = T;
-  ResidualTest at = given;
-  if (!given.passed) {
+  {
     Eigen::VectorXd r;
     if (normalisedResiduals(rig, model, used, P, &r)) {
       const auto residuals = [&](const Eigen::Isometry3d& Q, Eigen::VectorXd* rq) {
@@ -261,37 +268,56 @@ VerificationResult verifyMarkerPose(const StereoRig& rig, const MarkerModel& mod
         return Vector6d(-A.ldlt().solve(g));
       };
       levenbergMarquardtPose(residuals, solve, 30, &P, &r);
-      at = testResiduals(rig, model, used, P, chi2_limit, o.max_normalised_residual);
     }
-    const double moved = (P.translation() - T.translation()).norm();
-    if (!at.passed || moved > o.max_correction_mm) {
-      const ResidualTest& shown = at.evaluated ? at : given;
-      std::ostringstream why;
-      why << std::fixed;
-      why.precision(1);
-      if (at.passed)
-        why << "the located spheres fit a pose " << moved << " mm from the estimate";
-      else
-        why << "the located spheres fit no single pose: chi2 " << shown.chi2 << " > " << chi2_limit
-            << " (" << out.dof << " dof) or the " << viewName(model, *used[shown.worst_index])
-            << " " << shown.worst << " sigma off (rms " << shown.rms_px << " px)";
-      out.reason = why.str();
-      return out;
-    }
-    out.corrected = true;
   }
-  // Step 4: the reported pose's uncertainty.
+  const ResidualTest at = testResiduals(rig, model, used, P, chi2_limit, o.max_normalised_residual);
+  if (!at.passed) {
+    std::ostringstream why;
+    why << std::fixed;
+    why.precision(1);
+    if (!at.evaluated)
+      why << "the located spheres fit no pose in front of both cameras";
+    else
+      why << "the located spheres fit no single pose: chi2 " << at.chi2 << " > " << chi2_limit
+          << " (" << out.dof << " dof) or the " << viewName(model, *used[at.worst_index]) << " "
+          << at.worst << " sigma off (rms " << at.rms_px << " px)";
+    out.reason = why.str();
+    return out;
+  }
+  // Step 4: P's uncertainty, which the reported pose carries.
   if (!poseCovariance(rig, model, used, P, at.chi2, out.dof, &out.covariance)) {
     out.reason = "the located spheres leave the pose undetermined";
     return out;
   }
-  out.verified = true;
-  out.T_left_marker = P;
+  // Test 5: the given pose (the refined estimate, more precise than the centres) lies
+  // within P's uncertainty: 3 position sigmas and max_correction_mm.
+  const double p_sigma = std::sqrt(out.covariance.topLeftCorner<3, 3>().trace());
+  const double moved = (P.translation() - T.translation()).norm();
+  if (moved > std::min(o.max_correction_mm, 3.0 * p_sigma)) {
+    std::ostringstream why;
+    why << std::fixed;
+    why.precision(1);
+    why << "the located spheres fit a pose " << moved << " mm from the estimate (3 sigma "
+        << 3.0 * p_sigma << " mm)";
+    out.reason = why.str();
+    return out;
+  }
   out.chi2 = at.chi2;
   out.rms_px = at.rms_px;
   out.position_sigma_mm = std::sqrt(out.covariance.topLeftCorner<3, 3>().trace());
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(out.covariance.bottomRightCorner<3, 3>());
   out.rotation_sigma_deg = std::sqrt(std::max(eig.eigenvalues().maxCoeff(), 0.0)) * 180.0 / kPi;
+  // Test 6: a pose the images leave this uncertain is not a detection.
+  if (out.position_sigma_mm > o.max_position_sigma_mm) {
+    std::ostringstream why;
+    why << std::fixed;
+    why.precision(1);
+    why << "the located spheres determine the position only to " << out.position_sigma_mm
+        << " mm (1 sigma; at most " << o.max_position_sigma_mm << ")";
+    out.reason = why.str();
+    return out;
+  }
+  out.verified = true;
   return out;
 }
 

@@ -12,22 +12,25 @@
 // significance against the ring's own pixel noise, the difference's colour) within
 // reach_radii of the prediction. The pose is then tested on what was found:
 //   1. every expected view located (significance >= min_significance, colour >=
-//      min_colour); otherwise not verified, the reason names the sphere and view;
+//      min_colour and above every other class's membership of the same colour: the
+//      sphere is identified); otherwise not verified, the reason names sphere and view;
 //   2. at least min_spheres spheres located, min_stereo_spheres of them in both views;
-//   3. the located centres fit one pose: with each centre's localisation error modelled
-//      from the frame's noise as sigma_i^2 = centre_sigma_floor_px^2 +
+//   3. the located centres fit one pose P: with each centre's localisation error
+//      modelled from the frame's noise as sigma_i^2 = centre_sigma_floor_px^2 +
 //      (centre_sigma_per_radius * radius_i)^2 + (centre_sigma_noise_gain * radius_i /
-//      significance_i)^2 (the last term: the pixel noise measured around the sphere,
-//      over its contrast),
-//      the pose fitted to them (Levenberg-Marquardt on the reprojection of the sphere
-//      images' centres) has chi^2 = sum |r_i / sigma_i|^2 within the chi-square
-//      quantile 1 - chi2_false_alarm for 2 n - 6 degrees of freedom, and no centre off
-//      by more than max_normalised_residual sigmas.
-// The given pose is kept when its own residuals pass 3; else the fitted pose is taken
-// when it passes and stays within max_correction_mm of it. The covariance of the
-// reported pose follows from the fit's Jacobian (Gauss-Newton, (J^T W J)^-1, scaled by
-// chi^2 / dof when that exceeds 1), in the parametrisation (marker origin in the left
-// camera frame, mm; rotation about the marker origin, rad).
+//      significance_i)^2 (the last term: the pixel noise around the sphere over its
+//      contrast), P fitted to them (Levenberg-Marquardt on the reprojection of the
+//      sphere images' centres, from the given pose) has chi^2 = sum |r_i / sigma_i|^2
+//      within the chi-square quantile 1 - chi2_false_alarm for 2 n - 6 degrees of
+//      freedom, and no centre off by more than max_normalised_residual sigmas;
+//   4. P's covariance from the fit's Jacobian (Gauss-Newton, (J^T W J)^-1, scaled by
+//      chi^2 / dof when that exceeds 1) in (marker origin in the left camera frame, mm;
+//      rotation about the origin, rad);
+//   5. the given pose lies within 3 of P's position sigmas and max_correction_mm of P;
+//   6. P's position sigma is at most max_position_sigma_mm (a detection must be right
+//      to 20 mm: 2 sigma).
+// The given pose is reported (the refiners' pose is more precise than the located
+// centres), with P's covariance as its uncertainty.
 
 #include <string>
 #include <vector>
@@ -45,7 +48,7 @@ struct VerificationOptions {
   double margin_radii = 0.3;              // [0, 2]: clearance of an expected disc, in radii
   double reach_radii = 1.0;               // (0, 3]: search radius around the prediction
   double min_significance = 5.0;          // > 0: contrast in noise sigmas (one-sided)
-  double min_colour = 0.5;                // [0, 1]: contrastColourMembership of the difference
+  double min_colour = 0.25;               // [0, 1]: contrastColourMembership of the colour evidence
   double centre_sigma_floor_px = 0.4;     // > 0: localisation error floor (px)
   double centre_sigma_per_radius = 0.06;  // >= 0: localisation error per image radius
   double centre_sigma_noise_gain = 1.0;   // >= 0: radii of error per unit of 1/significance
@@ -53,7 +56,8 @@ struct VerificationOptions {
   double chi2_false_alarm = 1e-3;         // (0, 0.5): false rejection rate of the chi^2 test
   int min_spheres = 3;                    // >= 3
   int min_stereo_spheres = 2;             // >= 1, <= min_spheres
-  double max_correction_mm = 30.0;        // > 0: largest move of the refit pose
+  double max_correction_mm = 30.0;        // > 0: largest distance of the given pose from P
+  double max_position_sigma_mm = 10.0;    // > 0: largest position sigma of a detection (mm)
 
   // Empty when valid, else the first offending field and what it needs.
   std::string validate() const;
@@ -66,14 +70,14 @@ struct SphereViewEvidence {
   bool located = false;
   Eigen::Vector2d predicted = Eigen::Vector2d::Zero(), found = Eigen::Vector2d::Zero();
   double radius_px = 0.0, significance = 0.0, colour = 0.0;
-  double sigma_px = 0.0;  // modelled localisation error of `found`
+  bool identified = false;  // colour >= min_colour and above every other class's
+  double sigma_px = 0.0;    // modelled localisation error of `found`
 };
 
 struct VerificationResult {
   bool verified = false;
   std::string reason;  // why not verified ("" when verified)
-  Eigen::Isometry3d T_left_marker = Eigen::Isometry3d::Identity();  // the reported pose
-  bool corrected = false;  // the refit pose replaced the given one
+  Eigen::Isometry3d T_left_marker = Eigen::Isometry3d::Identity();  // the given pose
   double chi2 = 0.0;
   int dof = 0;
   double rms_px = 0.0;                     // of the located centres at the reported pose

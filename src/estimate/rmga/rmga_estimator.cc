@@ -44,6 +44,9 @@ RmgaEstimator::RmgaEstimator(const StereoRig& rig, const MarkerModel& model,
   if (const std::string err = options.verification.validate(); !err.empty())
     throw InputError("estimator options", "verification." + err.substr(0, err.find(':')),
                      err.substr(err.find(':') + 2));
+  if (const std::string err = options.labels.validate(); !err.empty())
+    throw InputError("estimator options", "labels." + err.substr(0, err.find(':')),
+                     err.substr(err.find(':') + 2));
 }
 
 void RmgaEstimator::reset() {
@@ -445,7 +448,6 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
     e.detected = v.verified;
     e.reason = v.reason;
     if (v.verified) {
-      if (v.corrected) adopt(v.T_left_marker);
       e.T_left_marker = T;
       e.fitness = f.total;
       e.fitness_hue = f.hue;

@@ -43,6 +43,40 @@ Eigen::Vector3d classColourDirection(const ColorClass& cls) {
   return Eigen::Vector3d(b, g, r).normalized();
 }
 
+namespace {
+
+constexpr int kClipLevel = 250;                 // a channel at or above it is clipped
+constexpr double kOuter0 = 2.2, kOuter1 = 2.8;  // background ring of a clipped sphere, radii
+constexpr double kHaloSigmas = 5.0;             // significance a halo needs to give a colour
+
+// Mean linear colour of the pixels between radii r0 and r1 of uv on a grid of `step`;
+// false when fewer than half of them are in the image.
+bool ringMean(const cv::Mat& bgr, const Eigen::Vector2d& uv, double r0, double r1, int step,
+              Eigen::Vector3d* mean, int* samples) {
+  const auto& lin = srgbToLinearTable();
+  const int reach = static_cast<int>(std::ceil(r1));
+  const int cx = static_cast<int>(std::lround(uv.x())), cy = static_cast<int>(std::lround(uv.y()));
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  int n = 0, n_all = 0;
+  for (int dy = -reach; dy <= reach; dy += step)
+    for (int dx = -reach; dx <= reach; dx += step) {
+      const int x = cx + dx, y = cy + dy;
+      const double ex = x - uv.x(), ey = y - uv.y(), d2 = ex * ex + ey * ey;
+      if (d2 < r0 * r0 || d2 > r1 * r1) continue;
+      ++n_all;
+      if (x < 0 || y < 0 || x >= bgr.cols || y >= bgr.rows) continue;
+      const uint8_t* p = bgr.ptr<uint8_t>(y) + 3 * x;
+      sum += Eigen::Vector3d(lin[p[0]], lin[p[1]], lin[p[2]]);
+      ++n;
+    }
+  if (n < 4 || 2 * n < n_all) return false;
+  *mean = sum / n;
+  *samples = n;
+  return true;
+}
+
+}  // namespace
+
 bool measureSphereContrast(const cv::Mat& bgr, const Eigen::Vector2d& uv, double radius_px,
                            const ColorClass& cls, SphereContrast* out) {
   constexpr double kInside = 0.7, kRing0 = 1.3, kRing1 = 1.8;
@@ -55,7 +89,7 @@ bool measureSphereContrast(const cv::Mat& bgr, const Eigen::Vector2d& uv, double
     return false;
   Eigen::Vector3d sum_in = Eigen::Vector3d::Zero(), sum_ring = Eigen::Vector3d::Zero(),
                   sq_ring = Eigen::Vector3d::Zero();
-  int n_in = 0, n_ring = 0, n_ring_all = 0;
+  int n_in = 0, n_ring = 0, n_ring_all = 0, n_clipped = 0;
   const int reach = static_cast<int>(std::ceil(r1));
   const int cx = static_cast<int>(std::lround(uv.x())), cy = static_cast<int>(std::lround(uv.y()));
   const double r_in2 = r_in * r_in, r02 = r0 * r0, r12 = r1 * r1;
@@ -74,6 +108,7 @@ bool measureSphereContrast(const cv::Mat& bgr, const Eigen::Vector2d& uv, double
       if (inside) {
         sum_in += c;
         ++n_in;
+        n_clipped += std::max({p[0], p[1], p[2]}) >= kClipLevel;
       } else {
         sum_ring += c;
         sq_ring += c.cwiseProduct(c);
@@ -91,6 +126,24 @@ bool measureSphereContrast(const cv::Mat& bgr, const Eigen::Vector2d& uv, double
   c.signal = c.difference_bgr.dot(u);
   c.noise = std::sqrt(u.cwiseProduct(u).dot(var_ring) * (1.0 / n_in + 1.0 / n_ring));
   c.colour = contrastColourMembership(cls, c.difference_bgr);
+  // A clipped inside has lost its hue; its light's colour is the halo's: the ring over
+  // the background beyond it.
+  c.clipped = 2 * n_clipped >= n_in;
+  Eigen::Vector3d outer;
+  int n_outer = 0;
+  if (c.clipped &&
+      ringMean(bgr, uv, kOuter0 * radius_px, kOuter1 * radius_px, step, &outer, &n_outer)) {
+    // Only a halo that stands out of the pixel noise (kHaloSigmas in its brightest
+    // channel) carries a colour; clear water scatters too little to make one.
+    const Eigen::Vector3d halo = mean_ring - outer;
+    Eigen::Index k;
+    const double peak = halo.maxCoeff(&k);
+    if (peak > kHaloSigmas * std::sqrt(var_ring[k] * (1.0 / n_ring + 1.0 / n_outer))) {
+      c.has_halo = true;
+      c.halo_bgr = halo;
+      c.colour = contrastColourMembership(cls, c.halo_bgr);
+    }
+  }
   c.inside_samples = n_in;
   c.ring_samples = n_ring;
   *out = c;

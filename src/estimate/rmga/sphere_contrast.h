@@ -34,9 +34,17 @@ Eigen::Vector3d classColourDirection(const ColorClass& cls);
 
 struct SphereContrast {
   Eigen::Vector3d difference_bgr = Eigen::Vector3d::Zero();  // inside minus ring, linear light
-  double signal = 0.0;  // the difference along classColourDirection
-  double noise = 0.0;   // standard deviation of `signal` (the ring's pixel spread)
-  double colour = 0.0;  // contrastColourMembership of the difference
+  double signal = 0.0;   // the difference along classColourDirection
+  double noise = 0.0;    // standard deviation of `signal` (the ring's pixel spread)
+  double colour = 0.0;   // contrastColourMembership of colourEvidence()
+  bool clipped = false;  // half the inside clipped (a channel >= 250): its own colour is
+                         // lost; the light's hue survives in the halo, the ring over a
+                         // background ring 2.2-2.8 radii out
+  bool has_halo = false;
+  Eigen::Vector3d halo_bgr = Eigen::Vector3d::Zero();  // ring minus that background, linear
+  // The colour difference that carries the sphere's hue: the halo's when clipped and the
+  // halo stands 5 noise sigmas out of the background, else inside minus ring.
+  const Eigen::Vector3d& colourEvidence() const { return has_halo ? halo_bgr : difference_bgr; }
   int inside_samples = 0, ring_samples = 0;
   double significance() const { return noise > 0.0 ? signal / noise : 0.0; }
 };
