@@ -105,22 +105,29 @@ void BM_SeedWork_9Generations_Population60(benchmark::State& state) {
 }
 BENCHMARK(BM_SeedWork_9Generations_Population60)->Unit(benchmark::kMicrosecond);
 
-void BM_LabelMaps_FullPair(benchmark::State& state) {
+void labelMaps(benchmark::State& state, bool clipped_core_colour) {
   const Scene& s = scene();
   const ColorClassifier cls(s.model.colors);
+  LabelMapOptions o;
+  o.clipped_core_colour = clipped_core_colour;
   LabelMap l, r;
   for (auto _ : state) {
-    computeLabelMap(s.left, cls, {}, &l);
-    computeLabelMap(s.right, cls, {}, &r);
+    computeLabelMap(s.left, cls, o, &l);
+    computeLabelMap(s.right, cls, o, &r);
   }
 }
+void BM_LabelMaps_FullPair(benchmark::State& state) { labelMaps(state, true); }
+// The reference: without the clipped-core pass (LabelMapOptions::clipped_core_colour).
+void BM_LabelMaps_FullPair_NoClippedCorePass(benchmark::State& state) { labelMaps(state, false); }
 BENCHMARK(BM_LabelMaps_FullPair)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_LabelMaps_FullPair_NoClippedCorePass)->Unit(benchmark::kMicrosecond);
 
-void wholeFrame(benchmark::State& state, bool roi) {
+void wholeFrame(benchmark::State& state, bool roi, bool clipped_core_colour = true) {
   const Scene& s = scene();
   RmgaOptions o;
   o.seed = 3;
   o.roi_tracking = roi;
+  o.labels.clipped_core_colour = clipped_core_colour;
   RmgaEstimator est(s.rig, s.model, o);
   for (int i = 0; i < 3; ++i) est.estimate(s.left, s.right);
   PoseEstimate e;
@@ -133,7 +140,11 @@ void wholeFrame(benchmark::State& state, bool roi) {
 }
 void BM_WholeFrame_Tracking_RegionOfInterest(benchmark::State& state) { wholeFrame(state, true); }
 void BM_WholeFrame_Tracking_FullImage(benchmark::State& state) { wholeFrame(state, false); }
+void BM_WholeFrame_Tracking_RegionOfInterest_NoClippedCorePass(benchmark::State& state) {
+  wholeFrame(state, true, false);
+}
 BENCHMARK(BM_WholeFrame_Tracking_RegionOfInterest)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_WholeFrame_Tracking_RegionOfInterest_NoClippedCorePass)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_WholeFrame_Tracking_FullImage)->Unit(benchmark::kMicrosecond);
 
 void BM_WholeFrame_ColdStart(benchmark::State& state) {

@@ -75,23 +75,35 @@ void labelClippedCores(const cv::Mat& bgr, const ColorClassifier& classifier,
                        const LabelMapOptions& options,
                        const std::array<std::array<float, 256>, 3>& corrected_lin,
                        const cv::Rect& region, LabelMap* out) {
-  // Step 1: the clipped pixels of the region.
+  // Step 1: the clipped pixels of the region, and the box that holds them all.
   cv::Mat clipped(region.size(), CV_8U);
-  int n_clipped = 0;
+  int n_clipped = 0, x0 = region.width, y0 = region.height, x1 = -1, y1 = -1;
   const int lvl = options.clip_level;
   for (int y = 0; y < region.height; ++y) {
     const uint8_t* p = bgr.ptr<uint8_t>(region.y + y) + 3 * region.x;
     uint8_t* m = clipped.ptr<uint8_t>(y);
+    int row = 0;
     for (int x = 0; x < region.width; ++x, p += 3) {
       m[x] = (p[0] >= lvl || p[1] >= lvl || p[2] >= lvl) ? 255 : 0;
-      n_clipped += m[x] != 0;
+      if (m[x]) {
+        ++row;
+        x0 = std::min(x0, x);
+        x1 = std::max(x1, x);
+      }
+    }
+    if (row) {
+      n_clipped += row;
+      y0 = std::min(y0, y);
+      y1 = y;
     }
   }
   if (n_clipped == 0) return;
 
-  // Step 2: its blobs.
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(clipped, labels, stats, centroids, 8, CV_32S);
+  // Step 2: its blobs, found inside that box only (the LEDs are a small part of a frame).
+  const cv::Rect hold(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
+  cv::Mat labels, stats, centroids;  // labels: of the box's pixels
+  const int n =
+      cv::connectedComponentsWithStats(clipped(hold), labels, stats, centroids, 8, CV_32S);
   const double max_area = options.max_clipped_area_fraction * bgr.cols * bgr.rows;
   const int nc = classifier.numClasses();
   for (int k = 1; k < n; ++k) {
@@ -101,19 +113,19 @@ void labelClippedCores(const cv::Mat& bgr, const ColorClassifier& classifier,
     // ring 2w + 2 to 3w + 4 pixels outside), unclipped pixels only.
     const int w = std::max(2, static_cast<int>(std::lround(0.25 * std::sqrt(area / M_PI))));
     const int reach = 3 * w + 4;
-    const cv::Rect box(stats.at<int>(k, cv::CC_STAT_LEFT), stats.at<int>(k, cv::CC_STAT_TOP),
+    // box: the blob's bounding box in region coordinates; roi: grown by the rings' reach.
+    const cv::Rect box(hold.x + stats.at<int>(k, cv::CC_STAT_LEFT),
+                       hold.y + stats.at<int>(k, cv::CC_STAT_TOP),
                        stats.at<int>(k, cv::CC_STAT_WIDTH), stats.at<int>(k, cv::CC_STAT_HEIGHT));
     const cv::Rect roi =
         cv::Rect(box.x - reach, box.y - reach, box.width + 2 * reach, box.height + 2 * reach) &
         cv::Rect(0, 0, region.width, region.height);
-    cv::Mat blob = labels(roi) == k;
-    cv::Mat ring, inner_bg, outer_bg;
-    cv::dilate(blob, ring, cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * w + 1, 2 * w + 1}));
-    const int r1 = 2 * w + 2;
-    cv::dilate(blob, inner_bg,
-               cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * r1 + 1, 2 * r1 + 1}));
-    cv::dilate(blob, outer_bg,
-               cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * reach + 1, 2 * reach + 1}));
+    cv::Mat blob(roi.size(), CV_8U, cv::Scalar(0));
+    blob(box - roi.tl()).setTo(255, labels(box - hold.tl()) == k);
+    // Each pixel's distance to the blob (zero on it).
+    cv::Mat dist;
+    cv::distanceTransform(~blob, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+    const float r1 = static_cast<float>(2 * w + 2);
     double ring_sum[3] = {0, 0, 0};
     int ring_n = 0;
     std::array<std::array<int, 256>, 3> bg_hist{};
@@ -121,15 +133,13 @@ void labelClippedCores(const cv::Mat& bgr, const ColorClassifier& classifier,
     for (int y = 0; y < roi.height; ++y) {
       const uint8_t* p = bgr.ptr<uint8_t>(region.y + roi.y + y) + 3 * (region.x + roi.x);
       const uint8_t* cm = clipped.ptr<uint8_t>(roi.y + y) + roi.x;
-      const uint8_t* rm = ring.ptr<uint8_t>(y);
-      const uint8_t* im = inner_bg.ptr<uint8_t>(y);
-      const uint8_t* om = outer_bg.ptr<uint8_t>(y);
+      const float* dm = dist.ptr<float>(y);
       for (int x = 0; x < roi.width; ++x, p += 3) {
         if (cm[x]) continue;
-        if (rm[x]) {
+        if (dm[x] <= w) {
           for (int c = 0; c < 3; ++c) ring_sum[c] += corrected_lin[c][p[c]];
           ++ring_n;
-        } else if (om[x] && !im[x]) {
+        } else if (dm[x] > r1 && dm[x] <= reach) {
           for (int c = 0; c < 3; ++c) ++bg_hist[c][p[c]];
           ++bg_n;
         }
@@ -151,7 +161,7 @@ void labelClippedCores(const cv::Mat& bgr, const ColorClassifier& classifier,
     if (!any) continue;
     // Step 5: the blob's pixels keep the larger membership.
     for (int y = box.y; y < box.y + box.height; ++y) {
-      const int* lab = labels.ptr<int>(y);
+      const int* lab = labels.ptr<int>(y - hold.y) - hold.x;
       uint8_t* o =
           &out->data[(static_cast<size_t>(region.y + y) * out->width + region.x) * out->stride];
       for (int x = box.x; x < box.x + box.width; ++x) {
