@@ -45,7 +45,7 @@ TEST(PoseVerification, TruePoseIsVerifiedAndItsErrorIsWithinThreeSigma) {
         Eigen::Quaterniond(rotationFromYawPitchRoll(20 * kDeg * u(rng), 20 * kDeg * u(rng), 0)),
         {60 + 60 * u(rng), 30 * u(rng), 650 + 200 * u(rng)});
     const Pair p = makePair(truth, 100 + i);
-    // Start 3 mm off: the verification refits to the located centres when needed.
+    // Start 3 mm off: the given pose is tested against the refit to the located centres.
     Eigen::Isometry3d start = truth;
     start.translation() += Eigen::Vector3d(2, -2, 1);
     const VerificationResult v = verifyMarkerPose(p.rig, p.model, start, p.left, p.right, {});
@@ -61,7 +61,9 @@ TEST(PoseVerification, TruePoseIsVerifiedAndItsErrorIsWithinThreeSigma) {
       continue;
     }
     EXPECT_GT(v.position_sigma_mm, 0.0);
-    EXPECT_LT(v.position_sigma_mm, 10.0);
+    EXPECT_LE(v.position_sigma_mm, 10.0);
+    // The given pose is reported, never replaced by the refit.
+    EXPECT_TRUE(v.T_left_marker.isApprox(start)) << "pose " << i;
     const double pe = (v.T_left_marker.translation() - truth.translation()).norm();
     const double re = rotationAngleBetween(v.T_left_marker, truth) / kDeg;
     EXPECT_LT(pe, 8.0) << "pose " << i;
@@ -72,6 +74,16 @@ TEST(PoseVerification, TruePoseIsVerifiedAndItsErrorIsWithinThreeSigma) {
   // ring (pose 0), and the blue sphere's contrast has no hue at pose 2.
   EXPECT_LE(refused, 2);
   EXPECT_GE(within, n - 1 - refused);
+}
+
+TEST(PoseVerification, PoseTheImagesLeaveUncertainIsRefused) {
+  const Pair p = makePair(makePose(Eigen::Quaterniond::Identity(), {60, 0, 700}), 7);
+  VerificationOptions o;
+  ASSERT_TRUE(verifyMarkerPose(p.rig, p.model, p.truth, p.left, p.right, o).verified);
+  o.max_position_sigma_mm = 0.05;  // below what three located centres can give at 700 mm
+  const VerificationResult v = verifyMarkerPose(p.rig, p.model, p.truth, p.left, p.right, o);
+  EXPECT_FALSE(v.verified);
+  EXPECT_NE(v.reason.find("determine the position only to"), std::string::npos) << v.reason;
 }
 
 TEST(PoseVerification, PoseOffBySeveralRadiiIsRefusedWithAReason) {
