@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <random>
 
+#include <limits>
+
 #include <gtest/gtest.h>
 
 #include "camera/sphere_silhouette.h"
@@ -182,7 +184,10 @@ TEST(CentroidRefiner, StaysAtTheTruthAt40FtuByNightWhereForwardScatterBlursTheRi
 // spheres' hue: measured again with it (when the label map left fewer than two spheres)
 // the rim fit takes two spheres in both views and puts the pose near the truth from a
 // start 8 mm too far (before: 0 of 6 frames measured).
-TEST(CentroidRefiner, MeasuresFarRimsWhoseHueTheDaylitVeilWashedOut) {
+// Refines the three far poses (two frames each) from a start `start_off_mm` too far along
+// the line of sight; returns the position errors of the frames where two spheres were
+// measured in both views, and checks each frame's residual.
+std::vector<double> refineFarPoses(double start_off_mm, double max_error_mm, int* frames) {
   const std::vector<std::pair<std::string, double>> leds{{"red", 16}, {"green", 16}, {"blue", 16}};
   RenderedCase rc(40.0, 1280.0, &leds);
   const ColorClassifier classifier(rc.scene.marker.colors);
@@ -190,14 +195,14 @@ TEST(CentroidRefiner, MeasuresFarRimsWhoseHueTheDaylitVeilWashedOut) {
   const double ypr_deg[3][3] = {
       {-10.84, 19.27, -4.76}, {12.46, 13.18, 9.74}, {-6.51, -22.62, 0.26}};
   const double xyz[3][3] = {{-32.3, -12.9, 844.2}, {113.0, -47.6, 861.9}, {104.6, 15.8, 841.4}};
-  int measured = 0, frames = 0;
   std::vector<double> errors_mm;
   uint64_t frame = 0;
+  *frames = 0;
   for (int p = 0; p < 3; ++p) {
     const Eigen::Isometry3d T = markerPose(ypr_deg[p], xyz[p]);
     Eigen::Isometry3d T_start = T;
-    T_start.translation() *= (T.translation().norm() + 8.0) / T.translation().norm();
-    for (int f = 0; f < 2; ++f, ++frames) {
+    T_start.translation() *= (T.translation().norm() + start_off_mm) / T.translation().norm();
+    for (int f = 0; f < 2; ++f, ++*frames) {
       const sim::RenderedPair pair = rc.renderer->render(rc.T_world_left, T, frame++);
       LabelMap L, R;
       computeLabelMap(pair.left, classifier, {}, &L);
@@ -205,20 +210,38 @@ TEST(CentroidRefiner, MeasuresFarRimsWhoseHueTheDaylitVeilWashedOut) {
       const RefineResult r = refiner.refine(L, R, T_start, &pair.left, &pair.right);
       const long both = std::count(r.sphere_views.begin(), r.sphere_views.end(), 2);
       if (both < 2) continue;
-      ++measured;
       const double error_mm = (r.T_left_marker.translation() - T.translation()).norm();
       errors_mm.push_back(error_mm);
-      EXPECT_LT(error_mm, 25.0) << "pose " << p << " frame " << f;
+      EXPECT_LT(error_mm, max_error_mm) << "pose " << p << " frame " << f;
       EXPECT_LT(r.rms_px, 2.0) << "pose " << p << " frame " << f;
     }
   }
-  EXPECT_GE(measured, 5) << "of " << frames << " frames";
+  return errors_mm;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::numeric_limits<double>::infinity();
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+TEST(CentroidRefiner, MeasuresFarRimsWhoseHueTheDaylitVeilWashedOut) {
+  int frames = 0;
+  const std::vector<double> errors_mm = refineFarPoses(8.0, 25.0, &frames);
+  EXPECT_GE(errors_mm.size(), 5u) << "of " << frames << " frames";
   // Two blurred rims 850 mm away fix the depth to ~10 mm (disparity ~11 mm a pixel
-  // there): measured 3-23 mm off, median ~11.
-  if (!errors_mm.empty()) {
-    std::nth_element(errors_mm.begin(), errors_mm.begin() + errors_mm.size() / 2, errors_mm.end());
-    EXPECT_LT(errors_mm[errors_mm.size() / 2], 15.0);
-  }
+  // there): measured 7.5-23 mm off, median ~10.
+  EXPECT_LT(median(errors_mm), 15.0);
+}
+
+// The same rims from a start 30 mm too far: the result rests on the rims, not on the
+// start (a refiner that did nothing would stay 30 mm off). Measured: median 9.8 mm, two
+// of six frames 35-37 mm off (the rims' depth ambiguity at this range).
+TEST(CentroidRefiner, FarRimsPullAStartThirtyMillimetresTooFarBackToTheirDepth) {
+  int frames = 0;
+  const std::vector<double> errors_mm = refineFarPoses(30.0, 45.0, &frames);
+  EXPECT_GE(errors_mm.size(), 5u) << "of " << frames << " frames";
+  EXPECT_LT(median(errors_mm), 15.0);
 }
 
 // The GA's pose in turbid water can put a sphere a radius off its blob (the fitness
