@@ -4,6 +4,7 @@
 // stderr naming the culprit and a non-zero exit, never a crash.
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -202,7 +204,20 @@ TEST_F(CliArm, HandEyeRecoversTheShippedSyntheticSession) {
   const CliRun r =
       vdock("handeye --poses " + kSource + "/data/handeye/synthetic_session.json", dir_);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_TRUE(nlohmann::json::parse(r.out).contains("T_flange_camera"));
+  // Against the session's own synthetic truth (camera noise 0.05 deg / 0.3 mm a station):
+  // measured 0.67 mm and 0.01 deg off.
+  const auto est = nlohmann::json::parse(r.out).at("T_flange_camera");
+  const auto truth = nlohmann::json::parse(slurp(kSource + "/data/handeye/synthetic_session.json"))
+                         .at("synthetic_truth")
+                         .at("T_flange_camera");
+  Eigen::Vector3d pe, pt;
+  Eigen::Vector4d qe, qt;
+  for (int i = 0; i < 3; ++i) pe[i] = est["position_mm"][i], pt[i] = truth["position_mm"][i];
+  for (int i = 0; i < 4; ++i)
+    qe[i] = est["quaternion_wxyz"][i], qt[i] = truth["quaternion_wxyz"][i];
+  EXPECT_LT((pe - pt).norm(), 2.0) << r.out;
+  const double angle_deg = 2.0 * std::acos(std::min(1.0, std::abs(qe.dot(qt)))) * 180.0 / M_PI;
+  EXPECT_LT(angle_deg, 0.3) << r.out;
 }
 
 TEST_F(CliArm, ArmExperimentQuickWritesAValidSummary) {
