@@ -48,5 +48,56 @@ TEST(AccuracySweep, SummaryCountsOnlyDetectionsWithinTheLimit) {
   EXPECT_TRUE(none.empty());
 }
 
+TEST(AccuracySweep, ScoreEstimateDetectsOnlyReportedPosesWithinTheLimit) {
+  const Eigen::Isometry3d truth =
+      Eigen::Translation3d(40, -10, 600) * Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY());
+  PoseEstimate e;
+  e.T_left_marker = truth;
+  e.T_left_marker.translation() += Eigen::Vector3d(3, 4, 0);  // 5 mm off
+  e.detected = true;
+  AccuracyRow r;
+  scoreEstimate(e, truth, 20.0, &r);
+  EXPECT_TRUE(r.reported);
+  EXPECT_TRUE(r.detected);
+  EXPECT_NEAR(r.position_error_mm, 5.0, 1e-9);
+  EXPECT_NEAR(r.rotation_error_deg, 0.0, 1e-9);
+  e.T_left_marker.translation() = truth.translation() + Eigen::Vector3d(0, 0, 25);
+  scoreEstimate(e, truth, 20.0, &r);
+  EXPECT_TRUE(r.reported);
+  EXPECT_FALSE(r.detected);  // a wrong report: counted by false_detection_rate, not detected
+  e.T_left_marker = truth;
+  e.detected = false;
+  e.reason = "test";
+  scoreEstimate(e, truth, 20.0, &r);
+  EXPECT_FALSE(r.reported);
+  EXPECT_FALSE(r.detected);  // right but not reported
+  EXPECT_EQ(r.reason, "test");
+}
+
+// A tiny real sweep (10 FTU by day, LEDs on, two poses): the rows come from the renderer
+// and the estimators, the gate from the true poses.
+TEST(AccuracySweep, TinySweepScoresEveryMethodAgainstTheTruePoses) {
+  AccuracySweepOptions o;
+  o.ftu = {10};
+  o.lux = {1280};
+  o.leds = {true};
+  o.poses = 2;
+  const std::vector<AccuracyRow> rows = runAccuracySweep(o);
+  const auto poses = sweepPoses(o);
+  int rmga = 0;
+  for (const AccuracyRow& r : rows) {
+    EXPECT_EQ(r.detected, r.reported && r.position_error_mm < o.detection_limit_mm) << r.method;
+    const Eigen::Isometry3d& t = poses[static_cast<size_t>(r.pose_index)];
+    EXPECT_TRUE(r.T_left_marker_truth.isApprox(t)) << r.method << " pose " << r.pose_index;
+    EXPECT_NEAR(r.position_error_mm,
+                (r.T_left_marker_estimate.translation() - t.translation()).norm(), 1e-9);
+    if (r.method == "rmga") rmga += r.detected;
+  }
+  EXPECT_EQ(rmga, 2);  // vdock's own renders at 10 FTU: the sweep detects every pose
+  const auto s = summarise(rows);
+  ASSERT_FALSE(s.empty());
+  for (const auto& row : s) EXPECT_EQ(row.frames, 2) << row.method;
+}
+
 }  // namespace
 }  // namespace vdock::experiment
