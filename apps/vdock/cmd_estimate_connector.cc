@@ -148,15 +148,24 @@ const CommandRegistration kEstimate("estimate-connector", [](CLI::App& root) {
       drawConnectorDetection(&overlay, det);
       if (!cv::imwrite(a->overlay, overlay)) throw InputError(a->overlay, "", "cannot write");
     }
-    nlohmann::json out = {{"detected", det.detected && pose.valid}};
-    if (det.detected && pose.valid) {
+    const bool detected = det.detected && pose.detected;
+    nlohmann::json out = {{"detected", detected}};
+    if (detected) {
       out.update(poseJson(pose.T_camera_connector));
+      out["position_sigma_mm"] = pose.position_sigma_mm;
+      out["rotation_sigma_deg"] = pose.rotation_sigma_deg;
       out["depth_used"] = pose.depth_used;
       out["score"] = det.score;
       out["reprojection_rms_px"] = pose.reprojection_rms_px;
     } else {
       out["position_mm"] = nullptr;
       out["quaternion_wxyz"] = nullptr;
+      out["reason"] = det.detected ? pose.reason : "no connector detected";
+    }
+    // Which depth result the pose took ("plane", "scale" or "none") and why not the plane.
+    if (det.detected) {
+      out["depth_mode"] = pose.depth_mode;
+      out["depth_reason"] = pose.depth_reason;
     }
     out["time_ms"] = time_ms;  // wall clock, detection + pose (no file reading)
     out["cpu_ms"] = cpu_ms;

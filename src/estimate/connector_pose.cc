@@ -2,16 +2,20 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <random>
+#include <tuple>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 #include <Eigen/SVD>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "vision/dark_notches.h"
+#include "core/error.h"
+#include "vision/slot_pattern.h"
 
 namespace vdock {
 namespace {
@@ -83,9 +87,10 @@ bool insideEllipse(const cv::RotatedRect& r, double scale, double u, double v) {
 }
 
 // Circle fit in the plane (2D points): common centre, one radius per point set.
+// centre_cov: the centre's covariance, rms residual^2 (H^-1) of the last step.
 bool fitConcentricCircles(const std::vector<Eigen::Vector2d>& outer,
                           const std::vector<Eigen::Vector2d>& inner, Eigen::Vector2d* centre,
-                          double* r_outer, double* r_inner) {
+                          double* r_outer, double* r_inner, Eigen::Matrix2d* centre_cov) {
   if (outer.size() < 10) return false;
   // Kasa fit of the outer set for a start.
   Eigen::MatrixXd A(outer.size(), 3);
@@ -101,9 +106,14 @@ bool fitConcentricCircles(const std::vector<Eigen::Vector2d>& outer,
   for (const auto& p : inner) ri += (p - c).norm();
   const bool use_inner = inner.size() >= 10;
   ri = use_inner ? ri / inner.size() : 0;
+  Eigen::Matrix4d H = Eigen::Matrix4d::Identity();
+  double sse = 0;
+  int count = 0;
   for (int it = 0; it < 6; ++it) {
-    Eigen::Matrix4d H = Eigen::Matrix4d::Zero();
+    H = Eigen::Matrix4d::Zero();
     Eigen::Vector4d g = Eigen::Vector4d::Zero();
+    sse = 0;
+    count = 0;
     auto add = [&](const std::vector<Eigen::Vector2d>& pts, double r, int k) {
       for (const auto& p : pts) {
         const Eigen::Vector2d dvec = p - c;
@@ -115,6 +125,8 @@ bool fitConcentricCircles(const std::vector<Eigen::Vector2d>& outer,
         const double e = dist - r;
         H += J * J.transpose();
         g += J * e;
+        sse += e * e;
+        ++count;
       }
     };
     add(outer, ro, 2);
@@ -131,6 +143,8 @@ bool fitConcentricCircles(const std::vector<Eigen::Vector2d>& outer,
   *centre = c;
   *r_outer = ro;
   *r_inner = ri;
+  const double var = count > 4 ? sse / (count - 4) : 0.0;
+  *centre_cov = var * H.inverse().topLeftCorner<2, 2>();
   return std::isfinite(ro) && ro > 0;
 }
 
@@ -185,29 +199,58 @@ Eigen::Isometry3d canonicalConnectorPose(const Eigen::Isometry3d& T, const Conne
   return best;
 }
 
-ConnectorPose estimateConnectorPose(const ConnectorDetection& det, const cv::Mat& image,
-                                    const cv::Mat& depth, const PinholeCamera& cam,
-                                    const ConnectorModel& model, const ConnectorPoseOptions& o) {
-  ConnectorPose out;
-  const size_t n_slots = model.slot_angles_deg.size();
-  if (!det.detected || det.slot_px.size() != n_slots) return out;
+namespace {
 
-  // PnP on the slot points, every cyclic assignment.
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+
+struct PnpSolution {
+  bool ok = false;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  double rms_px = 0;
+  Matrix6d covariance = Matrix6d::Zero();  // (translation mm, rotation rad about the origin)
+};
+
+// Gauss-Newton covariance of a pose from its 2D-3D points: (J^T J)^-1 sigma_px^2, the
+// pose perturbed as t + dt, exp(dw) R (rotation about the connector origin).
+Matrix6d pnpCovariance(const Eigen::Isometry3d& T, const std::vector<Eigen::Vector3d>& object,
+                       const PinholeCamera& cam, double sigma_px) {
+  Matrix6d H = Matrix6d::Zero();
+  for (const Eigen::Vector3d& X : object) {
+    const Eigen::Vector3d RX = T.linear() * X;
+    Eigen::Matrix<double, 2, 3> Jp;
+    cam.project(RX + T.translation(), &Jp);
+    Eigen::Matrix<double, 2, 6> J;
+    J.leftCols<3>() = Jp;
+    Eigen::Matrix3d skew;
+    skew << 0, -RX.z(), RX.y(), RX.z(), 0, -RX.x(), -RX.y(), RX.x(), 0;
+    J.rightCols<3>() = -Jp * skew;
+    H += J.transpose() * J;
+  }
+  return sigma_px * sigma_px * H.completeOrthogonalDecomposition().pseudoInverse();
+}
+
+// Step 0: PnP on the slot points, every cyclic assignment of detected to model slots.
+PnpSolution solveSlotPnp(const ConnectorDetection& det, const PinholeCamera& cam,
+                         const ConnectorModel& model, const ConnectorPoseOptions& o) {
+  PnpSolution out;
+  const size_t n_slots = model.slot_angles_deg.size();
   const cv::Mat K = cameraMatrix(cam), D = distCoeffs(cam);
   std::vector<cv::Point2d> image_pts;
   for (size_t i = 0; i < n_slots; ++i) {
     image_pts.emplace_back(det.slot_px[i].x(), det.slot_px[i].y());
     image_pts.emplace_back(det.slot_inner_px[i].x(), det.slot_inner_px[i].y());
   }
-  double best_err = 1e300;
+  double best_err = std::numeric_limits<double>::infinity();
+  std::vector<Eigen::Vector3d> best_object;
   for (size_t shift = 0; shift < n_slots; ++shift) {
     std::vector<cv::Point3d> object_pts;
+    std::vector<Eigen::Vector3d> object;
     for (size_t i = 0; i < n_slots; ++i) {
       const double a = model.slot_angles_deg[(i + shift) % n_slots];
-      const Eigen::Vector3d po = model.frontFacePoint(model.outerRadiusMm(), a);
-      const Eigen::Vector3d pi = model.frontFacePoint(model.boreRadiusMm(), a);
-      object_pts.emplace_back(po.x(), po.y(), po.z());
-      object_pts.emplace_back(pi.x(), pi.y(), pi.z());
+      for (const double r : {model.outerRadiusMm(), model.boreRadiusMm()}) {
+        object.push_back(model.frontFacePoint(r, a));
+        object_pts.emplace_back(object.back().x(), object.back().y(), object.back().z());
+      }
     }
     cv::Mat rvec, tvec;
     if (!cv::solvePnP(object_pts, image_pts, K, D, rvec, tvec, false, cv::SOLVEPNP_SQPNP)) continue;
@@ -223,17 +266,140 @@ ConnectorPose estimateConnectorPose(const ConnectorDetection& det, const cv::Mat
     if (T.translation().z() <= 0 || T.linear()(2, 2) <= 0) continue;  // must face the camera
     if (err < best_err) {
       best_err = err;
-      out.T_camera_connector_pnp = T;
+      out.T = T;
+      best_object = object;
     }
   }
-  if (best_err == 1e300) return out;
-  out.valid = true;
-  out.reprojection_rms_px = std::sqrt(best_err / image_pts.size());
-  out.T_camera_connector_pnp = canonicalConnectorPose(out.T_camera_connector_pnp, model);
-  out.T_camera_connector = out.T_camera_connector_pnp;
-  if (!o.use_depth || depth.empty()) return out;
+  if (!std::isfinite(best_err)) return out;
+  out.ok = true;
+  const double n = static_cast<double>(image_pts.size());
+  out.rms_px = std::sqrt(best_err / n);
+  const double sigma_px =
+      std::max(o.pnp_sigma_floor_px, out.rms_px * std::sqrt(2 * n / std::max(1.0, 2 * n - 6)));
+  out.covariance = pnpCovariance(out.T, best_object, cam, sigma_px);
+  return out;
+}
 
-  // 1. The front-face plane from the depth pixels on the rim.
+// Position sigma (norm of the standard deviations) and rotation sigma (worst axis, deg)
+// of a (translation mm, rotation rad) covariance, each with its floor in quadrature.
+void setSigmas(const Matrix6d& cov, const ConnectorPoseOptions& o, ConnectorPose* pose) {
+  const double pos2 = std::max(0.0, cov.topLeftCorner<3, 3>().trace());
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov.bottomRightCorner<3, 3>());
+  const double rot_deg = std::sqrt(std::max(0.0, es.eigenvalues().maxCoeff())) * 180.0 / kPi;
+  pose->position_sigma_mm = std::sqrt(pos2 + std::pow(o.position_sigma_floor_mm, 2));
+  pose->rotation_sigma_deg = std::hypot(rot_deg, o.rotation_sigma_floor_deg);
+}
+
+double depthSigmaMm(double z_mm, const ConnectorPoseOptions& o) {
+  return o.depth_noise_mm_at_1m * std::pow(z_mm / 1000.0, 2);
+}
+
+// Median of (measured depth - the depth the pose predicts) over the pixels whose ray
+// meets the pose's front-face plane at a radius in [r0, r1] (connector frame, mm),
+// every `step` pixels; *count gets how many pixels had depth. NaN when none.
+double medianDepthResidual(const Eigen::Isometry3d& T, const cv::Mat& depth,
+                           const PinholeCamera& cam, double r0, double r1, int step, int* count) {
+  const Eigen::Vector3d n = T.linear().col(2), t = T.translation();
+  const double reach = r1 * cam.K()(0, 0) / std::max(1.0, t.z() - r1) + 2;
+  const Eigen::Vector2d c = cam.project(t);
+  const cv::Rect box = cv::Rect(cvRound(c.x() - reach), cvRound(c.y() - reach), cvRound(2 * reach),
+                                cvRound(2 * reach)) &
+                       cv::Rect(0, 0, depth.cols, depth.rows);
+  std::vector<double> res;
+  for (int v = box.y; v < box.y + box.height; v += step) {
+    const uint16_t* row = depth.ptr<uint16_t>(v);
+    for (int u = box.x; u < box.x + box.width; u += step) {
+      const Eigen::Vector3d ray = cam.pixelToRay(Eigen::Vector2d(u, v));
+      const double den = n.dot(ray);
+      if (den <= 1e-6) continue;
+      const Eigen::Vector3d p = ray * (n.dot(t) / den);
+      const double r = (p - t).norm();
+      if (r < r0 || r > r1 || row[u] == 0) continue;
+      res.push_back(row[u] - p.z());
+    }
+  }
+  *count = static_cast<int>(res.size());
+  if (res.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::nth_element(res.begin(), res.begin() + res.size() / 2, res.end());
+  return res[res.size() / 2];
+}
+
+// Median of (measured depth - z) over the pixels in an image ring of rho0..rho1 px
+// round the projection of the point t (camera frame, z = t.z()), every `step` pixels.
+double medianDepthAroundPoint(const Eigen::Vector3d& t, const cv::Mat& depth,
+                              const PinholeCamera& cam, double rho0, double rho1, int step,
+                              int* count) {
+  const Eigen::Vector2d c = cam.project(t);
+  const cv::Rect box =
+      cv::Rect(cvRound(c.x() - rho1), cvRound(c.y() - rho1), cvRound(2 * rho1), cvRound(2 * rho1)) &
+      cv::Rect(0, 0, depth.cols, depth.rows);
+  std::vector<double> res;
+  for (int v = box.y; v < box.y + box.height; v += step) {
+    const uint16_t* row = depth.ptr<uint16_t>(v);
+    for (int u = box.x; u < box.x + box.width; u += step) {
+      const double rho = std::hypot(u - c.x(), v - c.y());
+      if (rho < rho0 || rho > rho1 || row[u] == 0) continue;
+      res.push_back(row[u] - t.z());
+    }
+  }
+  *count = static_cast<int>(res.size());
+  if (res.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::nth_element(res.begin(), res.begin() + res.size() / 2, res.end());
+  return res[res.size() / 2];
+}
+
+char* fmt(char* buf, size_t size, const char* f, double a, double b = 0, double c = 0) {
+  std::snprintf(buf, size, f, a, b, c);
+  return buf;
+}
+
+// Step 3 on the front face of T (centre T.translation(), axes T's x and y): the
+// model's slot pattern in the grey profile round the circle midway between bore and
+// rim, both polarities. Returns the turn about z from T's x axis to the connector's
+// and its sigma; when the pattern is not found, `fallback` with the sigma of a turn
+// unknown within the slot symmetry (uniform: symmetry / sqrt(12)), *reason says why.
+double slotTurn(const cv::Mat& image, const PinholeCamera& cam, const ConnectorModel& model,
+                const Eigen::Isometry3d& T, double fallback, double* sigma, std::string* reason) {
+  cv::Mat gray8;
+  if (image.channels() == 3)
+    cv::cvtColor(image, gray8, cv::COLOR_BGR2GRAY);
+  else
+    gray8 = image;
+  const Eigen::Vector3d e1 = T.linear().col(0), e2 = T.linear().col(1);
+  const int n = 720;
+  std::vector<double> profile(n);
+  const double r0 = model.boreRadiusMm(), r1 = model.outerRadiusMm();
+  for (int k = 0; k < n; ++k) {
+    const double psi = 2 * kPi * k / n;
+    const Eigen::Vector3d dir = std::cos(psi) * e1 + std::sin(psi) * e2;
+    double s = 0;
+    for (double f : {0.3, 0.5, 0.7}) {
+      const Eigen::Vector2d uv = cam.project(T.translation() + (r0 + f * (r1 - r0)) * dir);
+      s += gray(gray8, uv.x(), uv.y());
+    }
+    profile[k] = s / 3;
+  }
+  const double r_mid = 0.5 * (r0 + r1);
+  const int half =
+      std::max(2, static_cast<int>(std::ceil(0.5 * model.slot_width_mm / r_mid * n / (2 * kPi))));
+  std::vector<double> slot_rad;
+  for (const double a : model.slot_angles_deg) slot_rad.push_back(a * kPi / 180.0);
+  const SlotPattern slots = findSlotPattern(profile, slot_rad, half);
+  if (!slots.found) {
+    *reason = slots.reason;
+    *sigma = model.slotSymmetryDeg() * kPi / 180.0 / std::sqrt(12.0);
+    return fallback;
+  }
+  reason->clear();
+  *sigma = slots.turn_sigma_rad;
+  return slots.turn_rad;
+}
+
+// Steps 1-3 of the header: the pose from the depth plane, or false with *why.
+bool planePose(const ConnectorDetection& det, const cv::Mat& image, const cv::Mat& depth,
+               const PinholeCamera& cam, const ConnectorModel& model, const ConnectorPoseOptions& o,
+               ConnectorPose* out, Matrix6d* cov, std::string* why) {
+  char buf[160];
   const cv::RotatedRect& rim = det.rim_ellipse;
   const cv::RotatedRect& bore = det.bore_ellipse;
   const double a_rim = 0.5 * std::max(rim.size.width, rim.size.height);
@@ -249,17 +415,35 @@ ConnectorPose estimateConnectorPose(const ConnectorDetection& det, const cv::Mat
       pts.push_back(row[u] * cam.pixelToRay(Eigen::Vector2d(u, v)));
     }
   }
-  if (static_cast<int>(pts.size()) < o.min_plane_inliers) return out;
   std::mt19937_64 rng(o.seed);
   Plane plane;
   std::vector<Eigen::Vector3d> inliers;
-  if (!ransacPlane(pts, o, rng, &plane, &inliers)) return out;
-  // The tank face round the connector is parallel to its front face and far larger:
-  // when it is there, it gives the axis, and the rim only the distance along it.
+  if (static_cast<int>(pts.size()) < o.min_plane_inliers ||
+      !ransacPlane(pts, o, rng, &plane, &inliers)) {
+    *why = "rim plane: " + std::to_string(pts.size()) + " depth pixels on the rim, " +
+           std::to_string(inliers.size()) + " on a plane (need " +
+           std::to_string(o.min_plane_inliers) + ")";
+    return false;
+  }
+  // Spread of the points that set the axis, for its uncertainty.
+  auto spreadOf = [](const std::vector<Eigen::Vector3d>& p, const Plane& pl) {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& q : p) mean += q;
+    mean /= static_cast<double>(p.size());
+    double s2 = 0, r2 = 0;
+    for (const auto& q : p) {
+      const double off = pl.n.dot(q) - pl.d;
+      r2 += off * off;
+      s2 += (q - mean).squaredNorm() - off * off;
+    }
+    return std::make_pair(std::sqrt(s2 / p.size()), std::sqrt(r2 / p.size()));
+  };
+  auto [axis_spread, axis_rms] = spreadOf(inliers, plane);
+  double axis_count = static_cast<double>(inliers.size());
   if (o.axis_from_tank_face) {
     std::vector<Eigen::Vector3d> ring;
     const double r_in = o.tank_ring_inner, r_out = o.tank_ring_outer;
-    const double reach = 0.5 * std::max(rim.size.width, rim.size.height) * r_out;
+    const double reach = a_rim * r_out;
     const cv::Rect ring_box = cv::Rect(cvRound(rim.center.x - reach), cvRound(rim.center.y - reach),
                                        cvRound(2 * reach), cvRound(2 * reach)) &
                               cv::Rect(0, 0, depth.cols, depth.rows);
@@ -279,15 +463,18 @@ ConnectorPose estimateConnectorPose(const ConnectorDetection& det, const cv::Mat
         tank.n.dot(plane.n) > std::cos(o.max_tank_tilt_deg * kPi / 180.0)) {
       double sum = 0;
       for (const auto& p : inliers) sum += tank.n.dot(p);
+      std::tie(axis_spread, axis_rms) = spreadOf(tank_inliers, tank);
+      // Ring pixels are taken every second pixel: a quarter as many per correlation area.
+      axis_count = tank_inliers.size() * 4.0;
       plane.n = tank.n;
       plane.d = sum / inliers.size();
-      out.axis_from_tank_face = true;
+      out->axis_from_tank_face = true;
     }
   }
   double ss = 0;
   for (const auto& p : inliers) ss += std::pow(plane.n.dot(p) - plane.d, 2);
-  out.plane_inliers = static_cast<int>(inliers.size());
-  out.plane_rms_mm = std::sqrt(ss / inliers.size());
+  out->plane_inliers = static_cast<int>(inliers.size());
+  out->plane_rms_mm = std::sqrt(ss / inliers.size());
 
   // 2. Rim and bore edges on the plane; their common centre.
   const Eigen::Vector3d ref =
@@ -305,67 +492,206 @@ ConnectorPose estimateConnectorPose(const ConnectorDetection& det, const cv::Mat
   for (const auto& uv : det.bore_edge_px) inner.push_back(onPlane(uv));
   Eigen::Vector2d c2;
   double ro = 0, ri = 0;
-  if (!fitConcentricCircles(outer, inner, &c2, &ro, &ri)) return out;
-  out.rim_radius_mm = ro;
-  if (std::fabs(ro / model.outerRadiusMm() - 1) > o.max_radius_error) return out;
+  Eigen::Matrix2d centre_cov;
+  if (!fitConcentricCircles(outer, inner, &c2, &ro, &ri, &centre_cov)) {
+    *why = "rim plane: too few edge points for the circle fit";
+    return false;
+  }
+  out->rim_radius_mm = ro;
+  if (std::fabs(ro / model.outerRadiusMm() - 1) > o.max_radius_error) {
+    *why = fmt(buf, sizeof buf, "rim plane: rim radius %.1f mm on the depth plane, model %.1f mm",
+               ro, model.outerRadiusMm());
+    return false;
+  }
   const Eigen::Vector3d centre = origin + c2.x() * e1 + c2.y() * e2;
 
-  // 3. Slots round the circle midway between bore and rim.
-  cv::Mat gray8;
-  if (image.channels() == 3)
-    cv::cvtColor(image, gray8, cv::COLOR_BGR2GRAY);
-  else
-    gray8 = image;
-  const int n = 720;
-  std::vector<double> profile(n);
-  const double r0 = model.boreRadiusMm(), r1 = model.outerRadiusMm();
-  for (int k = 0; k < n; ++k) {
-    const double psi = 2 * kPi * k / n;
-    const Eigen::Vector3d dir = std::cos(psi) * e1 + std::sin(psi) * e2;
-    double s = 0;
-    for (double f : {0.3, 0.5, 0.7}) {
-      const Eigen::Vector3d p = centre + (r0 + f * (r1 - r0)) * dir;
-      const Eigen::Vector2d uv = cam.project(p);
-      s += gray(gray8, uv.x(), uv.y());
-    }
-    profile[k] = s / 3;
-  }
-  const double r_mid = 0.5 * (r0 + r1);
-  const int half =
-      std::max(2, static_cast<int>(std::ceil(0.5 * model.slot_width_mm / r_mid * n / (2 * kPi))));
-  const std::vector<DarkNotch> notches = findDarkNotches(profile, static_cast<int>(n_slots), half);
-  if (notches.size() != n_slots) return out;
-  std::vector<double> psi;
-  for (const auto& notch : notches) psi.push_back(2 * kPi * notch.index / n);
-  std::sort(psi.begin(), psi.end());
-  double best_res = 1e300, yaw = 0;
-  for (size_t shift = 0; shift < n_slots; ++shift) {
-    double sx = 0, sy = 0;
-    for (size_t i = 0; i < n_slots; ++i) {
-      const double diff = psi[i] - model.slot_angles_deg[(i + shift) % n_slots] * kPi / 180.0;
-      sx += std::cos(diff);
-      sy += std::sin(diff);
-    }
-    const double mean = std::atan2(sy, sx);
-    double res = 0;
-    for (size_t i = 0; i < n_slots; ++i) {
-      const double diff = psi[i] - model.slot_angles_deg[(i + shift) % n_slots] * kPi / 180.0;
-      res += std::pow(std::remainder(diff - mean, 2 * kPi), 2);
-    }
-    if (res < best_res) {
-      best_res = res;
-      yaw = mean;
-    }
-  }
+  // 3. The slots round the circle: the turn about the axis, from e1 (or from the
+  // colour pose's x axis on the plane when the slots are not found).
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear().col(0) = e1;
+  T.linear().col(1) = e2;
+  T.linear().col(2) = plane.n;
+  T.translation() = centre;
+  const Eigen::Vector3d x_pnp = out->T_camera_connector_pnp.linear().col(0);
+  const double yaw_pnp = std::atan2(x_pnp.dot(e2), x_pnp.dot(e1));
+  double yaw_sigma = 0;
+  const double yaw = slotTurn(image, cam, model, T, yaw_pnp, &yaw_sigma, &out->slot_reason);
   const Eigen::Vector3d x = std::cos(yaw) * e1 + std::sin(yaw) * e2;
   T.linear().col(0) = x;
   T.linear().col(1) = plane.n.cross(x);
-  T.linear().col(2) = plane.n;
-  T.translation() = centre;
-  out.T_camera_connector = canonicalConnectorPose(T, model);
-  out.depth_used = true;
-  return out;
+  out->T_camera_connector = canonicalConnectorPose(T, model);
+
+  // Uncertainty: centre in the plane, plane offset along its normal, axis and slot turn.
+  const double z = centre.z();
+  const double depth_sigma = std::max(out->plane_rms_mm, depthSigmaMm(z, o));
+  const double offset_var =
+      depth_sigma * depth_sigma * o.depth_correlation_pixels / static_cast<double>(inliers.size());
+  const double axis_sigma =
+      std::max(axis_rms, depthSigmaMm(z, o)) /
+      (std::max(1e-3, axis_spread) * std::sqrt(axis_count / o.depth_correlation_pixels));
+  *cov = Matrix6d::Zero();
+  Eigen::Matrix<double, 3, 2> E;
+  E.col(0) = e1;
+  E.col(1) = e2;
+  cov->topLeftCorner<3, 3>() = E * (o.edge_correlation_points * centre_cov) * E.transpose() +
+                               offset_var * plane.n * plane.n.transpose();
+  cov->bottomRightCorner<3, 3>() = axis_sigma * axis_sigma * (E * E.transpose()) +
+                                   yaw_sigma * yaw_sigma * plane.n * plane.n.transpose();
+  return true;
+}
+
+// The slot turn on a colour pose's face: the pose turned about its axis, and the
+// rotation covariance about the axis replaced by the turn's variance.
+void applySlotTurn(const cv::Mat& image, const PinholeCamera& cam, const ConnectorModel& model,
+                   const ConnectorPoseOptions& o, ConnectorPose* pose, Matrix6d* cov) {
+  (void)o;
+  double sigma = 0;
+  Eigen::Isometry3d& T = pose->T_camera_connector;
+  const double turn = slotTurn(image, cam, model, T, 0.0, &sigma, &pose->slot_reason);
+  T.linear() = T.linear() * Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T = canonicalConnectorPose(T, model);
+  const Eigen::Vector3d a = T.linear().col(2);
+  const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - a * a.transpose();
+  cov->bottomRightCorner<3, 3>() =
+      P * cov->bottomRightCorner<3, 3>() * P + sigma * sigma * a * a.transpose();
+  cov->topRightCorner<3, 3>() = cov->topRightCorner<3, 3>() * P;
+  cov->bottomLeftCorner<3, 3>() = cov->topRightCorner<3, 3>().transpose();
+}
+
+}  // namespace
+
+std::string ConnectorPoseOptions::validate() const {
+  if (plane_ransac_iterations < 1) return "plane_ransac_iterations: expected >= 1";
+  if (!(plane_inlier_mm > 0)) return "plane_inlier_mm: expected > 0";
+  if (min_plane_inliers < 3) return "min_plane_inliers: expected >= 3";
+  if (!(max_radius_error > 0 && max_radius_error < 1))
+    return "max_radius_error: expected in (0, 1)";
+  if (!(tank_ring_inner > 1 && tank_ring_outer > tank_ring_inner))
+    return "tank_ring_inner, tank_ring_outer: expected 1 < inner < outer";
+  if (!(max_tank_tilt_deg > 0 && max_tank_tilt_deg < 90))
+    return "max_tank_tilt_deg: expected in (0, 90)";
+  if (min_scale_pixels < 1) return "min_scale_pixels: expected >= 1";
+  if (!(scale_tolerance_mm >= 0)) return "scale_tolerance_mm: expected >= 0";
+  if (!(scale_tolerance >= 0)) return "scale_tolerance: expected >= 0";
+  if (min_surround_pixels < 1) return "min_surround_pixels: expected >= 1";
+  if (!(pnp_sigma_floor_px > 0)) return "pnp_sigma_floor_px: expected > 0";
+  if (!(depth_noise_mm_at_1m > 0)) return "depth_noise_mm_at_1m: expected > 0";
+  if (!(depth_correlation_pixels >= 1)) return "depth_correlation_pixels: expected >= 1";
+  if (!(edge_correlation_points >= 1)) return "edge_correlation_points: expected >= 1";
+  if (!(position_sigma_floor_mm >= 0)) return "position_sigma_floor_mm: expected >= 0";
+  if (!(rotation_sigma_floor_deg >= 0)) return "rotation_sigma_floor_deg: expected >= 0";
+  return "";
+}
+
+ConnectorPose estimateConnectorPose(const ConnectorDetection& det, const cv::Mat& image,
+                                    const cv::Mat& depth, const PinholeCamera& cam,
+                                    const ConnectorModel& model, const ConnectorPoseOptions& o) {
+  if (const std::string err = o.validate(); !err.empty())
+    throw InputError("connector pose options", err.substr(0, err.find(':')),
+                     err.substr(err.find(':') + 2));
+  ConnectorPose out;
+  const size_t n_slots = model.slot_angles_deg.size();
+  if (!det.detected || det.slot_px.size() != n_slots) {
+    out.reason = "no connector detected";
+    return out;
+  }
+  const PnpSolution pnp = solveSlotPnp(det, cam, model, o);
+  if (!pnp.ok) {
+    out.reason = "no pose facing the camera fits the slot points";
+    return out;
+  }
+  out.valid = true;
+  out.reprojection_rms_px = pnp.rms_px;
+  out.T_camera_connector_pnp = canonicalConnectorPose(pnp.T, model);
+  out.T_camera_connector = out.T_camera_connector_pnp;
+  // The canonical pose turns the frame about z: the covariance (translation, rotation
+  // about camera axes) is unchanged by it.
+  Matrix6d cov = pnp.covariance;
+  auto report = [&](const Matrix6d& c) {
+    out.detected = true;
+    setSigmas(c, o, &out);
+    return out;
+  };
+  if (!o.use_depth || depth.empty()) {
+    out.depth_reason = o.use_depth ? "no depth image" : "depth not used (options)";
+    return report(cov);
+  }
+
+  std::string why;
+  {
+    ConnectorPose fused = out;
+    Matrix6d fused_cov;
+    if (planePose(det, image, depth, cam, model, o, &fused, &fused_cov, &why)) {
+      fused.depth_used = true;
+      fused.depth_mode = "plane";
+      out = fused;
+      return report(fused_cov);
+    }
+    out.plane_inliers = fused.plane_inliers;
+    out.rim_radius_mm = fused.rim_radius_mm;
+  }
+
+  // The colour-only pose against the depth: its front face, then the surface round it.
+  char buf[200];
+  const Eigen::Isometry3d& T = out.T_camera_connector_pnp;
+  const double z = T.translation().z();
+  const double tol = std::max(o.scale_tolerance_mm, o.scale_tolerance * z);
+  const double margin = 1.5 + z / cam.K()(0, 0);  // mm: a pixel and the edge blur
+  int rim_count = 0;
+  const double rim_res = medianDepthResidual(T, depth, cam, model.boreRadiusMm() + margin,
+                                             model.outerRadiusMm() - margin, 1, &rim_count);
+  out.scale_pixels = rim_count;
+  if (rim_count >= o.min_scale_pixels) {
+    out.depth_minus_pose_mm = rim_res;
+    if (std::fabs(rim_res) > tol) {
+      out.reason = fmt(buf, sizeof buf,
+                       "colour-only pose at z %.1f mm but the depth on its rim is %.1f mm (%d px)",
+                       z, z + rim_res, rim_count);
+      out.depth_reason = why;
+      return out;
+    }
+    // Agreement: the depth's distance along the pose's ray, then the slots on its face.
+    const double s = (z + rim_res) / z;
+    out.T_camera_connector.translation() = T.translation() * s;
+    applySlotTurn(image, cam, model, o, &out, &cov);
+    out.depth_used = true;
+    out.depth_mode = "scale";
+    out.depth_reason = why;
+    const Eigen::Vector3d u = T.translation().normalized();
+    const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - u * u.transpose();
+    const double dz = depthSigmaMm(z, o) * std::sqrt(o.depth_correlation_pixels / rim_count);
+    const double along = dz / std::max(1e-6, u.z());
+    cov.topLeftCorner<3, 3>() =
+        P * cov.topLeftCorner<3, 3>() * P.transpose() + along * along * u * u.transpose();
+    cov.topRightCorner<3, 3>() = P * cov.topRightCorner<3, 3>();
+    cov.bottomLeftCorner<3, 3>() = cov.topRightCorner<3, 3>().transpose();
+    return report(cov);
+  }
+  // The surround in the image (a steeply tilted wrong pose meets its own plane far out).
+  int ring_count = 0;
+  const double rim_px = cam.K()(0, 0) * model.outerRadiusMm() / z;
+  const double ring_res = medianDepthAroundPoint(
+      T.translation(), depth, cam, o.tank_ring_inner * rim_px,
+      std::max(o.tank_ring_outer * rim_px, o.tank_ring_inner * rim_px + 4), 2, &ring_count);
+  out.depth_reason = why + "; " + std::to_string(rim_count) + " depth pixels on the pose's rim, " +
+                     std::to_string(ring_count) + " round it";
+  if (ring_count * 4 >= o.min_surround_pixels) {
+    if (ring_res < -tol) {
+      out.reason = fmt(buf, sizeof buf,
+                       "colour-only pose at z %.1f mm lies %.1f mm behind the surface round it", z,
+                       -ring_res);
+      return out;
+    }
+    if (ring_res > model.height_mm + tol) {
+      out.reason = fmt(buf, sizeof buf,
+                       "colour-only pose at z %.1f mm stands %.1f mm in front of the surface round "
+                       "it (connector height %.1f mm)",
+                       z, ring_res, model.height_mm);
+      return out;
+    }
+  }
+  applySlotTurn(image, cam, model, o, &out, &cov);
+  return report(cov);
 }
 
 }  // namespace vdock

@@ -9,22 +9,50 @@
 // slots make the correspondences unique, which removes the two-fold ambiguity of a
 // circle's pose.
 //
-// With depth (fused, the result when it succeeds):
+// With depth, the plane (depth_mode "plane", the result when it succeeds):
 //  1. RANSAC plane fit (then least squares on the inliers) of the depth pixels on the
 //     rim's front face, between the detected rim and bore ellipses: the face plane
 //     n . p = d gives the axis z = n and the distance. When the tank face shows in a
-//     ring round the connector (1.6 to 3 rim radii), a RANSAC plane of it gives the
-//     axis instead (the connector stands square on the tank; ten times the pixels,
-//     so the 1 mm depth steps average out: axis error ~0.02 deg instead of ~0.1),
-//     and the rim pixels only the distance along it.
+//     ring round the connector (tank_ring_inner to tank_ring_outer rim radii), a
+//     RANSAC plane of it gives the axis instead (the connector stands square on the
+//     tank; ten times the pixels) and the rim pixels only the distance along it.
 //  2. The sub-pixel rim and bore edge points cast onto that plane; one circle centre
-//     shared by both (Gauss-Newton on the geometric distance): the origin. Edge bias
-//     (a bright rim reads slightly larger) moves the radii, not the centre.
+//     shared by both (Gauss-Newton on the geometric distance): the origin.
 //  3. The grey profile sampled round the circle midway between bore and rim, on the
-//     plane and projected into the image: its dark notches are the slots, and their
-//     mean angle against the model's slot angles gives the rotation about z.
-// The depth result is refused (the PnP one is kept) when the plane has too few
-// inliers or the fitted rim radius differs from the model's by more than 10 %.
+//     plane and projected into the image: the model's slot pattern found in it in
+//     either polarity (vision/slot_pattern.h) gives the rotation about z. When it is
+//     not found (slot_reason says why) the colour pose's turn is kept and its sigma
+//     is that of a turn unknown within the slot symmetry (symmetry / sqrt(12)).
+// The plane is refused (depth_reason says why) when it has too few inliers or the
+// fitted rim radius differs from the model's by more than max_radius_error.
+//
+// When the plane is refused, the colour-only pose is checked against the depth:
+//  - scale: the depth pixels on the rim's front face (between the pose's projected rim
+//    and bore) against the depth the pose predicts there. With at least
+//    min_scale_pixels of them, a median residual within max(scale_tolerance_mm,
+//    scale_tolerance * z) puts the depth's distance into the pose (the translation
+//    scaled along its ray: depth_mode "scale"); a larger one refuses the pose
+//    (detected = false, the reason gives both distances);
+//  - with fewer rim pixels, the surface round the connector (an image ring of
+//    tank_ring_inner..tank_ring_outer times the rim's image radius round the pose's
+//    centre): a centre more than that tolerance behind the ring's median depth, or
+//    more than the connector's height plus the tolerance in front of it, is refused
+//    (the connector stands on the surface it is seen against); otherwise the
+//    colour-only pose is reported (depth_mode "none", depth_reason says why).
+// Either colour pose then takes its turn about the axis from the slots (step 3).
+//
+// Uncertainty of every detected pose (1 sigma, PoseEstimate's convention: position as
+// the norm of the translation's standard deviations, rotation about the worst axis):
+//  - colour only: the PnP's Gauss-Newton covariance (J^T J)^-1 sigma_px^2, sigma_px =
+//    max(pnp_sigma_floor_px, reprojection rms * sqrt(2n / (2n - 6)));
+//  - "scale": that covariance with the distance's variance replaced by the depth
+//    median's, depth_sigma(z)^2 * depth_correlation_pixels / n;
+//  - "plane": the circle fit's centre covariance (edge residual rms, one independent
+//    point per edge_correlation_points), the plane offset's variance from its depth
+//    pixels, the axis from the plane's spread, the slot angle from the slot pattern;
+// each in quadrature with a floor (position_sigma_floor_mm, rotation_sigma_floor_deg)
+// for what the models leave out (edge bias, the depth's 1 mm steps). depth_sigma(z) =
+// depth_noise_mm_at_1m * (z / 1 m)^2.
 //
 // Symmetric slots (three at 120 degrees) leave the rotation about z defined only up
 // to the symmetry. vdock reports the equivalent pose whose connector x axis makes
@@ -33,6 +61,8 @@
 // Cost: about 1-2 ms (plane fits over some thousand pixels, a few PnP calls).
 
 #include <cstdint>
+#include <limits>
+#include <string>
 
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
@@ -45,32 +75,54 @@ namespace vdock {
 
 struct ConnectorPoseOptions {
   bool use_depth = true;
-  int plane_ransac_iterations = 80;
-  double plane_inlier_mm = 2.0;
-  int min_plane_inliers = 150;
-  double max_radius_error = 0.10;  // relative, fitted rim radius vs model
-  // Axis from the tank face in a ring of tank_ring_inner..tank_ring_outer rim radii
-  // (used when it has enough inliers and is within max_tank_tilt_deg of the rim's plane).
+  int plane_ransac_iterations = 80;  // >= 1
+  double plane_inlier_mm = 2.0;      // > 0
+  int min_plane_inliers = 150;       // >= 3
+  double max_radius_error = 0.10;    // (0, 1): relative, fitted rim radius vs model
   bool axis_from_tank_face = true;
-  double tank_ring_inner = 1.6, tank_ring_outer = 3.0;
-  double max_tank_tilt_deg = 3.0;
+  double tank_ring_inner = 1.6, tank_ring_outer = 3.0;  // rim radii, 1 < inner < outer
+  double max_tank_tilt_deg = 3.0;                       // (0, 90): tank vs rim plane
+  int min_scale_pixels = 30;               // >= 1: rim depth pixels to check or fuse the scale
+  double scale_tolerance_mm = 5.0;         // >= 0: absolute part of the depth agreement
+  double scale_tolerance = 0.03;           // >= 0: relative part (of the distance z)
+  int min_surround_pixels = 200;           // >= 1: ring depth pixels for the surround test
+  double pnp_sigma_floor_px = 0.3;         // > 0
+  double depth_noise_mm_at_1m = 4.2;       // > 0: one depth pixel's noise at 1 m (grows as z^2)
+  double depth_correlation_pixels = 25.0;  // >= 1: depth pixels per independent sample
+  double edge_correlation_points = 4.0;    // >= 1: edge points per independent one
+  double position_sigma_floor_mm = 0.1;    // >= 0
+  double rotation_sigma_floor_deg = 0.1;   // >= 0
   uint64_t seed = 1;
+
+  // Empty when valid, else the first offending field and what it needs.
+  std::string validate() const;
 };
 
 struct ConnectorPose {
-  bool valid = false;
+  bool valid = false;     // a pose was computed (PnP succeeded)
+  bool detected = false;  // valid and not refused by the depth: the pose to report
+  std::string reason;     // why not detected ("" when detected)
   Eigen::Isometry3d T_camera_connector = Eigen::Isometry3d::Identity();
-  bool depth_used = false;
+  bool depth_used = false;          // the depth set the distance (depth_mode plane or scale)
+  std::string depth_mode = "none";  // "plane", "scale" or "none"
+  std::string depth_reason;         // why the plane (and the scale) were not used
+  // 1-sigma uncertainty of a detected pose (see above); NaN when not detected.
+  double position_sigma_mm = std::numeric_limits<double>::quiet_NaN();
+  double rotation_sigma_deg = std::numeric_limits<double>::quiet_NaN();
   Eigen::Isometry3d T_camera_connector_pnp = Eigen::Isometry3d::Identity();  // colour only
   double reprojection_rms_px = 0;                                            // of the PnP solution
   int plane_inliers = 0;
   double plane_rms_mm = 0;
   double rim_radius_mm = 0;  // fitted on the plane (depth path)
   bool axis_from_tank_face = false;
+  std::string slot_reason;         // why the slots were not found ("" when found)
+  int scale_pixels = 0;            // rim depth pixels of the scale check
+  double depth_minus_pose_mm = 0;  // their median residual, measured minus predicted
 };
 
 // `image` is the colour (BGR) or grey image the detection came from; `depth` is
-// CV_16UC1 in mm aligned to it (0 = no data), or empty for colour only.
+// CV_16UC1 in mm aligned to it (0 = no data), or empty for colour only. Throws
+// InputError ("connector pose options") when options.validate() fails.
 ConnectorPose estimateConnectorPose(const ConnectorDetection& detection, const cv::Mat& image,
                                     const cv::Mat& depth, const PinholeCamera& camera,
                                     const ConnectorModel& model,

@@ -117,8 +117,8 @@ ConnectorSighting sightConnector(const ArmDockingKnowledge& knowledge,
     s.failure = "no connector detected";
     return s;
   }
-  if (!pose.valid) {
-    s.failure = "connector detected but no pose";
+  if (!pose.detected) {
+    s.failure = "connector detected but no pose: " + pose.reason;
     return s;
   }
   s.found = true;

@@ -135,12 +135,16 @@ ConnectorViewScore scoreConnectorPose(const ConnectorDetection& detection,
   constexpr double kDeg = 180.0 / std::numbers::pi;
   ConnectorViewScore s;
   s.T_truth = T_camera_connector_truth;
-  s.detected = detection.detected && pose.valid;
+  s.detected = detection.detected && pose.detected;
+  s.reason = s.detected ? "" : detection.detected ? pose.reason : "no connector detected";
+  s.depth_mode = pose.depth_mode;
   if (!s.detected) return s;
   s.depth_used = pose.depth_used;
   s.T_estimate = pose.T_camera_connector;
   s.position_error_mm = (s.T_estimate.translation() - s.T_truth.translation()).norm();
   s.attitude_error_deg = connectorAttitudeError(s.T_estimate, s.T_truth, model) * kDeg;
+  s.position_sigma_mm = pose.position_sigma_mm;
+  s.rotation_sigma_deg = pose.rotation_sigma_deg;
   s.axis_error_deg = std::acos(std::clamp(
                          s.T_estimate.linear().col(2).dot(s.T_truth.linear().col(2)), -1.0, 1.0)) *
                      kDeg;
@@ -165,12 +169,26 @@ ConnectorViewScore scoreConnectorView(const ConnectorDetectFn& detect, const Rgb
 
 nlohmann::json summarizeConnectorScores(const std::vector<ConnectorViewScore>& scores) {
   int detected = 0, within = 0, false_detections = 0, depth_used = 0;
-  std::vector<double> pos, att, axis, ms, cpu;
+  int in_sigma = 0, pos_in_sigma = 0, rot_in_sigma = 0;
+  std::vector<double> pos, att, axis, ms, cpu, pos_sigma, rot_sigma;
+  nlohmann::json modes = {{"plane", 0}, {"scale", 0}, {"none", 0}};
+  nlohmann::json refusals = nlohmann::json::object();
   for (const ConnectorViewScore& s : scores) {
     ms.push_back(s.time_ms);
     cpu.push_back(s.cpu_ms);
-    if (!s.detected) continue;
+    if (!s.detected) {
+      // The reason without its numbers: views refused for the same cause count together.
+      const std::string why = s.reason.substr(0, s.reason.find_first_of("0123456789("));
+      refusals[why] = refusals.value(why, 0) + 1;
+      continue;
+    }
     ++detected;
+    in_sigma += s.withinSigmas();
+    pos_in_sigma += s.positionWithinSigmas();
+    rot_in_sigma += s.rotationWithinSigmas();
+    pos_sigma.push_back(s.position_sigma_mm);
+    rot_sigma.push_back(s.rotation_sigma_deg);
+    if (!s.depth_mode.empty()) modes[s.depth_mode] = modes.value(s.depth_mode, 0) + 1;
     within += s.withinTolerance();
     false_detections += s.falseDetection();
     depth_used += s.depth_used;
@@ -179,6 +197,9 @@ nlohmann::json summarizeConnectorScores(const std::vector<ConnectorViewScore>& s
     axis.push_back(s.axis_error_deg);
   }
   const double n = static_cast<double>(scores.size());
+  const auto rate = [&](int k) {
+    return detected ? nlohmann::json(static_cast<double>(k) / detected) : nlohmann::json(nullptr);
+  };
   return {{"views", scores.size()},
           {"detected", detected},
           {"within_10mm", within},
@@ -187,6 +208,13 @@ nlohmann::json summarizeConnectorScores(const std::vector<ConnectorViewScore>& s
           {"false_detection_rate",
            scores.empty() ? nlohmann::json(nullptr) : nlohmann::json(false_detections / n)},
           {"depth_used", depth_used},
+          {"depth_modes", modes},
+          {"within_3_sigma_rate", rate(in_sigma)},
+          {"position_within_3_sigma_rate", rate(pos_in_sigma)},
+          {"rotation_within_3_sigma_rate", rate(rot_in_sigma)},
+          {"position_sigma_mm", stats(pos_sigma)},
+          {"rotation_sigma_deg", stats(rot_sigma)},
+          {"refusals", refusals},
           {"position_error_mm", stats(pos)},
           {"attitude_error_deg", stats(att)},
           {"axis_error_deg", stats(axis)},

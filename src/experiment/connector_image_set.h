@@ -83,16 +83,30 @@ struct ConnectorViewScore {
   bool in_seed_range = true;
   bool detected = false;
   bool depth_used = false;
+  std::string depth_mode;         // ConnectorPose::depth_mode
+  std::string reason;             // why not detected ("" when detected)
   double position_error_mm = 0;   // when detected
   double attitude_error_deg = 0;  // when detected; full attitude modulo the slot symmetry
   double axis_error_deg = 0;      // when detected; connector z axis only
-  double time_ms = 0;             // detection + pose, wall clock
-  double cpu_ms = 0;              // detection + pose, process CPU time
+  double position_sigma_mm = 0;   // when detected: the pose's own 1-sigma uncertainty
+  double rotation_sigma_deg = 0;
+  double time_ms = 0;  // detection + pose, wall clock
+  double cpu_ms = 0;   // detection + pose, process CPU time
   Eigen::Isometry3d T_estimate = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d T_truth = Eigen::Isometry3d::Identity();
 
   bool withinTolerance(double mm = 10.0) const { return detected && position_error_mm < mm; }
   bool falseDetection(double mm = 10.0) const { return detected && position_error_mm >= mm; }
+  // Detected, and the true position and attitude errors within k of their sigmas.
+  bool positionWithinSigmas(double k = 3.0) const {
+    return detected && position_error_mm <= k * position_sigma_mm;
+  }
+  bool rotationWithinSigmas(double k = 3.0) const {
+    return detected && attitude_error_deg <= k * rotation_sigma_deg;
+  }
+  bool withinSigmas(double k = 3.0) const {
+    return positionWithinSigmas(k) && rotationWithinSigmas(k);
+  }
 };
 
 // The score of a detection and the pose estimated from it (no timing).
@@ -108,6 +122,11 @@ ConnectorViewScore scoreConnectorView(const ConnectorDetectFn& detect, const Rgb
 // Headline figures of a group of scored views:
 //   {"views", "detected", "within_10mm", "recall" (within_10mm / views),
 //    "false_detections", "false_detection_rate" (false_detections / views), "depth_used",
+//    "depth_modes": {"plane": n, "scale": n, "none": n} over the detected views,
+//    "within_3_sigma_rate" (withinSigmas / detected; null when none), and its
+//    "position_within_3_sigma_rate" and "rotation_within_3_sigma_rate" halves,
+//    "position_sigma_mm", "rotation_sigma_deg": {...} over the detected views,
+//    "refusals": {reason: count} of the views not detected,
 //    "position_error_mm": {"median", "p95", "mean", "max"} over the detected views (null
 //    when none), "attitude_error_deg": {...}, "axis_error_deg": {...},
 //    "time_ms": {...}, "cpu_ms": {...}}.

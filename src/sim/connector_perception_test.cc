@@ -47,7 +47,7 @@ TEST(ConnectorPerception, ClassicDetectorAndDepthPoseMeetTheSeedRangeTargets) {
     ++detected;
     const ConnectorPose p =
         estimateConnectorPose(d, f.color, f.depth, renderer.sensor().color, model);
-    if (!p.valid) continue;
+    if (!p.detected) continue;
     depth_used += p.depth_used;
     const Eigen::Isometry3d truth = canonicalConnectorPose(f.T_camera_connector, model);
     const double e_pos = (p.T_camera_connector.translation() - truth.translation()).norm();
