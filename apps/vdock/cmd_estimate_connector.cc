@@ -166,6 +166,9 @@ const CommandRegistration kEstimate("estimate-connector", [](CLI::App& root) {
     if (det.detected) {
       out["depth_mode"] = pose.depth_mode;
       out["depth_reason"] = pose.depth_reason;
+      out["slot_reason"] = pose.slot_reason;
+      out["slot_significance"] = pose.slot_significance;
+      out["slot_ambiguity"] = pose.slot_ambiguity;
     }
     out["time_ms"] = time_ms;  // wall clock, detection + pose (no file reading)
     out["cpu_ms"] = cpu_ms;

@@ -74,7 +74,7 @@ std::string resultsCsv(const std::vector<CsvRow>& rows) {
       "view,detector,in_seed_range,distance_mm,finish,bore,detected,depth_used,"
       "position_error_mm,attitude_error_deg,axis_error_deg,within_10mm,false_detection,time_ms,"
       "cpu_ms,est_x_mm,est_y_mm,est_z_mm,true_x_mm,true_y_mm,true_z_mm,depth_mode,"
-      "position_sigma_mm,rotation_sigma_deg,within_3_sigma,reason\n";
+      "position_sigma_mm,rotation_sigma_deg,within_3_sigma,reason,slot_ambiguity\n";
   char buf[512];
   for (const CsvRow& r : rows) {
     const ConnectorViewScore& s = r.score;
@@ -95,10 +95,10 @@ std::string resultsCsv(const std::vector<CsvRow>& rows) {
     out += buf;
     out.pop_back();  // the newline: the new columns follow
     if (s.detected)
-      std::snprintf(buf, sizeof buf, ",%s,%.4f,%.4f,%d,\n", s.depth_mode.c_str(),
-                    s.position_sigma_mm, s.rotation_sigma_deg, s.withinSigmas());
+      std::snprintf(buf, sizeof buf, ",%s,%.4f,%.4f,%d,,%.3f\n", s.depth_mode.c_str(),
+                    s.position_sigma_mm, s.rotation_sigma_deg, s.withinSigmas(), s.slot_ambiguity);
     else
-      std::snprintf(buf, sizeof buf, ",,,,0,%s\n", csvField(s.reason).c_str());
+      std::snprintf(buf, sizeof buf, ",,,,0,%s,\n", csvField(s.reason).c_str());
     out += buf;
   }
   return out;

@@ -274,8 +274,8 @@ PnpSolution solveSlotPnp(const ConnectorDetection& det, const PinholeCamera& cam
   out.ok = true;
   const double n = static_cast<double>(image_pts.size());
   out.rms_px = std::sqrt(best_err / n);
-  const double sigma_px =
-      std::max(o.pnp_sigma_floor_px, out.rms_px * std::sqrt(2 * n / std::max(1.0, 2 * n - 6)));
+  const double sigma_px = std::max({o.pnp_sigma_floor_px, det.edge_sigma_px,
+                                    out.rms_px * std::sqrt(2 * n / std::max(1.0, 2 * n - 6))});
   out.covariance = pnpCovariance(out.T, best_object, cam, sigma_px);
   return out;
 }
@@ -359,7 +359,8 @@ char* fmt(char* buf, size_t size, const char* f, double a, double b = 0, double 
 // and its sigma; when the pattern is not found, `fallback` with the sigma of a turn
 // unknown within the slot symmetry (uniform: symmetry / sqrt(12)), *reason says why.
 double slotTurn(const cv::Mat& image, const PinholeCamera& cam, const ConnectorModel& model,
-                const Eigen::Isometry3d& T, double fallback, double* sigma, std::string* reason) {
+                const Eigen::Isometry3d& T, double fallback, double* sigma, ConnectorPose* pose) {
+  std::string* reason = &pose->slot_reason;
   cv::Mat gray8;
   if (image.channels() == 3)
     cv::cvtColor(image, gray8, cv::COLOR_BGR2GRAY);
@@ -385,6 +386,8 @@ double slotTurn(const cv::Mat& image, const PinholeCamera& cam, const ConnectorM
   std::vector<double> slot_rad;
   for (const double a : model.slot_angles_deg) slot_rad.push_back(a * kPi / 180.0);
   const SlotPattern slots = findSlotPattern(profile, slot_rad, half);
+  pose->slot_significance = slots.significance;
+  pose->slot_ambiguity = slots.ambiguity;
   if (!slots.found) {
     *reason = slots.reason;
     *sigma = model.slotSymmetryDeg() * kPi / 180.0 / std::sqrt(12.0);
@@ -515,7 +518,7 @@ bool planePose(const ConnectorDetection& det, const cv::Mat& image, const cv::Ma
   const Eigen::Vector3d x_pnp = out->T_camera_connector_pnp.linear().col(0);
   const double yaw_pnp = std::atan2(x_pnp.dot(e2), x_pnp.dot(e1));
   double yaw_sigma = 0;
-  const double yaw = slotTurn(image, cam, model, T, yaw_pnp, &yaw_sigma, &out->slot_reason);
+  const double yaw = slotTurn(image, cam, model, T, yaw_pnp, &yaw_sigma, out);
   const Eigen::Vector3d x = std::cos(yaw) * e1 + std::sin(yaw) * e2;
   T.linear().col(0) = x;
   T.linear().col(1) = plane.n.cross(x);
@@ -533,8 +536,14 @@ bool planePose(const ConnectorDetection& det, const cv::Mat& image, const cv::Ma
   Eigen::Matrix<double, 3, 2> E;
   E.col(0) = e1;
   E.col(1) = e2;
-  cov->topLeftCorner<3, 3>() = E * (o.edge_correlation_points * centre_cov) * E.transpose() +
-                               offset_var * plane.n * plane.n.transpose();
+  // Edge points that are samples of an estimated ellipse: the centre is off as a whole.
+  const double coarse_mm = det.edge_sigma_px * z / cam.K()(0, 0);
+  if (det.edge_sigma_px > 0)
+    centre_cov = Eigen::Matrix2d::Identity() * coarse_mm * coarse_mm;
+  else
+    centre_cov *= o.edge_correlation_points;
+  cov->topLeftCorner<3, 3>() =
+      E * centre_cov * E.transpose() + offset_var * plane.n * plane.n.transpose();
   cov->bottomRightCorner<3, 3>() = axis_sigma * axis_sigma * (E * E.transpose()) +
                                    yaw_sigma * yaw_sigma * plane.n * plane.n.transpose();
   return true;
@@ -547,7 +556,7 @@ void applySlotTurn(const cv::Mat& image, const PinholeCamera& cam, const Connect
   (void)o;
   double sigma = 0;
   Eigen::Isometry3d& T = pose->T_camera_connector;
-  const double turn = slotTurn(image, cam, model, T, 0.0, &sigma, &pose->slot_reason);
+  const double turn = slotTurn(image, cam, model, T, 0.0, &sigma, pose);
   T.linear() = T.linear() * Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   T = canonicalConnectorPose(T, model);
   const Eigen::Vector3d a = T.linear().col(2);
@@ -574,6 +583,7 @@ std::string ConnectorPoseOptions::validate() const {
   if (!(scale_tolerance_mm >= 0)) return "scale_tolerance_mm: expected >= 0";
   if (!(scale_tolerance >= 0)) return "scale_tolerance: expected >= 0";
   if (min_surround_pixels < 1) return "min_surround_pixels: expected >= 1";
+  if (!(min_bore_depth >= 0)) return "min_bore_depth: expected >= 0";
   if (!(pnp_sigma_floor_px > 0)) return "pnp_sigma_floor_px: expected > 0";
   if (!(depth_noise_mm_at_1m > 0)) return "depth_noise_mm_at_1m: expected > 0";
   if (!(depth_correlation_pixels >= 1)) return "depth_correlation_pixels: expected >= 1";
@@ -608,12 +618,34 @@ ConnectorPose estimateConnectorPose(const ConnectorDetection& det, const cv::Mat
   // about camera axes) is unchanged by it.
   Matrix6d cov = pnp.covariance;
   auto report = [&](const Matrix6d& c) {
+    // A bore is a hole: depth inside it on the face plane is a flat ring, not a connector.
+    if (!depth.empty() && o.use_depth) {
+      int bore_count = 0;
+      const double r_in = 0.8 * model.boreRadiusMm();
+      const double behind =
+          medianDepthResidual(out.T_camera_connector, depth, cam, 0.0, r_in, 1, &bore_count);
+      out.bore_depth_mm = behind;
+      if (bore_count >= o.min_scale_pixels && behind < o.min_bore_depth * model.slot_depth_mm) {
+        char text[160];
+        std::snprintf(text, sizeof text,
+                      "the bore is only %.1f mm behind the face (%d px; a hole of at least %.1f "
+                      "mm expected)",
+                      behind, bore_count, o.min_bore_depth * model.slot_depth_mm);
+        out.reason = text;
+        return out;
+      }
+    }
     out.detected = true;
     setSigmas(c, o, &out);
     return out;
   };
   if (!o.use_depth || depth.empty()) {
     out.depth_reason = o.use_depth ? "no depth image" : "depth not used (options)";
+    applySlotTurn(image, cam, model, o, &out, &cov);
+    if (!out.slot_reason.empty()) {
+      out.reason = "colour only and the slots not found (" + out.slot_reason + ")";
+      return out;
+    }
     return report(cov);
   }
 

@@ -41,14 +41,26 @@
 //    colour-only pose is reported (depth_mode "none", depth_reason says why).
 // Either colour pose then takes its turn about the axis from the slots (step 3).
 //
+// A bore is a hole: with depth, the median depth of the pixels whose ray meets the
+// reported face plane within 0.8 bore radii of its centre, minus the plane's depth
+// there (bore_depth_mm), must be at least min_bore_depth slot depths (the slots are
+// cut into the wall round the bore, so the bore is at least as deep) when at least
+// min_scale_pixels of them have depth; else the pose is refused (a flat ring on the
+// tank face, a decal, is not a connector).
+//
+// Without depth, a pose whose slots are not found is refused (a ring alone is not
+// the connector).
+//
 // Uncertainty of every detected pose (1 sigma, PoseEstimate's convention: position as
 // the norm of the translation's standard deviations, rotation about the worst axis):
 //  - colour only: the PnP's Gauss-Newton covariance (J^T J)^-1 sigma_px^2, sigma_px =
-//    max(pnp_sigma_floor_px, reprojection rms * sqrt(2n / (2n - 6)));
+//    max(pnp_sigma_floor_px, edge_sigma_px, reprojection rms * sqrt(2n / (2n - 6)));
 //  - "scale": that covariance with the distance's variance replaced by the depth
 //    median's, depth_sigma(z)^2 * depth_correlation_pixels / n;
 //  - "plane": the circle fit's centre covariance (edge residual rms, one independent
-//    point per edge_correlation_points), the plane offset's variance from its depth
+//    point per edge_correlation_points; or, for a coarse detection, its
+//    edge_sigma_px at the distance, for the centre as a whole), the plane offset's
+//    variance from its depth
 //    pixels, the axis from the plane's spread, the slot angle from the slot pattern;
 // each in quadrature with a floor (position_sigma_floor_mm, rotation_sigma_floor_deg)
 // for what the models leave out (edge bias, the depth's 1 mm steps). depth_sigma(z) =
@@ -86,6 +98,7 @@ struct ConnectorPoseOptions {
   double scale_tolerance_mm = 5.0;         // >= 0: absolute part of the depth agreement
   double scale_tolerance = 0.03;           // >= 0: relative part (of the distance z)
   int min_surround_pixels = 200;           // >= 1: ring depth pixels for the surround test
+  double min_bore_depth = 0.5;             // >= 0: in slot depths, see "A bore is a hole"
   double pnp_sigma_floor_px = 0.3;         // > 0
   double depth_noise_mm_at_1m = 4.2;       // > 0: one depth pixel's noise at 1 m (grows as z^2)
   double depth_correlation_pixels = 25.0;  // >= 1: depth pixels per independent sample
@@ -115,9 +128,12 @@ struct ConnectorPose {
   double plane_rms_mm = 0;
   double rim_radius_mm = 0;  // fitted on the plane (depth path)
   bool axis_from_tank_face = false;
-  std::string slot_reason;         // why the slots were not found ("" when found)
+  std::string slot_reason;       // why the slots were not found ("" when found)
+  double slot_significance = 0;  // of the slot pattern (vision/slot_pattern.h)
+  double slot_ambiguity = 1;
   int scale_pixels = 0;            // rim depth pixels of the scale check
   double depth_minus_pose_mm = 0;  // their median residual, measured minus predicted
+  double bore_depth_mm = std::numeric_limits<double>::quiet_NaN();  // see "A bore is a hole"
 };
 
 // `image` is the colour (BGR) or grey image the detection came from; `depth` is

@@ -145,6 +145,7 @@ ConnectorViewScore scoreConnectorPose(const ConnectorDetection& detection,
   s.attitude_error_deg = connectorAttitudeError(s.T_estimate, s.T_truth, model) * kDeg;
   s.position_sigma_mm = pose.position_sigma_mm;
   s.rotation_sigma_deg = pose.rotation_sigma_deg;
+  s.slot_ambiguity = pose.slot_ambiguity;
   s.axis_error_deg = std::acos(std::clamp(
                          s.T_estimate.linear().col(2).dot(s.T_truth.linear().col(2)), -1.0, 1.0)) *
                      kDeg;

@@ -90,8 +90,9 @@ struct ConnectorViewScore {
   double axis_error_deg = 0;      // when detected; connector z axis only
   double position_sigma_mm = 0;   // when detected: the pose's own 1-sigma uncertainty
   double rotation_sigma_deg = 0;
-  double time_ms = 0;  // detection + pose, wall clock
-  double cpu_ms = 0;   // detection + pose, process CPU time
+  double slot_ambiguity = 1;  // when detected: ConnectorPose::slot_ambiguity
+  double time_ms = 0;         // detection + pose, wall clock
+  double cpu_ms = 0;          // detection + pose, process CPU time
   Eigen::Isometry3d T_estimate = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d T_truth = Eigen::Isometry3d::Identity();
 

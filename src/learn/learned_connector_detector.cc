@@ -266,6 +266,7 @@ LearnedConnectorResult LearnedConnectorDetector::detectWithDetails(
       d.bore_edge_px.push_back(onEllipse(d.bore_ellipse, phi));
     }
     d.score = 0.5 * r.coarse.score;
+    d.edge_sigma_px = options_.coarse_sigma_px;
   }
   return r;
 }

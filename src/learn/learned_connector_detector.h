@@ -54,6 +54,9 @@ struct LearnedConnectorOptions {
   int max_candidates = 3;  // heat-map peaks (3x3 local maxima) refined, strongest first
   bool refine = true;      // false: the network's coarse detection only
   bool fallback_to_coarse = true;
+  // > 0: 1-sigma error of the coarse ellipse (frame pixels; the network sees the frame
+  // at a quarter of 640 columns), given to the pose as ConnectorDetection::edge_sigma_px.
+  double coarse_sigma_px = 3.0;
   ConnectorDetectorOptions refinement;  // the edge search's settings
 };
 

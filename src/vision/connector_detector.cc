@@ -1,6 +1,6 @@
 #include "vision/connector_detector.h"
 
-#include "vision/dark_notches.h"
+#include "vision/slot_pattern.h"
 
 #include <algorithm>
 #include <cmath>
@@ -320,25 +320,35 @@ bool rimAndBoreFromBoreSeed(const cv::Mat& gray, const Ellipse& seed, double rat
   return true;
 }
 
-// Step 5: the slots as the darkest notches of the rim's grey profile between the two
-// ellipses, and the detection. With a hint (image angles of the model's slots, from a
-// learned detector), notches farther than a third of the slot spacing from every
-// hinted slot are dropped and slots without a notch (off the image, too dim) are
-// placed at their hinted angle turned by the found notches' mean offset.
+// Step 5: the slots as the model's slot pattern (vision/slot_pattern.h, either
+// polarity) in the grey profile round the rim between the two ellipses, sampled at
+// the outer ellipse's eccentric angle t (p = c + s (a cos t e_a + b sin t e_b)), in
+// which a tilted circle's angles stay the model's up to the view's perspective. With a
+// hint (image angles of the model's slots, from a learned detector), only turns within
+// a third of the slot spacing of the hinted one are searched. Slots not found: the
+// best turn's slots, slots_found = false and a quarter of the score.
 ConnectorDetection slotsBetween(const cv::Mat& gray, const Candidate& outer, const Candidate& inner,
                                 const ConnectorModel& model, const ConnectorDetectorOptions& o,
                                 const std::vector<double>* hint) {
   ConnectorDetection det;
-  const Eigen::Vector2d c = outer.e.c;
+  const Ellipse& e = outer.e;
+  const Eigen::Vector2d c = e.c;
+  const Eigen::Vector2d ea(e.cs, e.sn), eb(-e.sn, e.cs);
+  auto atEccentric = [&](double t, double scale) {
+    return Eigen::Vector2d(c + scale * (e.a * std::cos(t) * ea + e.b * std::sin(t) * eb));
+  };
+  auto eccentricOf = [&](double image_angle) {
+    const Eigen::Vector2d u(std::cos(image_angle), std::sin(image_angle));
+    return std::atan2(u.dot(eb) / e.b, u.dot(ea) / e.a);
+  };
+  const double ratio = model.boreRadiusMm() / model.outerRadiusMm();
   const int n = o.profile_samples;
   std::vector<double> profile(n);
   for (int k = 0; k < n; ++k) {
-    const double phi = 2 * std::numbers::pi * k / n - std::numbers::pi;
-    const Eigen::Vector2d u(std::cos(phi), std::sin(phi));
-    const double ro = outer.e.rayHit(c, u), ri = inner.e.rayHit(c, u);
+    const double t = 2 * std::numbers::pi * k / n;
     double s = 0;
     for (double f : {0.3, 0.5, 0.7}) {
-      const Eigen::Vector2d p = c + (ri + f * (ro - ri)) * u;
+      const Eigen::Vector2d p = atEccentric(t, ratio + f * (1 - ratio));
       if (p.x() < 1 || p.y() < 1 || p.x() > gray.cols - 2 || p.y() > gray.rows - 2)
         s = std::numeric_limits<double>::quiet_NaN();
       else
@@ -350,52 +360,34 @@ ConnectorDetection slotsBetween(const cv::Mat& gray, const Candidate& outer, con
   const int half = std::max(2, static_cast<int>(std::ceil(0.5 * model.slot_width_mm / r_mid * n /
                                                           (2 * std::numbers::pi))));
   const size_t n_slots = model.slot_angles_deg.size();
-  const std::vector<DarkNotch> notches = findDarkNotches(profile, static_cast<int>(n_slots), half);
-  std::vector<double> slots;
-  std::vector<double> contrast;
-  for (const auto& notch : notches) {
-    const double phi = 2 * std::numbers::pi * notch.index / n - std::numbers::pi;
-    slots.push_back(std::remainder(phi, 2 * std::numbers::pi));
-    contrast.push_back(notch.contrast);
-  }
+  std::vector<double> slot_rad;
+  for (const double a : model.slot_angles_deg) slot_rad.push_back(a * std::numbers::pi / 180.0);
+  SlotPatternOptions po = o.slots;
   if (hint && hint->size() == n_slots) {
-    // Smallest gap between model slots: the tolerance of a notch against the hint.
     double gap = 2 * std::numbers::pi;
-    for (size_t i = 0; i < n_slots; ++i) {
-      const double d =
-          std::remainder((model.slot_angles_deg[(i + 1) % n_slots] - model.slot_angles_deg[i]) *
-                             std::numbers::pi / 180.0,
-                         2 * std::numbers::pi);
-      if (n_slots > 1) gap = std::min(gap, std::fabs(d) > 0 ? std::fabs(d) : gap);
-    }
+    for (size_t i = 0; i + 1 < n_slots; ++i) gap = std::min(gap, slot_rad[i + 1] - slot_rad[i]);
+    if (n_slots > 1) gap = std::min(gap, 2 * std::numbers::pi + slot_rad[0] - slot_rad.back());
     double sx = 0, sy = 0;
-    std::vector<bool> matched(n_slots, false);
-    std::vector<double> found(n_slots, 0.0);
-    for (double phi : slots) {
-      size_t best = 0;
-      double best_d = 1e9;
-      for (size_t k = 0; k < n_slots; ++k) {
-        const double d = std::fabs(std::remainder(phi - (*hint)[k], 2 * std::numbers::pi));
-        if (d < best_d) best_d = d, best = k;
-      }
-      if (best_d > gap / 3 || matched[best]) continue;
-      matched[best] = true;
-      found[best] = phi;
-      const double diff = std::remainder(phi - (*hint)[best], 2 * std::numbers::pi);
-      sx += std::cos(diff);
-      sy += std::sin(diff);
+    for (size_t k = 0; k < n_slots; ++k) {
+      const double d = eccentricOf((*hint)[k]) - slot_rad[k];
+      sx += std::cos(d);
+      sy += std::sin(d);
     }
-    const double turn = (sx == 0 && sy == 0) ? 0.0 : std::atan2(sy, sx);
-    slots.clear();
-    for (size_t k = 0; k < n_slots; ++k)
-      slots.push_back(matched[k] ? found[k]
-                                 : std::remainder((*hint)[k] + turn, 2 * std::numbers::pi));
-    while (contrast.size() < n_slots) contrast.push_back(0.0);
+    po.hint_turn_rad = std::atan2(sy, sx);
+    po.max_turn_from_hint_rad = gap / 3;
   }
-  if (slots.size() != n_slots) return det;
-  std::sort(slots.begin(), slots.end());
+  const SlotPattern pattern = findSlotPattern(profile, slot_rad, half, po);
+  if (pattern.polarity == 0) return det;  // no turn at all (the rim mostly off the image)
 
+  std::vector<double> slots;
+  for (const double t : pattern.angle_rad) {
+    const Eigen::Vector2d d = atEccentric(t, 1.0) - c;
+    slots.push_back(std::atan2(d.y(), d.x()));
+  }
+  std::sort(slots.begin(), slots.end());
   det.detected = true;
+  det.slots_found = pattern.found;
+  det.slot_polarity = pattern.polarity;
   det.rim_ellipse = outer.rect;
   det.bore_ellipse = inner.rect;
   det.center_px = c;
@@ -407,9 +399,8 @@ ConnectorDetection slotsBetween(const cv::Mat& gray, const Candidate& outer, con
   }
   det.rim_edge_px = outer.support;
   det.bore_edge_px = inner.support;
-  const double min_contrast = *std::min_element(contrast.begin(), contrast.end());
   det.score = 0.5 * (std::min(1.0, outer.coverage) + std::min(1.0, inner.coverage)) *
-              std::min(1.0, 2.0 * min_contrast);
+              std::min(1.0, 2.0 * std::max(0.0, pattern.contrast)) * (pattern.found ? 1.0 : 0.25);
   return det;
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // The classic detector of the refuelling connector (seed 003's OpenCV baseline):
 // the rim's outer and inner (bore) edges as two concentric ellipses, and the slots
-// as dark notches cutting the bright rim.
+// as notches of either contrast cutting the rim.
 //
 //  1. Canny edges of the blurred grey image (thresholds from Otsu's level, so they
 //     follow the lighting), contours of the edge map.
@@ -18,8 +18,11 @@
 //     Robust fits (RANSAC, then AMS on the trimmed inliers). The pair must be
 //     concentric to max_center_offset_px with the model's ratio, and each ellipse
 //     must fit at least min_coverage of the rays.
-//  5. Slots: the grey profile around the rim midway between the two ellipses; the
-//     darkest notches, one per model slot, their darkness-weighted centres.
+//  5. Slots: the grey profile round the rim between the two ellipses; the model's
+//     slot pattern in it, darker or brighter than the rim (vision/slot_pattern.h);
+//     when it is not found, its best turn with slots_found = false.
+// Nothing assumes which is brighter, rim or bore, slot or rim: every contrast test
+// takes either sign; the model file gives geometry only.
 //
 // Cost: about 2-5 ms per 640x480 frame on one core.
 
@@ -29,6 +32,7 @@
 #include <opencv2/core.hpp>
 
 #include "target/connector_model.h"
+#include "vision/slot_pattern.h"
 
 namespace vdock {
 
@@ -42,7 +46,8 @@ struct ConnectorDetectorOptions {
   int profile_samples = 720;
   int rays = 360;                // radial edge search
   double min_coverage = 0.5;     // fraction of rays whose edge fits each ellipse
-  double min_rim_contrast = 12;  // grey levels between rim and bore
+  double min_rim_contrast = 12;  // grey levels between rim and bore (either sign)
+  SlotPatternOptions slots;      // step 5
   uint64_t seed = 1;             // RANSAC sampling
 };
 
@@ -61,6 +66,13 @@ struct ConnectorDetection {
   std::vector<Eigen::Vector2d> rim_edge_px;
   std::vector<Eigen::Vector2d> bore_edge_px;
   double score = 0.0;  // 0..1: edge coverage of both ellipses times slot contrast
+  // The slot pattern was found (else the slots are its best turn, a guess).
+  bool slots_found = true;
+  int slot_polarity = 0;  // +1 slots darker than the rim, -1 brighter
+  // 0: the edge points are measured edges (their fit's residual is their error); > 0:
+  // they are samples of an estimated ellipse (a coarse detector's) whose centre and
+  // size are uncertain by this many pixels (1 sigma).
+  double edge_sigma_px = 0.0;
 };
 
 // `image` is 8-bit BGR or grey. Returns detected = false when no rim is found.
@@ -73,11 +85,9 @@ ConnectorDetection detectConnectorClassic(const cv::Mat& image, const ConnectorM
 // bore), with the same fits and checks as the classic detector; a refined rim whose
 // centre is more than half a radius from the seed's, or whose radius differs by more
 // than 35 %, is refused. `slot_angle_hint_rad` (optional, one image angle per model
-// slot, in model order): notches farther than a third of the slot spacing from every
-// hinted slot are dropped, and slots without a notch (off the image, too dim) are put
-// at their hinted angle turned by the mean offset of the notches found (their
-// contrast counts as 0 in the score). Returns detected = false when the edges do not
-// fit (or, without a hint, when not every slot is found).
+// slot, in model order): only slot patterns turned within a third of the slot spacing
+// of the hinted slots are searched. Returns detected = false when the edges do not
+// fit.
 ConnectorDetection refineConnectorDetection(const cv::Mat& image, const ConnectorModel& model,
                                             const cv::RotatedRect& rim_seed,
                                             const std::vector<double>& slot_angle_hint_rad = {},
