@@ -103,8 +103,8 @@ struct ConnectorPoseOptions {
   double depth_noise_mm_at_1m = 4.2;       // > 0: one depth pixel's noise at 1 m (grows as z^2)
   double depth_correlation_pixels = 25.0;  // >= 1: depth pixels per independent sample
   double edge_correlation_points = 4.0;    // >= 1: edge points per independent one
-  double position_sigma_floor_mm = 0.1;    // >= 0
-  double rotation_sigma_floor_deg = 0.1;   // >= 0
+  double position_sigma_floor_mm = 0.2;    // >= 0
+  double rotation_sigma_floor_deg = 0.5;   // >= 0
   uint64_t seed = 1;
 
   // Empty when valid, else the first offending field and what it needs.

@@ -125,7 +125,7 @@ SlotPattern findSlotPattern(const std::vector<double>& profile,
       bool same = false;
       for (int j = 0; j < m && !same; ++j) {
         const int d = ((k0 - best_k - (offset[j] - offset[0])) % n + n) % n;
-        same = std::min(d, n - d) <= 2 * w && (si == 0 ? 1 : -1) == best_s;
+        same = std::min(d, n - d) <= 4 * w;
       }
       if (!same) second = scores[si][k0];
     }

@@ -16,7 +16,7 @@
 //
 //   significance = mean slot response / its noise (the profile's sample-to-sample
 //                  noise, as a box difference over the window and flank sizes)
-//   ambiguity    = best score of any other turn (farther than 2 half widths, modulo the
+//   ambiguity    = best score of any other turn (farther than 4 half widths, modulo the
 //                  pattern's symmetry, either polarity) / the best
 // found when every slot with a known response has s r > 0, at most one slot is
 // unknown, significance >= min_significance and ambiguity <= max_ambiguity.
@@ -30,7 +30,7 @@ namespace vdock {
 
 struct SlotPatternOptions {
   double min_significance = 4.0;  // > 0: mean slot response in noise sigmas
-  double max_ambiguity = 0.8;     // (0, 1]: second-best over best pattern score
+  double max_ambiguity = 0.3;     // (0, 1]: second-best over best pattern score
   // Only turns within max_turn_from_hint_rad of hint_turn_rad are searched (the
   // learned detector's slot angles); a negative value searches every turn.
   double hint_turn_rad = 0.0;
