@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/error.h"
 #include "core/testing.h"
 #include "geometry/se3.h"
 
@@ -106,9 +107,17 @@ TEST(ConnectorPose, NoDetectionGivesNoPose) {
 
 // A frame drawn without the renderer: every pixel's ray meets the front-face plane;
 // grey from where it lands (bright rim, dark slots and bore, mid-grey plate) and
-// depth in whole millimetres.
+// depth in whole millimetres: the plane's, bore_depth_mm deeper inside the bore,
+// times depth_scale; rim pixels keep their depth only every rim_depth_every-th pixel.
+struct DepthDrawing {
+  double bore_depth_mm = 40.0;
+  double depth_scale = 1.0;
+  int rim_depth_every = 1;
+};
+
 void drawPlanarConnector(const PinholeCamera& cam, const ConnectorModel& m,
-                         const Eigen::Isometry3d& T, cv::Mat* gray, cv::Mat* depth) {
+                         const Eigen::Isometry3d& T, cv::Mat* gray, cv::Mat* depth,
+                         const DepthDrawing& how = {}) {
   *gray = cv::Mat(cam.height(), cam.width(), CV_8UC1);
   *depth = cv::Mat(cam.height(), cam.width(), CV_16UC1);
   const Eigen::Isometry3d Ti = T.inverse();
@@ -133,7 +142,12 @@ void drawPlanarConnector(const PinholeCamera& cam, const ConnectorModel& m,
       const Eigen::Vector3d r = cam.pixelToRay(Eigen::Vector2d(u, v));
       const Eigen::Vector3d n = T.linear().col(2);
       const double z = n.dot(T.translation()) / n.dot(r);
-      depth->at<uint16_t>(v, u) = static_cast<uint16_t>(std::lround(z));
+      const Eigen::Vector3d p = Ti * (z * r);
+      const double rr = std::hypot(p.x(), p.y());
+      double d = (z + (rr < m.boreRadiusMm() ? how.bore_depth_mm : 0.0)) * how.depth_scale;
+      const bool on_rim = rr >= m.boreRadiusMm() && rr < m.outerRadiusMm();
+      if (on_rim && (u + v * cam.width()) % how.rim_depth_every != 0) d = 0;
+      depth->at<uint16_t>(v, u) = static_cast<uint16_t>(std::lround(d));
     }
 }
 
@@ -154,11 +168,89 @@ TEST(ConnectorPose, DepthPlaneFixesTiltAndDistanceOfADrawnConnector) {
   EXPECT_LT(rotationAngleBetween(p.T_camera_connector, truth) / kDeg, 0.2);
   EXPECT_NEAR(p.rim_radius_mm, m.outerRadiusMm(), 0.5);
   EXPECT_LT(p.plane_rms_mm, 0.5);
+  EXPECT_TRUE(p.detected) << p.reason;
+  EXPECT_EQ(p.depth_mode, "plane");
+  EXPECT_NEAR(p.bore_depth_mm, 40.0, 2.0);
+  // Its uncertainty: finite, small, and the true error within 3 sigma.
+  ASSERT_TRUE(std::isfinite(p.position_sigma_mm));
+  EXPECT_LT(p.position_sigma_mm, 1.0);
+  EXPECT_LT(p.rotation_sigma_deg, 1.0);
+  EXPECT_LT((p.T_camera_connector.translation() - truth.translation()).norm(),
+            3 * p.position_sigma_mm);
   // Without depth the same detection still gives a pose, only less precise.
   const ConnectorPose c = estimateConnectorPose(d, gray, cv::Mat(), cam, m);
   ASSERT_TRUE(c.valid);
+  EXPECT_TRUE(c.detected) << c.reason;
   EXPECT_FALSE(c.depth_used);
+  EXPECT_EQ(c.depth_reason, "no depth image");
+  EXPECT_GT(c.position_sigma_mm, p.position_sigma_mm);
   EXPECT_LT((c.T_camera_connector.translation() - truth.translation()).norm(), 10.0);
+}
+
+TEST(ConnectorPose, AColourPoseWhoseScaleDisagreesWithTheDepthIsNotDetected) {
+  const PinholeCamera cam = d435iColour();
+  const ConnectorModel m = seedConnector();
+  const Eigen::Isometry3d T = pose(-12, 3, 2, Eigen::Vector3d(-20, 15, 410));
+  cv::Mat gray, depth;
+  DepthDrawing how;
+  how.depth_scale = 1.25;  // the depth says 512 mm where the colour says 410 mm
+  drawPlanarConnector(cam, m, T, &gray, &depth, how);
+  const ConnectorDetection d = detectConnectorClassic(gray, m);
+  ASSERT_TRUE(d.detected);
+  const ConnectorPose p = estimateConnectorPose(d, gray, depth, cam, m);
+  EXPECT_TRUE(p.valid);      // the colour-only pose exists ...
+  EXPECT_FALSE(p.detected);  // ... but is not reported
+  EXPECT_NE(p.reason.find("colour-only pose at z 41"), std::string::npos) << p.reason;
+  EXPECT_NE(p.depth_reason.find("rim radius"), std::string::npos) << p.depth_reason;
+  EXPECT_NEAR(p.depth_minus_pose_mm, 0.25 * 410, 10.0);
+  EXPECT_TRUE(std::isnan(p.position_sigma_mm));
+}
+
+TEST(ConnectorPose, AFlatRingWithoutABoreHoleIsNotAConnector) {
+  const PinholeCamera cam = d435iColour();
+  const ConnectorModel m = seedConnector();
+  const Eigen::Isometry3d T = pose(20, -2, 4, Eigen::Vector3d(10, -30, 380));
+  cv::Mat gray, depth;
+  DepthDrawing how;
+  how.bore_depth_mm = 0;  // a ring printed on a flat plate
+  drawPlanarConnector(cam, m, T, &gray, &depth, how);
+  const ConnectorDetection d = detectConnectorClassic(gray, m);
+  ASSERT_TRUE(d.detected);
+  const ConnectorPose p = estimateConnectorPose(d, gray, depth, cam, m);
+  EXPECT_FALSE(p.detected);
+  EXPECT_NE(p.reason.find("bore"), std::string::npos) << p.reason;
+}
+
+TEST(ConnectorPose, SparseRimDepthThatAgreesSetsTheColourPosesDistance) {
+  const PinholeCamera cam = d435iColour();
+  const ConnectorModel m = seedConnector();
+  const Eigen::Isometry3d T = pose(70, 4, -3, Eigen::Vector3d(25, 10, 450));
+  cv::Mat gray, depth;
+  DepthDrawing how;
+  how.rim_depth_every = 37;  // too few rim pixels for the plane, enough for the scale
+  drawPlanarConnector(cam, m, T, &gray, &depth, how);
+  const ConnectorDetection d = detectConnectorClassic(gray, m);
+  ASSERT_TRUE(d.detected);
+  const ConnectorPose p = estimateConnectorPose(d, gray, depth, cam, m);
+  ASSERT_TRUE(p.detected) << p.reason;
+  EXPECT_EQ(p.depth_mode, "scale");
+  EXPECT_NE(p.depth_reason.find("rim plane"), std::string::npos) << p.depth_reason;
+  EXPECT_GE(p.scale_pixels, 30);
+  const Eigen::Isometry3d truth = canonicalConnectorPose(T, m);
+  const double err = (p.T_camera_connector.translation() - truth.translation()).norm();
+  EXPECT_LT(err, 3 * p.position_sigma_mm);
+  EXPECT_LT(err, 2.0);
+  EXPECT_LT(rotationAngleBetween(p.T_camera_connector, truth), 3 * p.rotation_sigma_deg * kDeg);
+}
+
+TEST(ConnectorPose, RejectsOptionsOutOfRangeNamingTheField) {
+  ConnectorPoseOptions o;
+  EXPECT_EQ(o.validate(), "");
+  o.scale_tolerance = -1;
+  EXPECT_NE(o.validate().find("scale_tolerance"), std::string::npos);
+  const ConnectorDetection none;
+  EXPECT_THROW(estimateConnectorPose(none, cv::Mat(), cv::Mat(), d435iColour(), seedConnector(), o),
+               InputError);
 }
 
 }  // namespace

@@ -179,7 +179,8 @@ nlohmann::json summarizeConnectorScores(const std::vector<ConnectorViewScore>& s
     cpu.push_back(s.cpu_ms);
     if (!s.detected) {
       // The reason without its numbers: views refused for the same cause count together.
-      const std::string why = s.reason.substr(0, s.reason.find_first_of("0123456789("));
+      std::string why = s.reason.substr(0, s.reason.find_first_of("0123456789("));
+      while (!why.empty() && (why.back() == ' ' || why.back() == '-')) why.pop_back();
       refusals[why] = refusals.value(why, 0) + 1;
       continue;
     }

@@ -39,6 +39,22 @@ TEST(ConnectorScores, RecallCountsOnlyDetectionsWithin10mmAndFalseOnesCountAgain
   EXPECT_TRUE(summarizeConnectorScores({})["recall"].is_null());
 }
 
+TEST(ConnectorScores, WithinThreeSigmaCountsDetectedViewsWhosePositionAndAttitudeBothFit) {
+  std::vector<ConnectorViewScore> scores = {detectedAt(0.5), detectedAt(0.5), detectedAt(2.0),
+                                            ConnectorViewScore{}};
+  for (ConnectorViewScore& s : scores) {
+    s.position_sigma_mm = 0.5;  // 3 sigma = 1.5 mm: the third is outside
+    s.rotation_sigma_deg = 1.0;
+    s.attitude_error_deg = 1.0;
+  }
+  scores[1].attitude_error_deg = 3.5;  // outside 3 sigma in rotation only
+  const nlohmann::json s = summarizeConnectorScores(scores);
+  EXPECT_DOUBLE_EQ(s["within_3_sigma_rate"].get<double>(), 1.0 / 3.0);
+  EXPECT_DOUBLE_EQ(s["position_within_3_sigma_rate"].get<double>(), 2.0 / 3.0);
+  EXPECT_DOUBLE_EQ(s["rotation_within_3_sigma_rate"].get<double>(), 2.0 / 3.0);
+  EXPECT_TRUE(summarizeConnectorScores({ConnectorViewScore{}})["within_3_sigma_rate"].is_null());
+}
+
 TEST(ConnectorScores, SplitsByTheSeedRangeFlag) {
   const nlohmann::json s = summarizeConnectorScoresByRange(
       {detectedAt(1, true), detectedAt(20, false), detectedAt(2, true)});
@@ -82,6 +98,7 @@ TEST(ConnectorImageSet, ReadsTheFixtureInIdOrderAndScoresTheTruthAsPerfect) {
   d.detected = true;
   ConnectorPose p;
   p.valid = true;
+  p.detected = true;
   const Eigen::Isometry3d T = set.views[0].T_camera_connector;
   p.T_camera_connector = T * Eigen::AngleAxisd(2 * std::numbers::pi / 3, Eigen::Vector3d::UnitZ());
   const ConnectorViewScore s = scoreConnectorPose(d, p, set.model, T);

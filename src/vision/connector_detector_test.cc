@@ -68,6 +68,24 @@ TEST(ConnectorDetector, FindsRimCentreAndSlotsOfADrawnConnector) {
   EXPECT_GT(d.score, 0.5);
 }
 
+TEST(ConnectorDetector, FindsAConnectorOfInvertedContrastDarkRimBrightBoreBrightSlots) {
+  const ConnectorModel m = seedConnector();
+  const cv::Point2d c(333.7, 221.2);
+  const double yaw_deg = -41.0;
+  const cv::Mat img = 255 - drawConnector(m, c, 1.5, yaw_deg, testing::seedFromTestName());
+  const ConnectorDetection d = detectConnectorClassic(img, m);
+  ASSERT_TRUE(d.detected);
+  EXPECT_TRUE(d.slots_found);
+  EXPECT_EQ(d.slot_polarity, -1);  // the slots are brighter than the rim
+  EXPECT_NEAR(d.center_px.x(), c.x, 0.15);
+  EXPECT_NEAR(d.center_px.y(), c.y, 0.15);
+  ASSERT_EQ(d.slot_angle_rad.size(), 3u);
+  // Slots at -41, 79 and 199 (= -161) degrees, in increasing image angle.
+  const double expected[3] = {-161.0, -41.0, 79.0};
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(d.slot_angle_rad[k] * 180.0 / M_PI, expected[k], 0.5) << k;
+}
+
 TEST(ConnectorDetector, ReportsNothingOnAPlainPlate) {
   cv::Mat img(480, 640, CV_8UC1, cv::Scalar(100));
   cv::Mat noise(img.size(), CV_8UC1);

@@ -80,15 +80,18 @@ SlotPattern findSlotPattern(const std::vector<double>& profile,
   std::vector<int> offset(m);
   for (int j = 0; j < m; ++j)
     offset[j] = static_cast<int>(std::lround(slot_angles_rad[j] / kTwoPi * n));
-  auto score = [&](int k0, int s, int* unknown) {
+  auto score = [&](int k0, int s, int* unknown, double* weakest) {
     double sum = 0;
     *unknown = 0;
+    *weakest = 1e300;
     for (int j = 0; j < m; ++j) {
       const double v = r[((k0 + offset[j]) % n + n) % n];
-      if (std::isnan(v))
+      if (std::isnan(v)) {
         ++*unknown;
-      else
+      } else {
         sum += s * v;
+        *weakest = std::min(*weakest, s * v);
+      }
     }
     return sum;
   };
@@ -99,14 +102,15 @@ SlotPattern findSlotPattern(const std::vector<double>& profile,
   };
   int best_k = -1, best_s = 0;
   double best = -1e300;
-  std::vector<double> scores[2];
+  std::vector<double> scores[2], weakest[2];
   for (int si = 0; si < 2; ++si) {
     const int s = si == 0 ? 1 : -1;
     scores[si].assign(n, -1e300);
+    weakest[si].assign(n, -1e300);
     for (int k0 = 0; k0 < n; ++k0) {
       if (!allowed(k0)) continue;
       int unknown = 0;
-      const double v = score(k0, s, &unknown);
+      const double v = score(k0, s, &unknown, &weakest[si][k0]);
       if (unknown > (m >= 3 ? 1 : 0)) continue;
       scores[si][k0] = v / (m - unknown);
       if (scores[si][k0] > best) best = scores[si][k0], best_k = k0, best_s = s;
@@ -118,16 +122,19 @@ SlotPattern findSlotPattern(const std::vector<double>& profile,
   }
   // The pattern maps onto itself under some turns (three slots at 120 deg): those
   // turns are the same answer, not a rival.
+  // Rivals by their weakest slot: a turn that puts one slot on one notch is no rival.
+  const int best_si = best_s == 1 ? 0 : 1;
+  const double best_weakest = std::max(1e-12, weakest[best_si][best_k]);
   double second = 0;
   for (int si = 0; si < 2; ++si)
     for (int k0 = 0; k0 < n; ++k0) {
-      if (scores[si][k0] <= second) continue;
+      if (scores[si][k0] == -1e300 || weakest[si][k0] <= second) continue;
       bool same = false;
       for (int j = 0; j < m && !same; ++j) {
         const int d = ((k0 - best_k - (offset[j] - offset[0])) % n + n) % n;
         same = std::min(d, n - d) <= 4 * w;
       }
-      if (!same) second = scores[si][k0];
+      if (!same) second = weakest[si][k0];
     }
 
   out.polarity = best_s;
@@ -173,7 +180,7 @@ SlotPattern findSlotPattern(const std::vector<double>& profile,
       out.angle_rad[j] = std::fmod(slot_angles_rad[j] + out.turn_rad + 2 * kTwoPi, kTwoPi);
   const double mean_response = known > 0 ? sum_response / known : 0;
   out.significance = mean_response / response_sigma;
-  out.ambiguity = second / best;
+  out.ambiguity = std::min(1.0, second / best_weakest);
   out.contrast = mean_response / std::max(1e-9, std::fabs(level));
   const double window_rad = kTwoPi * w / n;
   out.turn_sigma_rad = std::sqrt(

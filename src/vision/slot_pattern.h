@@ -16,8 +16,10 @@
 //
 //   significance = mean slot response / its noise (the profile's sample-to-sample
 //                  noise, as a box difference over the window and flank sizes)
-//   ambiguity    = best score of any other turn (farther than 4 half widths, modulo the
-//                  pattern's symmetry, either polarity) / the best
+//   ambiguity    = weakest slot response of the best other turn (farther than 4 half
+//                  widths, modulo the pattern's symmetry, either polarity) / the weakest
+//                  slot response of the best turn (at most 1; a turn that puts only some
+//                  slots on notches is no rival)
 // found when every slot with a known response has s r > 0, at most one slot is
 // unknown, significance >= min_significance and ambiguity <= max_ambiguity.
 //
