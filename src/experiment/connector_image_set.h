@@ -18,8 +18,10 @@
 //
 // Scoring (one view, cold: nothing carried over from other views): the detector on the
 // colour image, then estimateConnectorPose with the depth. A view is `detected` when
-// the detector and the pose both succeed; `within_10mm` when detected and the position
-// error is below 10 mm; a `false_detection` when detected but 10 mm or more off.
+// the detector finds the connector and estimateConnectorPose reports it detected (not
+// refused by the depth; `reason` says why otherwise); `within_10mm` when detected and
+// the position error is below 10 mm; a `false_detection` when detected but 10 mm or
+// more off.
 // Attitude error is the full rotation error up to the slots' symmetry
 // (connectorAttitudeError).
 

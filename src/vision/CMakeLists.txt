@@ -1,7 +1,7 @@
 # Label maps and colour blobs for the stereo marker (seeds 000/002).
 set(VDOCK_LABEL_VISION_SOURCES label_map.cc color_blobs.cc)
 # Classic detector of the refuelling connector (seed 003).
-set(VDOCK_CONNECTOR_VISION_SOURCES connector_detector.cc dark_notches.cc slot_pattern.cc connector_projection.cc)
+set(VDOCK_CONNECTOR_VISION_SOURCES connector_detector.cc slot_pattern.cc connector_projection.cc)
 set(VDOCK_VISION_TESTS label_map_test.cc color_blobs_test.cc connector_detector_test.cc slot_pattern_test.cc)
 
 vdock_add_library(vdock_vision SOURCES ${VDOCK_LABEL_VISION_SOURCES} ${VDOCK_CONNECTOR_VISION_SOURCES}
