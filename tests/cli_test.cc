@@ -323,4 +323,42 @@ TEST_F(Cli, FitnessMapRefusesBadInputsWritingNothing) {
   }
 }
 
+TEST_F(Cli, CheckCalibAndCheckMarkerPrintWhatTheFilesSay) {
+  const std::string set = VDOCK_SOURCE_DIR "/data/validation/cycles_stereo/";
+  const CliRun c = vdock("check-calib " + set + "a/stereo.yaml", dir_);
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  const auto calib = nlohmann::json::parse(c.out);
+  EXPECT_DOUBLE_EQ(calib["fx_left"].get<double>(), 690.0);  // K1 of the file
+  EXPECT_EQ(calib["image_size"], nlohmann::json::array({640, 480}));
+  EXPECT_NEAR(calib["baseline_mm"].get<double>(), 120.0, 0.01);  // |T| of the file
+  const CliRun m = vdock("check-marker " + set + "b/marker.json", dir_);
+  ASSERT_EQ(m.exit_code, 0) << m.err;
+  const auto marker = nlohmann::json::parse(m.out);
+  ASSERT_EQ(marker["spheres"].size(), 3u);
+  EXPECT_EQ(marker["spheres"][0]["color"], "green");  // the file's colour order
+  EXPECT_EQ(marker["spheres"][0]["center_mm"], nlohmann::json::array({-40.0, 10.0, -15.0}));
+  EXPECT_DOUBLE_EQ(marker["spheres"][0]["radius_mm"].get<double>(), 15.0);
+  expectOneLineError(vdock("check-marker " + (dir_ / "none.json").string(), dir_), "none.json");
+}
+
+TEST_F(Cli, ExperimentAccuracyScoresAnImageSetFrameByFrame) {
+  const std::string set = VDOCK_SOURCE_DIR "/data/validation/cycles_stereo/a";
+  const auto truth = nlohmann::json::parse(slurp(set + "/truth.json"));
+  const size_t frames = truth["frames"].size();
+  const std::filesystem::path out = dir_ / "acc";
+  const CliRun r = vdock("experiment accuracy --images " + set +
+                             " --generations 100 --methods rmga blobs --out " + out.string(),
+                         dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto s = nlohmann::json::parse(slurp(out / "summary.json"));
+  for (const char* m : {"rmga", "blobs"}) {
+    EXPECT_EQ(s["totals"][m]["frames"].get<size_t>(), frames) << m;
+    const double d = s["totals"][m]["detection_rate"], f = s["totals"][m]["false_detection_rate"];
+    EXPECT_GE(d, 0.0);
+    EXPECT_LE(d + f, 1.0) << m;
+  }
+  const std::string csv = slurp(out / "results.csv");
+  EXPECT_EQ(static_cast<size_t>(std::count(csv.begin(), csv.end(), '\n')), 2 * frames + 1);
+}
+
 }  // namespace
