@@ -2,6 +2,7 @@
 // with one line on stderr naming the culprit and a non-zero exit, never a crash.
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -359,6 +360,33 @@ TEST_F(Cli, ExperimentAccuracyScoresAnImageSetFrameByFrame) {
   }
   const std::string csv = slurp(out / "results.csv");
   EXPECT_EQ(static_cast<size_t>(std::count(csv.begin(), csv.end(), '\n')), 2 * frames + 1);
+}
+
+TEST_F(Cli, RenderWritesASeededSetThatEstimateReadsBack) {
+  const std::string scene = VDOCK_SOURCE_DIR "/data/scenes/clear_day.yaml";
+  const std::filesystem::path a = dir_ / "render_a", b = dir_ / "render_b";
+  ASSERT_EQ(vdock("render --scene " + scene + " --out " + a.string(), dir_).exit_code, 0);
+  ASSERT_EQ(vdock("render --scene " + scene + " --out " + b.string(), dir_).exit_code, 0);
+  EXPECT_EQ(slurp(a / "L_0001.png"), slurp(b / "L_0001.png"));  // the same seed, the same image
+  const auto truth = nlohmann::json::parse(slurp(a / "truth.json"));
+  ASSERT_EQ(truth["frames"].size(), 2u);
+  const auto& t = truth["frames"][1]["T_left_marker"]["position_mm"];
+  const CliRun r =
+      vdock("estimate --calib " + (a / "stereo.yaml").string() + " --marker " +
+                (a / "marker.json").string() + " --left " + (a / "L_0001.png").string() +
+                " --right " + (a / "R_0001.png").string(),
+            dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto e = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(e["detected"].get<bool>()) << r.out;
+  double d2 = 0;
+  for (int i = 0; i < 3; ++i)
+    d2 += std::pow(e["position_mm"][i].get<double>() - t[i].get<double>(), 2);
+  EXPECT_LT(std::sqrt(d2), 5.0) << r.out;  // measured 0.3 mm
+  expectOneLineError(
+      vdock("render --scene " + (dir_ / "none.yaml").string() + " --out " + (dir_ / "r").string(),
+            dir_),
+      "none.yaml");
 }
 
 }  // namespace
