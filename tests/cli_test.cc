@@ -389,4 +389,17 @@ TEST_F(Cli, RenderWritesASeededSetThatEstimateReadsBack) {
       "none.yaml");
 }
 
+TEST_F(Cli, CalibrateWaterRefitsTheCompiledTurbidityConstant) {
+  // One noise draw and the compiled veil factor: the fit must land on the compiled
+  // scattering constant (0.16 /m per FTU; measured 0.1606) and write its figure.
+  const std::filesystem::path out = dir_ / "cw";
+  const CliRun r =
+      vdock("calibrate-water --frames 1 --veil-factors 0.45 --out " + out.string(), dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto c = nlohmann::json::parse(slurp(out / "calibration.json"));
+  EXPECT_NEAR(c["k_ftu_scattering_per_m"].get<double>(), c["compiled_k_ftu"].get<double>(), 0.01);
+  EXPECT_TRUE(std::filesystem::exists(out / "water_calibration.png"));
+  EXPECT_GT(std::filesystem::file_size(out / "curve.csv"), 100u);
+}
+
 }  // namespace
