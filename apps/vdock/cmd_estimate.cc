@@ -16,6 +16,7 @@
 #include "core/json_file.h"
 #include "estimate/blob_estimator.h"
 #include "estimate/rmga/rmga_estimator.h"
+#include "estimate/rmga/sphere_contrast.h"
 #include "io/image_source.h"
 #include "io/marker_overlay.h"
 #include "target/marker_model.h"
@@ -132,12 +133,11 @@ void checkSize(const cv::Mat& img, const PinholeCamera& cam, const std::string& 
 // brightness membership in grey.
 cv::Mat labelPicture(const LabelMap& m, const MarkerModel& model) {
   cv::Mat out(2 * m.height, m.width, CV_8UC3, cv::Scalar(0, 0, 0));
-  std::vector<cv::Vec3d> colour;
+  std::vector<cv::Vec3d> colour;  // BGR at S = V = 1
   for (const ColorClass& c : model.colors) {
-    const double h = c.hue_deg / 60.0, x = 1.0 - std::abs(std::fmod(h, 2.0) - 1.0);
-    const int i = static_cast<int>(h) % 6;
-    const double rgb[6][3] = {{1, x, 0}, {x, 1, 0}, {0, 1, x}, {0, x, 1}, {x, 0, 1}, {1, 0, x}};
-    colour.emplace_back(255 * rgb[i][2], 255 * rgb[i][1], 255 * rgb[i][0]);  // BGR
+    const Eigen::Vector3d d = classColourDirection(c);
+    colour.emplace_back(255 * d[0] / d.maxCoeff(), 255 * d[1] / d.maxCoeff(),
+                        255 * d[2] / d.maxCoeff());
   }
   for (int y = 0; y < m.height; ++y)
     for (int x = 0; x < m.width; ++x) {

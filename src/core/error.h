@@ -26,6 +26,17 @@ class InputError : public std::runtime_error {
   std::string field_;
 };
 
+// Throws InputError(source, prefix + field, what) for an options struct's validate()
+// message "field: what"; does nothing when the message is empty (the options are valid).
+inline void throwIfInvalid(const std::string& validate_message, const std::string& source,
+                           const std::string& field_prefix = "") {
+  if (validate_message.empty()) return;
+  const size_t colon = validate_message.find(':');
+  throw InputError(
+      source, field_prefix + validate_message.substr(0, colon),
+      colon == std::string::npos ? validate_message : validate_message.substr(colon + 2));
+}
+
 // A device or stream that failed while running (camera unplugged, video ended badly).
 class DeviceError : public std::runtime_error {
  public:

@@ -13,9 +13,7 @@ BlobEstimator::BlobEstimator(const StereoRig& rig, const MarkerModel& model, dou
       blobs_(rig, model, options),
       label_options_(labels),
       threshold_(threshold) {
-  if (const std::string err = labels.validate(); !err.empty())
-    throw InputError("estimator options", "labels." + err.substr(0, err.find(':')),
-                     err.substr(err.find(':') + 2));
+  throwIfInvalid(labels.validate(), "estimator options", "labels.");
 }
 
 PoseEstimate BlobEstimator::estimate(const cv::Mat& left_bgr, const cv::Mat& right_bgr) {

@@ -596,9 +596,7 @@ std::string ConnectorPoseOptions::validate() const {
 ConnectorPose estimateConnectorPose(const ConnectorDetection& det, const cv::Mat& image,
                                     const cv::Mat& depth, const PinholeCamera& cam,
                                     const ConnectorModel& model, const ConnectorPoseOptions& o) {
-  if (const std::string err = o.validate(); !err.empty())
-    throw InputError("connector pose options", err.substr(0, err.find(':')),
-                     err.substr(err.find(':') + 2));
+  throwIfInvalid(o.validate(), "connector pose options");
   ConnectorPose out;
   const size_t n_slots = model.slot_angles_deg.size();
   if (!det.detected || det.slot_px.size() != n_slots) {

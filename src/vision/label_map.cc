@@ -156,9 +156,6 @@ void labelClippedCores(const cv::Mat& bgr, const ColorClassifier& classifier,
     for (int c = 0; c < 3; ++c)
       q[c] = ColorClassifier::quantise(linearToSrgb(std::max(0.0, halo[c]) / peak));
     const uint8_t* e = classifier.entry(q[2], q[1], q[0]);
-    bool any = false;
-    for (int c = 0; c < nc; ++c) any = any || e[c] > 0;
-    if (!any) continue;
     // Step 5: the blob's pixels keep the larger membership.
     for (int y = box.y; y < box.y + box.height; ++y) {
       const int* lab = labels.ptr<int>(y - hold.y) - hold.x;

@@ -304,7 +304,7 @@ VerificationResult verifyMarkerPose(const StereoRig& rig, const MarkerModel& mod
   }
   out.chi2 = at.chi2;
   out.rms_px = at.rms_px;
-  out.position_sigma_mm = std::sqrt(out.covariance.topLeftCorner<3, 3>().trace());
+  out.position_sigma_mm = p_sigma;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(out.covariance.bottomRightCorner<3, 3>());
   out.rotation_sigma_deg = std::sqrt(std::max(eig.eigenvalues().maxCoeff(), 0.0)) * 180.0 / kPi;
   // Test 6: a pose the images leave this uncertain is not a detection.

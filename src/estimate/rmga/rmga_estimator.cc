@@ -41,12 +41,8 @@ RmgaEstimator::RmgaEstimator(const StereoRig& rig, const MarkerModel& model,
       centroid_refiner_(rig, model),
       blobs_(rig, model, options.blobs),
       ga_(options.ga, options.seed) {
-  if (const std::string err = options.verification.validate(); !err.empty())
-    throw InputError("estimator options", "verification." + err.substr(0, err.find(':')),
-                     err.substr(err.find(':') + 2));
-  if (const std::string err = options.labels.validate(); !err.empty())
-    throw InputError("estimator options", "labels." + err.substr(0, err.find(':')),
-                     err.substr(err.find(':') + 2));
+  throwIfInvalid(options.verification.validate(), "estimator options", "verification.");
+  throwIfInvalid(options.labels.validate(), "estimator options", "labels.");
 }
 
 void RmgaEstimator::reset() {
