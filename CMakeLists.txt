@@ -12,6 +12,14 @@ endif()
 option(VDOCK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(VDOCK_BUILD_TESTS "Build the unit tests" ON)
 option(VDOCK_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
+# Unity build: each target's sources are compiled in batches of 8 per translation unit,
+# so the heavy headers (Eigen, OpenCV, nlohmann/json, gtest, libtorch) are parsed and
+# their templates instantiated once per batch instead of once per file (the cold build
+# CI does). Names in anonymous namespaces must therefore be unique within a target.
+option(VDOCK_UNITY_BUILD "Compile each target's sources in unity batches" ON)
+if(VDOCK_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(VDOCK_SANITIZE)

@@ -17,14 +17,14 @@
 namespace vdock::app {
 namespace {
 
-struct Args {
+struct FitnessTurbidityArgs {
   std::string out;
   bool quick = false;
   int frames = 10;
   uint64_t seed = 1;
 };
 
-void run(const Args& a) {
+void runFitnessTurbidity(const FitnessTurbidityArgs& a) {
   if (!gnuplotAvailable())
     throw DeviceError("gnuplot not found on PATH: install gnuplot-nox (scripts/setup.sh)");
   cv::setNumThreads(1);  // one core: the speed figures are per core
@@ -53,15 +53,15 @@ void run(const Args& a) {
                "fitness_turbidity_ratio.png}\n";
 }
 
-const ExperimentRegistration kReg("fitness-turbidity", [](CLI::App& experiment) {
+const ExperimentRegistration kFitnessTurbidityReg("fitness-turbidity", [](CLI::App& experiment) {
   auto* cmd = experiment.add_subcommand(
       "fitness-turbidity", "Seed 000 Fig. 9: fitness at 600 mm against turbidity, day and night");
-  auto a = std::make_shared<Args>();
+  auto a = std::make_shared<FitnessTurbidityArgs>();
   cmd->add_option("--out", a->out, "output folder")->required();
   cmd->add_flag("--quick", a->quick, "4 turbidities, 2 frames each (seconds)");
   cmd->add_option("--frames", a->frames, "scored frames per condition")->check(CLI::Range(1, 1000));
   cmd->add_option("--seed", a->seed, "camera noise and RM-GA seed");
-  cmd->callback([a] { run(*a); });
+  cmd->callback([a] { runFitnessTurbidity(*a); });
 });
 
 }  // namespace

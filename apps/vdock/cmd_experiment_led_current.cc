@@ -17,14 +17,14 @@
 namespace vdock::app {
 namespace {
 
-struct Args {
+struct LedCurrentArgs {
   std::string out;
   bool quick = false;
   int frames = 6;
   uint64_t seed = 1;
 };
 
-void run(const Args& a) {
+void runLedCurrent(const LedCurrentArgs& a) {
   if (!gnuplotAvailable())
     throw DeviceError("gnuplot not found on PATH: install gnuplot-nox (scripts/setup.sh)");
   cv::setNumThreads(1);  // one core: the speed figures are per core
@@ -53,15 +53,15 @@ void run(const Args& a) {
                "fig13_<A..I>_map.csv, fig13_heat_all.png}\n";
 }
 
-const ExperimentRegistration kReg("led-current", [](CLI::App& experiment) {
+const ExperimentRegistration kLedCurrentReg("led-current", [](CLI::App& experiment) {
   auto* cmd = experiment.add_subcommand(
       "led-current", "Seed 002 Figs. 9-11, 13 and Table III: fitness against each LED's current");
-  auto a = std::make_shared<Args>();
+  auto a = std::make_shared<LedCurrentArgs>();
   cmd->add_option("--out", a->out, "output folder")->required();
   cmd->add_flag("--quick", a->quick, "4 mA steps, 1 frame each (seconds)");
   cmd->add_option("--frames", a->frames, "scored frames per current")->check(CLI::Range(1, 1000));
   cmd->add_option("--seed", a->seed, "camera noise and RM-GA seed");
-  cmd->callback([a] { run(*a); });
+  cmd->callback([a] { runLedCurrent(*a); });
 });
 
 }  // namespace

@@ -17,14 +17,14 @@
 namespace vdock::app {
 namespace {
 
-struct Args {
+struct LedOptimizeArgs {
   std::string out;
   bool quick = false;
   double ftu = -1, lux = -1;
   uint64_t seed = 1;
 };
 
-void run(const Args& a) {
+void runLedOptimize(const LedOptimizeArgs& a) {
   if (!gnuplotAvailable())
     throw DeviceError("gnuplot not found on PATH: install gnuplot-nox (scripts/setup.sh)");
   cv::setNumThreads(1);  // one core: the speed figures are per core
@@ -58,11 +58,11 @@ void run(const Args& a) {
             << "/{search.csv, evaluation.csv, summary.json, led_optimize.png}\n";
 }
 
-const ExperimentRegistration kReg("led-optimize", [](CLI::App& experiment) {
+const ExperimentRegistration kLedOptimizeReg("led-optimize", [](CLI::App& experiment) {
   auto* cmd = experiment.add_subcommand(
       "led-optimize",
       "Choose the LED currents automatically for a water and light (beyond seed 002)");
-  auto a = std::make_shared<Args>();
+  auto a = std::make_shared<LedOptimizeArgs>();
   cmd->add_option("--out", a->out, "output folder")->required();
   cmd->add_flag("--quick", a->quick, "one water, 8 mA grid, one round (seconds)");
   cmd->add_option("--ftu", a->ftu, "turbidity (with --lux; default: 8.6/0, 40/80, 40/1280)")
@@ -70,7 +70,7 @@ const ExperimentRegistration kReg("led-optimize", [](CLI::App& experiment) {
   cmd->add_option("--lux", a->lux, "ambient illuminance (with --ftu)")
       ->check(CLI::Range(0.0, 5000.0));
   cmd->add_option("--seed", a->seed, "camera noise and RM-GA seed");
-  cmd->callback([a] { run(*a); });
+  cmd->callback([a] { runLedOptimize(*a); });
 });
 
 }  // namespace

@@ -39,7 +39,7 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-struct Args {
+struct FitnessMapArgs {
   std::string calib, marker, left, right, out, around = "estimate", axes = "x,y", truth;
   std::vector<double> range, step;
   int truth_frame = 0;
@@ -113,7 +113,7 @@ double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-void run(const Args& a) {
+void runFitnessMap(const FitnessMapArgs& a) {
   // Inputs first: nothing is computed or written until all of them are good.
   const StereoRig rig = readStereoRig(a.calib);
   const MarkerModel model = readMarkerModel(a.marker);
@@ -230,7 +230,7 @@ void run(const Args& a) {
 }
 
 const CommandRegistration kFitnessMap("fitness-map", [](CLI::App& root) {
-  auto a = std::make_shared<Args>();
+  auto a = std::make_shared<FitnessMapArgs>();
   auto* cmd = root.add_subcommand(
       "fitness-map",
       "The fitness F (F_hue, F_Bd) of one stereo pair on a grid over two pose coordinates "
@@ -262,7 +262,7 @@ const CommandRegistration kFitnessMap("fitness-map", [](CLI::App& root) {
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));
   cmd->add_option("--seed", a->seed, "RM-GA random seed")->capture_default_str();
-  cmd->callback([a] { run(*a); });
+  cmd->callback([a] { runFitnessMap(*a); });
 });
 
 }  // namespace

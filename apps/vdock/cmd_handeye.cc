@@ -18,7 +18,7 @@
 namespace vdock::app {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 
 struct HandEyeArgs {
   std::string poses;
@@ -43,8 +43,8 @@ nlohmann::json runTcpTouch(const HandEyeArgs& args, const HandEyePoseList& list)
 
 nlohmann::json runAxXb(const HandEyeArgs& args, const HandEyePoseList& list) {
   HandEyeMotionOptions options;
-  options.min_rotation = args.min_rotation_deg * kDeg;
-  options.max_angle_mismatch = args.max_angle_mismatch_deg * kDeg;
+  options.min_rotation = args.min_rotation_deg * kRadPerDeg;
+  options.max_angle_mismatch = args.max_angle_mismatch_deg * kRadPerDeg;
   std::vector<HandEyeMotion> motions;
   const int n = handEyeMotionPairs(list.T_base_flange, list.T_camera_target, &motions, options);
   Eigen::Isometry3d X;
@@ -61,7 +61,7 @@ nlohmann::json runAxXb(const HandEyeArgs& args, const HandEyePoseList& list) {
           {"stations", list.T_base_flange.size()},
           {"motions_used", n},
           {"T_flange_camera", poseToJson(X)},
-          {"residual_rotation_deg_rms", rot_rms / kDeg},
+          {"residual_rotation_deg_rms", rot_rms / kRadPerDeg},
           {"residual_translation_mm_rms", t_rms}};
 }
 

@@ -12,9 +12,9 @@
 namespace vdock {
 namespace {
 
-constexpr double kDeg = M_PI / 180;
+constexpr double kRadPerDeg = M_PI / 180;
 
-DockingScenario poolScenario() {
+DockingScenario tolerancePoolScenario() {
   return readDockingScenario(std::string(VDOCK_SOURCE_DIR) +
                              "/data/scenarios/pool_40ftu_1280lx.json");
 }
@@ -22,19 +22,19 @@ DockingScenario poolScenario() {
 TEST(DockTolerance, SeatIsTheApproachEndOnTheServoSetpoint) {
   DockingThresholds th;
   th.approach_end_x_mm = 340;
-  th.servo_setpoint = {600, 12, -25, 2 * kDeg};
+  th.servo_setpoint = {600, 12, -25, 2 * kRadPerDeg};
   const ServoSetpoint seat = dockSeat(th);
   EXPECT_EQ(seat.x, 340);
   EXPECT_EQ(seat.y, 12);
   EXPECT_EQ(seat.z, -25);
-  EXPECT_EQ(seat.yaw, 2 * kDeg);
+  EXPECT_EQ(seat.yaw, 2 * kRadPerDeg);
 }
 
 TEST(DockTolerance, ABoxPerAxisAboutTheSeatWithYawWrapped) {
-  const DockTolerance tol{50, 40, 30, 10 * kDeg};
-  const ServoSetpoint seat{350, 15, -20, 175 * kDeg};
+  const DockTolerance tol{50, 40, 30, 10 * kRadPerDeg};
+  const ServoSetpoint seat{350, 15, -20, 175 * kRadPerDeg};
   RelativePose p;
-  p.x = 350, p.y = 15, p.z = -20, p.yaw = 175 * kDeg;
+  p.x = 350, p.y = 15, p.z = -20, p.yaw = 175 * kRadPerDeg;
   EXPECT_TRUE(withinDockTolerance(tol, seat, p));
   RelativePose q = p;
   q.x = 399.9;
@@ -47,10 +47,10 @@ TEST(DockTolerance, ABoxPerAxisAboutTheSeatWithYawWrapped) {
   EXPECT_TRUE(withinDockTolerance(tol, seat, q));
   q.z = -20 + 30.1;
   EXPECT_FALSE(withinDockTolerance(tol, seat, q));
-  q = p, q.yaw = -176 * kDeg;  // 9 deg from 175 across +-180
+  q = p, q.yaw = -176 * kRadPerDeg;  // 9 deg from 175 across +-180
   EXPECT_TRUE(withinDockTolerance(tol, seat, q));
-  EXPECT_NEAR(offsetFromSeat(seat, q).yaw, 9 * kDeg, 1e-12);
-  q.yaw = 164 * kDeg;
+  EXPECT_NEAR(offsetFromSeat(seat, q).yaw, 9 * kRadPerDeg, 1e-12);
+  q.yaw = 164 * kRadPerDeg;
   EXPECT_FALSE(withinDockTolerance(tol, seat, q));
 }
 
@@ -67,7 +67,7 @@ DockingRunResult endingIn(DockingState state, const RelativePose& truth) {
 }
 
 TEST(JudgeDockingRun, EstimateSaysDockedButTheTruePoseIsOutsideSoNotDocked) {
-  const DockingScenario s = poolScenario();
+  const DockingScenario s = tolerancePoolScenario();
   const ServoSetpoint seat = dockSeat(s.thresholds);
   RelativePose truth;
   truth.x = seat.x, truth.y = seat.y + s.dock_tolerance.y_mm + 5, truth.z = seat.z;
@@ -112,7 +112,7 @@ class LaterallyBiasedPerception : public Perception {
 };
 
 TEST(DockingLoop, ARunDockedOnABiasedEstimateIsNotDockedByTheTruePose) {
-  const DockingScenario s = poolScenario();
+  const DockingScenario s = tolerancePoolScenario();
   // The estimate puts the marker 80 mm further right than it is: the machine centres it and
   // docks 80 mm to the side of the seat, outside the 50 mm tolerance.
   ASSERT_LT(s.dock_tolerance.y_mm, 80 - 20);

@@ -10,7 +10,7 @@
 namespace vdock {
 namespace {
 
-constexpr double kPeriod = 1.0 / 30;
+constexpr double kTrackerPeriod = 1.0 / 30;
 constexpr double kDeg = M_PI / 180;
 
 RelativePoseTrackerConfig enabledConfig() {
@@ -31,10 +31,10 @@ RelativePose poseAt(double x, double y, double z, double yaw) {
 TEST(RelativePoseTracker, ConfirmsOnlyAfterConsecutiveConsistentMeasurements) {
   RelativePoseTracker tracker(enabledConfig());  // confirm_updates = 3
   const RelativePose m = poseAt(800, 10, -20, 0.05);
-  EXPECT_EQ(tracker.update(0 * kPeriod, &m, 0), TrackUpdate::kTentative);
-  EXPECT_EQ(tracker.update(1 * kPeriod, &m, 0), TrackUpdate::kTentative);
+  EXPECT_EQ(tracker.update(0 * kTrackerPeriod, &m, 0), TrackUpdate::kTentative);
+  EXPECT_EQ(tracker.update(1 * kTrackerPeriod, &m, 0), TrackUpdate::kTentative);
   EXPECT_FALSE(tracker.confirmed());
-  EXPECT_EQ(tracker.update(2 * kPeriod, &m, 0), TrackUpdate::kAccepted);
+  EXPECT_EQ(tracker.update(2 * kTrackerPeriod, &m, 0), TrackUpdate::kAccepted);
   EXPECT_TRUE(tracker.confirmed());
   EXPECT_NEAR(tracker.pose().x, 800, 1e-6);
   EXPECT_NEAR(tracker.pose().eps3, std::sin(0.025), 1e-9);
@@ -44,9 +44,9 @@ TEST(RelativePoseTracker, AMissedPeriodRestartsATentativeTrack) {
   RelativePoseTracker tracker(enabledConfig());
   const RelativePose m = poseAt(800, 10, -20, 0.05);
   tracker.update(0, &m, 0);
-  tracker.update(kPeriod, &m, 0);
-  EXPECT_EQ(tracker.update(2 * kPeriod, nullptr, 0), TrackUpdate::kNone);
-  EXPECT_EQ(tracker.update(3 * kPeriod, &m, 0), TrackUpdate::kTentative);
+  tracker.update(kTrackerPeriod, &m, 0);
+  EXPECT_EQ(tracker.update(2 * kTrackerPeriod, nullptr, 0), TrackUpdate::kNone);
+  EXPECT_EQ(tracker.update(3 * kTrackerPeriod, &m, 0), TrackUpdate::kTentative);
   EXPECT_FALSE(tracker.confirmed());
 }
 
@@ -55,18 +55,18 @@ TEST(RelativePoseTracker, RejectsAFlippedYawAndCoastsOnTheTrack) {
   int k = 0;
   for (; k < 10; ++k) {
     const RelativePose m = poseAt(850 - 5.0 * k, 12, -18, -5 * kDeg);
-    tracker.update(k * kPeriod, &m, 0);
+    tracker.update(k * kTrackerPeriod, &m, 0);
   }
   ASSERT_TRUE(tracker.confirmed());
   // The flipped solutions seen in the 40 FTU logs: position right, yaw 126 or 183 deg.
   for (double yaw_deg : {126.0, 183.0}) {
     const RelativePose flipped = poseAt(850 - 5.0 * k, 12, -18, yaw_deg * kDeg);
-    EXPECT_EQ(tracker.update(k * kPeriod, &flipped, 0), TrackUpdate::kRejected) << yaw_deg;
+    EXPECT_EQ(tracker.update(k * kTrackerPeriod, &flipped, 0), TrackUpdate::kRejected) << yaw_deg;
     ++k;
   }
   // A 120 mm jump in depth at 800 mm is as far outside the gate.
   const RelativePose jump = poseAt(680, 12, -18, -5 * kDeg);
-  EXPECT_EQ(tracker.update(k * kPeriod, &jump, 0), TrackUpdate::kRejected);
+  EXPECT_EQ(tracker.update(k * kTrackerPeriod, &jump, 0), TrackUpdate::kRejected);
   // The track kept moving at the measured approach speed (-150 mm/s) and yaw.
   EXPECT_NEAR(tracker.pose().x, 850 - 5.0 * k, 3.0);
   EXPECT_NEAR(tracker.rate().x, -150, 20);
@@ -80,16 +80,16 @@ TEST(RelativePoseTracker, ConsistentRejectedMeasurementsReplaceTheTrack) {
   int k = 0;
   for (; k < 8; ++k) {
     const RelativePose stale = poseAt(700, 0, 0, 0);
-    tracker.update(k * kPeriod, &stale, 0);
+    tracker.update(k * kTrackerPeriod, &stale, 0);
   }
   // The target is really 150 mm to the side, seen consistently from now on.
   const RelativePose real = poseAt(700, 150, 0, 0);
   for (int i = 0; i < 3; ++i, ++k)
-    EXPECT_EQ(tracker.update(k * kPeriod, &real, 0), TrackUpdate::kRejected) << i;
-  EXPECT_EQ(tracker.update(k * kPeriod, &real, 0), TrackUpdate::kReplaced);
+    EXPECT_EQ(tracker.update(k * kTrackerPeriod, &real, 0), TrackUpdate::kRejected) << i;
+  EXPECT_EQ(tracker.update(k * kTrackerPeriod, &real, 0), TrackUpdate::kReplaced);
   EXPECT_NEAR(tracker.pose().y, 150, 1e-6);
   ++k;
-  EXPECT_EQ(tracker.update(k * kPeriod, &real, 0), TrackUpdate::kAccepted);
+  EXPECT_EQ(tracker.update(k * kTrackerPeriod, &real, 0), TrackUpdate::kAccepted);
 }
 
 TEST(RelativePoseTracker, TiltedPosesAreRejectedWhenATiltLimitIsSet) {
@@ -98,9 +98,9 @@ TEST(RelativePoseTracker, TiltedPosesAreRejectedWhenATiltLimitIsSet) {
   RelativePoseTracker tracker(config);
   const RelativePose m = poseAt(600, 0, 0, 0);
   EXPECT_EQ(tracker.update(0, &m, 35 * kDeg), TrackUpdate::kNone);
-  for (int k = 0; k < 3; ++k) tracker.update(k * kPeriod, &m, 5 * kDeg);
+  for (int k = 0; k < 3; ++k) tracker.update(k * kTrackerPeriod, &m, 5 * kDeg);
   ASSERT_TRUE(tracker.confirmed());
-  EXPECT_EQ(tracker.update(3 * kPeriod, &m, 35 * kDeg), TrackUpdate::kRejected);
+  EXPECT_EQ(tracker.update(3 * kTrackerPeriod, &m, 35 * kDeg), TrackUpdate::kRejected);
 }
 
 TEST(RelativePoseTracker, TiltedPosesUpdateOnlyThePositionWhenAsked) {
@@ -111,18 +111,18 @@ TEST(RelativePoseTracker, TiltedPosesUpdateOnlyThePositionWhenAsked) {
   const RelativePose m = poseAt(600, 0, 0, 0);
   // Never starts or confirms a track.
   EXPECT_EQ(tracker.update(0, &m, 35 * kDeg), TrackUpdate::kNone);
-  for (int k = 0; k < 3; ++k) tracker.update(k * kPeriod, &m, 5 * kDeg);
+  for (int k = 0; k < 3; ++k) tracker.update(k * kTrackerPeriod, &m, 5 * kDeg);
   ASSERT_TRUE(tracker.confirmed());
   // A tilted pose 10 mm nearer with a yaw 40 deg off: its position is taken, its yaw not.
   int k = 3;
   const RelativePose tilted = poseAt(590, 0, 0, 40 * kDeg);
   for (; k < 33; ++k)
-    ASSERT_EQ(tracker.update(k * kPeriod, &tilted, 65 * kDeg), TrackUpdate::kPosition) << k;
+    ASSERT_EQ(tracker.update(k * kTrackerPeriod, &tilted, 65 * kDeg), TrackUpdate::kPosition) << k;
   EXPECT_NEAR(tracker.pose().x, 590, 2.0);
   EXPECT_NEAR(tracker.pose().yaw, 0, 1e-6);
   // A tilted pose whose position jumped is still rejected.
   const RelativePose far = poseAt(800, 0, 0, 0);
-  EXPECT_EQ(tracker.update(k * kPeriod, &far, 65 * kDeg), TrackUpdate::kRejected);
+  EXPECT_EQ(tracker.update(k * kTrackerPeriod, &far, 65 * kDeg), TrackUpdate::kRejected);
 }
 
 TEST(RelativePoseTracker, FilteringReducesNoiseAndFollowsAConstantVelocity) {
@@ -133,7 +133,7 @@ TEST(RelativePoseTracker, FilteringReducesNoiseAndFollowsAConstantVelocity) {
   double sum_raw2 = 0, sum_filtered2 = 0;
   int n = 0;
   for (int k = 0; k < 300; ++k) {
-    const double t = k * kPeriod;
+    const double t = k * kTrackerPeriod;
     const double x_true = 900 - 60 * t;  // 60 mm/s toward the marker
     const double y_true = 20 + 10 * std::sin(0.5 * t);
     const double s = x_true / config.reference_range_mm;
@@ -173,9 +173,9 @@ TEST(RelativePoseTracker, AHeadingStabilisesTheTrackDuringATurn) {
   RelativePoseTracker with_heading(config), without(config);
   int rejected_with = 0, rejected_without = 0;
   for (int k = 0; k < 20; ++k) {
-    const double t = k * kPeriod;
+    const double t = k * kTrackerPeriod;
     // Still for 10 periods, then turning.
-    const double heading = k < 10 ? 0.0 : rate * (t - 10 * kPeriod);
+    const double heading = k < 10 ? 0.0 : rate * (t - 10 * kTrackerPeriod);
     NavigationReading nav;
     nav.has_heading = true;
     nav.heading = heading;

@@ -18,7 +18,7 @@
 namespace vdock {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+constexpr double kRadPerDeg = M_PI / 180.0;
 
 Eigen::Isometry3d randomPose(std::mt19937_64& rng, double angle, double dist) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -57,7 +57,7 @@ Session makeSession(std::mt19937_64& rng, int stations, double spread, double si
   return s;
 }
 
-double translationError(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+double handEyeTranslationError(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   return (a.translation() - b.translation()).norm();
 }
 
@@ -105,12 +105,12 @@ TEST(HandEyeTcpTouch, RecoversRigidTransformUnderNoise) {
     Eigen::Isometry3d est;
     double rms = 0;
     ASSERT_EQ(handEyeTcpTouch(pc, pb, &est, &rms), 1);
-    EXPECT_LT(translationError(est, T), 1e-9);
+    EXPECT_LT(handEyeTranslationError(est, T), 1e-9);
     EXPECT_LT(rotationAngleBetween(est, T), 1e-12);
     EXPECT_LT(rms, 1e-9);
     ASSERT_EQ(handEyeTcpTouch(pc, pb_noisy, &est, &rms), 1);
-    EXPECT_LT(translationError(est, T), 0.5);
-    EXPECT_LT(rotationAngleBetween(est, T), 0.1 * kDeg);
+    EXPECT_LT(handEyeTranslationError(est, T), 0.5);
+    EXPECT_LT(rotationAngleBetween(est, T), 0.1 * kRadPerDeg);
     EXPECT_GT(rms, 0.05);
     EXPECT_GT(est.linear().determinant(), 0.0);
   }
@@ -148,18 +148,18 @@ TEST(HandEyeParkMartinAndTsai, RecoverKnownAnswerExactlyAndUnderNoise) {
     for (double sigma : {0.0, 1.0}) {
       // Noise: 0.05 deg and 0.3 mm per camera pose at sigma = 1; station orientations
       // spread over +-0.9 rad.
-      const Session s = makeSession(rng, 12, 0.9, sigma * 0.05 * kDeg, sigma * 0.3);
+      const Session s = makeSession(rng, 12, 0.9, sigma * 0.05 * kRadPerDeg, sigma * 0.3);
       std::vector<HandEyeMotion> motions;
       ASSERT_GT(handEyeMotionPairs(s.T_base_flange, s.T_camera_target, &motions), 20);
       Eigen::Isometry3d X_park, X_tsai;
       ASSERT_EQ(handEyeParkMartin(motions, &X_park), 1);
       ASSERT_EQ(handEyeTsai(motions, &X_tsai), 1);
-      const double rot_tol = sigma == 0.0 ? 1e-9 : 0.2 * kDeg;
+      const double rot_tol = sigma == 0.0 ? 1e-9 : 0.2 * kRadPerDeg;
       const double t_tol = sigma == 0.0 ? 1e-6 : 2.0;
       EXPECT_LT(rotationAngleBetween(X_park, s.X), rot_tol);
-      EXPECT_LT(translationError(X_park, s.X), t_tol);
+      EXPECT_LT(handEyeTranslationError(X_park, s.X), t_tol);
       EXPECT_LT(rotationAngleBetween(X_tsai, s.X), rot_tol);
-      EXPECT_LT(translationError(X_tsai, s.X), t_tol);
+      EXPECT_LT(handEyeTranslationError(X_tsai, s.X), t_tol);
     }
   }
 }
@@ -178,7 +178,7 @@ TEST(HandEyeMotions, FilteringSmallRotationPairsKeepsAccuracy) {
                                                0.002 * g(rng), 0.002 * g(rng), 0.002 * g(rng))
                                                   .finished());
       Vector6d d;
-      for (int i = 0; i < 6; ++i) d[i] = (i < 3 ? 0.5 : 0.1 * kDeg) * g(rng);
+      for (int i = 0; i < 6; ++i) d[i] = (i < 3 ? 0.5 : 0.1 * kRadPerDeg) * g(rng);
       clustered.T_base_flange.push_back(T);
       clustered.T_camera_target.push_back(
           perturbLeft(s.X.inverse() * T.inverse() * T_base_target, d));
@@ -192,22 +192,22 @@ TEST(HandEyeMotions, FilteringSmallRotationPairsKeepsAccuracy) {
   Eigen::Isometry3d X;
   ASSERT_EQ(handEyeParkMartin(filtered, &X), 1);
   ::testing::Test::RecordProperty("park_rotation_error_deg",
-                                  std::to_string(rotationAngleBetween(X, s.X) / kDeg));
-  EXPECT_LT(rotationAngleBetween(X, s.X), 0.15 * kDeg);
-  EXPECT_LT(translationError(X, s.X), 2.0);
+                                  std::to_string(rotationAngleBetween(X, s.X) / kRadPerDeg));
+  EXPECT_LT(rotationAngleBetween(X, s.X), 0.15 * kRadPerDeg);
+  EXPECT_LT(handEyeTranslationError(X, s.X), 2.0);
   ASSERT_EQ(handEyeTsai(filtered, &X), 1);
-  EXPECT_LT(rotationAngleBetween(X, s.X), 0.15 * kDeg);
-  EXPECT_LT(translationError(X, s.X), 2.0);
+  EXPECT_LT(rotationAngleBetween(X, s.X), 0.15 * kRadPerDeg);
+  EXPECT_LT(handEyeTranslationError(X, s.X), 2.0);
   // For the record: OpenCV 4.6 on the same stations (consecutive pairs, unfiltered).
   for (auto method : {cv::CALIB_HAND_EYE_TSAI, cv::CALIB_HAND_EYE_PARK}) {
     const Eigen::Isometry3d X_cv =
         openCvHandEye(clustered.T_base_flange, clustered.T_camera_target, method);
     ::testing::Test::RecordProperty(
         "opencv_method_" + std::to_string(method) + "_rotation_error_deg",
-        std::to_string(rotationAngleBetween(X_cv, s.X) / kDeg));
+        std::to_string(rotationAngleBetween(X_cv, s.X) / kRadPerDeg));
     ::testing::Test::RecordProperty(
         "opencv_method_" + std::to_string(method) + "_translation_error_mm",
-        std::to_string(translationError(X_cv, s.X)));
+        std::to_string(handEyeTranslationError(X_cv, s.X)));
   }
 }
 
@@ -217,7 +217,7 @@ TEST(HandEyeMotions, FilteringSmallRotationPairsKeepsAccuracy) {
 TEST(HandEyeParkMartinAndTsai, AgreeWithOpenCvCalibrateHandEyeOnWellSpreadStations) {
   std::mt19937_64 rng(testing::seedFromTestName());
   for (int trial = 0; trial < 10; ++trial) {
-    const Session s = makeSession(rng, 12, 0.8, 0.05 * kDeg, 0.2);
+    const Session s = makeSession(rng, 12, 0.8, 0.05 * kRadPerDeg, 0.2);
     std::vector<HandEyeMotion> motions;
     handEyeMotionPairs(s.T_base_flange, s.T_camera_target, &motions);
     Eigen::Isometry3d X_park, X_tsai;
@@ -227,10 +227,10 @@ TEST(HandEyeParkMartinAndTsai, AgreeWithOpenCvCalibrateHandEyeOnWellSpreadStatio
                         cv::CALIB_HAND_EYE_DANIILIDIS}) {
       const Eigen::Isometry3d X_cv = openCvHandEye(s.T_base_flange, s.T_camera_target, method);
       ASSERT_TRUE(X_cv.matrix().allFinite()) << method;
-      EXPECT_LT(rotationAngleBetween(X_cv, s.X), 0.2 * kDeg) << method;
-      EXPECT_LT(rotationAngleBetween(X_cv, X_park), 0.2 * kDeg) << method;
-      EXPECT_LT(translationError(X_cv, X_park), 3.0) << method;
-      EXPECT_LT(translationError(X_cv, X_tsai), 3.0) << method;
+      EXPECT_LT(rotationAngleBetween(X_cv, s.X), 0.2 * kRadPerDeg) << method;
+      EXPECT_LT(rotationAngleBetween(X_cv, X_park), 0.2 * kRadPerDeg) << method;
+      EXPECT_LT(handEyeTranslationError(X_cv, X_park), 3.0) << method;
+      EXPECT_LT(handEyeTranslationError(X_cv, X_tsai), 3.0) << method;
     }
   }
 }

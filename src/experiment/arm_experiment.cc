@@ -16,7 +16,7 @@
 namespace vdock::experiment {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
@@ -49,7 +49,7 @@ uint64_t trialSeed(uint64_t seed, size_t index) {
 
 Eigen::Vector3d rpyDeg(const Eigen::Matrix3d& R) {
   // R = Rz(rz) Ry(ry) Rx(rx): yawPitchRoll gives (rz, ry, rx).
-  const Eigen::Vector3d ypr = yawPitchRoll(R) / kDeg;
+  const Eigen::Vector3d ypr = yawPitchRoll(R) / kRadPerDeg;
   return {ypr.z(), ypr.y(), ypr.x()};
 }
 
@@ -61,7 +61,7 @@ Eigen::Matrix3d nearestEquivalent(const Eigen::Isometry3d& T, const Eigen::Isome
   for (int k = 0; k * symmetry_deg < 360.0 - 1e-9; ++k) {
     const Eigen::Matrix3d R =
         T.linear() *
-        Eigen::AngleAxisd(k * symmetry_deg * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        Eigen::AngleAxisd(k * symmetry_deg * kRadPerDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     const double a = rotationAngleBetween(R, T_reference.linear());
     if (a < best_angle) {
       best_angle = a;
@@ -283,7 +283,7 @@ nlohmann::json seedTableSummary(const std::vector<SeedDockingRow>& rows) {
       if (s.T_base_connector) {
         pos.push_back(
             (s.T_base_connector->translation() - r.T_base_connector.translation()).norm());
-        att.push_back(rotationAngleBetween(*s.T_base_connector, r.T_base_connector) / kDeg);
+        att.push_back(rotationAngleBetween(*s.T_base_connector, r.T_base_connector) / kRadPerDeg);
       }
       if (s.time_s) time.push_back(*s.time_s);
     }
@@ -386,7 +386,7 @@ void writeSeedTable(const std::filesystem::path& out, const std::vector<SeedDock
       if (s->T_base_connector) {
         e = s->T_base_connector->translation();
         pos = (e - r.T_base_connector.translation()).norm();
-        att = rotationAngleBetween(*s->T_base_connector, r.T_base_connector) / kDeg;
+        att = rotationAngleBetween(*s->T_base_connector, r.T_base_connector) / kRadPerDeg;
       }
       const double time = s->time_s ? *s->time_s : kNaN;
       line.insert(line.end(),

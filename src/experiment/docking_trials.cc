@@ -16,7 +16,7 @@
 namespace vdock {
 
 namespace {
-constexpr double kDeg = 180.0 / M_PI;
+constexpr double kDegPerRad = 180.0 / M_PI;
 
 nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 std::string csvNumber(double v) {
@@ -42,7 +42,7 @@ void addTimeTotals(const std::vector<DockingTrialOutcome>& trials, nlohmann::jso
 }
 
 nlohmann::json toleranceJson(const DockTolerance& t) {
-  return {{"x_mm", t.x_mm}, {"y_mm", t.y_mm}, {"z_mm", t.z_mm}, {"yaw_deg", t.yaw * kDeg}};
+  return {{"x_mm", t.x_mm}, {"y_mm", t.y_mm}, {"z_mm", t.z_mm}, {"yaw_deg", t.yaw * kDegPerRad}};
 }
 
 // The trials whose two verdicts differ: index (key, counted from first), both verdicts, the
@@ -81,7 +81,7 @@ std::string dockingFailureReason(const DockingScenario& scenario, const DockingR
     std::snprintf(b, sizeof b,
                   "docked by estimate only: true pose outside the tolerance (x %+.0f, y %+.0f, "
                   "z %+.0f mm, yaw %+.1f deg from the seat)",
-                  d.x, d.y, d.z, d.yaw * kDeg);
+                  d.x, d.y, d.z, d.yaw * kDegPerRad);
     return b;
   }
   const DockingLogRow* last_estimate = nullptr;
@@ -154,7 +154,7 @@ DockingTrialOutcome runDockingTrial(int index, const DockingScenario& scenario, 
     o.final_x_mm = t.x;
     o.final_y_error_mm = t.y - sp.y;
     o.final_z_error_mm = t.z - sp.z;
-    o.final_yaw_error_deg = (t.yaw - sp.yaw) * kDeg;
+    o.final_yaw_error_deg = (t.yaw - sp.yaw) * kDegPerRad;
   }
   if (keep_log) o.log = std::move(r.log);
   return o;
@@ -195,13 +195,13 @@ std::string dockingTrialsCsv(const std::vector<DockingTrialOutcome>& trials) {
     const Eigen::Vector3d p = s.start.p_world_m * 1000.0;
     c << t.index << "," << s.seed << "," << s.turbidity_ftu << "," << csvNumber(s.illuminanceAt(0))
       << "," << csvNumber(p.x()) << "," << csvNumber(p.y()) << "," << csvNumber(p.z()) << ","
-      << csvNumber(s.start.yaw * kDeg) << "," << csvNumber(s.current_world_mps.x()) << ","
+      << csvNumber(s.start.yaw * kDegPerRad) << "," << csvNumber(s.current_world_mps.x()) << ","
       << csvNumber(s.current_world_mps.y()) << "," << (t.docked ? 1 : 0) << ","
       << (t.docked_by_estimate ? 1 : 0) << "," << (t.docked != t.docked_by_estimate ? 1 : 0) << ","
       << (s.thresholds.has_search_heading
               ? csvNumber(
                     std::remainder(s.thresholds.search_heading - s.marker_facing_yaw, 2 * M_PI) *
-                    kDeg)
+                    kDegPerRad)
               : std::string())
       << "," << csvNumber(t.dock_time_s) << "," << t.final_state << "," << csvNumber(t.simulated_s)
       << "," << csvNumber(t.wall_s) << "," << csvNumber(t.simulated_s / std::max(1e-9, t.wall_s))
@@ -234,7 +234,7 @@ std::vector<DockingScenario> dockingLightingTrials(const DockingLightingOptions&
 
 double surveyedDockHeading(double true_facing, double survey_error_deg, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  return std::remainder(true_facing + survey_error_deg / kDeg * u(rng), 2 * M_PI);
+  return std::remainder(true_facing + survey_error_deg / kDegPerRad * u(rng), 2 * M_PI);
 }
 
 std::vector<DockingScenario> dockingSweepRuns(const DockingSweepOptions& o) {
@@ -248,7 +248,7 @@ std::vector<DockingScenario> dockingSweepRuns(const DockingSweepOptions& o) {
     s.source = base.source + " [sweep run " + std::to_string(i + 1) + "]";
     const Eigen::Vector3d p_mm =
         base.start.p_world_m * 1000.0 + o.start_offset_mm * Eigen::Vector3d(u(rng), u(rng), u(rng));
-    s.start = vehicleStateAt(p_mm, base.start.yaw + o.start_yaw_deg / kDeg * u(rng));
+    s.start = vehicleStateAt(p_mm, base.start.yaw + o.start_yaw_deg / kDegPerRad * u(rng));
     const double heading = M_PI * u(rng);
     s.current_world_mps =
         o.current_mps * Eigen::Vector3d(std::cos(heading), std::sin(heading), 0.0);
@@ -359,7 +359,7 @@ nlohmann::json writeDockingSweep(const std::filesystem::path& out, const Docking
     const DockingScenario& s = t.scenario;
     const Eigen::Vector3d d = s.start.p_world_m * 1000.0 - p0;
     const std::vector<double> row = {s.turbidity_ftu, d.norm(),
-                                     (s.start.yaw - base.start.yaw) * kDeg,
+                                     (s.start.yaw - base.start.yaw) * kDegPerRad,
                                      t.docked ? t.dock_time_s : t.simulated_s, s.illuminanceAt(0)};
     (t.docked ? ok : bad).push_back(row);
     const int b = std::min(bands - 1, static_cast<int>(s.turbidity_ftu / 10.0));
@@ -374,7 +374,7 @@ nlohmann::json writeDockingSweep(const std::filesystem::path& out, const Docking
                           {"ftu", s.turbidity_ftu},
                           {"lux", s.illuminanceAt(0)},
                           {"start_offset_mm", {d.x(), d.y(), d.z()}},
-                          {"start_yaw_offset_deg", (s.start.yaw - base.start.yaw) * kDeg},
+                          {"start_yaw_offset_deg", (s.start.yaw - base.start.yaw) * kDegPerRad},
                           {"reason", t.failure}});
     }
   }

@@ -16,7 +16,7 @@ namespace {
 const char* const kLeds[3] = {"red", "green", "blue"};
 const char* const kLedRgb[3] = {"#c02020", "#20a020", "#2040c0"};
 
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+nlohmann::json finiteOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 std::string csvNumber(double v) {
   if (!std::isfinite(v)) return "";
   char b[32];
@@ -305,8 +305,8 @@ nlohmann::json writeLedCurrent(const std::filesystem::path& out, const LedCurren
          {"ours",
           {{"rmga_fitness", r.result.fitness},
            {"seed_faithful_fitness", r.result.seed_fitness},
-           {"est_x_mm", number(r.result.mean_estimate.x)},
-           {"est_y_mm", number(r.result.mean_estimate.y)},
+           {"est_x_mm", finiteOrNull(r.result.mean_estimate.x)},
+           {"est_y_mm", finiteOrNull(r.result.mean_estimate.y)},
            {"true_x_mm", r.result.truth.x},
            {"true_y_mm", r.result.truth.y},
            {"detection_rate", r.result.detection_rate},

@@ -24,7 +24,7 @@ Eigen::Isometry3d poseAt(double lateral_mm, double vertical_mm, double distance_
   return T;
 }
 
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+nlohmann::json summaryNumber(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
 nlohmann::json scoreJson(const LedScore& s) {
   return {{"current_ma",
@@ -33,7 +33,7 @@ nlohmann::json scoreJson(const LedScore& s) {
           {"detection_rate", s.detection_rate},
           {"rmga_fitness", s.fitness},
           {"seed_faithful_fitness", s.seed_fitness},
-          {"position_error_mm_median", number(s.position_error_mm)}};
+          {"position_error_mm_median", summaryNumber(s.position_error_mm)}};
 }
 
 std::string waterName(const LedWater& w) {

@@ -19,7 +19,7 @@
 namespace vdock {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+constexpr double kRadPerDeg = M_PI / 180.0;
 
 // 40 FTU by day, 900 mm from the marker, the vehicle 307 mm below it (where the docking
 // runs first detected it after sinking in Search): the blue sphere is above the image,
@@ -35,7 +35,7 @@ TEST(MarkerObservability, TwoSpheresAtTheImageEdgeAt900mmIn40FtuDoNotGiveFlipped
   const Eigen::Isometry3d T_pool_marker = T_pool_world * sc.T_world_marker();
   const Eigen::Vector3d p_marker = sc.T_world_marker().translation();
   const VehicleState vehicle =
-      vehicleStateAt(p_marker + Eigen::Vector3d(-250.0 - 900.0, 40.0, 307.0), 5.0 * kDeg);
+      vehicleStateAt(p_marker + Eigen::Vector3d(-250.0 - 900.0, 40.0, 307.0), 5.0 * kRadPerDeg);
   sim::FramePoses poses;
   poses.T_world_left = T_pool_world * vehicle.T_world_vehicle() * sc.T_vehicle_left;
   poses.T_world_marker = T_pool_marker;
@@ -51,7 +51,7 @@ TEST(MarkerObservability, TwoSpheresAtTheImageEdgeAt900mmIn40FtuDoNotGiveFlipped
       const PoseEstimate e = estimator.estimate(pair.left, pair.right);
       if (!e.detected) continue;
       ++reported;
-      EXPECT_LT(rotationAngleBetween(e.T_left_marker, T_truth) / kDeg, 60.0)
+      EXPECT_LT(rotationAngleBetween(e.T_left_marker, T_truth) / kRadPerDeg, 60.0)
           << "seed " << seed << " frame " << frame;
     }
   }
@@ -83,7 +83,7 @@ TEST(MarkerObservability, DimBlueSphereAt35FtuNightIsNotReportedWithAFlippedPose
       const PoseEstimate e = estimator.estimate(pair.left, pair.right);
       const double error_mm = (e.T_left_marker.translation() - T_truth.translation()).norm();
       wrong += e.detected &&
-               (error_mm > 20.0 || rotationAngleBetween(e.T_left_marker, T_truth) / kDeg > 45.0);
+               (error_mm > 20.0 || rotationAngleBetween(e.T_left_marker, T_truth) / kRadPerDeg > 45.0);
     }
   }
   EXPECT_LE(wrong, 1);

@@ -22,7 +22,7 @@ struct Label {
   double gx = 0, gy = 0, log_r = 0, e1 = 0, e2 = 0, c = 1, s = 0;
 };
 
-int symmetryOrder(const ConnectorModel& model) {
+int trainingSymmetryOrder(const ConnectorModel& model) {
   return std::max(1, static_cast<int>(std::lround(360.0 / model.slotSymmetryDeg())));
 }
 
@@ -76,7 +76,7 @@ Label labelOf(const ConnectorTrainingImage& im, const ConnectorModel& model) {
     }
     if (res < best) best = res, psi = mean;
   }
-  const int order = symmetryOrder(model);
+  const int order = trainingSymmetryOrder(model);
   l.c = std::cos(order * psi);
   l.s = std::sin(order * psi);
   return l;
@@ -94,7 +94,7 @@ Batch makeBatch(const std::vector<ConnectorTrainingImage>& images, const std::ve
   const int h = H / learn::kNetOutputStride, w = W / learn::kNetOutputStride;
   const int B = static_cast<int>(indices.size());
   const bool can_flip = mirrorSymmetric(model);
-  const int order = symmetryOrder(model);
+  const int order = trainingSymmetryOrder(model);
   const double sign = order % 2 ? -1.0 : 1.0;  // (-1)^n
   std::vector<torch::Tensor> inputs;
   torch::Tensor heat = torch::zeros({B, 1, h, w});
@@ -260,7 +260,7 @@ ConnectorTrainingResult trainConnectorDetector(
     torch::NoGradGuard no_grad;
     net->format.copy_(torch::tensor({static_cast<float>(learn::kNetFormatVersion),
                                      static_cast<float>(kConnectorNetInputWidth),
-                                     static_cast<float>(symmetryOrder(model)),
+                                     static_cast<float>(trainingSymmetryOrder(model)),
                                      static_cast<float>(model.slot_angles_deg.size())}));
   }
   if (!out.parent_path().empty()) std::filesystem::create_directories(out.parent_path());

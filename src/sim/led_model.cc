@@ -1,11 +1,11 @@
 #include "sim/led_model.h"
 
 #include <cmath>
+#include <numbers>
 
 namespace vdock::sim {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kDiffuserAlbedo = 0.9;      // white plastic ball: estimate
 constexpr double kDiffuserEfficiency = 0.8;  // share of the LED flux leaving the ball: estimate
 
@@ -38,7 +38,7 @@ SphereAppearance sphereAppearance(const std::string& color, double radius_mm, do
   SphereAppearance s;
   const double r_m = radius_mm * 1e-3;
   const double luminance =
-      kDiffuserEfficiency * ledFluxLumen(color, current_ma) / (4.0 * kPi * kPi * r_m * r_m);
+      kDiffuserEfficiency * ledFluxLumen(color, current_ma) / (4.0 * std::numbers::pi * std::numbers::pi * r_m * r_m);
   s.emitted_rgb = luminance * unitLuminance(c.rgb) * c.balloon;
   s.albedo_rgb = kDiffuserAlbedo * c.balloon * c.balloon;
   return s;

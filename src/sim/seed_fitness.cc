@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace vdock::sim {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kMinSaturation = 0.3, kMinValue = 0.15, kBrightLuma = 0.55;
 
 struct HueWindow {
@@ -70,7 +70,7 @@ SeedFitness seedFitness(const cv::Mat& left_bgr, const cv::Mat& right_bgr, const
       int in_hue = 0, in_bright = 0, n_in = 0, out_hue = 0, out_bright = 0, n_out = 0;
       const auto sampleRing = [&](double rho, int count, bool inner) {
         for (int i = 0; i < count; ++i) {
-          const double a = 2 * kPi * i / count;
+          const double a = 2 * std::numbers::pi * i / count;
           const PixelClass pc =
               classify(*imgs[e], uv + rho * r_px * Eigen::Vector2d(std::cos(a), std::sin(a)), w);
           if (inner) {

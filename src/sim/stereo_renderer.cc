@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <numbers>
 
 #include <time.h>
 
@@ -20,7 +21,6 @@ namespace vdock::sim {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr int kRangeTableSize = 2048;
 constexpr int kDepthTableSize = 256;
@@ -604,17 +604,17 @@ RenderedPair StereoRenderer::render(const FramePoses& poses, uint64_t frame_inde
   const Eigen::Array3d e_up_rgb = e_floor * pool.floor.albedo_rgb.array();
   const Eigen::Array3d veil_inf =
       switches_.backscatter ? Eigen::Array3d(w.singleScatterAlbedo() * w.ambient_veil_factor *
-                                             (e_cam + e_up_rgb) / (2 * kPi))
+                                             (e_cam + e_up_rgb) / (2 * std::numbers::pi))
                             : Eigen::Array3d::Zero();
 
   const VehicleLamp& lamp = scene_.light.lamp;
   light.lamp = lamp.flux_lm > 0;
   if (light.lamp) {
-    const double th = lamp.beam_half_angle_deg * kPi / 180.0;
-    const double th_outer = th + 5.0 * kPi / 180.0;
+    const double th = lamp.beam_half_angle_deg * std::numbers::pi / 180.0;
+    const double th_outer = th + 5.0 * std::numbers::pi / 180.0;
     light.lamp_cos_inner = static_cast<float>(std::cos(th));
     light.lamp_cos_outer = static_cast<float>(std::cos(th_outer));
-    light.lamp_intensity_cd = static_cast<float>(lamp.flux_lm / (2 * kPi * (1 - std::cos(th))));
+    light.lamp_intensity_cd = static_cast<float>(lamp.flux_lm / (2 * std::numbers::pi * (1 - std::cos(th))));
   }
 
   const double z_max = pool.size_mm.norm() + 2000.0;
@@ -727,7 +727,7 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
   const Eigen::Vector3f o = T_world_cam.translation().cast<float>();
   const Eigen::Vector3f lo(-0.5f * pool.size_mm.x(), -0.5f * pool.size_mm.y(), 0.0f);
   const Eigen::Vector3f hi(0.5f * pool.size_mm.x(), 0.5f * pool.size_mm.y(), pool.size_mm.z());
-  const float inv_pi = static_cast<float>(1.0 / kPi);
+  const float inv_pi = static_cast<float>(1.0 / std::numbers::pi);
   const float floor_mean = static_cast<float>(pool.floor.albedo_rgb.mean());
   // Lamp in this camera's frame: at the left camera, along its axis.
   Eigen::Vector3f lamp_pos = Eigen::Vector3f::Zero(), lamp_axis = Eigen::Vector3f::UnitZ();
@@ -784,7 +784,7 @@ void StereoRenderer::renderView(int vi, const Eigen::Isometry3d& T_world_cam,
     const float rad = s.r * std::sqrt(k);
     std::vector<Eigen::Vector3f> pts;
     for (int i = 0; i < 24; ++i) {
-      const float a = static_cast<float>(2 * kPi * i / 24);
+      const float a = static_cast<float>(2 * std::numbers::pi * i / 24);
       pts.push_back(s.c * k + rad * 1.02f * (std::cos(a) * e1 + std::sin(a) * e2));
     }
     sphere_rects.push_back(rectOf(pts));

@@ -5,7 +5,7 @@
 namespace vdock::sim {
 
 namespace {
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
 
 // Pure water absorption, 1/m, R (~620 nm), G (~550 nm), B (~450 nm): firm
 // (reference.md; Pope & Fry). Pure water scattering: Jerlov type I, firm.
@@ -39,8 +39,8 @@ WaterOptics waterOpticsForTurbidity(double ftu, double k_ftu_per_m, double ambie
   w.scattering_per_mm = (kWaterScatteringPerM + b_mud) * 1e-3;
   w.narrow_fraction = kNarrowFraction;
   w.wide_fraction = kWideFraction;
-  w.narrow_sigma_rad = kNarrowSigmaDeg * kDeg;
-  w.wide_sigma_rad = kWideSigmaDeg * kDeg;
+  w.narrow_sigma_rad = kNarrowSigmaDeg * kRadPerDeg;
+  w.wide_sigma_rad = kWideSigmaDeg * kRadPerDeg;
   w.backscatter_vsf_per_sr = kBackscatterVsfPerSr;
   w.ambient_veil_factor = ambient_veil_factor;
   return w;

@@ -9,9 +9,8 @@
 namespace vdock {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 
-double wrapAngle(double a) { return std::remainder(a, 2.0 * kPi); }
+double wrapAngle(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
 
 }  // namespace
 
@@ -23,9 +22,9 @@ int solveAuboI10InverseKinematics(const ArmModel& arm, const Eigen::Isometry3d& 
   const double d1 = dh[0].d_mm, a2 = dh[1].a_mm, a3 = dh[2].a_mm;
   const double d4 = dh[3].d_mm, d5 = dh[4].d_mm, d6 = dh[5].d_mm;
   // The equivalent chain with alpha2 = alpha3 = 0 (see header).
-  const DhLink L1{d1, 0.0, kPi / 2, 0.0};
-  const DhLink L4{d4, 0.0, -kPi / 2, 0.0};
-  const DhLink L5{d5, 0.0, kPi / 2, 0.0};
+  const DhLink L1{d1, 0.0, std::numbers::pi / 2, 0.0};
+  const DhLink L4{d4, 0.0, -std::numbers::pi / 2, 0.0};
+  const DhLink L5{d5, 0.0, std::numbers::pi / 2, 0.0};
   const DhLink L6{d6, 0.0, 0.0, 0.0};
 
   const Eigen::Matrix3d R = T_base_flange.linear();
@@ -36,7 +35,7 @@ int solveAuboI10InverseKinematics(const ArmModel& arm, const Eigen::Isometry3d& 
   const double phi = std::atan2(p5.y(), p5.x());
   const double psi = std::asin(std::clamp(d4 / r, -1.0, 1.0));
 
-  for (double th1 : {phi + psi, phi + kPi - psi}) {
+  for (double th1 : {phi + psi, phi + std::numbers::pi - psi}) {
     const Eigen::Vector3d z1(std::sin(th1), -std::cos(th1), 0.0);
     const double c5 = std::clamp(z6.dot(z1), -1.0, 1.0);
     const Eigen::Vector3d w = R.transpose() * z1;

@@ -11,7 +11,7 @@
 namespace vdock {
 namespace {
 
-JointVector randomJoints(std::mt19937_64& rng, double limit = 3.04) {
+JointVector randomIkJoints(std::mt19937_64& rng, double limit = 3.04) {
   std::uniform_real_distribution<double> u(-limit, limit);
   JointVector q;
   for (int i = 0; i < 6; ++i) q[i] = u(rng);
@@ -24,7 +24,7 @@ TEST(AuboI10InverseKinematics, RoundTripsRandomJointSets) {
   std::vector<JointVector> solutions;
   int total = 0;
   for (int trial = 0; trial < 1000; ++trial) {
-    const JointVector q = randomJoints(rng);
+    const JointVector q = randomIkJoints(rng);
     const Eigen::Isometry3d T = forwardKinematics(arm.dh, q);
     const int n = solveAuboI10InverseKinematics(arm, T, &solutions);
     ASSERT_GE(n, 1);
@@ -88,7 +88,7 @@ TEST(DampedLeastSquaresIk, ConvergesFromNearbyJointSet) {
   std::mt19937_64 rng(testing::seedFromTestName());
   std::normal_distribution<double> noise(0.0, 0.05);
   for (int trial = 0; trial < 100; ++trial) {
-    const JointVector q = randomJoints(rng, 2.5);
+    const JointVector q = randomIkJoints(rng, 2.5);
     const Eigen::Isometry3d T = forwardKinematics(arm.dh, q);
     JointVector q0 = q;
     for (int i = 0; i < 6; ++i) q0[i] += noise(rng);
