@@ -5,7 +5,18 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 start=$SECONDS
-stage() { echo "test.sh: $1 done at $((SECONDS - start)) s"; }
+cpu_prev=0
+cpu_file=$(mktemp)
+trap 'rm -f "$cpu_file"' EXIT
+# Prints the wall time since the start and the CPU time (user + sys) the stage took.
+stage() {
+  local cpu
+  times >"$cpu_file"  # in this shell: line 2 is the finished commands' user and sys time
+  cpu=$(awk 'NR == 2 { n = 0; for (i = 1; i <= 2; i++) { split($i, t, /[ms]/); n += t[1] * 60 + t[2] }
+                       printf "%d", n }' "$cpu_file")
+  echo "test.sh: $1 done at $((SECONDS - start)) s (stage CPU $((cpu - cpu_prev)) s)"
+  cpu_prev=$cpu
+}
 bash scripts/setup.sh
 stage setup
 bash scripts/build.sh
