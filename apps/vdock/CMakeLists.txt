@@ -27,6 +27,9 @@ endforeach()
 
 # The commands both binaries have, compiled once.
 add_library(vdock_core_commands OBJECT ${VDOCK_CORE_COMMANDS})
+# One unity batch for all of them: CLI11 2.1 is header-only and each translation unit that
+# includes it compiles its implementation again (~18 s at -O3, ~80 s under ASan + UBSan).
+set_target_properties(vdock_core_commands PROPERTIES UNITY_BUILD_BATCH_SIZE 0)
 target_include_directories(vdock_core_commands PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(vdock_core_commands PRIVATE ${VDOCK_APP_LIBS} CLI11::CLI11)
 

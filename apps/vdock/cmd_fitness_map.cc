@@ -91,7 +91,7 @@ Eigen::Isometry3d readTruth(const std::string& path, int frame) {
                    "missing (expected T_left_marker or frames[N].T_left_marker)");
 }
 
-void checkSize(const cv::Mat& img, const PinholeCamera& cam, const std::string& name,
+void checkMapImageSize(const cv::Mat& img, const PinholeCamera& cam, const std::string& name,
                const std::string& calib, const std::string& which) {
   if (img.cols != cam.width() || img.rows != cam.height())
     throw InputError(name, "",
@@ -132,8 +132,8 @@ void runFitnessMap(const FitnessMapArgs& a) {
   std::optional<Eigen::Isometry3d> truth;
   if (!a.truth.empty()) truth = readTruth(a.truth, a.truth_frame);
   const cv::Mat left = readImageBgr(a.left), right = readImageBgr(a.right);
-  checkSize(left, rig.left, a.left, a.calib, "left");
-  checkSize(right, rig.right, a.right, a.calib, "right");
+  checkMapImageSize(left, rig.left, a.left, a.calib, "left");
+  checkMapImageSize(right, rig.right, a.right, a.calib, "right");
   const std::filesystem::path out(a.out);
   if (std::filesystem::exists(out) && !std::filesystem::is_directory(out))
     throw InputError(a.out, "", "exists and is not a folder");
