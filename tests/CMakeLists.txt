@@ -9,6 +9,7 @@ vdock_add_test(pose_verification_test SOURCES pose_verification_test.cc
   DEPS vdock_estimate vdock_test_support)
 # The RM-GA's refinement on rendered turbid frames (simulator + estimator).
 vdock_add_test(rim_refinement_test SOURCES rim_refinement_test.cc DEPS vdock_estimate vdock_sim)
+vdock_add_test(sphere_rim_test SOURCES sphere_rim_test.cc DEPS vdock_estimate opencv_imgproc)
 # The fitness map's axes, and its peak at the true pose on a rendered pair.
 vdock_add_test(fitness_map_test SOURCES fitness_map_test.cc DEPS vdock_estimate vdock_sim)
 

@@ -389,6 +389,40 @@ TEST_F(Cli, RenderWritesASeededSetThatEstimateReadsBack) {
       "none.yaml");
 }
 
+TEST_F(Cli, RenderLikeATwinsEveryFrameOfAnImageSet) {
+  // vdock's renderer's twin of the Cycles subset a: the same frames, poses, rig and
+  // marker, in the same format, which the accuracy experiment then reads.
+  const std::string set = VDOCK_SOURCE_DIR "/data/validation/cycles_stereo/a";
+  const std::filesystem::path out = dir_ / "twin";
+  const CliRun r = vdock("render --like " + set + " --out " + out.string(), dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto like = nlohmann::json::parse(slurp(set + "/truth.json"));
+  const auto twin = nlohmann::json::parse(slurp(out / "truth.json"));
+  ASSERT_EQ(twin["frames"].size(), like["frames"].size());
+  for (size_t i = 0; i < like["frames"].size(); ++i) {
+    const auto &a = like["frames"][i], &b = twin["frames"][i];
+    EXPECT_EQ(a["id"], b["id"]);
+    EXPECT_EQ(a["ftu"].get<double>(), b["ftu"].get<double>());
+    EXPECT_EQ(a["leds"], b["leds"]);
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(a["T_left_marker"]["position_mm"][k].get<double>(),
+                  b["T_left_marker"]["position_mm"][k].get<double>(), 1e-6);
+    EXPECT_TRUE(std::filesystem::is_regular_file(out / b["left"].get<std::string>()));
+  }
+  EXPECT_EQ(slurp(out / "marker.json").empty(), false);
+  // The twin is scored like any set.
+  const CliRun acc = vdock("experiment accuracy --images " + out.string() +
+                               " --generations 300 --methods rmga --out " + (dir_ / "acc").string(),
+                           dir_);
+  ASSERT_EQ(acc.exit_code, 0) << acc.err;
+  const auto s = nlohmann::json::parse(slurp(dir_ / "acc" / "summary.json"));
+  EXPECT_EQ(s["totals"]["rmga"]["frames"].get<size_t>(), like["frames"].size());
+  EXPECT_GT(s["totals"]["rmga"]["detection_rate"].get<double>(), 0.5);
+  // An existing output folder is never overwritten.
+  expectOneLineError(vdock("render --like " + set + " --out " + out.string(), dir_), "twin");
+  EXPECT_FALSE(std::filesystem::exists(out.string() + ".partial"));
+}
+
 TEST_F(Cli, CalibrateWaterRefitsTheCompiledTurbidityConstant) {
   // One noise draw and the compiled veil factor: the fit must land on the compiled
   // scattering constant (0.16 /m per FTU; measured 0.1606) and write its figure.

@@ -69,10 +69,11 @@ TEST(PoseVerification, TruePoseIsVerifiedAndItsErrorIsWithinThreeSigma) {
     EXPECT_LT(pe, 8.0) << "pose " << i;
     within += pe <= 3 * v.position_sigma_mm && re <= 3 * v.rotation_sigma_deg;
   }
-  // The stage still refuses some true poses (docs/estimator.md, verification): in this
-  // draw the contrast locator is pulled 37 px off the green sphere by clutter in its
-  // ring (pose 0), and the blue sphere's contrast has no hue at pose 2.
-  EXPECT_LE(refused, 2);
+  // Located on their rims, every true pose of this draw is verified (before the rim
+  // locator, on the contrast maximum alone, two were refused: clutter in the ring
+  // pulled it 37 px off the green sphere at pose 0, and the blue sphere's contrast had
+  // no hue at pose 2).
+  EXPECT_EQ(refused, 0);
   EXPECT_GE(within, n - 1 - refused);
 }
 
@@ -109,6 +110,20 @@ TEST(PoseVerification, RotationThatMovesOneSphereOffItsImageIsRefused) {
   EXPECT_NE(v.reason.find("blue"), std::string::npos) << v.reason;
 }
 
+TEST(PoseVerification, EstimateTurnedAwayFromTheLocatedCentresIsRefused) {
+  const Pair p = makePair(makePose(Eigen::Quaterniond::Identity(), {60, 0, 650}), 8);
+  // Turned 1 degree about the optical axis through the marker origin: every sphere
+  // moves under a pixel, so all are located, and the refit to them comes back.
+  Eigen::Isometry3d turned = p.truth;
+  turned.linear() = Eigen::AngleAxisd(1.0 * kDeg, Eigen::Vector3d::UnitZ()) * p.truth.linear();
+  VerificationOptions o;
+  ASSERT_TRUE(verifyMarkerPose(p.rig, p.model, turned, p.left, p.right, o).verified);
+  o.max_correction_deg = 0.2;
+  const VerificationResult v = verifyMarkerPose(p.rig, p.model, turned, p.left, p.right, o);
+  EXPECT_FALSE(v.verified);
+  EXPECT_NE(v.reason.find("turned"), std::string::npos) << v.reason;
+}
+
 TEST(PoseVerification, EmptyFramesVerifyNothing) {
   const Pair p = makePair(makePose(Eigen::Quaterniond::Identity(), {60, 0, 650}), 9);
   cv::Mat blank_l(p.left.size(), p.left.type(), cv::Scalar(95, 105, 70));
@@ -137,6 +152,12 @@ TEST(PoseVerification, InvalidOptionsNameTheField) {
   o = {};
   o.chi2_false_alarm = 0.7;
   EXPECT_NE(o.validate().find("chi2_false_alarm"), std::string::npos);
+  o = {};
+  o.max_correction_deg = 0;
+  EXPECT_NE(o.validate().find("max_correction_deg"), std::string::npos);
+  o = {};
+  o.rim_sigma_per_radius = -1;
+  EXPECT_NE(o.validate().find("rim_sigma_per_radius"), std::string::npos);
   RmgaOptions ro;
   ro.verification.reach_radii = 0;
   EXPECT_THROW(RmgaEstimator(testing::exampleRig(), seedMarker(), ro), std::exception);

@@ -2,6 +2,8 @@
 // underwater stereo simulator and writes what `vdock estimate` reads (L_*.png,
 // R_*.png, stereo.yaml, marker.json) plus the ground truth (truth.json), which no
 // estimator may read.
+// `vdock render --like SET --out DIR`: vdock's twin of a stereo image set, frame for
+// frame (experiment/stereo_set_twin.h).
 
 #include <cstdio>
 #include <filesystem>
@@ -15,6 +17,7 @@
 #include "camera/stereo_rig.h"
 #include "core/error.h"
 #include "core/json_file.h"
+#include "experiment/stereo_set_twin.h"
 #include "sim/scene.h"
 #include "sim/stereo_renderer.h"
 #include "target/marker_model.h"
@@ -23,9 +26,20 @@ namespace vdock::app {
 namespace {
 
 struct RenderArgs {
-  std::string scene;
+  std::string scene, like;
   std::string out;
+  uint64_t seed = 1;
 };
+
+void runTwin(const RenderArgs& args) {
+  experiment::TwinOptions o;
+  o.seed = args.seed;
+  const int n = experiment::renderTwinSets(args.like, args.out, o, [](int done, int total) {
+    if (done % 20 == 0 || done == total) std::cerr << "[" << done << "/" << total << "]\n";
+  });
+  std::cout << "rendered " << n << " stereo pair(s) like " << args.like << " to " << args.out
+            << "\n";
+}
 
 void runRender(const RenderArgs& args) {
   const sim::Scene scene = sim::readScene(args.scene);
@@ -77,9 +91,18 @@ void runRender(const RenderArgs& args) {
 const CommandRegistration kRender("render", [](CLI::App& root) {
   auto* cmd = root.add_subcommand("render", "Render a simulated underwater stereo sequence");
   auto args = std::make_shared<RenderArgs>();
-  cmd->add_option("--scene", args->scene, "scene file (YAML, see docs/simulator.md)")->required();
+  auto* scene = cmd->add_option("--scene", args->scene, "scene file (YAML, see docs/simulator.md)");
+  auto* like = cmd->add_option("--like", args->like,
+                               "a stereo image set (docs/validation_sets.md): render its frames "
+                               "(rig, marker, pose, water, light) with vdock's simulator");
+  scene->excludes(like);
+  cmd->add_option("--seed", args->seed, "sensor noise seed (with --like)");
   cmd->add_option("--out", args->out, "output folder")->required();
-  cmd->callback([args] { runRender(*args); });
+  cmd->callback([args] {
+    if (args->like.empty() && args->scene.empty())
+      throw InputError("render", "--scene", "one of --scene or --like is required");
+    args->like.empty() ? runRender(*args) : runTwin(*args);
+  });
 });
 
 }  // namespace

@@ -43,6 +43,19 @@ StereoSetFrame readFrame(const fs::path& dir, const nlohmann::json& f, const std
   } else {
     throw InputError(src, "leds", "expected \"on\", \"off\" or a boolean");
   }
+  if (f.contains("led_current_ma")) {
+    const auto& currents = f.at("led_current_ma");
+    if (!currents.is_object()) throw InputError(src, "led_current_ma", "expected an object");
+    for (const auto& [colour, value] : currents.items()) {
+      const double ma = requireNumber(currents, colour, src);
+      if (ma < 0 || ma > 16) throw InputError(src, "led_current_ma." + colour, "expected 0..16 mA");
+      fr.led_current_ma.push_back({colour, ma});
+    }
+  }
+  if (f.contains("lamp")) {
+    if (!f.at("lamp").is_boolean()) throw InputError(src, "lamp", "expected a boolean");
+    fr.lamp = f.at("lamp").get<bool>();
+  }
   return fr;
 }
 }  // namespace

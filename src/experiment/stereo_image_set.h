@@ -34,6 +34,10 @@ struct StereoSetFrame {
   double ftu = 0, lux = 0;
   std::string lighting;  // "day", "night" or "dark" (from lux when the frame omits it)
   bool leds = false;
+  // Optional (empty / false when the frame omits them): each LED's current (mA, 0..16)
+  // and whether the vehicle's lamp was on, which a re-render of the frame needs.
+  std::vector<std::pair<std::string, double>> led_current_ma;
+  bool lamp = false;
 };
 
 struct StereoImageSet {

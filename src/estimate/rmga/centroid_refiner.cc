@@ -16,6 +16,7 @@
 #include "estimate/rmga/pose_levenberg_marquardt.h"
 #include "estimate/rmga/sphere_contrast.h"
 #include "estimate/rmga/sphere_image_centre.h"
+#include "estimate/rmga/sphere_rim.h"
 #include "geometry/se3.h"
 
 namespace vdock {
@@ -126,113 +127,6 @@ bool halfLevelCrossing(const std::vector<double>& p, double t0, double step, dou
   const double a = p[cross - 1], b = p[cross];
   *t_edge = t0 + (cross - 1 + (a - mid) / (a - b)) * step;
   return true;
-}
-
-// The rim along a spoke from uv (direction dir, predicted rim at rim_r pixels) on the
-// image in linear light: the colour is projected on the difference between the
-// sphere's colour just inside the rim (0.7-0.85 radii) and the background just outside
-// it (1.2-1.35 radii), whatever the background is (water or the marker box). A
-// symmetric blur (forward scatter) of an edge crosses the half level at the edge in
-// linear light; an additive veil or a slowly varying glow shifts both levels alike.
-// With `colour`, the spoke also needs the inside-outside difference to carry that
-// colour (contrastColourMembership >= 0.5): the test that replaces the label map's
-// membership where the pixels themselves have lost the sphere's hue.
-bool rimOnImage(const cv::Mat& bgr, const Eigen::Vector2d& uv, const Eigen::Vector2d& dir,
-                double rim_r, double* t_edge, const ColorClass* colour = nullptr) {
-  const double step = 0.25, t0 = 0.6 * rim_r, t1 = 1.45 * rim_r;
-  const int n = static_cast<int>((t1 - t0) / step) + 1;
-  // Profile buffers reused across spokes (this runs ~200 times a frame).
-  thread_local std::vector<Eigen::Vector3d> c;
-  c.resize(n);
-  Eigen::Vector3d in = Eigen::Vector3d::Zero(), out = Eigen::Vector3d::Zero();
-  int n_in = 0, n_out = 0;
-  // Bilinear samples in linear light ((u, v) clamped into the image), the 2x2 block's
-  // values kept while consecutive samples (0.25 px apart) stay in it.
-  const auto& lin = srgbToLinearTable();
-  int bx = -1, by = -1;
-  double block[4][3] = {};
-  for (int i = 0; i < n; ++i) {
-    const double t = t0 + i * step;
-    const Eigen::Vector2d p = uv + t * dir;
-    // Truncation, not floor: they differ only below 0, which the clamp takes to 0 anyway.
-    const int x0 = std::clamp(static_cast<int>(p.x()), 0, bgr.cols - 2);
-    const int y0 = std::clamp(static_cast<int>(p.y()), 0, bgr.rows - 2);
-    if (x0 != bx || y0 != by) {
-      for (int dy = 0; dy < 2; ++dy) {
-        const uint8_t* row = bgr.ptr<uint8_t>(y0 + dy) + 3 * x0;
-        for (int k = 0; k < 6; ++k) block[2 * dy + k / 3][k % 3] = lin[row[k]];
-      }
-      bx = x0;
-      by = y0;
-    }
-    const double fx = p.x() - x0, fy = p.y() - y0;
-    const double w[4] = {(1.0 - fy) * (1.0 - fx), (1.0 - fy) * fx, fy * (1.0 - fx), fy * fx};
-    for (int ch = 0; ch < 3; ++ch) {
-      double sum = 0.0;
-      for (int k = 0; k < 4; ++k) sum += w[k] * block[k][ch];
-      c[i][ch] = sum;
-    }
-    if (t >= 0.7 * rim_r && t <= 0.85 * rim_r) in += c[i], ++n_in;
-    if (t >= 1.2 * rim_r && t <= 1.35 * rim_r) out += c[i], ++n_out;
-  }
-  if (n_in == 0 || n_out == 0) return false;
-  in /= n_in;
-  out /= n_out;
-  const Eigen::Vector3d d = in - out;
-  // Contrast at least ~3 sRGB levels at mid-grey.
-  if (d.norm() < 0.006) return false;
-  if (colour && contrastColourMembership(*colour, d) < 0.5) return false;
-  thread_local std::vector<double> p;
-  p.resize(n);
-  for (int i = 0; i < n; ++i) p[i] = (c[i] - out).dot(d) / d.squaredNorm();
-  // The edge is where the profile falls fastest: the fall over a window of 2h pixels
-  // (+-h); the first peak of it outward from 0.8 radii that reaches half the largest
-  // fall in 0.8-1.25 radii (a face of the box just outside the rim can make a second,
-  // larger step further out), located by the centroid of the fall above 30 % of the
-  // peak within max(1, h) pixels of it. (Not the half level between the two sides:
-  // that moves with every change of the background beyond the rim and with the
-  // sphere's shading.) The window is the narrowest of 1, 2 and 4 pixels over which the
-  // profile falls by at least 0.3 of the contrast: a sharp rim is located on a 1-pixel
-  // window, one blurred by forward scatter (at 40 FTU the narrow lobe spreads a rim over
-  // 4-5 px, a fall of 0.1 of the contrast per pixel) on a wider one, which averages the
-  // noise of its weak gradient; a symmetric blur leaves the steepest point in place.
-  for (const double h_px : {0.5, 1.0, 2.0}) {
-    const int h = static_cast<int>(std::lround(h_px / step));
-    thread_local std::vector<double> g;
-    g.assign(n, 0.0);
-    double g_max = 0.0;
-    for (int i = h; i + h < n; ++i) {
-      g[i] = p[i - h] - p[i + h];
-      const double t = t0 + i * step;
-      if (t >= 0.8 * rim_r && t <= 1.25 * rim_r) g_max = std::max(g_max, g[i]);
-    }
-    if (g_max < 0.3) continue;  // a fall of at least 0.3 of the contrast over the window
-    int best = -1;
-    for (int i = h + 1; i + h + 1 < n; ++i) {
-      const double t = t0 + i * step;
-      if (t < 0.8 * rim_r || t > 1.25 * rim_r) continue;
-      if (g[i] >= 0.5 * g_max && g[i] >= g[i - 1] && g[i] >= g[i + 1]) {
-        best = i;
-        break;
-      }
-    }
-    if (best < 0) return false;
-    const int w = static_cast<int>(std::lround(std::max(1.0, h_px) / step));
-    double sw = 0, st = 0;
-    for (int i = std::max(h, best - w); i <= std::min(n - 1 - h, best + w); ++i) {
-      const double gi = g[i] - 0.3 * g[best];
-      if (gi <= 0) continue;
-      sw += gi;
-      st += gi * (t0 + i * step);
-    }
-    if (sw <= 0) return false;
-    // The profile must not rise again outside the edge (clutter, another blob).
-    for (int i = best + w; i < n; ++i)
-      if (p[i] > 0.8) return false;
-    *t_edge = st / sw;
-    return true;
-  }
-  return false;
 }
 
 // The same on the colour membership (no image at hand): inside 0.4-0.7 radii, outside

@@ -10,6 +10,7 @@
 #include "estimate/rmga/pose_levenberg_marquardt.h"
 #include "estimate/rmga/sphere_contrast.h"
 #include "estimate/rmga/sphere_image_centre.h"
+#include "estimate/rmga/sphere_rim.h"
 
 namespace vdock {
 
@@ -100,6 +101,24 @@ void locateViews(const MarkerModel& model, const cv::Mat& left_bgr, const cv::Ma
     if (!locateSphereByContrast(v.right ? right_bgr : left_bgr, v.predicted, v.radius_px, cls,
                                 o.reach_radii * v.radius_px, &uv, &c))
       continue;
+    // The rim around the prediction, when it can be followed, places the sphere free of
+    // its surroundings' pull on the contrast's maximum; the contrast is then measured
+    // there. (Followed from the contrast's maximum instead, it converges on the true rim
+    // less often: that maximum lies up to a radius off on both image sources.)
+    std::vector<std::pair<Eigen::Vector2d, double>> avoid;
+    for (const SphereViewEvidence& w : *views)
+      if (w.right == v.right && w.sphere != v.sphere && w.radius_px > 0.0)
+        avoid.push_back({w.predicted, 1.3 * w.radius_px + 2.0});
+    const cv::Mat& image = v.right ? right_bgr : left_bgr;
+    RimCircle rim;
+    SphereContrast at_rim;
+    if (o.rim_centres && fitRimCircle(image, v.predicted, v.radius_px, avoid, &rim) &&
+        measureSphereContrast(image, rim.centre, v.radius_px, cls, &at_rim)) {
+      v.by_rim = true;
+      uv = rim.centre;
+      c = at_rim;
+      v.rim_sigma_px = rim.sigma_px;
+    }
     v.found = uv;
     v.significance = c.significance();
     v.colour = c.colour;
@@ -111,10 +130,29 @@ void locateViews(const MarkerModel& model, const cv::Mat& left_bgr, const cv::Ma
           contrastColourMembership(model.colors[k], c.colourEvidence()) > v.colour)
         v.identified = false;
     v.located = v.significance >= o.min_significance && v.identified;
-    const double noise_px = o.centre_sigma_noise_gain * v.radius_px / std::max(v.significance, 1.0);
-    v.sigma_px =
-        std::sqrt(std::pow(o.centre_sigma_floor_px, 2) +
-                  std::pow(o.centre_sigma_per_radius * v.radius_px, 2) + noise_px * noise_px);
+    // A sphere whose rim was followed but that is darker than its surroundings (a passive
+    // sphere before the bright box) is identified by its chromaticity instead.
+    if (!v.located && v.by_rim && !c.clipped) {
+      const double chroma = contrastColourMembership(cls, c.chromaticity_bgr);
+      bool own = chroma >= o.min_colour;
+      for (size_t k = 0; k < model.colors.size() && own; ++k)
+        if (static_cast<int>(k) != model.spheres[v.sphere].color &&
+            contrastColourMembership(model.colors[k], c.chromaticity_bgr) > chroma)
+          own = false;
+      if (own && c.chromaSignificance() >= o.min_significance) {
+        v.located = v.identified = v.by_chromaticity = true;
+        v.colour = chroma;
+        v.significance = c.chromaSignificance();
+      }
+    }
+    // The measurement's own error: the rim fit's standard error, or the pixel noise
+    // around the sphere over its contrast.
+    const double own_px =
+        v.by_rim ? v.rim_sigma_px
+                 : o.centre_sigma_noise_gain * v.radius_px / std::max(v.significance, 1.0);
+    const double per_radius = v.by_rim ? o.rim_sigma_per_radius : o.centre_sigma_per_radius;
+    v.sigma_px = std::sqrt(std::pow(o.centre_sigma_floor_px, 2) +
+                           std::pow(per_radius * v.radius_px, 2) + own_px * own_px);
   }
 }
 
@@ -203,6 +241,7 @@ std::string VerificationOptions::validate() const {
   if (!(min_colour >= 0 && min_colour <= 1)) return "min_colour: expected 0..1";
   if (!(centre_sigma_floor_px > 0)) return "centre_sigma_floor_px: expected > 0";
   if (!(centre_sigma_per_radius >= 0)) return "centre_sigma_per_radius: expected >= 0";
+  if (!(rim_sigma_per_radius >= 0)) return "rim_sigma_per_radius: expected >= 0";
   if (!(centre_sigma_noise_gain >= 0)) return "centre_sigma_noise_gain: expected >= 0";
   if (!(max_normalised_residual > 0)) return "max_normalised_residual: expected > 0";
   if (!(chi2_false_alarm > 0 && chi2_false_alarm < 0.5))
@@ -212,6 +251,7 @@ std::string VerificationOptions::validate() const {
   if (min_stereo_spheres < 1 || min_stereo_spheres > min_spheres)
     return "min_stereo_spheres: expected 1..min_spheres";
   if (!(max_correction_mm > 0)) return "max_correction_mm: expected > 0";
+  if (!(max_correction_deg > 0)) return "max_correction_deg: expected > 0";
   return "";
 }
 
@@ -299,6 +339,22 @@ VerificationResult verifyMarkerPose(const StereoRig& rig, const MarkerModel& mod
     why.precision(1);
     why << "the located spheres fit a pose " << moved << " mm from the estimate (3 sigma "
         << 3.0 * p_sigma << " mm)";
+    out.reason = why.str();
+    return out;
+  }
+  // ... and within 3 of P's rotation sigmas (the root of the rotation block's trace) and
+  // max_correction_deg of P's attitude: located centres that fit P while the estimate is
+  // turned away from it (a flat marker's tilt ambiguity) refuse the estimate.
+  const double r_sigma_deg =
+      std::sqrt(out.covariance.bottomRightCorner<3, 3>().trace()) * 180.0 / kPi;
+  const double turned_deg =
+      Eigen::AngleAxisd(T.linear() * P.linear().transpose()).angle() * 180.0 / kPi;
+  if (turned_deg > std::min(o.max_correction_deg, 3.0 * r_sigma_deg)) {
+    std::ostringstream why;
+    why << std::fixed;
+    why.precision(1);
+    why << "the located spheres fit a pose turned " << turned_deg
+        << " deg from the estimate (3 sigma " << 3.0 * r_sigma_deg << " deg)";
     out.reason = why.str();
     return out;
   }

@@ -26,7 +26,9 @@
 //   4. P's covariance from the fit's Jacobian (Gauss-Newton, (J^T W J)^-1, scaled by
 //      chi^2 / dof when that exceeds 1) in (marker origin in the left camera frame, mm;
 //      rotation about the origin, rad);
-//   5. the given pose lies within 3 of P's position sigmas and max_correction_mm of P;
+//   5. the given pose lies within 3 of P's position sigmas and max_correction_mm of P,
+//      and within 3 of its rotation sigmas (root of the rotation block's trace) and
+//      max_correction_deg of P's attitude;
 //   6. P's position sigma is at most max_position_sigma_mm (a detection must be right
 //      to 20 mm: 2 sigma).
 // The given pose is reported (the refiners' pose is more precise than the located
@@ -57,7 +59,10 @@ struct VerificationOptions {
   int min_spheres = 3;                    // >= 3
   int min_stereo_spheres = 2;             // >= 1, <= min_spheres
   double max_correction_mm = 30.0;        // > 0: largest distance of the given pose from P
-  double max_position_sigma_mm = 10.0;    // > 0: largest position sigma of a detection (mm)
+  double max_correction_deg = 10.0;       // > 0: largest rotation of the given pose from P
+  double max_position_sigma_mm = 6.5;     // > 0: largest position sigma of a detection (mm)
+  bool rim_centres = true;             // locate on the rim (sphere_rim.h) where it can be followed
+  double rim_sigma_per_radius = 0.03;  // >= 0: a rim-located centre's error per image radius
 
   // Empty when valid, else the first offending field and what it needs.
   std::string validate() const;
@@ -70,8 +75,11 @@ struct SphereViewEvidence {
   bool located = false;
   Eigen::Vector2d predicted = Eigen::Vector2d::Zero(), found = Eigen::Vector2d::Zero();
   double radius_px = 0.0, significance = 0.0, colour = 0.0;
-  bool identified = false;  // colour >= min_colour and above every other class's
-  double sigma_px = 0.0;    // modelled localisation error of `found`
+  bool identified = false;       // colour >= min_colour and above every other class's
+  double sigma_px = 0.0;         // modelled localisation error of `found`
+  bool by_rim = false;           // `found` is the rim circle's centre
+  bool by_chromaticity = false;  // identified by its chromaticity (darker than around it)
+  double rim_sigma_px = 0.0;     // that fit's standard error
 };
 
 struct VerificationResult {

@@ -126,6 +126,13 @@ bool measureSphereContrast(const cv::Mat& bgr, const Eigen::Vector2d& uv, double
   c.signal = c.difference_bgr.dot(u);
   c.noise = std::sqrt(u.cwiseProduct(u).dot(var_ring) * (1.0 / n_in + 1.0 / n_ring));
   c.colour = contrastColourMembership(cls, c.difference_bgr);
+  const Eigen::Vector3d mean_in = sum_in / n_in;
+  const double in_total = mean_in.sum(), ring_total = mean_ring.sum();
+  if (in_total > 1e-6 && ring_total > 1e-6) {
+    c.chromaticity_bgr = mean_in / in_total - mean_ring / ring_total;
+    c.chroma_signal = c.chromaticity_bgr.dot(u);
+    c.chroma_noise = c.noise / ring_total;
+  }
   // A clipped inside has lost its hue; its light's colour is the halo's: the ring over
   // the background beyond it.
   c.clipped = 2 * n_clipped >= n_in;

@@ -45,6 +45,16 @@ struct SphereContrast {
   // The colour difference that carries the sphere's hue: the halo's when clipped and the
   // halo stands 5 noise sigmas out of the background, else inside minus ring.
   const Eigen::Vector3d& colourEvidence() const { return has_halo ? halo_bgr : difference_bgr; }
+  // Chromaticity: the inside's colour over its channel sum minus the ring's, which keeps
+  // the sphere's hue when the sphere is darker than its surroundings (a passive sphere
+  // before the daylit marker box), where the difference of the means has none; its
+  // component along classColourDirection and that component's noise (the ring's pixel
+  // spread over the ring's channel sum).
+  Eigen::Vector3d chromaticity_bgr = Eigen::Vector3d::Zero();
+  double chroma_signal = 0.0, chroma_noise = 0.0;
+  double chromaSignificance() const {
+    return chroma_noise > 0.0 ? chroma_signal / chroma_noise : 0.0;
+  }
   int inside_samples = 0, ring_samples = 0;
   double significance() const { return noise > 0.0 ? signal / noise : 0.0; }
 };
