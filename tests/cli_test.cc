@@ -423,6 +423,33 @@ TEST_F(Cli, RenderLikeATwinsEveryFrameOfAnImageSet) {
   EXPECT_FALSE(std::filesystem::exists(out.string() + ".partial"));
 }
 
+TEST_F(Cli, VerifyTruthLocatesTheSpheresOnTheirRimsBetterThanByContrast) {
+  // At the true poses of the Cycles subset a: rim centres lie a median 0.026 radii from
+  // where the truth puts them and verify 10 of its 26 frames; contrast centres 0.33 radii
+  // and 1 frame (measured on 26 frames).
+  const std::string set = VDOCK_SOURCE_DIR "/data/validation/cycles_stereo/a";
+  const size_t frames = nlohmann::json::parse(slurp(set + "/truth.json"))["frames"].size();
+  nlohmann::json on, off;
+  for (const char* rim : {"on", "off"}) {
+    const std::filesystem::path out = dir_ / (std::string("vt_") + rim);
+    const CliRun r = vdock("experiment verify-truth --images " + set + " --out " + out.string() +
+                               " --rim-centres " + rim,
+                           dir_);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    (std::string(rim) == "on" ? on : off) = nlohmann::json::parse(slurp(out / "summary.json"));
+    const std::string csv = slurp(out / "views.csv");
+    EXPECT_EQ(static_cast<size_t>(std::count(csv.begin(), csv.end(), '\n')), 1 + 6 * frames);
+  }
+  EXPECT_EQ(on["frames"].get<size_t>(), frames);
+  EXPECT_LT(on["offset_radii_median"].get<double>(), 0.1);
+  EXPECT_GT(off["offset_radii_median"].get<double>(), 0.2);
+  EXPECT_GT(on["verified_at_truth"].get<int>(), off["verified_at_truth"].get<int>());
+  expectOneLineError(vdock("experiment verify-truth --images " + (dir_ / "none").string() +
+                               " --out " + (dir_ / "vt").string(),
+                           dir_),
+                     "none");
+}
+
 TEST_F(Cli, CalibrateWaterRefitsTheCompiledTurbidityConstant) {
   // One noise draw and the compiled veil factor: the fit must land on the compiled
   // scattering constant (0.16 /m per FTU; measured 0.1606) and write its figure.

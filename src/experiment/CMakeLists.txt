@@ -8,7 +8,8 @@ set(VDOCK_RECOGNITION_SOURCES marker_recognition.cc fitness_turbidity.cc led_cur
 set(VDOCK_DOCKING_TESTS rendered_docking_test.cc marker_recognition_test.cc
   docking_trials_test.cc)
 # The accuracy sweep of issue 3 (vdock experiment accuracy).
-set(VDOCK_ACCURACY_SOURCES accuracy_sweep.cc accuracy_images.cc stereo_image_set.cc stereo_set_twin.cc)
+set(VDOCK_ACCURACY_SOURCES accuracy_sweep.cc accuracy_images.cc stereo_image_set.cc stereo_set_twin.cc
+  verification_at_truth.cc)
 set(VDOCK_ACCURACY_TESTS accuracy_sweep_test.cc apriltag_estimator_test.cc
   marker_observability_test.cc)
 # Closed-loop arm docking onto the refuelling connector and the seed-003 experiments

@@ -27,15 +27,6 @@ std::unique_ptr<MarkerPoseEstimator> makeEstimator(const std::string& method,
   throw InputError("--methods", "", "unknown method '" + method + "' (expected rmga, blobs)");
 }
 
-cv::Mat readFrameImage(const std::filesystem::path& path, const PinholeCamera& cam) {
-  cv::Mat img = readImageBgr(path.string());
-  if (img.cols != cam.width() || img.rows != cam.height())
-    throw InputError(path.string(), "",
-                     "image is " + std::to_string(img.cols) + "x" + std::to_string(img.rows) +
-                         ", the calibration says " + std::to_string(cam.width()) + "x" +
-                         std::to_string(cam.height()));
-  return img;
-}
 }  // namespace
 
 std::vector<AccuracyRow> runAccuracyOnImages(
@@ -49,8 +40,8 @@ std::vector<AccuracyRow> runAccuracyOnImages(
     for (const auto& m : o.methods) estimators.push_back(makeEstimator(m, set, o));
     for (size_t i = 0; i < set.frames.size(); ++i) {
       const StereoSetFrame& fr = set.frames[i];
-      const cv::Mat left = readFrameImage(fr.left, set.rig.left);
-      const cv::Mat right = readFrameImage(fr.right, set.rig.right);
+      const cv::Mat left = readSetImage(fr.left, set.rig.left);
+      const cv::Mat right = readSetImage(fr.right, set.rig.right);
       std::ostringstream line;
       line << set.name << "/" << fr.id << " " << fr.ftu << " FTU " << fr.lighting << " LEDs "
            << (fr.leds ? "on" : "off") << ":";

@@ -7,6 +7,7 @@
 #include "core/json_file.h"
 #include "estimate/pose_json.h"
 #include "experiment/accuracy_sweep.h"
+#include "io/image_source.h"
 
 namespace vdock::experiment {
 
@@ -85,6 +86,16 @@ StereoImageSet readStereoImageSet(const fs::path& dir) {
   }
   if (set.frames.empty()) throw InputError(src, "frames", "no frames");
   return set;
+}
+
+cv::Mat readSetImage(const fs::path& path, const PinholeCamera& cam) {
+  cv::Mat img = readImageBgr(path.string());
+  if (img.cols != cam.width() || img.rows != cam.height())
+    throw InputError(path.string(), "",
+                     "image is " + std::to_string(img.cols) + "x" + std::to_string(img.rows) +
+                         ", the calibration says " + std::to_string(cam.width()) + "x" +
+                         std::to_string(cam.height()));
+  return img;
 }
 
 std::vector<StereoImageSet> readStereoImageSets(const fs::path& dir) {

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include <Eigen/Geometry>
+#include <opencv2/core.hpp>
 
 #include "camera/stereo_rig.h"
 #include "target/marker_model.h"
@@ -49,6 +50,10 @@ struct StereoImageSet {
 };
 
 StereoImageSet readStereoImageSet(const std::filesystem::path& dir);
+
+// One of a frame's images (8-bit BGR); throws InputError naming the file when it cannot
+// be read or its size is not the camera's.
+cv::Mat readSetImage(const std::filesystem::path& path, const PinholeCamera& cam);
 
 // DIR itself when it holds truth.json, else every subfolder that does.
 std::vector<StereoImageSet> readStereoImageSets(const std::filesystem::path& dir);
