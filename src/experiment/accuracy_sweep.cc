@@ -21,6 +21,8 @@ namespace vdock::experiment {
 namespace {
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
+}  // namespace
+
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
   std::sort(v.begin(), v.end());
@@ -29,7 +31,6 @@ double quantile(std::vector<double> v, double q) {
   const size_t j = std::min(i + 1, v.size() - 1);
   return v[i] + (pos - i) * (v[j] - v[i]);
 }
-}  // namespace
 
 std::string lightingName(double lux) {
   if (lux >= 500) return "day";

@@ -82,6 +82,10 @@ struct AccuracySummaryRow {
   double rotation_error_deg_median = 0, rotation_error_deg_p95 = 0;
 };
 
+// The q-quantile (0..1) of v, linearly interpolated between order statistics; NaN when
+// v is empty.
+double quantile(std::vector<double> v, double q);
+
 std::string lightingName(double lux);  // "day" (>= 500 lx), "night" (> 0), "dark"
 
 // The row fields that come from an estimate scored against the truth: the poses, the

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "experiment/accuracy_sweep.h"
+
 namespace vdock::experiment {
 
 std::vector<TruthVerificationFrame> verifyAtTruth(const std::vector<StereoImageSet>& sets,
@@ -23,14 +25,6 @@ std::vector<TruthVerificationFrame> verifyAtTruth(const std::vector<StereoImageS
     }
   return out;
 }
-
-namespace {
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())))];
-}
-}  // namespace
 
 TruthVerificationSummary summariseTruthVerification(
     const std::vector<TruthVerificationFrame>& frames) {

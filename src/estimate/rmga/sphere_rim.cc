@@ -112,7 +112,7 @@ bool rimOnImage(const cv::Mat& bgr, const Eigen::Vector2d& uv, const Eigen::Vect
 
 namespace {
 
-constexpr int kSpokes = 32;
+constexpr int kRimSpokes = 32;
 
 // Rim points on the spokes from c that stay in the image and clear of `avoid`.
 std::vector<std::pair<int, Eigen::Vector2d>> castSpokes(
@@ -122,8 +122,8 @@ std::vector<std::pair<int, Eigen::Vector2d>> castSpokes(
   const auto inside = [&bgr](const Eigen::Vector2d& p) {
     return p.x() >= 1.0 && p.y() >= 1.0 && p.x() <= bgr.cols - 2.0 && p.y() <= bgr.rows - 2.0;
   };
-  for (int k = 0; k < kSpokes; ++k) {
-    const double a = 2.0 * M_PI * k / kSpokes;
+  for (int k = 0; k < kRimSpokes; ++k) {
+    const double a = 2.0 * M_PI * k / kRimSpokes;
     const Eigen::Vector2d dir(std::cos(a), std::sin(a));
     const Eigen::Vector2d end = c + 1.45 * radius_px * dir;
     if (!inside(c + 0.6 * radius_px * dir) || !inside(end)) continue;
@@ -176,7 +176,7 @@ bool fitRimCircle(const cv::Mat& bgr, const Eigen::Vector2d& uv0, double radius_
     // 1. Rim points around the current centre, enough of them and around half the outline.
     const auto points = castSpokes(bgr, c, radius_px, avoid);
     ok = false;
-    if (static_cast<int>(points.size()) < kSpokes / 4) break;
+    if (static_cast<int>(points.size()) < kRimSpokes / 4) break;
     // 2. The circle, refitted without the points far from it.
     std::vector<Eigen::Vector2d> p;
     std::vector<int> spoke;
@@ -197,16 +197,16 @@ bool fitRimCircle(const cv::Mat& bgr, const Eigen::Vector2d& uv0, double radius_
       if (kept.size() == p.size()) break;
       p = kept;
       spoke = kept_spoke;
-      if (static_cast<int>(p.size()) < kSpokes / 4) break;
+      if (static_cast<int>(p.size()) < kRimSpokes / 4) break;
       res = fitCircle(p, &cc, &r, &JtJ);
     }
-    if (static_cast<int>(p.size()) < kSpokes / 4) break;
+    if (static_cast<int>(p.size()) < kRimSpokes / 4) break;
     int widest_gap = 0;
     for (size_t i = 0; i < spoke.size(); ++i) {
-      const int next = i + 1 < spoke.size() ? spoke[i + 1] : spoke[0] + kSpokes;
+      const int next = i + 1 < spoke.size() ? spoke[i + 1] : spoke[0] + kRimSpokes;
       widest_gap = std::max(widest_gap, next - spoke[i]);
     }
-    if (widest_gap > kSpokes / 2) break;
+    if (widest_gap > kRimSpokes / 2) break;
     if (std::abs(r - radius_px) > 0.35 * radius_px || (cc - uv0).norm() > 0.5 * radius_px) break;
     // 3. The centre's standard error from the residuals' scatter.
     double ss = 0.0;
