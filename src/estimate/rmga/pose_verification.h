@@ -7,20 +7,25 @@
 // (sphere_image_centre.h). A view is *expected* when the sphere's disc, grown by
 // margin_radii, lies inside the image and clear of every other sphere's disc; only
 // expected views are used, nothing is assumed of the others (cut by a border,
-// occluded, out of view). In each expected view the sphere is looked for by its
-// contrast with its surroundings (sphere_contrast.h: inside minus ring in linear light,
-// significance against the ring's own pixel noise, the difference's colour) within
-// reach_radii of the prediction. The pose is then tested on what was found:
+// occluded, out of view). In each expected view the sphere is located on its rim
+// around the prediction (sphere_rim.h, fitRimCircle; with rim_centres), else by its
+// contrast with its surroundings within reach_radii of the prediction
+// (sphere_contrast.h: inside minus ring in linear light, significance against the
+// ring's own pixel noise, the difference's colour), and the contrast is measured at
+// the centre found. The pose is then tested on what was found:
 //   1. every expected view located (significance >= min_significance, colour >=
 //      min_colour and above every other class's membership of the same colour: the
-//      sphere is identified); otherwise not verified, the reason names sphere and view;
+//      sphere is identified; a rim-located sphere darker than its ring may pass on its
+//      chromaticity instead, by the same three tests); otherwise not verified, the
+//      reason names sphere and view;
 //   2. at least min_spheres spheres located, min_stereo_spheres of them in both views;
 //   3. the located centres fit one pose P: with each centre's localisation error
-//      modelled from the frame's noise as sigma_i^2 = centre_sigma_floor_px^2 +
-//      (centre_sigma_per_radius * radius_i)^2 + (centre_sigma_noise_gain * radius_i /
-//      significance_i)^2 (the last term: the pixel noise around the sphere over its
-//      contrast), P fitted to them (Levenberg-Marquardt on the reprojection of the
-//      sphere images' centres, from the given pose) has chi^2 = sum |r_i / sigma_i|^2
+//      sigma_i^2 = centre_sigma_floor_px^2 + (k * radius_i)^2 + e_i^2, where for a rim
+//      centre k = rim_sigma_per_radius and e_i the rim fit's standard error, and for a
+//      contrast centre k = centre_sigma_per_radius and e_i = centre_sigma_noise_gain *
+//      radius_i / significance_i (the pixel noise around the sphere over its contrast),
+//      P fitted to them (Levenberg-Marquardt on the reprojection of the sphere images'
+//      centres, from the given pose) has chi^2 = sum |r_i / sigma_i|^2
 //      within the chi-square quantile 1 - chi2_false_alarm for 2 n - 6 degrees of
 //      freedom, and no centre off by more than max_normalised_residual sigmas;
 //   4. P's covariance from the fit's Jacobian (Gauss-Newton, (J^T W J)^-1, scaled by
@@ -30,7 +35,7 @@
 //      and within 3 of its rotation sigmas (root of the rotation block's trace) and
 //      max_correction_deg of P's attitude;
 //   6. P's position sigma is at most max_position_sigma_mm (a detection must be right
-//      to 20 mm: 2 sigma).
+//      to 20 mm: 3 sigma).
 // The given pose is reported (the refiners' pose is more precise than the located
 // centres), with P's covariance as its uncertainty.
 
