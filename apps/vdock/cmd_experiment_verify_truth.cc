@@ -34,7 +34,7 @@ void runVerifyTruth(const std::string& images, const std::string& out_dir, bool 
   std::ostringstream csv;
   csv << "set,frame,ftu,lighting,leds,verified,sphere,right,expected,located,by_rim,"
          "by_chromaticity,significance,colour,radius_px,truth_u,truth_v,found_u,found_v,"
-         "sigma_px,reason\n";
+         "sigma_px,rim_radius_px,reason\n";
   std::map<std::string, int> reasons;
   for (const auto& f : frames) {
     if (!f.result.verified) {
@@ -53,7 +53,8 @@ void runVerifyTruth(const std::string& images, const std::string& out_dir, bool 
           << v.right << "," << v.expected << "," << v.located << "," << v.by_rim << ","
           << v.by_chromaticity << "," << v.significance << "," << v.colour << "," << v.radius_px
           << "," << v.predicted.x() << "," << v.predicted.y() << "," << v.found.x() << ","
-          << v.found.y() << "," << v.sigma_px << "," << csvQuoted(f.result.reason) << "\n";
+          << v.found.y() << "," << v.sigma_px << "," << v.rim_radius_px << ","
+          << csvQuoted(f.result.reason) << "\n";
   }
   writeTextFile(out / "views.csv", csv.str());
   const auto s = experiment::summariseTruthVerification(frames);

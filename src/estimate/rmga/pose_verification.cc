@@ -118,6 +118,7 @@ void locateViews(const MarkerModel& model, const cv::Mat& left_bgr, const cv::Ma
       uv = rim.centre;
       c = at_rim;
       v.rim_sigma_px = rim.sigma_px;
+      v.rim_radius_px = rim.radius_px;
     }
     v.found = uv;
     v.significance = c.significance();

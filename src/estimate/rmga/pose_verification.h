@@ -85,6 +85,7 @@ struct SphereViewEvidence {
   bool by_rim = false;           // `found` is the rim circle's centre
   bool by_chromaticity = false;  // identified by its chromaticity (darker than around it)
   double rim_sigma_px = 0.0;     // that fit's standard error
+  double rim_radius_px = 0.0;    // and radius
 };
 
 struct VerificationResult {
