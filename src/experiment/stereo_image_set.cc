@@ -7,6 +7,7 @@
 #include "core/json_file.h"
 #include "estimate/pose_json.h"
 #include "experiment/accuracy_sweep.h"
+#include "io/image_source.h"
 
 namespace vdock::experiment {
 
@@ -43,6 +44,19 @@ StereoSetFrame readFrame(const fs::path& dir, const nlohmann::json& f, const std
   } else {
     throw InputError(src, "leds", "expected \"on\", \"off\" or a boolean");
   }
+  if (f.contains("led_current_ma")) {
+    const auto& currents = f.at("led_current_ma");
+    if (!currents.is_object()) throw InputError(src, "led_current_ma", "expected an object");
+    for (const auto& [colour, value] : currents.items()) {
+      const double ma = requireNumber(currents, colour, src);
+      if (ma < 0 || ma > 16) throw InputError(src, "led_current_ma." + colour, "expected 0..16 mA");
+      fr.led_current_ma.push_back({colour, ma});
+    }
+  }
+  if (f.contains("lamp")) {
+    if (!f.at("lamp").is_boolean()) throw InputError(src, "lamp", "expected a boolean");
+    fr.lamp = f.at("lamp").get<bool>();
+  }
   return fr;
 }
 }  // namespace
@@ -72,6 +86,16 @@ StereoImageSet readStereoImageSet(const fs::path& dir) {
   }
   if (set.frames.empty()) throw InputError(src, "frames", "no frames");
   return set;
+}
+
+cv::Mat readSetImage(const fs::path& path, const PinholeCamera& cam) {
+  cv::Mat img = readImageBgr(path.string());
+  if (img.cols != cam.width() || img.rows != cam.height())
+    throw InputError(path.string(), "",
+                     "image is " + std::to_string(img.cols) + "x" + std::to_string(img.rows) +
+                         ", the calibration says " + std::to_string(cam.width()) + "x" +
+                         std::to_string(cam.height()));
+  return img;
 }
 
 std::vector<StereoImageSet> readStereoImageSets(const fs::path& dir) {

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include <Eigen/Geometry>
+#include <opencv2/core.hpp>
 
 #include "camera/stereo_rig.h"
 #include "target/marker_model.h"
@@ -34,6 +35,10 @@ struct StereoSetFrame {
   double ftu = 0, lux = 0;
   std::string lighting;  // "day", "night" or "dark" (from lux when the frame omits it)
   bool leds = false;
+  // Optional (empty / false when the frame omits them): each LED's current (mA, 0..16)
+  // and whether the vehicle's lamp was on, which a re-render of the frame needs.
+  std::vector<std::pair<std::string, double>> led_current_ma;
+  bool lamp = false;
 };
 
 struct StereoImageSet {
@@ -45,6 +50,10 @@ struct StereoImageSet {
 };
 
 StereoImageSet readStereoImageSet(const std::filesystem::path& dir);
+
+// One of a frame's images (8-bit BGR); throws InputError naming the file when it cannot
+// be read or its size is not the camera's.
+cv::Mat readSetImage(const std::filesystem::path& path, const PinholeCamera& cam);
 
 // DIR itself when it holds truth.json, else every subfolder that does.
 std::vector<StereoImageSet> readStereoImageSets(const std::filesystem::path& dir);

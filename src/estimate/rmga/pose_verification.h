@@ -7,28 +7,35 @@
 // (sphere_image_centre.h). A view is *expected* when the sphere's disc, grown by
 // margin_radii, lies inside the image and clear of every other sphere's disc; only
 // expected views are used, nothing is assumed of the others (cut by a border,
-// occluded, out of view). In each expected view the sphere is looked for by its
-// contrast with its surroundings (sphere_contrast.h: inside minus ring in linear light,
-// significance against the ring's own pixel noise, the difference's colour) within
-// reach_radii of the prediction. The pose is then tested on what was found:
+// occluded, out of view). In each expected view the sphere is located on its rim
+// around the prediction (sphere_rim.h, fitRimCircle; with rim_centres), else by its
+// contrast with its surroundings within reach_radii of the prediction
+// (sphere_contrast.h: inside minus ring in linear light, significance against the
+// ring's own pixel noise, the difference's colour), and the contrast is measured at
+// the centre found. The pose is then tested on what was found:
 //   1. every expected view located (significance >= min_significance, colour >=
 //      min_colour and above every other class's membership of the same colour: the
-//      sphere is identified); otherwise not verified, the reason names sphere and view;
+//      sphere is identified; a rim-located sphere darker than its ring may pass on its
+//      chromaticity instead, by the same three tests); otherwise not verified, the
+//      reason names sphere and view;
 //   2. at least min_spheres spheres located, min_stereo_spheres of them in both views;
 //   3. the located centres fit one pose P: with each centre's localisation error
-//      modelled from the frame's noise as sigma_i^2 = centre_sigma_floor_px^2 +
-//      (centre_sigma_per_radius * radius_i)^2 + (centre_sigma_noise_gain * radius_i /
-//      significance_i)^2 (the last term: the pixel noise around the sphere over its
-//      contrast), P fitted to them (Levenberg-Marquardt on the reprojection of the
-//      sphere images' centres, from the given pose) has chi^2 = sum |r_i / sigma_i|^2
+//      sigma_i^2 = centre_sigma_floor_px^2 + (k * radius_i)^2 + e_i^2, where for a rim
+//      centre k = rim_sigma_per_radius and e_i the rim fit's standard error, and for a
+//      contrast centre k = centre_sigma_per_radius and e_i = centre_sigma_noise_gain *
+//      radius_i / significance_i (the pixel noise around the sphere over its contrast),
+//      P fitted to them (Levenberg-Marquardt on the reprojection of the sphere images'
+//      centres, from the given pose) has chi^2 = sum |r_i / sigma_i|^2
 //      within the chi-square quantile 1 - chi2_false_alarm for 2 n - 6 degrees of
 //      freedom, and no centre off by more than max_normalised_residual sigmas;
 //   4. P's covariance from the fit's Jacobian (Gauss-Newton, (J^T W J)^-1, scaled by
 //      chi^2 / dof when that exceeds 1) in (marker origin in the left camera frame, mm;
 //      rotation about the origin, rad);
-//   5. the given pose lies within 3 of P's position sigmas and max_correction_mm of P;
+//   5. the given pose lies within 3 of P's position sigmas and max_correction_mm of P,
+//      and within 3 of its rotation sigmas (root of the rotation block's trace) and
+//      max_correction_deg of P's attitude;
 //   6. P's position sigma is at most max_position_sigma_mm (a detection must be right
-//      to 20 mm: 2 sigma).
+//      to 20 mm: 3 sigma).
 // The given pose is reported (the refiners' pose is more precise than the located
 // centres), with P's covariance as its uncertainty.
 
@@ -57,7 +64,10 @@ struct VerificationOptions {
   int min_spheres = 3;                    // >= 3
   int min_stereo_spheres = 2;             // >= 1, <= min_spheres
   double max_correction_mm = 30.0;        // > 0: largest distance of the given pose from P
-  double max_position_sigma_mm = 10.0;    // > 0: largest position sigma of a detection (mm)
+  double max_correction_deg = 10.0;       // > 0: largest rotation of the given pose from P
+  double max_position_sigma_mm = 6.5;     // > 0: largest position sigma of a detection (mm)
+  bool rim_centres = true;             // locate on the rim (sphere_rim.h) where it can be followed
+  double rim_sigma_per_radius = 0.03;  // >= 0: a rim-located centre's error per image radius
 
   // Empty when valid, else the first offending field and what it needs.
   std::string validate() const;
@@ -70,8 +80,12 @@ struct SphereViewEvidence {
   bool located = false;
   Eigen::Vector2d predicted = Eigen::Vector2d::Zero(), found = Eigen::Vector2d::Zero();
   double radius_px = 0.0, significance = 0.0, colour = 0.0;
-  bool identified = false;  // colour >= min_colour and above every other class's
-  double sigma_px = 0.0;    // modelled localisation error of `found`
+  bool identified = false;       // colour >= min_colour and above every other class's
+  double sigma_px = 0.0;         // modelled localisation error of `found`
+  bool by_rim = false;           // `found` is the rim circle's centre
+  bool by_chromaticity = false;  // identified by its chromaticity (darker than around it)
+  double rim_sigma_px = 0.0;     // that fit's standard error
+  double rim_radius_px = 0.0;    // and radius
 };
 
 struct VerificationResult {
