@@ -62,13 +62,6 @@ struct CsvRow {
   ConnectorViewScore score;
 };
 
-std::string csvField(const std::string& text) {
-  if (text.find_first_of(",\"\n") == std::string::npos) return text;
-  std::string q = "\"";
-  for (char c : text) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
 std::string resultsCsv(const std::vector<CsvRow>& rows) {
   std::string out =
       "view,detector,in_seed_range,distance_mm,finish,bore,detected,depth_used,"

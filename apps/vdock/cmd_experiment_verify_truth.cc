@@ -19,12 +19,6 @@
 namespace vdock::app {
 namespace {
 
-std::string csvQuoted(const std::string& s) {
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
 void runVerifyTruth(const std::string& images, const std::string& out_dir, bool rim) {
   VerificationOptions o;
   o.rim_centres = rim;
@@ -54,7 +48,7 @@ void runVerifyTruth(const std::string& images, const std::string& out_dir, bool 
           << v.by_chromaticity << "," << v.significance << "," << v.colour << "," << v.radius_px
           << "," << v.predicted.x() << "," << v.predicted.y() << "," << v.found.x() << ","
           << v.found.y() << "," << v.sigma_px << "," << v.rim_radius_px << ","
-          << csvQuoted(f.result.reason) << "\n";
+          << csvField(f.result.reason) << "\n";
   }
   writeTextFile(out / "views.csv", csv.str());
   const auto s = experiment::summariseTruthVerification(frames);

@@ -92,7 +92,7 @@ Eigen::Isometry3d readTruth(const std::string& path, int frame) {
 }
 
 void checkMapImageSize(const cv::Mat& img, const PinholeCamera& cam, const std::string& name,
-               const std::string& calib, const std::string& which) {
+                       const std::string& calib, const std::string& which) {
   if (img.cols != cam.width() || img.rows != cam.height())
     throw InputError(name, "",
                      "image is " + std::to_string(img.cols) + "x" + std::to_string(img.rows) +

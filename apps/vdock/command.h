@@ -37,4 +37,13 @@ struct ExperimentRegistration {
 
 std::vector<RegisteredCommand>& experimentRegistry();
 
+// A CSV field: as is, or quoted with inner quotes doubled when it holds a comma, a
+// quote or a newline (RFC 4180).
+inline std::string csvField(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string q = "\"";
+  for (char c : text) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
 }  // namespace vdock::app

@@ -60,8 +60,8 @@ Eigen::Matrix3d nearestEquivalent(const Eigen::Isometry3d& T, const Eigen::Isome
   double best_angle = 1e9;
   for (int k = 0; k * symmetry_deg < 360.0 - 1e-9; ++k) {
     const Eigen::Matrix3d R =
-        T.linear() *
-        Eigen::AngleAxisd(k * symmetry_deg * kRadPerDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        T.linear() * Eigen::AngleAxisd(k * symmetry_deg * kRadPerDeg, Eigen::Vector3d::UnitZ())
+                         .toRotationMatrix();
     const double a = rotationAngleBetween(R, T_reference.linear());
     if (a < best_angle) {
       best_angle = a;

@@ -16,7 +16,9 @@ namespace {
 const char* const kLeds[3] = {"red", "green", "blue"};
 const char* const kLedRgb[3] = {"#c02020", "#20a020", "#2040c0"};
 
-nlohmann::json finiteOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+nlohmann::json finiteOrNull(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+}
 std::string csvNumber(double v) {
   if (!std::isfinite(v)) return "";
   char b[32];

@@ -24,7 +24,9 @@ Eigen::Isometry3d poseAt(double lateral_mm, double vertical_mm, double distance_
   return T;
 }
 
-nlohmann::json summaryNumber(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+nlohmann::json summaryNumber(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+}
 
 nlohmann::json scoreJson(const LedScore& s) {
   return {{"current_ma",

@@ -82,8 +82,8 @@ TEST(MarkerObservability, DimBlueSphereAt35FtuNightIsNotReportedWithAFlippedPose
           renderer.render(scene.frames[0].T_world_left, T_truth, 10 * seed + frame);
       const PoseEstimate e = estimator.estimate(pair.left, pair.right);
       const double error_mm = (e.T_left_marker.translation() - T_truth.translation()).norm();
-      wrong += e.detected &&
-               (error_mm > 20.0 || rotationAngleBetween(e.T_left_marker, T_truth) / kRadPerDeg > 45.0);
+      wrong += e.detected && (error_mm > 20.0 ||
+                              rotationAngleBetween(e.T_left_marker, T_truth) / kRadPerDeg > 45.0);
     }
   }
   EXPECT_LE(wrong, 1);

@@ -30,7 +30,7 @@ std::string TwinOptions::validate() const {
 namespace {
 
 // The light of one frame in vdock's terms.
-sim::Light frameLight(const StereoSetFrame& f, const MarkerModel& marker, const TwinOptions& o) {
+sim::Light frameLight(const StereoSetFrame& f, const TwinOptions& o) {
   sim::Light light;
   light.ambient_lux = f.lux;
   light.led_current_ma.clear();
@@ -43,7 +43,6 @@ sim::Light frameLight(const StereoSetFrame& f, const MarkerModel& marker, const 
           f.lux >= 500 ? defaults.led_current_ma_day : defaults.led_current_ma_night;
     }
   }
-  (void)marker;
   if (f.lamp) {
     light.lamp.flux_lm = o.lamp_flux_lm;
     light.lamp.beam_half_angle_deg = o.lamp_half_angle_deg;
@@ -70,14 +69,15 @@ int renderTwinSet(const StereoImageSet& set, const fs::path& dir, const TwinOpti
   for (size_t i = 0; i < set.frames.size(); ++i) {
     const StereoSetFrame& f = set.frames[i];
     renderer.setWater(sim::Water{f.ftu});
-    renderer.setLight(frameLight(f, set.marker, o));
+    const sim::Light light = frameLight(f, o);
+    renderer.setLight(light);
     const sim::RenderedPair pair = renderer.render(T_world_left, f.T_left_marker, i);
     const std::string left = "left/" + f.id + ".jpg", right = "right/" + f.id + ".jpg";
     if (!cv::imwrite((dir / left).string(), pair.left, jpeg) ||
         !cv::imwrite((dir / right).string(), pair.right, jpeg))
       throw InputError(dir.string(), "", "cannot write images");
     nlohmann::json leds = nlohmann::json::object();
-    for (const auto& [colour, ma] : frameLight(f, set.marker, o).led_current_ma) leds[colour] = ma;
+    for (const auto& [colour, ma] : light.led_current_ma) leds[colour] = ma;
     frames.push_back({{"id", f.id},
                       {"left", left},
                       {"right", right},

@@ -37,8 +37,8 @@ SphereAppearance sphereAppearance(const std::string& color, double radius_mm, do
   const LedColour c = colour(color);
   SphereAppearance s;
   const double r_m = radius_mm * 1e-3;
-  const double luminance =
-      kDiffuserEfficiency * ledFluxLumen(color, current_ma) / (4.0 * std::numbers::pi * std::numbers::pi * r_m * r_m);
+  const double luminance = kDiffuserEfficiency * ledFluxLumen(color, current_ma) /
+                           (4.0 * std::numbers::pi * std::numbers::pi * r_m * r_m);
   s.emitted_rgb = luminance * unitLuminance(c.rgb) * c.balloon;
   s.albedo_rgb = kDiffuserAlbedo * c.balloon * c.balloon;
   return s;

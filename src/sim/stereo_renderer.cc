@@ -614,7 +614,8 @@ RenderedPair StereoRenderer::render(const FramePoses& poses, uint64_t frame_inde
     const double th_outer = th + 5.0 * std::numbers::pi / 180.0;
     light.lamp_cos_inner = static_cast<float>(std::cos(th));
     light.lamp_cos_outer = static_cast<float>(std::cos(th_outer));
-    light.lamp_intensity_cd = static_cast<float>(lamp.flux_lm / (2 * std::numbers::pi * (1 - std::cos(th))));
+    light.lamp_intensity_cd =
+        static_cast<float>(lamp.flux_lm / (2 * std::numbers::pi * (1 - std::cos(th))));
   }
 
   const double z_max = pool.size_mm.norm() + 2000.0;

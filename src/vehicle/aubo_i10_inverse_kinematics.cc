@@ -9,7 +9,6 @@
 namespace vdock {
 namespace {
 
-
 double wrapAngle(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
 
 }  // namespace

@@ -98,27 +98,26 @@ void locateViews(const MarkerModel& model, const cv::Mat& left_bgr, const cv::Ma
     SphereContrast c;
     Eigen::Vector2d uv;
     const ColorClass& cls = model.colors[model.spheres[v.sphere].color];
-    if (!locateSphereByContrast(v.right ? right_bgr : left_bgr, v.predicted, v.radius_px, cls,
-                                o.reach_radii * v.radius_px, &uv, &c))
-      continue;
+    const cv::Mat& image = v.right ? right_bgr : left_bgr;
     // The rim around the prediction, when it can be followed, places the sphere free of
     // its surroundings' pull on the contrast's maximum; the contrast is then measured
     // there. (Followed from the contrast's maximum instead, it converges on the true rim
-    // less often: that maximum lies up to a radius off on both image sources.)
+    // less often: that maximum lies up to a radius off on both image sources.) Else the
+    // contrast's maximum within reach of the prediction.
     std::vector<std::pair<Eigen::Vector2d, double>> avoid;
     for (const SphereViewEvidence& w : *views)
       if (w.right == v.right && w.sphere != v.sphere && w.radius_px > 0.0)
         avoid.push_back({w.predicted, 1.3 * w.radius_px + 2.0});
-    const cv::Mat& image = v.right ? right_bgr : left_bgr;
     RimCircle rim;
-    SphereContrast at_rim;
     if (o.rim_centres && fitRimCircle(image, v.predicted, v.radius_px, avoid, &rim) &&
-        measureSphereContrast(image, rim.centre, v.radius_px, cls, &at_rim)) {
+        measureSphereContrast(image, rim.centre, v.radius_px, cls, &c)) {
       v.by_rim = true;
       uv = rim.centre;
-      c = at_rim;
       v.rim_sigma_px = rim.sigma_px;
       v.rim_radius_px = rim.radius_px;
+    } else if (!locateSphereByContrast(image, v.predicted, v.radius_px, cls,
+                                       o.reach_radii * v.radius_px, &uv, &c)) {
+      continue;
     }
     v.found = uv;
     v.significance = c.significance();
