@@ -3,7 +3,7 @@ file(GLOB VDOCK_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cc)
 # Link every layer library that exists; the linker keeps what the commands use.
 set(VDOCK_APP_LIBS)
 foreach(lib vdock_experiment vdock_control vdock_vehicle vdock_sim vdock_estimate vdock_learn vdock_vision
-            vdock_io vdock_target vdock_camera vdock_geometry vdock_core)
+            vdock_io vdock_target vdock_calibration vdock_camera vdock_geometry vdock_core)
   if(TARGET ${lib})
     list(APPEND VDOCK_APP_LIBS ${lib})
   endif()

@@ -18,9 +18,11 @@ set(VDOCK_ARM_SOURCES connector_detectors.cc simulated_hand_eye.cc arm_docking_t
   seed003_table.cc arm_experiment.cc connector_image_set.cc)
 set(VDOCK_ARM_TESTS arm_docking_trial_test.cc connector_image_set_test.cc)
 
+# The report of vdock calibrate-stereo (issue 17).
+set(VDOCK_CALIBRATION_REPORT_SOURCES stereo_calibration_report.cc)
 vdock_add_library(vdock_experiment SOURCES ${VDOCK_DOCKING_SOURCES} ${VDOCK_ACCURACY_SOURCES}
-  ${VDOCK_ARM_SOURCES} ${VDOCK_RECOGNITION_SOURCES}
-  DEPS vdock_control vdock_vehicle vdock_sim vdock_estimate vdock_vision vdock_io vdock_geometry
+  ${VDOCK_ARM_SOURCES} ${VDOCK_RECOGNITION_SOURCES} ${VDOCK_CALIBRATION_REPORT_SOURCES}
+  DEPS vdock_calibration vdock_control vdock_vehicle vdock_sim vdock_estimate vdock_vision vdock_io vdock_geometry
        vdock_core opencv_core opencv_videoio opencv_imgcodecs)
 vdock_add_test(experiment_test SOURCES ${VDOCK_DOCKING_TESTS} ${VDOCK_ACCURACY_TESTS}
   DEPS vdock_experiment)

@@ -10,25 +10,11 @@
 #include <opencv2/videoio.hpp>
 
 #include "core/error.h"
+#include "io/live_source.h"
 
 namespace vdock {
 
 namespace {
-
-cv::Mat toBgr8(const cv::Mat& img) {
-  cv::Mat out = img;
-  if (out.depth() == CV_16U)
-    out.convertTo(out, CV_8U, 1.0 / 257.0);
-  else if (out.depth() != CV_8U)
-    return {};
-  if (out.channels() == 1)
-    cv::cvtColor(out, out, cv::COLOR_GRAY2BGR);
-  else if (out.channels() == 4)
-    cv::cvtColor(out, out, cv::COLOR_BGRA2BGR);
-  else if (out.channels() != 3)
-    return {};
-  return out;
-}
 
 class SingleImageSource : public ImageSource {
  public:
@@ -121,52 +107,49 @@ class SequenceSource : public ImageSource {
   int first_ = 0, last_ = -1, current_ = 0;
 };
 
-class CaptureSource : public ImageSource {
+// A video file, read frame by frame.
+class VideoFileSource : public ImageSource {
  public:
-  CaptureSource(const std::string& spec, const std::string& option, bool camera)
-      : spec_(spec), camera_(camera) {
-    if (camera) {
-      const int id = std::stoi(spec.substr(7));
-      cap_.open(id);
-    } else {
-      cap_.open(spec);
-    }
-    if (!cap_.isOpened())
-      throw InputError(option, "",
-                       (camera ? "cannot open camera '" : "cannot open video '") + spec + "'");
-    if (!camera) count_ = static_cast<int>(cap_.get(cv::CAP_PROP_FRAME_COUNT));
+  VideoFileSource(const std::string& spec, const std::string& option) : spec_(spec) {
+    cap_.open(spec);
+    if (!cap_.isOpened()) throw InputError(option, "", "cannot open video '" + spec + "'");
+    count_ = static_cast<int>(cap_.get(cv::CAP_PROP_FRAME_COUNT));
   }
   bool next(SourceFrame* f) override {
     cv::Mat img;
-    const bool ok = cap_.read(img);
+    if (!cap_.read(img) || img.empty()) return false;  // the end of the video
     f->index = index_++;
     f->name = spec_ + " frame " + std::to_string(f->index);
-    if (!ok || img.empty()) {
-      if (!camera_) return false;  // end of the video
-      if (++failures_ >= kDeadAfterFailures)
-        throw DeviceError(spec_ + ": camera dead (no frame for " +
-                          std::to_string(kDeadAfterFailures) + " reads)");
-      f->missing = true;
-      f->bgr.release();
-      return true;
-    }
-    failures_ = 0;
     f->bgr = toBgr8(img);
     f->missing = f->bgr.empty();
+    f->missing_reason = f->missing ? "unsupported pixel format" : "";
     return true;
   }
   std::string describe() const override { return spec_; }
   int frameCount() const override { return count_ > 0 ? count_ : -1; }
 
  private:
-  static constexpr int kDeadAfterFailures = 30;
   std::string spec_;
-  bool camera_;
   cv::VideoCapture cap_;
-  int index_ = 0, failures_ = 0, count_ = -1;
+  int index_ = 0, count_ = -1;
 };
 
 }  // namespace
+
+cv::Mat toBgr8(const cv::Mat& img) {
+  cv::Mat out = img;
+  if (out.depth() == CV_16U)
+    out.convertTo(out, CV_8U, 1.0 / 257.0);
+  else if (out.depth() != CV_8U)
+    return {};
+  if (out.channels() == 1)
+    cv::cvtColor(out, out, cv::COLOR_GRAY2BGR);
+  else if (out.channels() == 4)
+    cv::cvtColor(out, out, cv::COLOR_BGRA2BGR);
+  else if (out.channels() != 3)
+    return {};
+  return out;
+}
 
 cv::Mat readImageBgr(const std::string& path) {
   if (!std::filesystem::exists(path)) throw InputError(path, "", "image file not found");
@@ -184,18 +167,18 @@ cv::Mat readImageBgr(const std::string& path) {
 }
 
 std::unique_ptr<ImageSource> openImageSource(const std::string& spec, const std::string& option) {
+  return openImageSource(spec, option, LiveSourceOptions{});
+}
+
+std::unique_ptr<ImageSource> openImageSource(const std::string& spec, const std::string& option,
+                                             const LiveSourceOptions& live) {
   if (spec.empty()) throw InputError(option, "", "empty source");
-  if (spec.rfind("camera:", 0) == 0) {
-    const std::string id = spec.substr(7);
-    if (id.empty() || id.find_first_not_of("0123456789") != std::string::npos)
-      throw InputError(option, "", "expected camera:N with N a device number, got '" + spec + "'");
-    return std::make_unique<CaptureSource>(spec, option, true);
-  }
+  if (isLiveSourceSpec(spec)) return openLiveSource(spec, option, live);
   if (spec.find('%') != std::string::npos) return std::make_unique<SequenceSource>(spec, option);
   if (!std::filesystem::exists(spec))
     throw InputError(spec, "", "file not found (given as " + option + ")");
   static const std::regex video(R"(.*\.(mp4|avi|mkv|mov|webm|m4v|mpg|mpeg)$)", std::regex::icase);
-  if (std::regex_match(spec, video)) return std::make_unique<CaptureSource>(spec, option, false);
+  if (std::regex_match(spec, video)) return std::make_unique<VideoFileSource>(spec, option);
   return std::make_unique<SingleImageSource>(spec);
 }
 
