@@ -11,6 +11,15 @@ packages=(
   gnuplot-nox ffmpeg
   libtorch-dev
   clang-format
+  # OpenCV's own stereo calibration sample (left01.jpg ... right14.jpg), for the
+  # calibrate-stereo tests
+  opencv-doc
+  # GStreamer at run time for the gst: live inputs (OpenCV's videoio GStreamer backend):
+  # base (appsrc/appsink, videoconvert), good (udpsrc/udpsink, rtph264pay/depay),
+  # bad (h264parse), ugly (x264enc, the tests' sender), libav (avdec_h264), tools
+  # (gst-launch-1.0 and gst-inspect-1.0 for trying pipelines by hand)
+  gstreamer1.0-plugins-base gstreamer1.0-plugins-good gstreamer1.0-plugins-bad
+  gstreamer1.0-plugins-ugly gstreamer1.0-libav gstreamer1.0-tools
 )
 
 missing=()

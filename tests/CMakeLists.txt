@@ -27,3 +27,15 @@ vdock_add_test(cli_arm_test SOURCES cli_arm_test.cc DEPS vdock_core opencv_imgco
 target_compile_definitions(cli_arm_test PRIVATE VDOCK_BINARY="$<TARGET_FILE:vdock>")
 add_dependencies(cli_arm_test vdock)
 target_include_directories(cli_arm_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+# vdock calibrate-stereo on OpenCV's stereo sample, and estimate on live GStreamer streams
+# (issue 17).
+vdock_add_test(cli_calibration_test SOURCES cli_calibration_test.cc DEPS vdock_core)
+target_compile_definitions(cli_calibration_test PRIVATE VDOCK_BINARY="$<TARGET_FILE:vdock>")
+add_dependencies(cli_calibration_test vdock)
+target_include_directories(cli_calibration_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+vdock_add_test(cli_live_test SOURCES cli_live_test.cc
+  DEPS vdock_core opencv_imgcodecs opencv_videoio Threads::Threads)
+target_compile_definitions(cli_live_test PRIVATE VDOCK_BINARY="$<TARGET_FILE:vdock>")
+add_dependencies(cli_live_test vdock)
+target_include_directories(cli_live_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

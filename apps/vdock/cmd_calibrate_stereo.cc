@@ -6,6 +6,7 @@
 //   vdock calibrate-stereo --left 'left*.jpg' --right 'right*.jpg' --chessboard 9x6 \
 //       --square-mm 25 --out stereo.yaml [--report DIR]
 //   vdock calibrate-stereo ... --charuco 5x7 --square-mm 30 --marker-mm 22 [--dictionary 4x4_50]
+//   vdock calibrate-stereo --sbs 'sbs*.jpg' ...   (side-by-side frames: left half | right half)
 //
 // The globs are expanded by vdock (quote them), sorted, and paired in order. Bad input
 // (no match, different counts, a bad board) is one line on stderr, a non-zero exit and no
@@ -33,7 +34,7 @@ namespace vdock::app {
 namespace {
 
 struct CalibrateStereoArgs {
-  std::string left, right, chessboard, charuco, dictionary = "4x4_50", out, report;
+  std::string left, right, sbs, chessboard, charuco, dictionary = "4x4_50", out, report;
   double square_mm = 0, marker_mm = 0;
   std::string joint = "on";
   StereoCalibrationOptions options;
@@ -103,7 +104,7 @@ std::filesystem::path partialPath(const std::filesystem::path& out) {
   return out.parent_path() / (out.stem().string() + ".partial" + out.extension().string());
 }
 
-void run(const CalibrateStereoArgs& a) {
+void runCalibrateStereo(const CalibrateStereoArgs& a) {
   const CalibrationBoard board = boardFromArgs(a);
   StereoCalibrationOptions options = a.options;
   if (a.joint != "on" && a.joint != "off")
@@ -119,16 +120,35 @@ void run(const CalibrateStereoArgs& a) {
   if (!a.report.empty() && !gnuplotAvailable())
     throw DeviceError("gnuplot not found on PATH: install gnuplot-nox (scripts/setup.sh)");
 
-  const std::vector<std::string> left = expandGlob(a.left, "--left");
-  const std::vector<std::string> right = expandGlob(a.right, "--right");
-  if (left.size() != right.size())
-    throw InputError("--right", "",
-                     std::to_string(left.size()) + " files match --left '" + a.left + "' but " +
-                         std::to_string(right.size()) + " match --right '" + a.right +
-                         "' (pairs are made in sorted order)");
   std::vector<CalibrationImagePair> pairs;
-  for (size_t i = 0; i < left.size(); ++i)
-    pairs.push_back({readImageBgr(left[i]), readImageBgr(right[i]), left[i], right[i]});
+  if (!a.sbs.empty()) {
+    if (!a.left.empty() || !a.right.empty())
+      throw InputError("--sbs", "", "give --sbs alone, without --left and --right");
+    for (const std::string& file : expandGlob(a.sbs, "--sbs")) {
+      const cv::Mat whole = readImageBgr(file);
+      if (whole.cols % 2 != 0)
+        throw InputError(
+            file, "",
+            "a side-by-side image needs an even width, got " + std::to_string(whole.cols));
+      const int half = whole.cols / 2;
+      pairs.push_back({whole(cv::Rect(0, 0, half, whole.rows)).clone(),
+                       whole(cv::Rect(half, 0, half, whole.rows)).clone(), file + " (left half)",
+                       file + " (right half)"});
+    }
+  } else {
+    if (a.left.empty() || a.right.empty())
+      throw InputError(a.left.empty() ? "--left" : "--right", "",
+                       "missing: give --left and --right globs, or --sbs for side-by-side images");
+    const std::vector<std::string> left = expandGlob(a.left, "--left");
+    const std::vector<std::string> right = expandGlob(a.right, "--right");
+    if (left.size() != right.size())
+      throw InputError("--right", "",
+                       std::to_string(left.size()) + " files match --left '" + a.left + "' but " +
+                           std::to_string(right.size()) + " match --right '" + a.right +
+                           "' (pairs are made in sorted order)");
+    for (size_t i = 0; i < left.size(); ++i)
+      pairs.push_back({readImageBgr(left[i]), readImageBgr(right[i]), left[i], right[i]});
+  }
 
   const StereoCalibrationResult r = calibrateStereo(pairs, board, options);
 
@@ -163,10 +183,10 @@ const CommandRegistration kCalibrateStereo("calibrate-stereo", [](CLI::App& root
   auto* cmd = root.add_subcommand(
       "calibrate-stereo",
       "Stereo calibration from pairs of chessboard or ChArUco images -> stereo YAML (T in mm)");
-  cmd->add_option("--left", a->left, "left images: a glob, quoted ('left*.jpg'); sorted")
-      ->required();
-  cmd->add_option("--right", a->right, "right images: a glob; paired with --left in sorted order")
-      ->required();
+  cmd->add_option("--left", a->left, "left images: a glob, quoted ('left*.jpg'); sorted");
+  cmd->add_option("--right", a->right, "right images: a glob; paired with --left in sorted order");
+  cmd->add_option("--sbs", a->sbs,
+                  "side-by-side images (a glob) instead of --left/--right: left half | right half");
   cmd->add_option("--chessboard", a->chessboard, "chessboard inner corners COLSxROWS, e.g. 9x6");
   cmd->add_option("--charuco", a->charuco, "ChArUco board squares COLSxROWS, e.g. 5x7");
   cmd->add_option("--square-mm", a->square_mm, "side of one board square (mm)")->required();
@@ -194,7 +214,7 @@ const CommandRegistration kCalibrateStereo("calibrate-stereo", [](CLI::App& root
   cmd->add_option("--warn-coverage", a->options.warn_coverage,
                   "warn when a camera's corners touch less than this fraction of an 8x6 grid "
                   "(default 0.5)");
-  cmd->callback([a] { run(*a); });
+  cmd->callback([a] { runCalibrateStereo(*a); });
 });
 
 }  // namespace

@@ -1,6 +1,9 @@
-// `vdock estimate`: stereo pose of the marker from image pairs, sequences, videos or
-// cameras, with the RM-GA or the blob-triangulation baseline. One JSON object for a
-// single pair; one JSON line per frame for a sequence.
+// `vdock estimate`: stereo pose of the marker from image pairs, sequences, videos or live
+// sources (camera:N, gst:PIPELINE, or one side-by-side camera with --sbs), with the RM-GA
+// or the blob-triangulation baseline. One JSON object for a single pair; one JSON line per
+// frame for a sequence or stream. Live pairs are matched by arrival time
+// (io/stereo_source.h); a late, dropped or dead frame is a missing frame (the estimator's
+// missingFrame(): its tracking coasts, then it re-acquires) with "missing_reason".
 
 #include <cmath>
 #include <filesystem>
@@ -19,6 +22,7 @@
 #include "estimate/rmga/sphere_contrast.h"
 #include "io/image_source.h"
 #include "io/marker_overlay.h"
+#include "io/stereo_source.h"
 #include "target/marker_model.h"
 #include "vision/label_map.h"
 
@@ -26,7 +30,9 @@ namespace vdock::app {
 namespace {
 
 struct EstimateArgs {
-  std::string calib, marker, left, right, method = "rmga", config, overlay_dir, labels_dir;
+  std::string calib, marker, left, right, sbs, method = "rmga", config, overlay_dir, labels_dir;
+  double max_skew_ms = 30, frame_timeout_s = 0.5, dead_after_s = 0;
+  int max_frames = 0;
   int generations = 9;
   double budget_ms = 0;
   int population = 60;
@@ -185,21 +191,36 @@ void run(const EstimateArgs& a) {
   else
     estimator = std::make_unique<BlobEstimator>(rig, model, opt.threshold, opt.labels);
 
-  auto left = openImageSource(a.left, "--left");
-  auto right = openImageSource(a.right, "--right");
-  const bool stream = left->frameCount() != 1 || right->frameCount() != 1;
+  StereoSourceOptions so;
+  so.max_skew_s = a.max_skew_ms / 1000;
+  so.live.frame_timeout_s = a.frame_timeout_s;
+  so.live.dead_after_s = a.dead_after_s;
+  if (!(so.max_skew_s > 0 && so.max_skew_s <= 10))
+    throw InputError("--max-skew-ms", "", "expected a skew in (0, 10000] ms");
+  if (!(a.frame_timeout_s > 0 && a.frame_timeout_s <= 60))
+    throw InputError("--frame-timeout-s", "", "expected a wait in (0, 60] s");
+  if (!(a.dead_after_s >= 0)) throw InputError("--dead-after-s", "", "expected >= 0 s (0 = never)");
+  if (a.max_frames < 0) throw InputError("--max-frames", "", "expected >= 0 (0 = all)");
+  if (!a.sbs.empty() && (!a.left.empty() || !a.right.empty()))
+    throw InputError("--sbs", "", "give --sbs alone, without --left and --right");
+  if (a.sbs.empty() && (a.left.empty() || a.right.empty()))
+    throw InputError(a.left.empty() ? "--left" : "--right", "",
+                     "missing: give --left and --right, or --sbs for a side-by-side source");
+  auto stereo_source = a.sbs.empty() ? openStereoSource(a.left, a.right, so)
+                                     : openSideBySideSource(a.sbs, so, "--sbs");
+  const bool stream = stereo_source->frameCount() != 1;
   if (!a.overlay_dir.empty()) std::filesystem::create_directories(a.overlay_dir);
   if (!a.labels_dir.empty()) std::filesystem::create_directories(a.labels_dir);
   const ColorClassifier classifier(model.colors);
 
-  SourceFrame fl, fr;
+  StereoFrame pair;
   int frame = 0;
-  while (true) {
-    const bool has_l = left->next(&fl);
-    const bool has_r = right->next(&fr);
-    if (!has_l || !has_r) break;
+  while (a.max_frames == 0 || frame < a.max_frames) {
+    if (!stereo_source->next(&pair)) break;
+    const SourceFrame& fl = pair.left;
+    const SourceFrame& fr = pair.right;
     PoseEstimate e;
-    const bool missing = fl.missing || fr.missing;
+    const bool missing = pair.missing;
     if (missing) {
       e = estimator->missingFrame();
     } else {
@@ -211,6 +232,9 @@ void run(const EstimateArgs& a) {
     if (stream) {
       j["frame"] = frame;
       j["missing"] = missing;
+      if (missing) j["missing_reason"] = pair.missing_reason;
+      if (std::isfinite(pair.skew_s)) j["skew_ms"] = 1000 * pair.skew_s;
+      if (pair.dropped > 0) j["dropped"] = pair.dropped;
     }
     std::cout << j.dump() << std::endl;
     if (!a.overlay_dir.empty() && !missing) {
@@ -239,7 +263,8 @@ void run(const EstimateArgs& a) {
     }
     ++frame;
   }
-  if (frame == 0) throw InputError("--left", "", "the sources gave no frame");
+  if (frame == 0)
+    throw InputError(a.sbs.empty() ? "--left" : "--sbs", "", "the sources gave no frame");
 }
 
 const CommandRegistration kEstimate("estimate", [](CLI::App& root) {
@@ -249,9 +274,20 @@ const CommandRegistration kEstimate("estimate", [](CLI::App& root) {
   cmd->add_option("--calib", a->calib, "stereo calibration (OpenCV YAML/JSON)")->required();
   cmd->add_option("--marker", a->marker, "marker model (JSON)")->required();
   cmd->add_option("--left", a->left,
-                  "left image, sequence pattern (L_%04d.png), video file or camera:N")
-      ->required();
-  cmd->add_option("--right", a->right, "right image, sequence, video or camera:N")->required();
+                  "left image, sequence pattern (L_%04d.png), video file, camera:N or "
+                  "gst:PIPELINE (ending in appsink)");
+  cmd->add_option("--right", a->right, "right image, sequence, video, camera:N or gst:PIPELINE");
+  cmd->add_option("--sbs", a->sbs,
+                  "one side-by-side stereo source (any kind above): left half | right half, "
+                  "instead of --left/--right");
+  cmd->add_option("--max-skew-ms", a->max_skew_ms,
+                  "live pairs: largest left/right arrival-time difference (ms; default 30)");
+  cmd->add_option("--frame-timeout-s", a->frame_timeout_s,
+                  "live sources: a frame not there within this is missing (s; default 0.5)");
+  cmd->add_option("--dead-after-s", a->dead_after_s,
+                  "live sources: stop with an error after this long without a frame (s; default 0 "
+                  "= never, missing frames are reported)");
+  cmd->add_option("--max-frames", a->max_frames, "stop after this many frames (0 = all)");
   cmd->add_option("--method", a->method, "rmga or blobs")->check(CLI::IsMember({"rmga", "blobs"}));
   cmd->add_option("--generations", a->generations, "GA generations per frame")
       ->capture_default_str();
