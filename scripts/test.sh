@@ -29,7 +29,10 @@ if [[ "${1:-}" != "--no-sanitize" ]]; then
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" -DVDOCK_BUILD_BENCHMARKS=OFF >/dev/null
   cmake --build build-asan -j"$(nproc)"
   stage "sanitizer build"
+  # GLib/GStreamer's process-lifetime allocations (the gst: inputs) are suppressed.
+  lsan_supp="$PWD/scripts/lsan.supp"
   (cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+    LSAN_OPTIONS="suppressions=$lsan_supp:print_suppressions=0" \
     ctest --output-on-failure -j"$(nproc)" -LE slow)
   stage "sanitizer tests"
 fi

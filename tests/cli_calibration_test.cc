@@ -71,8 +71,8 @@ TEST(CliCalibration, BadInputIsOneLineAndWritesNothing) {
       {"calibrate-stereo" + kSampleArgs + " --out " + (dir / "nowhere" / "s.yaml").string(),
        "--out"},
       // Pairs of images that hold no board: fewer than three usable views.
-      {"calibrate-stereo --left '" + kSample + "/aloe[L]*.jpg' --right '" + kSample +
-           "/aloe[R]*.jpg' --chessboard 9x6 --square-mm 25" + out,
+      {"calibrate-stereo --left " + kSample + "/box.png --right " + kSample +
+           "/box_in_scene.png --chessboard 9x6 --square-mm 25" + out,
        "0 usable view(s) of 1"},
   };
   for (const auto& [args, mentions] : cases) {

@@ -89,13 +89,14 @@ TEST(CliLive, EstimatesFromTwoStreamsPairedByArrivalTime) {
   const int port_l = vdock::testing::freeUdpPort(), port_r = vdock::testing::freeUdpPort();
   ASSERT_GT(port_l, 0);
   ASSERT_NE(port_l, port_r);
-  vdock::testing::H264RtpSender left(port_l, {cv::imread(kExample + "/L.png")}, 10, 200);
-  vdock::testing::H264RtpSender right(port_r, {cv::imread(kExample + "/R.png")}, 10, 200);
-  ASSERT_TRUE(left.ok() && right.ok());
-  // Both senders tick at 10 Hz from nearly the same instant: their frames arrive a few ms
-  // apart; 60 ms allows for the encoders' scheduling on a loaded machine.
+  // One sender thread writes the left and the right frame of each tick back to back, as a
+  // synchronised stereo camera would: they arrive a few ms apart, within the default 30 ms.
+  vdock::testing::H264RtpSender sender(
+      {{port_l, {cv::imread(kExample + "/L.png")}}, {port_r, {cv::imread(kExample + "/R.png")}}},
+      10, 200);
+  ASSERT_TRUE(sender.ok());
   const CliRun r = vdock(estimateArgs() + " --left " + gstArg(port_l) + " --right " +
-                             gstArg(port_r) + " --max-frames 12 --max-skew-ms 60 --dead-after-s 5",
+                             gstArg(port_r) + " --max-frames 12 --dead-after-s 5",
                          dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const StreamScore s = score(r.out);
@@ -106,7 +107,9 @@ TEST(CliLive, EstimatesFromTwoStreamsPairedByArrivalTime) {
   std::string line;
   while (std::getline(in, line)) {
     const auto j = nlohmann::json::parse(line);
-    if (!j["missing"].get<bool>()) EXPECT_LE(std::abs(j["skew_ms"].get<double>()), 60.0);
+    if (!j["missing"].get<bool>()) {
+      EXPECT_LE(std::abs(j["skew_ms"].get<double>()), 30.0);
+    }
   }
 }
 

@@ -3,7 +3,7 @@
 // (x_right = R x_left + T, T in mm), with an optional report folder
 // (experiment/stereo_calibration_report.h).
 //
-//   vdock calibrate-stereo --left 'left*.jpg' --right 'right*.jpg' --chessboard 9x6 \
+//   vdock calibrate-stereo --left 'left*.jpg' --right 'right*.jpg' --chessboard 9x6
 //       --square-mm 25 --out stereo.yaml [--report DIR]
 //   vdock calibrate-stereo ... --charuco 5x7 --square-mm 30 --marker-mm 22 [--dictionary 4x4_50]
 //   vdock calibrate-stereo --sbs 'sbs*.jpg' ...   (side-by-side frames: left half | right half)

@@ -35,8 +35,11 @@ cv::Mat toGrey(const cv::Mat& img) {
 BoardDetection detectChessboard(const cv::Mat& grey, const CalibrationBoard& board) {
   BoardDetection d;
   const cv::Size pattern(board.cols, board.rows);
-  d.found = cv::findChessboardCorners(grey, pattern, d.uv,
-                                      cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
+  // The flags of OpenCV's calibration sample; FAST_CHECK turns down an image without a
+  // board in milliseconds instead of seconds.
+  d.found = cv::findChessboardCorners(
+      grey, pattern, d.uv,
+      cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_FAST_CHECK);
   if (!d.found) return d;
   cv::cornerSubPix(grey, d.uv, cv::Size(11, 11), cv::Size(-1, -1),
                    cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 30, 0.01));

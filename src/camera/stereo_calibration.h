@@ -9,7 +9,8 @@
 // reprojection errors in pixels, a verdict per view and warnings.
 //
 // Method, in named steps:
-//  1. detect the board in each image: cv::findChessboardCorners, then cv::cornerSubPix
+//  1. detect the board in each image: cv::findChessboardCorners (adaptive threshold,
+//     normalised, fast check), then cv::cornerSubPix
 //     (11x11 window, as OpenCV's stereo sample), or for ChArUco cv::aruco::detectMarkers
 //     + cv::aruco::interpolateCornersCharuco (OpenCV 4.6 contrib API);
 //  2. reject a view when the board is missing in either image ("board not found in the

@@ -64,7 +64,8 @@ DirectResult opencvDirect(const std::vector<CalibrationImagePair>& pairs,
     if (std::find(skip.begin(), skip.end(), static_cast<int>(i)) != skip.end()) continue;
     const CalibrationImagePair& p = pairs[i];
     std::vector<cv::Point2f> cl, cr;
-    const int flags = cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE;
+    const int flags =
+        cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_FAST_CHECK;
     if (!cv::findChessboardCorners(p.left, {9, 6}, cl, flags) ||
         !cv::findChessboardCorners(p.right, {9, 6}, cr, flags))
       continue;
@@ -149,7 +150,9 @@ TEST(StereoCalibration, OpenCvSampleLosesPair02AsAnOutlierAndStillMatchesOpenCv)
   EXPECT_GT(r.coverage_right, 0.5);
   EXPECT_TRUE(r.warnings.empty());
   for (const auto& v : r.views)
-    if (v.used) EXPECT_LT(std::max(v.rms_left_px, v.rms_right_px), 3 * r.rms_stereo_px);
+    if (v.used) {
+      EXPECT_LT(std::max(v.rms_left_px, v.rms_right_px), 3 * r.rms_stereo_px);
+    }
 }
 
 TEST(StereoCalibration, JointRefinementNeverRaisesTheStereoRms) {
@@ -257,8 +260,11 @@ TEST(StereoCalibration, CharucoBoardOfAKnownRigGivesItsFocalLengthAndBaseline) {
                           cv::Scalar(255));
       (cam == 0 ? p.left : p.right) = img;
     }
-    p.left_name = "L" + std::to_string(i);
-    p.right_name = "R" + std::to_string(i);
+    // (Appending: GCC 12 gives a false -Wrestrict on "literal" + std::to_string().)
+    std::string view = "charuco view ";
+    view += std::to_string(i);
+    p.left_name = view + " (left)";
+    p.right_name = view + " (right)";
     pairs.push_back(p);
   }
   const StereoCalibrationResult r = calibrateStereo(pairs, board, {});

@@ -15,9 +15,11 @@ namespace vdock {
 
 namespace {
 
-nlohmann::json finiteOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; }
+nlohmann::json reportNumberOrNull(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nullptr;
+}
 
-nlohmann::json cameraJson(const PinholeCamera& c) {
+nlohmann::json calibratedCameraJson(const PinholeCamera& c) {
   nlohmann::json d = nlohmann::json::array();
   for (double k : c.distortion().coeffs) d.push_back(k);
   return {{"image_size", {c.width(), c.height()}},
@@ -29,8 +31,8 @@ nlohmann::json cameraJson(const PinholeCamera& c) {
 }
 
 // The kept views' corners over the coverage grid; cells touched are tinted.
-cv::Mat coveragePicture(const StereoCalibrationResult& r, const StereoCalibrationOptions& o,
-                        bool left) {
+cv::Mat calibrationCoveragePicture(const StereoCalibrationResult& r,
+                                   const StereoCalibrationOptions& o, bool left) {
   const PinholeCamera& cam = left ? r.rig.left : r.rig.right;
   cv::Mat img(cam.height(), cam.width(), CV_8UC3, cv::Scalar(40, 40, 40));
   const int cols = o.coverage_cols, rows = o.coverage_rows;
@@ -64,7 +66,7 @@ cv::Mat coveragePicture(const StereoCalibrationResult& r, const StereoCalibratio
   return img;
 }
 
-void writePerViewPlot(const std::filesystem::path& dir, const StereoCalibrationResult& r) {
+void writePerViewErrorPlot(const std::filesystem::path& dir, const StereoCalibrationResult& r) {
   std::vector<std::vector<double>> rows;
   for (size_t i = 0; i < r.views.size(); ++i) {
     const auto& v = r.views[i];
@@ -115,8 +117,8 @@ nlohmann::json stereoCalibrationReportJson(const StereoCalibrationResult& r,
                         {"corners_right", v.corners_right},
                         {"sharpness_left", v.sharpness_left},
                         {"sharpness_right", v.sharpness_right},
-                        {"rms_left_px", finiteOrNull(v.rms_left_px)},
-                        {"rms_right_px", finiteOrNull(v.rms_right_px)}};
+                        {"rms_left_px", reportNumberOrNull(v.rms_left_px)},
+                        {"rms_right_px", reportNumberOrNull(v.rms_right_px)}};
     if (v.used) j["corners_common"] = v.corners_common;
     if (!v.used) j["rejected"] = v.rejected;
     views.push_back(j);
@@ -140,8 +142,8 @@ nlohmann::json stereoCalibrationReportJson(const StereoCalibrationResult& r,
           {"coverage_left", r.coverage_left},
           {"coverage_right", r.coverage_right},
           {"coverage_grid", {o.coverage_cols, o.coverage_rows}},
-          {"left", cameraJson(r.rig.left)},
-          {"right", cameraJson(r.rig.right)},
+          {"left", calibratedCameraJson(r.rig.left)},
+          {"right", calibratedCameraJson(r.rig.right)},
           {"baseline_mm", r.rig.baselineMm()},
           {"T_mm", {t.x(), t.y(), t.z()}},
           {"warnings", r.warnings},
@@ -164,8 +166,9 @@ void writeStereoCalibrationReport(const std::filesystem::path& dir,
   std::filesystem::create_directories(dir, ec);
   if (ec) throw InputError(dir.string(), "", "cannot create report folder: " + ec.message());
   writeJsonFile(dir / "report.json", stereoCalibrationReportJson(r, board, o));
-  writePerViewPlot(dir, r);
-  cv::Mat l = coveragePicture(r, o, true), rr = coveragePicture(r, o, false), both;
+  writePerViewErrorPlot(dir, r);
+  cv::Mat l = calibrationCoveragePicture(r, o, true), rr = calibrationCoveragePicture(r, o, false),
+          both;
   const int h = std::max(l.rows, rr.rows);
   cv::copyMakeBorder(l, l, 0, h - l.rows, 0, 0, cv::BORDER_CONSTANT);
   cv::copyMakeBorder(rr, rr, 0, h - rr.rows, 0, 0, cv::BORDER_CONSTANT);

@@ -44,23 +44,37 @@ inline std::string h264RtpReceivePipeline(int port) {
          " ! appsink drop=true max-buffers=2 sync=false";
 }
 
-// Sends `frames` in turn (cycling) at `fps` until stop() or `max_frames` sent.
+// Sends each stream's frames in turn (cycling) at `fps` until stop() or `max_frames` sent;
+// one thread writes every stream's frame of a tick back to back, so that several streams
+// (a stereo pair on two ports) leave within a few ms of each other.
 class H264RtpSender {
  public:
+  struct Stream {
+    int port;
+    std::vector<cv::Mat> frames;
+  };
+
   H264RtpSender(int port, std::vector<cv::Mat> frames, double fps, int max_frames = 1 << 30)
-      : frames_(std::move(frames)) {
-    const std::string pipeline =
-        "appsrc ! videoconvert ! video/x-raw,format=I420 ! x264enc tune=zerolatency "
-        "speed-preset=ultrafast key-int-max=5 bitrate=6000 ! rtph264pay config-interval=1 pt=96 "
-        "! udpsink host=127.0.0.1 port=" +
-        std::to_string(port) + " sync=false";
-    writer_.open(pipeline, cv::CAP_GSTREAMER, 0, fps, frames_.at(0).size(), true);
-    if (!writer_.isOpened()) return;
+      : H264RtpSender(std::vector<Stream>{{port, std::move(frames)}}, fps, max_frames) {}
+
+  H264RtpSender(std::vector<Stream> streams, double fps, int max_frames = 1 << 30)
+      : streams_(std::move(streams)), writers_(streams_.size()) {
+    for (size_t k = 0; k < streams_.size(); ++k) {
+      const std::string pipeline =
+          "appsrc ! videoconvert ! video/x-raw,format=I420 ! x264enc tune=zerolatency "
+          "speed-preset=ultrafast key-int-max=5 bitrate=6000 ! rtph264pay config-interval=1 "
+          "pt=96 ! udpsink host=127.0.0.1 port=" +
+          std::to_string(streams_[k].port) + " sync=false";
+      writers_[k].open(pipeline, cv::CAP_GSTREAMER, 0, fps, streams_[k].frames.at(0).size(), true);
+      if (!writers_[k].isOpened()) return;
+    }
+    ok_ = true;
     thread_ = std::thread([this, fps, max_frames] {
       const auto period = std::chrono::duration<double>(1.0 / fps);
       auto next = std::chrono::steady_clock::now();
       for (int i = 0; i < max_frames && !stop_; ++i) {
-        writer_.write(frames_[i % frames_.size()]);
+        for (size_t k = 0; k < streams_.size(); ++k)
+          writers_[k].write(streams_[k].frames[i % streams_[k].frames.size()]);
         ++sent_;
         next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
         std::this_thread::sleep_until(next);
@@ -68,17 +82,18 @@ class H264RtpSender {
     });
   }
   ~H264RtpSender() { stop(); }
-  bool ok() const { return writer_.isOpened(); }
+  bool ok() const { return ok_; }
   int sent() const { return sent_; }
   void stop() {
     stop_ = true;
     if (thread_.joinable()) thread_.join();
-    writer_.release();
+    for (auto& w : writers_) w.release();
   }
 
  private:
-  std::vector<cv::Mat> frames_;
-  cv::VideoWriter writer_;
+  std::vector<Stream> streams_;
+  std::vector<cv::VideoWriter> writers_;
+  bool ok_ = false;
   std::thread thread_;
   std::atomic<bool> stop_{false};
   std::atomic<int> sent_{0};
