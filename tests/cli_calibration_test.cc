@@ -33,7 +33,7 @@ TEST(CliCalibration, OpenCvSampleCalibratesAndCheckCalibReadsTheResult) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("calibrated from 12 of 13 pairs"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("rejected " + kSample + "/left02.jpg"), std::string::npos) << r.out;
-  EXPECT_EQ(r.out.find("WARNING"), std::string::npos) << r.out;
+  EXPECT_EQ(r.err.find("WARNING"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "stereo.partial.yaml"));
   const auto report = nlohmann::json::parse(slurp(dir / "report" / "report.json"));
   EXPECT_EQ(report["views_used"].get<int>(), 12);

@@ -170,7 +170,7 @@ void runCalibrateStereo(const CalibrateStereoArgs& a) {
     if (!v.used)
       std::printf("rejected %s + %s: %s\n", v.left_name.c_str(), v.right_name.c_str(),
                   v.rejected.c_str());
-  for (const auto& w : r.warnings) std::printf("WARNING: %s\n", w.c_str());
+  for (const auto& w : r.warnings) std::fprintf(stderr, "WARNING: %s\n", w.c_str());
   std::printf(
       "wrote %s%s\n", out.string().c_str(),
       a.report.empty()

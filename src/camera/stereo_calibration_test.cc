@@ -197,6 +197,22 @@ TEST(StereoCalibration, RejectsAViewInconsistentWithTheOthersAsAnOutlier) {
   EXPECT_LT(r.rms_stereo_px, 1.0);
 }
 
+// The warnings' mechanism, with the thresholds moved past the sample's figures (RMS
+// 0.30 px, coverage 71 % / 67 %): one warning for the RMS and one per camera.
+TEST(StereoCalibration, WarnsWhenTheRmsOrTheCoverageIsPoor) {
+  const auto pairs = samplePairs();
+  ASSERT_EQ(pairs.size(), 13u);
+  StereoCalibrationOptions opt;
+  opt.warn_rms_px = 0.25;
+  opt.warn_coverage = 0.7;
+  const StereoCalibrationResult r = calibrateStereo(pairs, sampleBoard(), opt);
+  ASSERT_EQ(r.warnings.size(), 2u);
+  EXPECT_EQ(r.warnings[0].rfind("stereo reprojection RMS 0.29", 0), 0u) << r.warnings[0];
+  EXPECT_EQ(r.warnings[1].rfind("the right camera's corners touch 66.7 %", 0), 0u) << r.warnings[1];
+  opt.warn_coverage = 0.75;
+  EXPECT_EQ(calibrateStereo(pairs, sampleBoard(), opt).warnings.size(), 3u);
+}
+
 TEST(StereoCalibration, TooFewViewsFailWithAReason) {
   auto pairs = samplePairs();
   pairs.resize(2);
