@@ -26,8 +26,8 @@ void runVerifyTruth(const std::string& images, const std::string& out_dir, bool 
   const std::filesystem::path out(out_dir);
   std::filesystem::create_directories(out);
   std::ostringstream csv;
-  csv << "set,frame,ftu,lighting,leds,verified,sphere,right,expected,located,by_rim,"
-         "by_chromaticity,significance,colour,radius_px,truth_u,truth_v,found_u,found_v,"
+  csv << "set,frame,ftu,lighting,leds,verified,sphere,right,expected,partial,located,by_rim,"
+         "by_chromaticity,by_place,significance,colour,radius_px,truth_u,truth_v,found_u,found_v,"
          "sigma_px,rim_radius_px,reason\n";
   std::map<std::string, int> reasons;
   for (const auto& f : frames) {
@@ -44,11 +44,11 @@ void runVerifyTruth(const std::string& images, const std::string& out_dir, bool 
     for (const auto& v : f.result.views)
       csv << f.set << "," << f.id << "," << f.ftu << "," << f.lighting << ","
           << (f.leds ? "on" : "off") << "," << f.result.verified << "," << v.sphere << ","
-          << v.right << "," << v.expected << "," << v.located << "," << v.by_rim << ","
-          << v.by_chromaticity << "," << v.significance << "," << v.colour << "," << v.radius_px
-          << "," << v.predicted.x() << "," << v.predicted.y() << "," << v.found.x() << ","
-          << v.found.y() << "," << v.sigma_px << "," << v.rim_radius_px << ","
-          << csvField(f.result.reason) << "\n";
+          << v.right << "," << v.expected << "," << v.partial << "," << v.located << "," << v.by_rim
+          << "," << v.by_chromaticity << "," << v.by_place << "," << v.significance << ","
+          << v.colour << "," << v.radius_px << "," << v.predicted.x() << "," << v.predicted.y()
+          << "," << v.found.x() << "," << v.found.y() << "," << v.sigma_px << "," << v.rim_radius_px
+          << "," << csvField(f.result.reason) << "\n";
   }
   writeTextFile(out / "views.csv", csv.str());
   const auto s = experiment::summariseTruthVerification(frames);

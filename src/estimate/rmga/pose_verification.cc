@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
 
 #include "estimate/rmga/pose_levenberg_marquardt.h"
 #include "estimate/rmga/sphere_contrast.h"
@@ -76,6 +78,9 @@ std::vector<SphereViewEvidence> predictViews(const StereoRig& rig, const MarkerM
         const double r = model.spheres[s].radius_mm;
         v.radius_px = cam.fx() * r / std::sqrt(std::max(c.squaredNorm() - r * r, 1e-9));
         v.expected = cam.inImage(v.predicted, (1.0 + o.margin_radii) * v.radius_px);
+        // Cut by a border: located on the rim's visible arc if it can be, never required.
+        v.partial = !v.expected && o.partial_views &&
+                    cam.inImage(v.predicted, o.partial_margin_radii * v.radius_px);
       }
       projected.push_back(ok);
       views.push_back(v);
@@ -86,15 +91,50 @@ std::vector<SphereViewEvidence> predictViews(const StereoRig& rig, const MarkerM
       if (i != k && views[i].right == views[k].right && projected[i] && projected[k] &&
           (views[i].predicted - views[k].predicted).norm() <
               (1.0 + o.margin_radii) * (views[i].radius_px + views[k].radius_px))
-        views[i].expected = false;
+        views[i].expected = views[i].partial = false;
   return views;
+}
+
+// Whether the layout tells the spheres that are not `anchored` apart by their places
+// alone: no rigid motion that keeps the anchored spheres and permutes the others
+// brings every sphere within two radii of another's place (Kabsch alignment of the
+// layout onto each permutation of itself).
+bool layoutIdentifiesByPlace(const MarkerModel& model, const std::vector<bool>& anchored) {
+  const int n = static_cast<int>(model.spheres.size());
+  std::vector<int> perm(n);
+  for (int i = 0; i < n; ++i) perm[i] = i;
+  double min_radius = std::numeric_limits<double>::infinity();
+  for (const auto& sp : model.spheres) min_radius = std::min(min_radius, sp.radius_mm);
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& sp : model.spheres) mean += sp.center_mm / n;
+  while (std::next_permutation(perm.begin(), perm.end())) {
+    bool keeps = true;
+    for (int i = 0; i < n; ++i) keeps &= !anchored[i] || perm[i] == i;
+    if (!keeps) continue;
+    // Best rotation of the layout onto its permutation (both centred on the same mean).
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+    for (int i = 0; i < n; ++i)
+      H += (model.spheres[i].center_mm - mean) *
+           (model.spheres[perm[i]].center_mm - mean).transpose();
+    Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+    D(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1.0 : 1.0;
+    const Eigen::Matrix3d R = svd.matrixV() * D * svd.matrixU().transpose();
+    double worst = 0.0;
+    for (int i = 0; i < n; ++i)
+      worst = std::max(worst, (R * (model.spheres[i].center_mm - mean) -
+                               (model.spheres[perm[i]].center_mm - mean))
+                                  .norm());
+    if (worst < 2.0 * min_radius) return false;
+  }
+  return true;
 }
 
 // Step 2: each expected view looked for by its contrast near the prediction.
 void locateViews(const MarkerModel& model, const cv::Mat& left_bgr, const cv::Mat& right_bgr,
                  const VerificationOptions& o, std::vector<SphereViewEvidence>* views) {
   for (SphereViewEvidence& v : *views) {
-    if (!v.expected) continue;
+    if (!v.expected && !v.partial) continue;
     SphereContrast c;
     Eigen::Vector2d uv;
     const ColorClass& cls = model.colors[model.spheres[v.sphere].color];
@@ -115,20 +155,21 @@ void locateViews(const MarkerModel& model, const cv::Mat& left_bgr, const cv::Ma
       uv = rim.centre;
       v.rim_sigma_px = rim.sigma_px;
       v.rim_radius_px = rim.radius_px;
-    } else if (!locateSphereByContrast(image, v.predicted, v.radius_px, cls,
-                                       o.reach_radii * v.radius_px, &uv, &c)) {
+    } else if (v.partial || !locateSphereByContrast(image, v.predicted, v.radius_px, cls,
+                                                    o.reach_radii * v.radius_px, &uv, &c)) {
       continue;
     }
     v.found = uv;
     v.significance = c.significance();
     v.colour = c.colour;
+    v.clipped = c.clipped;
     // Its colour: the class's own, and more its own than any other class's (identity,
     // whatever the camera's colour rendering).
-    v.identified = v.colour >= o.min_colour;
-    for (size_t k = 0; k < model.colors.size() && v.identified; ++k)
-      if (static_cast<int>(k) != model.spheres[v.sphere].color &&
-          contrastColourMembership(model.colors[k], c.colourEvidence()) > v.colour)
-        v.identified = false;
+    for (size_t k = 0; k < model.colors.size(); ++k)
+      if (static_cast<int>(k) != model.spheres[v.sphere].color)
+        v.other_colour =
+            std::max(v.other_colour, contrastColourMembership(model.colors[k], c.colourEvidence()));
+    v.identified = v.colour >= o.min_colour && v.other_colour <= v.colour;
     v.located = v.significance >= o.min_significance && v.identified;
     // A sphere whose rim was followed but that is darker than its surroundings (a passive
     // sphere before the bright box) is identified by its chromaticity instead.
@@ -154,6 +195,22 @@ void locateViews(const MarkerModel& model, const cv::Mat& left_bgr, const cv::Ma
     v.sigma_px = std::sqrt(std::pow(o.centre_sigma_floor_px, 2) +
                            std::pow(per_radius * v.radius_px, 2) + own_px * own_px);
   }
+  // A clipped LED without a halo has no colour left: its rim, bright and of the
+  // predicted size, identifies it by its place when another sphere is identified by its
+  // colour, the layout tells the others apart by their places
+  // (layoutIdentifiesByPlace), and no other class claims its colour.
+  if (!o.clipped_by_place) return;
+  const int n = static_cast<int>(model.spheres.size());
+  std::vector<bool> by_colour(n, false);
+  for (const SphereViewEvidence& v : *views)
+    if (v.located) by_colour[v.sphere] = true;
+  if (std::count(by_colour.begin(), by_colour.end(), true) == 0 ||
+      !layoutIdentifiesByPlace(model, by_colour))
+    return;
+  for (SphereViewEvidence& v : *views)
+    if (!v.located && v.by_rim && v.clipped && v.significance >= o.min_significance &&
+        v.other_colour < o.min_colour)
+      v.located = v.identified = v.by_place = true;
 }
 
 // Normalised residuals (predicted minus located, over sigma) of the located views at P.
@@ -242,6 +299,8 @@ std::string VerificationOptions::validate() const {
   if (!(centre_sigma_floor_px > 0)) return "centre_sigma_floor_px: expected > 0";
   if (!(centre_sigma_per_radius >= 0)) return "centre_sigma_per_radius: expected >= 0";
   if (!(rim_sigma_per_radius >= 0)) return "rim_sigma_per_radius: expected >= 0";
+  if (!(partial_margin_radii >= 0.7 && partial_margin_radii <= 1.0))
+    return "partial_margin_radii: expected 0.7..1";
   if (!(centre_sigma_noise_gain >= 0)) return "centre_sigma_noise_gain: expected >= 0";
   if (!(max_normalised_residual > 0)) return "max_normalised_residual: expected > 0";
   if (!(chi2_false_alarm > 0 && chi2_false_alarm < 0.5))
@@ -324,6 +383,8 @@ VerificationResult verifyMarkerPose(const StereoRig& rig, const MarkerModel& mod
     out.reason = why.str();
     return out;
   }
+  out.fitted = true;
+  out.P_left_marker = P;
   // Step 4: P's uncertainty, which the reported pose carries.
   if (!poseCovariance(rig, model, used, P, at.chi2, out.dof, &out.covariance)) {
     out.reason = "the located spheres leave the pose undetermined";

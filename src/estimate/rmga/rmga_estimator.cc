@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "estimate/rmga/pose_hypotheses.h"
 #include "estimate/rmga/pose_verification.h"
 #include "estimate/rmga/sphere_axis_rotation.h"
 #include "geometry/se3.h"
@@ -43,6 +44,10 @@ RmgaEstimator::RmgaEstimator(const StereoRig& rig, const MarkerModel& model,
       ga_(options.ga, options.seed) {
   throwIfInvalid(options.verification.validate(), "estimator options", "verification.");
   throwIfInvalid(options.labels.validate(), "estimator options", "labels.");
+  throwIfInvalid(options.verify_min_fitness >= 0.0 && options.verify_min_fitness <= 1.0
+                     ? ""
+                     : "verify_min_fitness: expected 0..1",
+                 "estimator options", "");
 }
 
 void RmgaEstimator::reset() {
@@ -437,13 +442,29 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
                    ? "fewer than two spheres seen: the pose is not observable"
                    : "fitness " + std::to_string(f.total) +
                          " below the threshold and no rim or located-centre fit confirms it";
-  if (e.detected && options_.verify && frame_left_ && frame_right_) {
-    // The stage that decides `detected`: the pose must explain both images.
-    const VerificationResult v =
-        verifyMarkerPose(rig_, model_, T, *frame_left_, *frame_right_, options_.verification);
-    e.detected = v.verified;
-    e.reason = v.reason;
-    if (v.verified) {
+  if (options_.verify && frame_left_ && frame_right_ &&
+      (e.detected || (observable && f.total >= options_.verify_min_fitness))) {
+    // The stage that decides `detected`: the pose must explain both images, and no
+    // other pose may.
+    std::vector<Eigen::Isometry3d> hypotheses = {T};
+    if (options_.verify_hypotheses) {
+      const VerificationResult first =
+          verifyMarkerPose(rig_, model_, T, *frame_left_, *frame_right_, options_.verification);
+      if (first.fitted) hypotheses.push_back(first.P_left_marker);
+      for (const auto& c : blobs_.candidates(left, right, 4)) {
+        if (c.spheres_used < static_cast<int>(model_.spheres.size())) continue;
+        const RefineResult r =
+            centroid_refiner_.refine(left, right, c.T_left_marker, frame_left_, frame_right_);
+        hypotheses.push_back(r.iterations > 0 ? r.T_left_marker : c.T_left_marker);
+      }
+    }
+    const HypothesesVerdict h = verifyHypotheses(rig_, model_, hypotheses, *frame_left_,
+                                                 *frame_right_, options_.verification);
+    const VerificationResult& v = h.result;
+    e.detected = h.verified;
+    e.reason = h.reason;
+    if (h.verified) {
+      if (h.chosen > 0) adopt(hypotheses[h.chosen]);
       e.T_left_marker = T;
       e.fitness = f.total;
       e.fitness_hue = f.hue;

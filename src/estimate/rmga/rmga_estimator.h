@@ -123,6 +123,14 @@ struct RmgaOptions {
   // it still refuses right poses whose LEDs saturate (docs/estimator.md, verification).
   bool verify = false;
   VerificationOptions verification;
+  // With verify: the hypotheses verified beside the estimate (pose_hypotheses.h): the
+  // pose the located centres fit, and the blob triangulation's candidates refined on
+  // their rims; detected only when one pose explains the images.
+  bool verify_hypotheses = true;
+  // With verify, every observable estimate whose F is at least this is verified,
+  // whether or not it passed the threshold or the rim confirmation ([0, 1]; 1: only
+  // those that passed).
+  double verify_min_fitness = 1.0;
   LabelMapOptions labels;
   RefineOptions refinement;
   BlobTriangulationOptions blobs;
