@@ -1,0 +1,92 @@
+#pragma once
+// vdock's simulated ROV as an ArduSub stand-in on MAVLink v2: the protocol side of
+// `vdock sim-vehicle`, free of sockets and clocks (the caller passes time and the
+// vehicle's state), so that its rules can be tested frame by frame. What it follows
+// (ArduPilot's ArduSub, GCS_MAVLink.cpp, joystick.cpp, failsafe.cpp):
+//
+// - HEARTBEAT every heartbeat_period_s: type SUBMARINE, autopilot ARDUPILOTMEGA, base mode
+//   CUSTOM_MODE_ENABLED (| SAFETY_ARMED when armed), custom mode = the ArduSub mode number.
+// - Telemetry: ATTITUDE (roll = pitch = 0, yaw wrapped to [-pi, pi], yaw rate) every
+//   attitude_period_s; SCALED_PRESSURE2 (the depth sensor: press_abs = surface_pressure_hpa +
+//   rho g depth / 100) and VFR_HUD (alt = -depth m, heading deg 0..359, groundspeed) every
+//   pressure_period_s; LOCAL_POSITION_NED (the simulator's world position, m, and
+//   velocity) every local_position_period_s when send_local_position.
+// - COMMAND_LONG to this system (or to 0): COMPONENT_ARM_DISARM (param1 1 arm, 0 disarm)
+//   and DO_SET_MODE (param2 = custom mode), answered by COMMAND_ACK (ACCEPTED, or FAILED for
+//   a mode it does not fly; UNSUPPORTED for any other command). SET_MODE likewise, without
+//   an ACK. Modes flown: MANUAL 19, STABILIZE 0, ACRO 1, ALT_HOLD 2.
+// - MANUAL_CONTROL is accepted only from gcs_system_id (SYSID_MYGCS, 255) and only when
+//   its target is this system: others are ignored (counted).
+// - Thrust: none (neutral) while disarmed. Armed: voltagesFromManualControl of the last
+//   accepted MANUAL_CONTROL (manual_control_mapping.h); in ALT_HOLD, while z is within
+//   +-alt_hold_deadband of 500, the heave channel holds the depth at which z entered the
+//   band (P control, depth_hold_v_per_mm per mm of depth error).
+// - Pilot-input failsafe (FS_PILOT_TIMEOUT): armed and no accepted MANUAL_CONTROL for
+//   pilot_input_timeout_s (3 s) -> neutral controls (ALT_HOLD keeps holding depth) until
+//   MANUAL_CONTROL returns; pilotInputFailsafe() reports it.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "io/mavlink/mavlink_frame.h"
+#include "io/mavlink/mavlink_messages.h"
+#include "vehicle/manual_control_mapping.h"
+#include "vehicle/rov_dynamics.h"
+
+namespace vdock {
+
+struct ArduSubStandInConfig {
+  uint8_t system_id = 1;
+  uint8_t component_id = 1;
+  uint8_t gcs_system_id = 255;         // SYSID_MYGCS
+  double pilot_input_timeout_s = 3.0;  // FS_PILOT_TIMEOUT
+  double heartbeat_period_s = 1.0;
+  double attitude_period_s = 0.1;
+  double pressure_period_s = 0.2;
+  double local_position_period_s = 0.1;
+  bool send_local_position = true;
+  double surface_pressure_hpa = 1013.25;
+  double water_density_kg_m3 = 1000.0;
+  uint32_t initial_mode = mavlink::kSubManual;
+  int alt_hold_deadband = 50;         // of MANUAL_CONTROL z about 500
+  double depth_hold_v_per_mm = 0.01;  // heave V per mm below the held depth (> 0)
+  VoltageRange voltages;
+  std::string validate() const;
+};
+
+class ArduSubStandIn {
+ public:
+  explicit ArduSubStandIn(const ArduSubStandInConfig& config);
+
+  // A frame received at t_s; returns the frames to send at once (COMMAND_ACK).
+  std::vector<std::vector<uint8_t>> receive(const mavlink::Frame& frame, double t_s,
+                                            const VehicleState& state);
+  // The periodic frames due at t_s (call often: every few ms).
+  std::vector<std::vector<uint8_t>> telemetry(double t_s, const VehicleState& state);
+  // The thruster command at t_s (see above).
+  ThrusterVoltages thrusterVoltages(double t_s, const VehicleState& state);
+
+  bool armed() const { return armed_; }
+  uint32_t mode() const { return mode_; }
+  bool pilotInputFailsafe(double t_s) const;
+  uint64_t manualControlAccepted() const { return manual_accepted_; }
+  uint64_t manualControlIgnored() const { return manual_ignored_; }
+  const ManualControlAxes& lastManualControl() const { return last_axes_; }
+
+ private:
+  template <class M>
+  std::vector<uint8_t> frame(const M& message);
+  ArduSubStandInConfig config_;
+  uint8_t sequence_ = 0;
+  bool armed_ = false;
+  uint32_t mode_;
+  ManualControlAxes last_axes_;
+  double last_manual_s_ = -1e9;
+  bool holding_ = false;
+  double hold_depth_mm_ = 0;
+  double next_heartbeat_s_ = 0, next_attitude_s_ = 0, next_pressure_s_ = 0, next_local_s_ = 0;
+  uint64_t manual_accepted_ = 0, manual_ignored_ = 0;
+};
+
+}  // namespace vdock

@@ -1,0 +1,52 @@
+#include "vehicle/manual_control_mapping.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace vdock {
+namespace {
+
+double normalise(double v, const VoltageRange& r) {
+  const double u = v >= r.neutral_v ? (v - r.neutral_v) / (r.max_v - r.neutral_v)
+                                    : (v - r.neutral_v) / (r.neutral_v - r.min_v);
+  return std::clamp(std::isfinite(u) ? u : 0.0, -1.0, 1.0);
+}
+
+double voltage(double u, const VoltageRange& r) {
+  u = std::clamp(u, -1.0, 1.0);
+  return u >= 0 ? r.neutral_v + u * (r.max_v - r.neutral_v)
+                : r.neutral_v + u * (r.neutral_v - r.min_v);
+}
+
+int16_t axis(double value) { return static_cast<int16_t>(std::lround(value)); }
+
+}  // namespace
+
+std::string VoltageRange::validate() const {
+  if (!(std::isfinite(min_v) && std::isfinite(neutral_v) && std::isfinite(max_v)))
+    return "neutral_v: the voltages must be finite";
+  if (!(min_v < neutral_v && neutral_v < max_v))
+    return "neutral_v: expected min_v < neutral_v < max_v";
+  return "";
+}
+
+ManualControlAxes manualControlFromVoltages(const ThrusterVoltages& v, const VoltageRange& r) {
+  ManualControlAxes a;
+  a.x = axis(1000 * normalise(v[kSurgeChannel], r));
+  a.y = axis(1000 * normalise(v[kSwayChannel], r));
+  a.r = axis(1000 * normalise(v[kYawChannel], r));
+  a.z = axis(500 - 500 * normalise(v[kHeaveChannel], r));
+  return a;
+}
+
+ThrusterVoltages voltagesFromManualControl(const ManualControlAxes& a, const VoltageRange& r) {
+  ThrusterVoltages v;
+  v[kSurgeChannel] = voltage(a.x / 1000.0, r);
+  v[kSwayChannel] = voltage(a.y / 1000.0, r);
+  v[kYawChannel] = voltage(a.r / 1000.0, r);
+  v[kHeaveChannel] = voltage((500 - a.z) / 500.0, r);
+  return v;
+}
+
+}  // namespace vdock
