@@ -11,6 +11,7 @@ packages=(
   gnuplot-nox ffmpeg
   libtorch-dev
   clang-format
+  gstreamer1.0-tools gstreamer1.0-plugins-base gstreamer1.0-plugins-good  # sim-vehicle --video-udp
 )
 
 missing=()
@@ -26,3 +27,27 @@ if ((${#missing[@]})); then
   $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 echo "setup: all ${#packages[@]} packages present"
+
+# The MAVLink traffic check (tests/mavlink, test-only): ArduPilot's node-mavlink from npm,
+# pinned by tests/mavlink/package-lock.json, in a project-local node_modules. node and npm
+# come from Debian when the machine has none (a NodeSource nodejs that carries npm counts).
+node_missing=()
+command -v node >/dev/null 2>&1 || node_missing+=(nodejs)
+command -v npm >/dev/null 2>&1 || node_missing+=(npm)
+if ((${#node_missing[@]})); then
+  SUDO=""
+  [[ $(id -u) -ne 0 ]] && SUDO="sudo"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${node_missing[@]}"
+fi
+mavlink_dir="$(cd "$(dirname "$0")/../tests/mavlink" && pwd)"
+want=$(sed -n 's/.*"node-mavlink": *"\([^"]*\)".*/\1/p' "$mavlink_dir/package.json")
+have=$(node -p "require('$mavlink_dir/node_modules/node-mavlink/package.json').version" 2>/dev/null || true)
+if [[ "$have" != "$want" ]]; then
+  # No exit on failure: the rest of the suite still runs, and the MAVLink node check
+  # (mavlink_e2e_test) then fails loudly naming the missing package.
+  (cd "$mavlink_dir" && npm ci --no-audit --no-fund --loglevel=error) ||
+    echo "setup: WARNING: npm could not install node-mavlink $want into tests/mavlink/node_modules; the MAVLink node check will fail" >&2
+fi
+echo "setup: node-mavlink $(node -p "require('$mavlink_dir/node_modules/node-mavlink/package.json').version" 2>/dev/null || echo MISSING) in tests/mavlink"

@@ -27,3 +27,10 @@ vdock_add_test(cli_arm_test SOURCES cli_arm_test.cc DEPS vdock_core opencv_imgco
 target_compile_definitions(cli_arm_test PRIVATE VDOCK_BINARY="$<TARGET_FILE:vdock>")
 add_dependencies(cli_arm_test vdock)
 target_include_directories(cli_arm_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+# MAVLink end to end (issue 17): vdock sim-vehicle and vdock dock --vehicle mavlink:... in two
+# processes over localhost UDP, and node-mavlink's decoding of vdock's traffic.
+vdock_add_test(mavlink_e2e_test SOURCES mavlink_e2e_test.cc DEPS vdock_core opencv_imgcodecs)
+target_compile_definitions(mavlink_e2e_test PRIVATE VDOCK_BINARY="$<TARGET_FILE:vdock>")
+add_dependencies(mavlink_e2e_test vdock)
+target_include_directories(mavlink_e2e_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,7 +1,7 @@
 # Experiments: runs that render, estimate and score against the simulator's truth.
 # Closed-loop ROV docking on rendered images (vdock dock).
 set(VDOCK_DOCKING_SOURCES rendered_stereo_perception.cc gnuplot_plot.cc docking_plots.cc
-  docking_summary.cc docking_video.cc docking_trials.cc docking_speed.cc)
+  docking_summary.cc docking_video.cc docking_trials.cc docking_speed.cc live_observations.cc)
 # Seed experiments on the still marker (fitness-turbidity, led-current, led-optimize).
 set(VDOCK_RECOGNITION_SOURCES marker_recognition.cc fitness_turbidity.cc led_current.cc
   led_optimize.cc fitness_map_figure.cc)

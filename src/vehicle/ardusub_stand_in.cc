@@ -11,11 +11,11 @@ using namespace mavlink;
 
 namespace {
 
-bool fliesMode(uint32_t mode) {
+bool standInFliesMode(uint32_t mode) {
   return mode == kSubManual || mode == kSubStabilize || mode == kSubAcro || mode == kSubAltHold;
 }
 
-double wrapPi(double a) { return std::remainder(a, 2 * M_PI); }
+double standInWrapPi(double a) { return std::remainder(a, 2 * M_PI); }
 
 }  // namespace
 
@@ -24,7 +24,7 @@ std::string ArduSubStandInConfig::validate() const {
   if (!(heartbeat_period_s > 0 && attitude_period_s > 0 && pressure_period_s > 0 &&
         local_position_period_s > 0))
     return "heartbeat_period_s: every telemetry period must be > 0 s";
-  if (!fliesMode(initial_mode)) return "initial_mode: expected 0, 1, 2 or 19";
+  if (!standInFliesMode(initial_mode)) return "initial_mode: expected 0, 1, 2 or 19";
   if (alt_hold_deadband < 0 || alt_hold_deadband > 500) return "alt_hold_deadband: expected 0..500";
   if (!(depth_hold_v_per_mm >= 0)) return "depth_hold_v_per_mm: expected >= 0";
   const std::string v = voltages.validate();
@@ -69,7 +69,7 @@ std::vector<std::vector<uint8_t>> ArduSubStandIn::receive(const Frame& f, double
         ack.result = kResultAccepted;
       } else if (c.command == kCmdDoSetMode) {
         const uint32_t mode = static_cast<uint32_t>(std::lround(c.param[1]));
-        if (fliesMode(mode)) {
+        if (standInFliesMode(mode)) {
           mode_ = mode;
           holding_ = false;
           ack.result = kResultAccepted;
@@ -84,7 +84,7 @@ std::vector<std::vector<uint8_t>> ArduSubStandIn::receive(const Frame& f, double
     }
     case SetMode::kId: {
       const SetMode s = SetMode::decode(f.payload);
-      if (s.target_system == config_.system_id && fliesMode(s.custom_mode)) {
+      if (s.target_system == config_.system_id && standInFliesMode(s.custom_mode)) {
         mode_ = s.custom_mode;
         holding_ = false;
       }
@@ -114,7 +114,7 @@ std::vector<std::vector<uint8_t>> ArduSubStandIn::telemetry(double t_s, const Ve
   if (t_s >= next_attitude_s_) {
     Attitude a;
     a.time_boot_ms = boot_ms;
-    a.yaw = static_cast<float>(wrapPi(s.yaw));
+    a.yaw = static_cast<float>(standInWrapPi(s.yaw));
     a.yawspeed = static_cast<float>(s.yaw_rate_radps);
     out.push_back(frame(a));
     next_attitude_s_ = t_s + config_.attitude_period_s;
