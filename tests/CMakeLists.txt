@@ -29,8 +29,19 @@ add_dependencies(cli_arm_test vdock)
 target_include_directories(cli_arm_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 # MAVLink end to end (issue 17): vdock sim-vehicle and vdock dock --vehicle mavlink:... in two
-# processes over localhost UDP, and node-mavlink's decoding of vdock's traffic.
-vdock_add_test(mavlink_e2e_test SOURCES mavlink_e2e_test.cc DEPS vdock_core opencv_imgcodecs)
-target_compile_definitions(mavlink_e2e_test PRIVATE VDOCK_BINARY="$<TARGET_FILE:vdock>")
-add_dependencies(mavlink_e2e_test vdock)
-target_include_directories(mavlink_e2e_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# processes over localhost UDP on the wall clock, and node-mavlink's decoding of vdock's
+# traffic. Labelled slow: test.sh leaves it out of the sanitizer run, where the wall-clock
+# docking would run several times slower than real time (the codec, link and vehicle unit
+# tests with real sockets do run there).
+if(VDOCK_BUILD_TESTS)
+  include(GoogleTest)
+  add_executable(mavlink_e2e_test mavlink_e2e_test.cc)
+  target_link_libraries(mavlink_e2e_test PRIVATE vdock_core opencv_imgcodecs GTest::gtest
+    GTest::gtest_main)
+  target_compile_definitions(mavlink_e2e_test PRIVATE VDOCK_BINARY="$<TARGET_FILE:vdock>"
+    VDOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_include_directories(mavlink_e2e_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  add_dependencies(mavlink_e2e_test vdock)
+  gtest_discover_tests(mavlink_e2e_test DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT 180 LABELS "slow;mavlink")
+endif()

@@ -211,7 +211,7 @@ void runLiveDock(const DockArgs& args) {
     throw;
   }
   vehicle.shutdown();
-  const MavlinkVehicleStatus link = vehicle.status();
+  const MavlinkVehicleStatus end_link = vehicle.status();
 
   writeLiveDockingLogCsv(out / "log.csv", result.log);
   nlohmann::json summary = {
@@ -223,21 +223,21 @@ void runLiveDock(const DockArgs& args) {
       {"duration_s", result.duration_s},
       {"periods_per_s", result.duration_s > 0 ? result.periods / result.duration_s : 0.0},
       {"armed_by_vdock", args.arm},
-      {"disarmed_at_end", args.arm ? !link.armed : false},
+      {"disarmed_at_end", args.arm ? !end_link.armed : false},
       {"link",
-       {{"vehicle_system", link.vehicle_system},
-        {"heartbeats_received", link.heartbeats_received},
-        {"heartbeats_sent", link.heartbeats_sent},
-        {"manual_control_sent", link.manual_control_sent},
-        {"frames_received", link.frames_received},
-        {"bad_checksums", link.bad_checksums},
-        {"send_failures", link.send_failures}}}};
+       {{"vehicle_system", end_link.vehicle_system},
+        {"heartbeats_received", end_link.heartbeats_received},
+        {"heartbeats_sent", end_link.heartbeats_sent},
+        {"manual_control_sent", end_link.manual_control_sent},
+        {"frames_received", end_link.frames_received},
+        {"bad_checksums", end_link.bad_checksums},
+        {"send_failures", end_link.send_failures}}}};
   if (args.record) summary["recorded_frames"] = recorder->frames();
   writeJsonFile(out / "summary.json", summary);
   std::cout << "ended: " << liveDockingEndName(result.end) << " after " << result.periods
             << " periods in " << result.duration_s << " s (final state "
             << dockingStateName(result.final_state) << "); sent neutral"
-            << (args.arm ? (link.armed ? ", DISARM NOT CONFIRMED" : ", disarmed") : "")
+            << (args.arm ? (end_link.armed ? ", DISARM NOT CONFIRMED" : ", disarmed") : "")
             << "\nwrote " << out.string() << "/{log.csv, summary.json, scenario.json"
             << (args.record ? ", frames/, estimates.jsonl" : "") << "}\n"
             << std::flush;

@@ -19,7 +19,7 @@
 namespace vdock::experiment {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kArmTrialRadPerDeg = std::numbers::pi / 180.0;
 
 std::string fixed(double v, int digits) {
   std::ostringstream o;
@@ -54,7 +54,8 @@ void recordEstimateErrors(const ArmDockingWorld& world, const Eigen::Isometry3d&
                           double* position_error_mm, double* attitude_error_deg) {
   *position_error_mm = (T_estimate.translation() - world.T_base_connector.translation()).norm();
   *attitude_error_deg =
-      connectorAttitudeError(T_estimate, world.T_base_connector, world.scene.connector) / kDeg;
+      connectorAttitudeError(T_estimate, world.T_base_connector, world.scene.connector) /
+      kArmTrialRadPerDeg;
 }
 
 double processCpuMs() {
@@ -79,7 +80,7 @@ DockingTolerances dockingTolerancesFor(const ConnectorModel& model) {
   DockingTolerances t;
   const double half_slot = 0.5 * model.slot_width_mm;
   t.lateral_mm = half_slot;
-  t.tilt_deg = std::atan(half_slot / model.outerRadiusMm()) / kDeg;
+  t.tilt_deg = std::atan(half_slot / model.outerRadiusMm()) / kArmTrialRadPerDeg;
   t.slot_angle_deg = t.tilt_deg;
   t.axial_mm = 0.5 * model.slot_depth_mm;
   return t;
@@ -93,7 +94,8 @@ ArmDockingKnowledge makeArmDockingKnowledge(const ArmModel& arm_calibrated,
   k.planner.insertion_depth_mm = connector.slot_depth_mm;
   const double sym = connector.slotSymmetryDeg();
   k.planner.equivalent_rolls.clear();
-  for (int i = 0; i * sym < 360.0 - 1e-9; ++i) k.planner.equivalent_rolls.push_back(i * sym * kDeg);
+  for (int i = 0; i * sym < 360.0 - 1e-9; ++i)
+    k.planner.equivalent_rolls.push_back(i * sym * kArmTrialRadPerDeg);
   return k;
 }
 
@@ -156,9 +158,9 @@ DockingErrors dockingErrors(const Eigen::Isometry3d& T_base_tool,
   e.lateral_mm = std::hypot(p.x(), p.y());
   e.axial_mm = p.z() - insertion_depth_mm;
   const Eigen::Matrix3d R = T_ct.linear();
-  e.tilt_deg = std::acos(std::clamp(R(2, 2), -1.0, 1.0)) / kDeg;
+  e.tilt_deg = std::acos(std::clamp(R(2, 2), -1.0, 1.0)) / kArmTrialRadPerDeg;
   // Roll of the tool about the connector axis: its x axis projected onto the face plane.
-  const double roll_deg = std::atan2(R(1, 0), R(0, 0)) / kDeg;
+  const double roll_deg = std::atan2(R(1, 0), R(0, 0)) / kArmTrialRadPerDeg;
   e.slot_angle_deg = std::fabs(std::remainder(roll_deg, model.slotSymmetryDeg()));
   return e;
 }

@@ -15,8 +15,9 @@
 //   and DO_SET_MODE (param2 = custom mode), answered by COMMAND_ACK (ACCEPTED, or FAILED for
 //   a mode it does not fly; UNSUPPORTED for any other command). SET_MODE likewise, without
 //   an ACK. Modes flown: MANUAL 19, STABILIZE 0, ACRO 1, ALT_HOLD 2.
-// - MANUAL_CONTROL is accepted only from gcs_system_id (SYSID_MYGCS, 255) and only when
-//   its target is this system: others are ignored (counted).
+// - MANUAL_CONTROL is accepted only from gcs_system_id (SYSID_MYGCS, 255), as ArduSub does,
+//   and only when its target is this system (stricter than ArduSub, which does not check the
+//   target; ArduPilot's Plane and Rover do): others are ignored (counted).
 // - Thrust: none (neutral) while disarmed. Armed: voltagesFromManualControl of the last
 //   accepted MANUAL_CONTROL (manual_control_mapping.h); in ALT_HOLD, while z is within
 //   +-alt_hold_deadband of 500, the heave channel holds the depth at which z entered the

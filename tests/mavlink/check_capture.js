@@ -11,8 +11,10 @@
 //     x, y, r within -1000..1000, z within 0..1000, target 1, the last one neutral
 //     (0, 0, 500, 0);
 //   - COMMAND_LONG: DO_SET_MODE (176) to custom mode 2 (ALT_HOLD) before the first
-//     MANUAL_CONTROL; with --expect-arm, an arm (400, param1 1) before the stream and a
-//     disarm (400, param1 0) after the last MANUAL_CONTROL; without it, no arm command.
+//     non-neutral MANUAL_CONTROL (the neutral stream starts at the connection); with
+//     --expect-arm, an arm (400, param1 1) before it too and a disarm (400, param1 0) at
+//     least 0.2 s after the last non-neutral MANUAL_CONTROL (neutral first); without it, no
+//     arm command.
 // Prints a JSON summary; exits 1 with the reasons on any failure.
 'use strict';
 const fs = require('fs');
@@ -90,19 +92,26 @@ async function main() {
     fail(`last MANUAL_CONTROL not neutral: ${JSON.stringify(last)}`);
   const firstMc = mc.length ? mc[0].t : Infinity;
   const lastMc = mc.length ? mc[mc.length - 1].t : -Infinity;
+  const isNeutral = d => d.x === 0 && d.y === 0 && d.z === 500 && d.r === 0;
+  const firstCommand = (mc.find(m => !isNeutral(m.data)) || { t: Infinity }).t;
   const setMode = cmd.filter(c => c.data.command === 176);
-  if (!setMode.some(c => c.data._param1 === 1 && c.data._param2 === 2 && c.t <= firstMc))
-    fail('no DO_SET_MODE to ALT_HOLD (custom mode 2) before MANUAL_CONTROL');
+  if (!setMode.some(c => c.data._param1 === 1 && c.data._param2 === 2 && c.t <= firstCommand))
+    fail('no DO_SET_MODE to ALT_HOLD (custom mode 2) before the first non-neutral MANUAL_CONTROL');
   const arms = cmd.filter(c => c.data.command === 400 && c.data._param1 === 1);
   const disarms = cmd.filter(c => c.data.command === 400 && c.data._param1 === 0);
   if (expectArm) {
     if (!arms.length) fail('no arm command');
+    else if (arms[0].t > firstCommand) fail('a non-neutral MANUAL_CONTROL before the arm command');
     if (!disarms.length) fail('no disarm command');
-    else if (disarms[0].t < lastMc) fail('disarm sent before the last MANUAL_CONTROL (neutral first)');
+    else {
+      const lastCommand = [...mc].reverse().find(m => !isNeutral(m.data));
+      if (lastCommand && disarms[0].t < lastCommand.t + 0.2)
+        fail('disarm less than 0.2 s after the last non-neutral MANUAL_CONTROL (neutral first)');
+    }
   } else if (arms.length) {
     fail('armed without --arm');
   }
-  const nonNeutral = mc.filter(m => m.data.x !== 0 || m.data.y !== 0 || m.data.z !== 500 || m.data.r !== 0).length;
+  const nonNeutral = mc.filter(m => !isNeutral(m.data)).length;
   const summary = {
     node_mavlink: require('node-mavlink/package.json').version,
     datagrams: lines.length, frames: packets.length,

@@ -265,10 +265,8 @@ CapturingLink::~CapturingLink() {
 
 bool CapturingLink::send(const std::vector<uint8_t>& bytes) {
   const bool ok = inner_->send(bytes);
-  if (ok) {
-    std::fprintf(file_, "%.6f %s\n", steadySeconds() - start_s_, toHex(bytes).c_str());
-    std::fflush(file_);
-  }
+  std::fprintf(file_, "%.6f %s\n", steadySeconds() - start_s_, toHex(bytes).c_str());
+  std::fflush(file_);
   send_failures_ = inner_->sendFailures();
   return ok;
 }

@@ -61,7 +61,8 @@ class ByteLink {
 // the host does not resolve, or the device cannot be opened.
 std::unique_ptr<ByteLink> openLink(const LinkEndpoint& endpoint);
 
-// Wraps a link and appends every datagram it sends to a capture file, one line each:
+// Wraps a link and appends every datagram it sends (or tries to: one the kernel refused is
+// written too, so the capture's sequence numbers have no gaps) to a capture file, one line each:
 // "<seconds since the capture started, steady clock> <hex bytes>" (tests/mavlink/check_capture.js
 // reads it). Throws InputError naming the file when it cannot be created.
 class CapturingLink : public ByteLink {
