@@ -48,8 +48,10 @@ int freeUdpPort() {
 // A command run in the background through /bin/sh; waited for (or ended) by its pid.
 class Background {
  public:
+  // `command` is exec'd by the shell: the pid is the command's own (signals reach it).
   explicit Background(const std::string& command) {
-    const char* argv[] = {"/bin/sh", "-c", command.c_str(), nullptr};
+    const std::string exec = "exec " + command;
+    const char* argv[] = {"/bin/sh", "-c", exec.c_str(), nullptr};
     if (posix_spawn(&pid_, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ) != 0)
       pid_ = -1;
   }
@@ -70,6 +72,9 @@ class Background {
     }
     pid_ = -1;
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  void signal(int sig) {
+    if (pid_ > 0) kill(pid_, sig);
   }
   ~Background() {
     if (pid_ > 0) {
@@ -190,6 +195,42 @@ TEST(MavlinkEndToEnd, NodeCheckRejectsACorruptCapture) {
   EXPECT_NE(rc, 0) << slurp(dir / "node.txt");
 }
 
+TEST(MavlinkEndToEnd, CtrlCSendsNeutralThenDisarmsWhatVdockArmed) {
+  const auto dir = vdock::testing::scratchDir();
+  const int port = freeUdpPort();
+  Background sim(simVehicle(port, dir / "sim", 30));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const std::string capture = (dir / "capture.txt").string();
+  Background dock(std::string(VDOCK_BINARY) + " dock --scenario " + kScenario +
+                  " --vehicle mavlink:udpout:127.0.0.1:" + std::to_string(port) +
+                  " --render-from-vehicle-pose --arm --fps 15 --duration 60 --out " +
+                  (dir / "dock").string() + " --mavlink-capture " + capture + " > " +
+                  (dir / "dock.txt").string() + " 2>&1");
+  // Interrupt one second into the loop (it prints "docking:" once connected and armed).
+  for (int i = 0; i < 200 && slurp(dir / "dock.txt").find("docking:") == std::string::npos; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  dock.signal(SIGINT);
+  EXPECT_EQ(dock.wait(10), 0) << slurp(dir / "dock.txt");
+  EXPECT_EQ(sim.wait(10), 0) << "sim-vehicle did not see the disarm: " << slurp(dir / "sim.txt");
+  const auto d = nlohmann::json::parse(slurp(dir / "dock" / "summary.json"));
+  EXPECT_EQ(d["end"], "interrupted");
+  EXPECT_TRUE(d["disarmed_at_end"].get<bool>());
+  const auto s = nlohmann::json::parse(slurp(dir / "sim" / "summary.json"));
+  EXPECT_TRUE(s["armed_ever"].get<bool>());
+  EXPECT_FALSE(s["armed_at_end"].get<bool>());
+  // Neutral first, then the disarm, as decoded by node-mavlink (when it is installed; the
+  // traffic test above fails loudly when it is not).
+  const std::string node_dir = std::string(VDOCK_SOURCE_DIR) + "/tests/mavlink";
+  if (std::filesystem::exists(node_dir + "/node_modules/node-mavlink/package.json")) {
+    const int rc =
+        WEXITSTATUS(std::system(("node " + node_dir + "/check_capture.js " + capture +
+                                 " --expect-arm > " + (dir / "node.txt").string() + " 2>&1")
+                                    .c_str()));
+    EXPECT_EQ(rc, 0) << slurp(dir / "node.txt");
+  }
+}
+
 TEST(MavlinkEndToEnd, LostVehicleStopsTheDockWithNeutralAndStatusThree) {
   const auto dir = vdock::testing::scratchDir();
   const int port = freeUdpPort();
@@ -217,7 +258,7 @@ TEST(MavlinkEndToEnd, SimVehicleStreamsItsRenderedCamerasOverGstreamerUdp) {
   const int video_port = freeUdpPort();
   // A GStreamer receiver for the left stream: each JPEG frame into a file.
   Background receiver("timeout 6 gst-launch-1.0 -q udpsrc port=" + std::to_string(video_port) +
-                      " caps=\"application/x-rtp,media=video,encoding-name=JPEG,payload=26\" ! "
+                      " caps=\"application/x-rtp,media=video,clock-rate=90000,encoding-name=JPEG,payload=26\" ! "
                       "rtpjpegdepay ! multifilesink location=" +
                       (dir / "left_%03d.jpg").string() + " > " + (dir / "gst.txt").string() +
                       " 2>&1");

@@ -67,8 +67,9 @@ class CameraStreamer {
     const cv::Size size(scene_.rig.left.width(), scene_.rig.left.height());
     for (int i = 0; i < 2; ++i) {
       const std::string pipeline =
-          "appsrc ! videoconvert ! jpegenc quality=90 ! rtpjpegpay ! udpsink host=" + host +
-          " port=" + std::to_string(port + i) + " sync=false";
+          "appsrc ! videoconvert ! video/x-raw,format=I420 ! jpegenc quality=90 ! rtpjpegpay ! "
+          "udpsink host=" +
+          host + " port=" + std::to_string(port + i) + " sync=false";
       writers_[i].open(pipeline, cv::CAP_GSTREAMER, 0, scenario.frame_rate_hz, size, true);
       if (!writers_[i].isOpened())
         throw DeviceError("--video-udp: cannot open the GStreamer pipeline '" + pipeline +
