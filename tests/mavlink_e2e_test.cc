@@ -123,7 +123,8 @@ TEST(MavlinkEndToEnd, DockProcessDocksTheSimulatedArduSubOverLocalhostUdp) {
   EXPECT_TRUE(s["armed_ever"].get<bool>());
   EXPECT_FALSE(s["armed_at_end"].get<bool>());
   EXPECT_EQ(s["manual_control_ignored"], 0);
-  EXPECT_GT(s["manual_control_accepted"].get<int>(), 100);
+  // The stand-in got MANUAL_CONTROL at >= 10 Hz over the loop's whole run.
+  EXPECT_GE(s["manual_control_accepted"].get<double>(), 10 * d["duration_s"].get<double>());
   EXPECT_LT(s["final_relative"]["x_mm"].get<double>(),
             s["start_relative_x_mm"].get<double>() - 100);
   // The session record replays: frames and one estimate line per period.
@@ -257,11 +258,11 @@ TEST(MavlinkEndToEnd, SimVehicleStreamsItsRenderedCamerasOverGstreamerUdp) {
   const int mav_port = freeUdpPort();
   const int video_port = freeUdpPort();
   // A GStreamer receiver for the left stream: each JPEG frame into a file.
-  Background receiver("timeout 6 gst-launch-1.0 -q udpsrc port=" + std::to_string(video_port) +
-                      " caps=\"application/x-rtp,media=video,clock-rate=90000,encoding-name=JPEG,payload=26\" ! "
-                      "rtpjpegdepay ! multifilesink location=" +
-                      (dir / "left_%03d.jpg").string() + " > " + (dir / "gst.txt").string() +
-                      " 2>&1");
+  Background receiver(
+      "timeout 6 gst-launch-1.0 -q udpsrc port=" + std::to_string(video_port) +
+      " caps=\"application/x-rtp,media=video,clock-rate=90000,encoding-name=JPEG,payload=26\" ! "
+      "rtpjpegdepay ! multifilesink location=" +
+      (dir / "left_%03d.jpg").string() + " > " + (dir / "gst.txt").string() + " 2>&1");
   std::this_thread::sleep_for(std::chrono::milliseconds(700));
   Background sim(
       simVehicle(mav_port, dir / "sim", 3, "--video-udp 127.0.0.1:" + std::to_string(video_port)));

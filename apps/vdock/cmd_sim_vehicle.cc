@@ -8,7 +8,7 @@
 // It prints a line a second (true pose, relative pose to the dock, mode, arming, failsafe,
 // MANUAL_CONTROL counts) and with --out DIR writes track.csv (10 rows a second) and
 // summary.json (the true final relative pose, whether it is within the dock's tolerance,
-// the counts). It ends after --duration, on Ctrl-C, or with --exit-after-disarm 0.5 s after
+// the counts). It ends after --duration, on Ctrl-C, or with --exit-after-disarm 1.5 s after
 // the vehicle was disarmed having been armed.
 
 #include <atomic>
@@ -159,7 +159,7 @@ void runSimVehicle(const SimVehicleArgs& args) {
     } else if (armed_ever && disarmed_at < 0) {
       disarmed_at = t;
     }
-    if (args.exit_after_disarm && disarmed_at >= 0 && t - disarmed_at > 0.5) {
+    if (args.exit_after_disarm && disarmed_at >= 0 && t - disarmed_at > 1.5) {
       end = "disarmed";
       break;
     }
@@ -241,7 +241,7 @@ const CommandRegistration kSimVehicle("sim-vehicle", [](CLI::App& root) {
   cmd->add_option("--out", args->out, "write track.csv and summary.json here");
   cmd->add_option("--duration", args->duration_s, "stop after this many seconds (0: Ctrl-C)");
   cmd->add_flag("--exit-after-disarm", args->exit_after_disarm,
-                "stop 0.5 s after the vehicle was disarmed having been armed");
+                "stop 1.5 s after the vehicle was disarmed having been armed");
   cmd->add_option("--video-udp", args->video_udp,
                   "stream the rendered cameras as RTP/JPEG to HOST:PORT (left) and PORT+1 (right)");
   cmd->callback([args] { runSimVehicle(*args); });

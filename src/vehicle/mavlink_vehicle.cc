@@ -187,8 +187,17 @@ void MavlinkVehicle::connect() {
     return last_ack_result_ < 0 ? std::string("no COMMAND_ACK")
                                 : "MAV_RESULT " + std::to_string(last_ack_result_);
   };
-  if (config_.set_mode) {
+  auto clearAck = [this] {
+    std::lock_guard<std::mutex> lock(mutex_);
     last_ack_result_ = -1;
+  };
+  // ArduSub acknowledges DO_SET_MODE and COMPONENT_ARM_DISARM after acting on them, so an
+  // ACCEPTED acknowledgement confirms as the next heartbeat would; a refusal ends the wait.
+  auto acked = [this](uint16_t command) {
+    return last_ack_command_ == command && last_ack_result_ == kResultAccepted;
+  };
+  if (config_.set_mode) {
+    clearAck();
     const bool ok = requestUntil(
         [&] {
           sendCommandLong(kCmdDoSetMode, kModeFlagCustomModeEnabled,
@@ -196,25 +205,28 @@ void MavlinkVehicle::connect() {
         },
         [&] {
           return status_.custom_mode == config_.mode ||
-                 (last_ack_command_ == kCmdDoSetMode && last_ack_result_ > 0);
+                 (last_ack_command_ == kCmdDoSetMode && last_ack_result_ >= 0);
         },
         config_.command_timeout_s);
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (ok && acked(kCmdDoSetMode)) status_.custom_mode = config_.mode;
     if (!ok || status_.custom_mode != config_.mode)
       throw DeviceError(link_->describe() + ": the vehicle did not enter mode " +
                         std::to_string(config_.mode) + " (" + ackText() + ")");
   }
   if (config_.arm) {
-    last_ack_result_ = -1;
-    const bool ok =
-        requestUntil([&] { sendCommandLong(kCmdComponentArmDisarm, 1, 0); },
-                     [&] {
-                       return status_.armed ||
-                              (last_ack_command_ == kCmdComponentArmDisarm && last_ack_result_ > 0);
-                     },
-                     config_.command_timeout_s);
+    clearAck();
+    const bool ok = requestUntil(
+        [&] { sendCommandLong(kCmdComponentArmDisarm, 1, 0); },
+        [&] {
+          return status_.armed ||
+                 (last_ack_command_ == kCmdComponentArmDisarm && last_ack_result_ >= 0);
+        },
+        config_.command_timeout_s);
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (ok && acked(kCmdComponentArmDisarm)) status_.armed = true;
     if (!ok || !status_.armed)
       throw DeviceError(link_->describe() + ": the vehicle did not arm (" + ackText() + ")");
-    std::lock_guard<std::mutex> lock(mutex_);
     status_.armed_by_us = true;
   }
 }
@@ -242,9 +254,21 @@ void MavlinkVehicle::shutdown() {
     armed_by_us = status_.armed_by_us;
   }
   if (armed_by_us) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      last_ack_result_ = -1;
+    }
+    // Confirmed by the heartbeat or by an ACCEPTED acknowledgement (a vehicle that goes
+    // quiet right after disarming leaves no heartbeat to show it).
     requestUntil([&] { sendCommandLong(kCmdComponentArmDisarm, 0, 0); },
-                 [&] { return !status_.armed; }, config_.command_timeout_s);
+                 [&] {
+                   return !status_.armed || (last_ack_command_ == kCmdComponentArmDisarm &&
+                                             last_ack_result_ == kResultAccepted);
+                 },
+                 config_.command_timeout_s);
     std::lock_guard<std::mutex> lock(mutex_);
+    if (last_ack_command_ == kCmdComponentArmDisarm && last_ack_result_ == kResultAccepted)
+      status_.armed = false;
     if (!status_.armed) status_.armed_by_us = false;
   }
   stop_ = true;

@@ -16,14 +16,16 @@
 // heard whose HEARTBEAT is not a GCS, or target_system when set) and throws DeviceError
 // when none comes; then, when set_mode, asks for `mode` (COMMAND_LONG DO_SET_MODE with
 // base mode CUSTOM_MODE_ENABLED, ArduSub ALT_HOLD = custom mode 2) and waits until the
-// heartbeat shows it; then, only when `arm`, arms (COMMAND_LONG COMPONENT_ARM_DISARM 1)
-// and waits for the heartbeat's SAFETY_ARMED flag. Each request is repeated every second
-// until the command_timeout_s; a refusal or timeout throws DeviceError naming the step and
-// the MAV_RESULT.
+// heartbeat shows it or an ACCEPTED COMMAND_ACK confirms it (ArduSub acknowledges after
+// acting); then, only when `arm`, arms (COMMAND_LONG COMPONENT_ARM_DISARM 1) and waits
+// likewise for the heartbeat's SAFETY_ARMED flag or the ACCEPTED acknowledgement. Each
+// request is repeated every second until command_timeout_s; a refusal or timeout throws
+// DeviceError naming the step and the MAV_RESULT.
 // alive(): false once no vehicle heartbeat came for vehicle_timeout_s (3 s by default); the
 // stream then goes on sending neutral MANUAL_CONTROL (harmless, and right if it returns).
 // shutdown(): sends neutral at once and for shutdown_neutral_s, then, only if vdock armed
-// the vehicle, disarms (repeated until the heartbeat shows disarmed or command_timeout_s),
+// the vehicle, disarms (repeated until the heartbeat or an ACCEPTED acknowledgement shows
+// it disarmed, or command_timeout_s),
 // then stops the thread. The destructor calls it; it is safe to call twice.
 
 #include <atomic>
