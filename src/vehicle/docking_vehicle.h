@@ -1,11 +1,12 @@
 #pragma once
 // The vehicle a live docking loop drives (control/live_docking_loop.h): it takes the
 // controller's four channel voltages and gives back the vehicle's own navigation (depth,
-// heading, yaw rate) and whether it is still there. Implementations: MavlinkVehicle (a
-// real autopilot, ArduSub, over MAVLink) and SimulatedDockingVehicle (the simulated ROV
-// on the wall clock, for tests). The simulated-time DockingLoop (control/docking_loop.h)
-// keeps its own RovDynamics: it steps physics between control periods on simulated time,
-// which no wall-clock vehicle can do.
+// heading, yaw rate) and whether it is still there. The implementation is MavlinkVehicle:
+// a real autopilot (ArduSub), or vdock's simulated ROV behind the same protocol
+// (simulated_ardusub.h, `vdock sim-vehicle`); the loop's unit tests use a recording fake.
+// The simulated-time DockingLoop (control/docking_loop.h) keeps its own RovDynamics: it
+// steps physics between control periods on simulated time, which no wall-clock vehicle
+// can do, and its runs stay reproducible to the bit.
 
 #include <string>
 
