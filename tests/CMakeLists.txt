@@ -5,7 +5,7 @@ target_link_libraries(vdock_test_support PUBLIC vdock_camera vdock_target opencv
 
 vdock_add_test(marker_estimation_test SOURCES marker_estimation_test.cc
   DEPS vdock_estimate vdock_test_support)
-vdock_add_test(pose_verification_test SOURCES pose_verification_test.cc
+vdock_add_test(pose_verification_test SOURCES pose_verification_test.cc pose_hypotheses_test.cc
   DEPS vdock_estimate vdock_test_support)
 # The RM-GA's refinement on rendered turbid frames (simulator + estimator).
 vdock_add_test(rim_refinement_test SOURCES rim_refinement_test.cc DEPS vdock_estimate vdock_sim)

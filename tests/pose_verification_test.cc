@@ -144,6 +144,47 @@ TEST(PoseVerification, SphereCutByTheBorderIsNotRequired) {
   EXPECT_TRUE(v.verified) << v.reason;
 }
 
+TEST(PoseVerification, SphereCutByTheBorderIsLocatedOnItsVisibleRim) {
+  // The marker moved left until a sphere's disc crosses the left image's border with
+  // its centre still 0.7 radii inside: that view is partial, located on its rim where
+  // the truth puts it; with partial views off it is not used.
+  for (double x = -100; x >= -400; x -= 5) {
+    const Eigen::Isometry3d truth = makePose(Eigen::Quaterniond::Identity(), {x, 0, 600});
+    const Pair p = makePair(truth, 11);
+    const VerificationResult v = verifyMarkerPose(p.rig, p.model, truth, p.left, p.right, {});
+    const SphereViewEvidence* cut = nullptr;
+    for (const auto& w : v.views)
+      if (w.partial && w.predicted.x() > 0.9 * w.radius_px) cut = &w;
+    if (!cut) continue;
+    ASSERT_TRUE(cut->located) << "x " << x << ": " << v.reason;
+    EXPECT_TRUE(cut->by_rim);
+    EXPECT_LT((cut->found - cut->predicted).norm(), 0.15 * cut->radius_px) << "x " << x;
+    VerificationOptions off;
+    off.partial_views = false;
+    const VerificationResult w = verifyMarkerPose(p.rig, p.model, truth, p.left, p.right, off);
+    for (const auto& view : w.views) EXPECT_FALSE(view.partial || (!view.expected && view.located));
+    return;
+  }
+  FAIL() << "no pose put a sphere across the border";
+}
+
+TEST(PoseVerification, LayoutIdentifiesSpheresByPlaceOnlyWhenNoSwapFitsIt) {
+  // The seed marker is isosceles about its blue sphere and red-green is 100 mm against
+  // red-blue 114.5 mm: with red known, green and blue swap within two radii.
+  const MarkerModel seed = seedMarker();
+  EXPECT_FALSE(layoutIdentifiesByPlace(seed, {true, false, false}));
+  EXPECT_FALSE(layoutIdentifiesByPlace(seed, {false, false, true}));
+  EXPECT_TRUE(layoutIdentifiesByPlace(seed, {true, true, true}));
+  // Sides 240, 120 and 180 mm, radii 10 mm: no swap fits within two radii.
+  MarkerModel scalene = seed;
+  scalene.spheres[0].center_mm = {0, 0, 0};
+  scalene.spheres[1].center_mm = {240, 0, 0};
+  scalene.spheres[2].center_mm = {82.5, 87.1, 0};
+  for (auto& sp : scalene.spheres) sp.radius_mm = 10;
+  EXPECT_TRUE(layoutIdentifiesByPlace(scalene, {true, false, false}));
+  EXPECT_TRUE(layoutIdentifiesByPlace(scalene, {false, false, false}));
+}
+
 TEST(PoseVerification, InvalidOptionsNameTheField) {
   VerificationOptions o;
   EXPECT_TRUE(o.validate().empty());
@@ -158,6 +199,9 @@ TEST(PoseVerification, InvalidOptionsNameTheField) {
   o = {};
   o.rim_sigma_per_radius = -1;
   EXPECT_NE(o.validate().find("rim_sigma_per_radius"), std::string::npos);
+  o = {};
+  o.partial_margin_radii = 0.5;
+  EXPECT_NE(o.validate().find("partial_margin_radii"), std::string::npos);
   RmgaOptions ro;
   ro.verification.reach_radii = 0;
   EXPECT_THROW(RmgaEstimator(testing::exampleRig(), seedMarker(), ro), std::exception);

@@ -40,11 +40,11 @@ HypothesesVerdict verifyHypotheses(const StereoRig& rig, const MarkerModel& mode
     out.reason = results[0].reason.empty() ? "not verified" : results[0].reason;
     return out;
   }
-  // 2. One pose only: every verified candidate within a radius of the first.
+  // 2. One pose only: every verified candidate within two radii of the first.
   const int first = verified[0];
   for (int k : verified) {
     const double shift = largestSphereShiftRadii(model, candidates[first], candidates[k]);
-    if (shift > 1.0) {
+    if (shift > 2.0) {
       std::ostringstream why;
       why.setf(std::ios::fixed);
       why.precision(1);

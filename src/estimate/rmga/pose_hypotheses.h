@@ -3,12 +3,14 @@
 // explain both images, and whether the images leave only one pose.
 //
 // Each candidate (T_left_marker: marker frame to left camera frame, mm) is verified
-// (pose_verification.h). The frame's verdict is verified when at least one candidate
-// is, and every verified candidate puts each sphere within one sphere radius of where
-// the first verified candidate puts it; the first verified candidate is then reported,
-// with its verification. Two verified candidates that put a sphere more than a radius
-// apart are two poses that explain the images: not verified, with both named in the
-// reason. No candidate verified: the first candidate's verification and its reason.
+// (pose_verification.h); a candidate within one sphere radius of a verified one (every
+// sphere, largestSphereShiftRadii) is a copy and skipped. The frame's verdict is
+// verified when at least one candidate is, and every verified candidate puts each
+// sphere within two radii of where the first verified candidate puts it (a sphere's
+// image moved by its diameter is another pose); the first verified candidate is then
+// reported, with its verification. Two verified candidates further apart are two poses
+// that explain the images: not verified, with both named in the reason. No candidate
+// verified: the first candidate's verification and its reason.
 
 #include <string>
 #include <vector>

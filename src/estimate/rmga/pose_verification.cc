@@ -95,10 +95,8 @@ std::vector<SphereViewEvidence> predictViews(const StereoRig& rig, const MarkerM
   return views;
 }
 
-// Whether the layout tells the spheres that are not `anchored` apart by their places
-// alone: no rigid motion that keeps the anchored spheres and permutes the others
-// brings every sphere within two radii of another's place (Kabsch alignment of the
-// layout onto each permutation of itself).
+}  // namespace
+
 bool layoutIdentifiesByPlace(const MarkerModel& model, const std::vector<bool>& anchored) {
   const int n = static_cast<int>(model.spheres.size());
   std::vector<int> perm(n);
@@ -129,6 +127,8 @@ bool layoutIdentifiesByPlace(const MarkerModel& model, const std::vector<bool>& 
   }
   return true;
 }
+
+namespace {
 
 // Step 2: each expected view looked for by its contrast near the prediction.
 void locateViews(const MarkerModel& model, const cv::Mat& left_bgr, const cv::Mat& right_bgr,

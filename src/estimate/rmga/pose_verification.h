@@ -116,6 +116,12 @@ struct VerificationResult {
   std::vector<SphereViewEvidence> views;   // sphere-major, left then right
 };
 
+// Whether the layout tells the spheres that are not `anchored` (one flag per sphere)
+// apart by their places alone: no rigid motion that keeps the anchored spheres and
+// permutes the others brings every sphere within two radii of another's place (Kabsch
+// alignment of the layout onto each permutation of itself).
+bool layoutIdentifiesByPlace(const MarkerModel& model, const std::vector<bool>& anchored);
+
 VerificationResult verifyMarkerPose(const StereoRig& rig, const MarkerModel& model,
                                     const Eigen::Isometry3d& T_left_marker, const cv::Mat& left_bgr,
                                     const cv::Mat& right_bgr, const VerificationOptions& options);

@@ -44,10 +44,6 @@ RmgaEstimator::RmgaEstimator(const StereoRig& rig, const MarkerModel& model,
       ga_(options.ga, options.seed) {
   throwIfInvalid(options.verification.validate(), "estimator options", "verification.");
   throwIfInvalid(options.labels.validate(), "estimator options", "labels.");
-  throwIfInvalid(options.verify_min_fitness >= 0.0 && options.verify_min_fitness <= 1.0
-                     ? ""
-                     : "verify_min_fitness: expected 0..1",
-                 "estimator options", "");
 }
 
 void RmgaEstimator::reset() {
@@ -442,8 +438,7 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
                    ? "fewer than two spheres seen: the pose is not observable"
                    : "fitness " + std::to_string(f.total) +
                          " below the threshold and no rim or located-centre fit confirms it";
-  if (options_.verify && frame_left_ && frame_right_ &&
-      (e.detected || (observable && f.total >= options_.verify_min_fitness))) {
+  if (e.detected && options_.verify && frame_left_ && frame_right_) {
     // The stage that decides `detected`: the pose must explain both images, and no
     // other pose may.
     std::vector<Eigen::Isometry3d> hypotheses = {T};

@@ -127,10 +127,6 @@ struct RmgaOptions {
   // pose the located centres fit, and the blob triangulation's candidates refined on
   // their rims; detected only when one pose explains the images.
   bool verify_hypotheses = true;
-  // With verify, every observable estimate whose F is at least this is verified,
-  // whether or not it passed the threshold or the rim confirmation ([0, 1]; 1: only
-  // those that passed).
-  double verify_min_fitness = 1.0;
   LabelMapOptions labels;
   RefineOptions refinement;
   BlobTriangulationOptions blobs;
