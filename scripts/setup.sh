@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package that vdock's build, tests, benchmarks and plots need.
+# Installs every Debian 12 package that vdock's build, tests, benchmarks and plots need
+# (slurm-wlm and munge: the one-host cluster of scripts/slurm-local.sh for the Slurm test).
 # Idempotent: re-running it installs nothing new. Run as root (or with sudo available).
 set -euo pipefail
 
@@ -11,6 +12,7 @@ packages=(
   gnuplot-nox ffmpeg
   libtorch-dev
   clang-format
+  slurm-wlm munge
 )
 
 missing=()

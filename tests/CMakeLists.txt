@@ -27,3 +27,18 @@ vdock_add_test(cli_arm_test SOURCES cli_arm_test.cc DEPS vdock_core opencv_imgco
 target_compile_definitions(cli_arm_test PRIVATE VDOCK_BINARY="$<TARGET_FILE:vdock>")
 add_dependencies(cli_arm_test vdock)
 target_include_directories(cli_arm_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+# Sharded experiments end to end: --shard / --jobs / merge against the unsharded run, and
+# the same through a one-host Slurm cluster (scripts/slurm-local.sh). Labelled slow: the
+# Release stage runs them, the sanitizer stage skips them (scripts/test.sh; the shard layer's
+# own unit tests, experiment_test's ShardMerge.*, run in both).
+if(VDOCK_BUILD_TESTS)
+  include(GoogleTest)
+  add_executable(cli_shard_test cli_shard_test.cc)
+  target_link_libraries(cli_shard_test PRIVATE vdock_core GTest::gtest GTest::gtest_main)
+  target_compile_definitions(cli_shard_test PRIVATE VDOCK_BINARY="$<TARGET_FILE:vdock>"
+    VDOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(cli_shard_test vdock)
+  target_include_directories(cli_shard_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  gtest_discover_tests(cli_shard_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS slow)
+endif()

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/vdock/command.h"
+#include "apps/vdock/sharded_run.h"
 #include "core/error.h"
 #include "core/json_file.h"
 #include "experiment/accuracy_images.h"
@@ -144,13 +145,29 @@ void writePlots(const std::filesystem::path& out, const std::vector<AccuracySumm
   if (std::system(cmd.c_str()) != 0) std::cerr << "experiment accuracy: gnuplot failed\n";
 }
 
+// A trial's rows (one per pose and method, or per method) as one JSON row, and back.
+nlohmann::json rowsJson(const std::vector<AccuracyRow>& rows) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& r : rows) a.push_back(experiment::accuracyRowJson(r));
+  return a;
+}
+std::vector<AccuracyRow> rowsFromJson(const std::vector<nlohmann::json>& trials) {
+  std::vector<AccuracyRow> rows;
+  for (const auto& t : trials)
+    for (const auto& r : t) rows.push_back(experiment::accuracyRowFromJson(r));
+  return rows;
+}
+
+void createOutput(const std::string& out_dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw InputError(out_dir, "", "cannot create output folder: " + ec.message());
+}
+
 void runAccuracy(const std::string& out_dir, bool quick, int poses, uint64_t seed, bool verify,
                  const std::vector<double>& leds_day, const std::vector<double>& leds_night,
-                 const std::vector<double>& ftu) {
-  const std::filesystem::path out(out_dir);
-  std::error_code ec;
-  std::filesystem::create_directories(out, ec);
-  if (ec) throw InputError(out_dir, "", "cannot create output folder: " + ec.message());
+                 const std::vector<double>& ftu, const CLI::App& cmd, const ShardOptions& shard) {
+  createOutput(out_dir);
   experiment::AccuracySweepOptions o;
   o.seed = seed;
   o.verify = verify;
@@ -189,37 +206,48 @@ void runAccuracy(const std::string& out_dir, bool quick, int poses, uint64_t see
       {"detection", "reported and position error < 20 mm; errors over detections only"},
       {"verify", verify},
       {"seed", seed}};
-  writeJsonFile(out / "protocol.json", protocol);
   std::cout << "experiment accuracy: " << o.ftu.size() << " turbidities x 2 lightings x 2 LED "
             << "states x " << o.poses << " poses, methods rmga, rmga_norefine, blobs, apriltag\n"
             << std::flush;
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto rows = experiment::runAccuracySweep(o, [&](int done, int total, const std::string& l) {
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::cout << "[" << done << "/" << total << ", " << std::fixed << std::setprecision(0) << s
-              << " s] " << std::defaultfloat << l << "\n"
-              << std::flush;
-  });
-  writeTextFile(out / "results.csv", resultsCsv(rows));
-  const auto summary = experiment::summarise(rows);
-  writeJsonFile(out / "summary.json", summaryJson(summary));
-  writeJsonFile(out / "summary_600mm.json",
-                summaryJson(experiment::summarise(rows, [](const AccuracyRow& r) {
-                  const double d = r.T_left_marker_truth.translation().norm();
-                  return d >= 500 && d <= 700;
-                })));
-  writePlots(out, summary, "seed marker 400-900 mm", "day 1280 lx", "night 80 lx");
-  std::cout << "wrote " << (out / "results.csv").string() << ", summary.json, "
-            << "summary_600mm.json, detection.png, position_error.png\n";
+  TrialExperiment e;
+  e.name = "accuracy";
+  e.trials = experiment::accuracyConditionCount(o);  // a trial is a condition
+  e.run = [&](const std::vector<int>& ids, const std::filesystem::path&, const EmitRow& emit) {
+    const auto t0 = std::chrono::steady_clock::now();
+    experiment::runAccuracySweep(
+        o,
+        [&](int done, int total, const std::string& l) {
+          const double s =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          std::cout << "[" << done << "/" << total << ", " << std::fixed << std::setprecision(0)
+                    << s << " s] " << std::defaultfloat << l << "\n"
+                    << std::flush;
+        },
+        &ids, [&](int c, const std::vector<AccuracyRow>& rows) { emit(c, rowsJson(rows)); });
+  };
+  e.summarise = [&](const std::filesystem::path& out, const std::vector<nlohmann::json>& trials) {
+    const std::vector<AccuracyRow> rows = rowsFromJson(trials);
+    writeJsonFile(out / "protocol.json", protocol);
+    writeTextFile(out / "results.csv", resultsCsv(rows));
+    const auto summary = experiment::summarise(rows);
+    writeJsonFile(out / "summary.json", summaryJson(summary));
+    writeJsonFile(out / "summary_600mm.json",
+                  summaryJson(experiment::summarise(rows, [](const AccuracyRow& r) {
+                    const double d = r.T_left_marker_truth.translation().norm();
+                    return d >= 500 && d <= 700;
+                  })));
+    writePlots(out, summary, "seed marker 400-900 mm", "day 1280 lx", "night 80 lx");
+    std::cout << "wrote " << (out / "results.csv").string() << ", summary.json, "
+              << "summary_600mm.json, detection.png, position_error.png\n";
+  };
+  runTrialExperiment(cmd, shard, out_dir, e);
 }
 
 void runAccuracyOnImageSets(const std::string& images, const std::string& out_dir,
-                            const experiment::ImageAccuracyOptions& o) {
+                            const experiment::ImageAccuracyOptions& o, const CLI::App& cmd,
+                            const ShardOptions& shard) {
   const auto sets = experiment::readStereoImageSets(images);  // every input read before output
-  const std::filesystem::path out(out_dir);
-  std::error_code ec;
-  std::filesystem::create_directories(out, ec);
-  if (ec) throw InputError(out_dir, "", "cannot create output folder: " + ec.message());
+  createOutput(out_dir);
   int frames = 0;
   nlohmann::json set_names = nlohmann::json::array();
   for (const auto& s : sets)
@@ -236,31 +264,42 @@ void runAccuracyOnImageSets(const std::string& images, const std::string& out_di
       {"false_detection", "reported and position error >= 20 mm, over all frames"},
       {"verify", o.verify},
       {"seed", o.seed}};
-  writeJsonFile(out / "protocol.json", protocol);
   std::cout << "experiment accuracy: " << sets.size() << " image set(s), " << frames
             << " frames, methods";
   for (const auto& m : o.methods) std::cout << " " << m;
   std::cout << "\n" << std::flush;
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto rows =
-      experiment::runAccuracyOnImages(sets, o, [&](int done, int total, const std::string& l) {
-        const double s =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        std::cout << "[" << done << "/" << total << ", " << std::fixed << std::setprecision(0) << s
-                  << " s] " << std::defaultfloat << l << "\n"
-                  << std::flush;
-      });
-  writeTextFile(out / "results.csv", resultsCsv(rows));
-  const auto summary = experiment::summarise(rows);
-  nlohmann::json sj = summaryJson(summary);
-  sj["totals"] = totalsJson(rows);
-  writeJsonFile(out / "summary.json", sj);
-  writePlots(out, summary, "image sets " + set_names.dump(), "day", "night");
-  for (const auto& [method, t] : sj["totals"].items())
-    std::cout << method << ": detection_rate " << t["detection_rate"] << ", false_detection_rate "
-              << t["false_detection_rate"] << " over " << t["frames"] << " frames\n";
-  std::cout << "wrote " << (out / "results.csv").string() << ", summary.json, detection.png, "
-            << "position_error.png\n";
+  TrialExperiment e;
+  e.name = "accuracy";
+  e.trials = frames;  // a trial is a frame, numbered over the sets in order
+  e.run = [&](const std::vector<int>& ids, const std::filesystem::path&, const EmitRow& emit) {
+    const auto t0 = std::chrono::steady_clock::now();
+    experiment::runAccuracyOnImages(
+        sets, o,
+        [&](int done, int total, const std::string& l) {
+          const double s =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          std::cout << "[" << done << "/" << total << ", " << std::fixed << std::setprecision(0)
+                    << s << " s] " << std::defaultfloat << l << "\n"
+                    << std::flush;
+        },
+        &ids, [&](int f, const std::vector<AccuracyRow>& rows) { emit(f, rowsJson(rows)); });
+  };
+  e.summarise = [&](const std::filesystem::path& out, const std::vector<nlohmann::json>& trials) {
+    const std::vector<AccuracyRow> rows = rowsFromJson(trials);
+    writeJsonFile(out / "protocol.json", protocol);
+    writeTextFile(out / "results.csv", resultsCsv(rows));
+    const auto summary = experiment::summarise(rows);
+    nlohmann::json sj = summaryJson(summary);
+    sj["totals"] = totalsJson(rows);
+    writeJsonFile(out / "summary.json", sj);
+    writePlots(out, summary, "image sets " + set_names.dump(), "day", "night");
+    for (const auto& [method, t] : sj["totals"].items())
+      std::cout << method << ": detection_rate " << t["detection_rate"] << ", false_detection_rate "
+                << t["false_detection_rate"] << " over " << t["frames"] << " frames\n";
+    std::cout << "wrote " << (out / "results.csv").string() << ", summary.json, detection.png, "
+              << "position_error.png\n";
+  };
+  runTrialExperiment(cmd, shard, out_dir, e);
 }
 
 const ExperimentRegistration kAccuracy("accuracy", [](CLI::App& experiment) {
@@ -305,9 +344,12 @@ const ExperimentRegistration kAccuracy("accuracy", [](CLI::App& experiment) {
   auto verify = std::make_shared<std::string>("off");
   cmd->add_option("--verify", *verify, "the RM-GA's verification stage: on or off (default)")
       ->check(CLI::IsMember({"on", "off"}));
+  auto shard = std::make_shared<ShardOptions>();
+  addShardOptions(cmd, shard.get());
   cmd->callback([=] {
     if (images->empty()) {
-      runAccuracy(*out, *quick, *poses, *seed, *verify == "on", *leds_day, *leds_night, *ftu);
+      runAccuracy(*out, *quick, *poses, *seed, *verify == "on", *leds_day, *leds_night, *ftu, *cmd,
+                  *shard);
       return;
     }
     experiment::ImageAccuracyOptions o;
@@ -318,7 +360,7 @@ const ExperimentRegistration kAccuracy("accuracy", [](CLI::App& experiment) {
     o.verify = *verify == "on";
     if (o.budget_ms <= 0 && o.generations <= 0)
       throw InputError("--budget-ms", "", "0 needs --generations N");
-    runAccuracyOnImageSets(*images, *out, o);
+    runAccuracyOnImageSets(*images, *out, o, *cmd, *shard);
   });
 });
 

@@ -17,9 +17,11 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
 #include "apps/vdock/command.h"
+#include "apps/vdock/sharded_run.h"
 #include "core/error.h"
 #include "core/json_file.h"
 #include "experiment/docking_speed.h"
@@ -50,28 +52,46 @@ void printTrial(const DockingTrialOutcome& t, int total, double elapsed_s) {
   std::fflush(stdout);
 }
 
-// Runs the scenarios in order, a progress line each; `keep_log(i)` says which trials keep
-// their log and plots, `after(i, done)` (optional) runs after trial i.
-std::vector<DockingTrialOutcome> runTrials(
-    const std::vector<DockingScenario>& scenarios, const std::function<bool(size_t)>& keep_log,
-    const std::function<void(size_t, const std::vector<DockingTrialOutcome>&)>& after = {}) {
-  const auto start = std::chrono::steady_clock::now();
-  std::vector<DockingTrialOutcome> done;
-  for (size_t i = 0; i < scenarios.size(); ++i) {
-    done.push_back(runDockingTrial(static_cast<int>(i), scenarios[i], keep_log(i)));
-    printTrial(done.back(), static_cast<int>(scenarios.size()),
-               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-    if (after) after(i, done);
-  }
-  return done;
+// The docking trials of `scenarios` as a sharded experiment (sharded_run.h): a progress line
+// per trial; `keep_log(i)` says which trials keep their log and write their folder
+// (`folder`), `summarise` writes the results from the outcomes in trial order.
+TrialExperiment dockingTrials(
+    const std::string& name, const std::vector<DockingScenario>& scenarios,
+    const std::function<bool(size_t)>& keep_log,
+    const std::function<void(const std::filesystem::path&, const DockingTrialOutcome&)>& folder,
+    const std::function<void(const std::filesystem::path&,
+                             const std::vector<DockingTrialOutcome>&)>& summarise) {
+  TrialExperiment e;
+  e.name = name;
+  e.trials = static_cast<int>(scenarios.size());
+  e.run = [&scenarios, keep_log, folder](const std::vector<int>& ids,
+                                         const std::filesystem::path& files, const EmitRow& emit) {
+    const auto start = std::chrono::steady_clock::now();
+    for (int i : ids) {
+      const DockingTrialOutcome t = runDockingTrial(i, scenarios[i], keep_log(i));
+      printTrial(t, static_cast<int>(scenarios.size()),
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      if (folder) folder(files, t);
+      emit(i, dockingTrialRow(t));
+    }
+  };
+  e.summarise = [&scenarios, summarise](const std::filesystem::path& out,
+                                        const std::vector<nlohmann::json>& rows) {
+    std::vector<DockingTrialOutcome> trials;
+    for (size_t i = 0; i < rows.size(); ++i)
+      trials.push_back(dockingTrialFromRow(rows[i], scenarios[i]));
+    summarise(out, trials);
+  };
+  return e;
 }
 
 struct LightingArgs {
   std::string out, scenario = "data/scenarios/pool_40ftu_1280lx.json";
   bool quick = false;
+  ShardOptions shard;
 };
 
-void runLighting(const LightingArgs& a) {
+void runLighting(const LightingArgs& a, const CLI::App& cmd) {
   requireGnuplot();
   DockingLightingOptions o;
   o.base_scenario = a.scenario;
@@ -81,15 +101,20 @@ void runLighting(const LightingArgs& a) {
   }
   const auto scenarios = dockingLightingTrials(o);
   // The first and last trials keep their logs and plots (brightest and darkest).
-  const auto trials =
-      runTrials(scenarios, [&](size_t i) { return i == 0 || i + 1 == scenarios.size(); });
-  const auto j = writeDockingLighting(a.out, o, trials);
-  std::cout << j["docked"].get<int>() << " of " << j["trials"].get<int>()
-            << " docked by the true pose (seed 000: 17 of 17), " << j["within_25_s"].get<int>()
-            << " within 25 s; by the estimate " << j["docked_by_estimate"].get<int>()
-            << ", disagreements " << j["disagreements"].get<int>() << "; dock times "
-            << j["dock_time_s"].dump() << " s\nwrote " << a.out
-            << "/{trials.csv, summary.json, docking_lighting.png, trial_*/}\n";
+  const auto e = dockingTrials(
+      "docking-lighting", scenarios, [&](size_t i) { return i == 0 || i + 1 == scenarios.size(); },
+      writeDockingLightingTrialFolder,
+      [&](const std::filesystem::path& out, const std::vector<DockingTrialOutcome>& trials) {
+        const auto j = writeDockingLighting(out, o, trials);
+        std::cout << j["docked"].get<int>() << " of " << j["trials"].get<int>()
+                  << " docked by the true pose (seed 000: 17 of 17), "
+                  << j["within_25_s"].get<int>() << " within 25 s; by the estimate "
+                  << j["docked_by_estimate"].get<int>() << ", disagreements "
+                  << j["disagreements"].get<int>() << "; dock times " << j["dock_time_s"].dump()
+                  << " s\nwrote " << out.string()
+                  << "/{trials.csv, summary.json, docking_lighting.png, trial_*/}\n";
+      });
+  runTrialExperiment(cmd, a.shard, a.out, e);
 }
 
 struct SweepArgs {
@@ -100,9 +125,10 @@ struct SweepArgs {
   bool write_scenarios = false;
   double timeout_s = 0;
   double survey_error_deg = 10;
+  ShardOptions shard;
 };
 
-void runSweep(const SweepArgs& a) {
+void runSweep(const SweepArgs& a, const CLI::App& cmd) {
   requireGnuplot();
   DockingSweepOptions o;
   o.base_scenario = a.scenario;
@@ -127,20 +153,23 @@ void runSweep(const SweepArgs& a) {
                 scenarios.size(), a.out.c_str());
     return;
   }
-  const auto runs = runTrials(
-      scenarios, [](size_t) { return false; },
-      [&](size_t i, const std::vector<DockingTrialOutcome>& done) {
-        // Results so far, so a long sweep can be stopped and still reported.
-        if ((i + 1) % 10 == 0 && i + 1 < scenarios.size()) writeDockingSweep(a.out, o, done);
+  auto e = dockingTrials(
+      "docking-sweep", scenarios, [](size_t) { return false; }, {},
+      [&](const std::filesystem::path& out, const std::vector<DockingTrialOutcome>& runs) {
+        const auto j = writeDockingSweep(out, o, runs);
+        if (runs.size() < scenarios.size()) return;  // results so far (every 10 runs)
+        const auto docked =
+            std::count_if(runs.begin(), runs.end(), [](const auto& t) { return t.docked; });
+        std::printf(
+            "%ld of %zu docked by the true pose (%.1f %%; target >= 95 %%); by the estimate %d, "
+            "disagreements %d\nwrote %s/{runs.csv, summary.json, docking_sweep.png}\n",
+            static_cast<long>(docked), runs.size(), j["docked_percent"].get<double>(),
+            j["docked_by_estimate"].get<int>(), j["disagreements"].get<int>(),
+            out.string().c_str());
       });
-  const auto docked =
-      std::count_if(runs.begin(), runs.end(), [](const auto& t) { return t.docked; });
-  const auto j = writeDockingSweep(a.out, o, runs);
-  std::printf(
-      "%ld of %zu docked by the true pose (%.1f %%; target >= 95 %%); by the estimate %d, "
-      "disagreements %d\nwrote %s/{runs.csv, summary.json, docking_sweep.png}\n",
-      static_cast<long>(docked), runs.size(), j["docked_percent"].get<double>(),
-      j["docked_by_estimate"].get<int>(), j["disagreements"].get<int>(), a.out.c_str());
+  // Results so far, so a long sweep can be stopped and still reported.
+  e.checkpoint_every = 10;
+  runTrialExperiment(cmd, a.shard, a.out, e);
 }
 
 struct SpeedArgs {
@@ -215,7 +244,8 @@ const ExperimentRegistration kLighting("docking-lighting", [](CLI::App& experime
   cmd->add_option("--out", a->out, "output folder")->required();
   cmd->add_option("--scenario", a->scenario, "base docking scenario (start, marker, controller)");
   cmd->add_flag("--quick", a->quick, "2 trials (1280 and 80 lx) of 6 s (seconds)");
-  cmd->callback([a] { runLighting(*a); });
+  addShardOptions(cmd, &a->shard);
+  cmd->callback([a, cmd] { runLighting(*a, *cmd); });
 });
 
 const ExperimentRegistration kSweep("docking-sweep", [](CLI::App& experiment) {
@@ -236,7 +266,8 @@ const ExperimentRegistration kSweep("docking-sweep", [](CLI::App& experiment) {
   cmd->add_flag("--quick", a->quick, "2 runs of 6 s (seconds)");
   cmd->add_flag("--write-scenarios", a->write_scenarios,
                 "only write each run's scenario as OUT/run_NN.json (for vdock dock), run nothing");
-  cmd->callback([a] { runSweep(*a); });
+  addShardOptions(cmd, &a->shard);
+  cmd->callback([a, cmd] { runSweep(*a, *cmd); });
 });
 
 }  // namespace

@@ -18,10 +18,24 @@ set(VDOCK_ARM_SOURCES connector_detectors.cc simulated_hand_eye.cc arm_docking_t
   seed003_table.cc arm_experiment.cc connector_image_set.cc)
 set(VDOCK_ARM_TESTS arm_docking_trial_test.cc connector_image_set_test.cc)
 
+# Sharded experiments (shard.h): the manifest names the commit this build was configured at.
+execute_process(COMMAND git rev-parse HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  OUTPUT_VARIABLE VDOCK_BUILD_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT VDOCK_BUILD_COMMIT)
+  set(VDOCK_BUILD_COMMIT unknown)
+endif()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/build_commit.h.in
+  "#pragma once\n#define VDOCK_BUILD_COMMIT \"@VDOCK_BUILD_COMMIT@\"\n")
+configure_file(${CMAKE_CURRENT_BINARY_DIR}/build_commit.h.in
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/experiment/build_commit.h @ONLY)
+set(VDOCK_SHARD_SOURCES shard.cc)
+set(VDOCK_SHARD_TESTS shard_test.cc)
+
 vdock_add_library(vdock_experiment SOURCES ${VDOCK_DOCKING_SOURCES} ${VDOCK_ACCURACY_SOURCES}
-  ${VDOCK_ARM_SOURCES} ${VDOCK_RECOGNITION_SOURCES}
+  ${VDOCK_ARM_SOURCES} ${VDOCK_RECOGNITION_SOURCES} ${VDOCK_SHARD_SOURCES}
   DEPS vdock_control vdock_vehicle vdock_sim vdock_estimate vdock_vision vdock_io vdock_geometry
        vdock_core opencv_core opencv_videoio opencv_imgcodecs)
-vdock_add_test(experiment_test SOURCES ${VDOCK_DOCKING_TESTS} ${VDOCK_ACCURACY_TESTS}
+target_include_directories(vdock_experiment PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+vdock_add_test(experiment_test SOURCES ${VDOCK_DOCKING_TESTS} ${VDOCK_ACCURACY_TESTS} ${VDOCK_SHARD_TESTS}
   DEPS vdock_experiment)
 vdock_add_test(experiment_arm_test SOURCES ${VDOCK_ARM_TESTS} DEPS vdock_experiment)

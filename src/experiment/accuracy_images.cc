@@ -31,14 +31,23 @@ std::unique_ptr<MarkerPoseEstimator> makeEstimator(const std::string& method,
 
 std::vector<AccuracyRow> runAccuracyOnImages(
     const std::vector<StereoImageSet>& sets, const ImageAccuracyOptions& o,
-    const std::function<void(int, int, const std::string&)>& progress) {
-  int total = 0, done = 0;
+    const std::function<void(int, int, const std::string&)>& progress,
+    const std::vector<int>* frames,
+    const std::function<void(int, const std::vector<AccuracyRow>&)>& frame) {
+  int total = 0, done = 0, f = -1;
   for (const auto& s : sets) total += static_cast<int>(s.frames.size());
+  if (frames) total = static_cast<int>(frames->size());
+  size_t next = 0;  // in `frames`
   std::vector<AccuracyRow> rows;
   for (const auto& set : sets) {
     std::vector<std::unique_ptr<MarkerPoseEstimator>> estimators;
-    for (const auto& m : o.methods) estimators.push_back(makeEstimator(m, set, o));
     for (size_t i = 0; i < set.frames.size(); ++i) {
+      ++f;
+      if (frames && (next >= frames->size() || (*frames)[next] != f)) continue;
+      ++next;
+      if (estimators.empty())
+        for (const auto& m : o.methods) estimators.push_back(makeEstimator(m, set, o));
+      const size_t first_row = rows.size();
       const StereoSetFrame& fr = set.frames[i];
       const cv::Mat left = readSetImage(fr.left, set.rig.left);
       const cv::Mat right = readSetImage(fr.right, set.rig.right);
@@ -67,6 +76,8 @@ std::vector<AccuracyRow> runAccuracyOnImages(
       }
       ++done;
       if (progress) progress(done, total, line.str());
+      if (frame)
+        frame(f, std::vector<AccuracyRow>(rows.begin() + static_cast<long>(first_row), rows.end()));
     }
   }
   return rows;

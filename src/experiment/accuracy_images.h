@@ -30,10 +30,13 @@ struct ImageAccuracyOptions {
 };
 
 // Rows in set and frame order, one per frame and method; progress(done, total, line)
-// after each frame. Throws InputError when an image cannot be read or does not match
-// the calibration's size.
+// and then frame(f, its rows) (optional) after each frame. The trials are the frames,
+// numbered f = 0.. over the sets in order; `frames` (ascending, optional) runs only those.
+// Throws InputError when an image cannot be read or does not match the calibration's size.
 std::vector<AccuracyRow> runAccuracyOnImages(
     const std::vector<StereoImageSet>& sets, const ImageAccuracyOptions& options,
-    const std::function<void(int, int, const std::string&)>& progress = {});
+    const std::function<void(int, int, const std::string&)>& progress = {},
+    const std::vector<int>* frames = nullptr,
+    const std::function<void(int, const std::vector<AccuracyRow>&)>& frame = {});
 
 }  // namespace vdock::experiment

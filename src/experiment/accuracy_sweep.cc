@@ -9,9 +9,11 @@
 #include <sstream>
 #include <tuple>
 
+#include "core/error.h"
 #include "estimate/apriltag_estimator.h"
 #include "estimate/blob_estimator.h"
 #include "estimate/rmga/rmga_estimator.h"
+#include "experiment/shard.h"
 #include "geometry/se3.h"
 #include "sim/scene.h"
 #include "sim/stereo_renderer.h"
@@ -72,9 +74,15 @@ std::vector<Eigen::Isometry3d> sweepPoses(const AccuracySweepOptions& o) {
   return poses;
 }
 
+int accuracyConditionCount(const AccuracySweepOptions& o) {
+  return static_cast<int>(o.ftu.size() * o.lux.size() * o.leds.size());
+}
+
 std::vector<AccuracyRow> runAccuracySweep(
     const AccuracySweepOptions& o,
-    const std::function<void(int, int, const std::string&)>& progress) {
+    const std::function<void(int, int, const std::string&)>& progress,
+    const std::vector<int>* conditions,
+    const std::function<void(int, const std::vector<AccuracyRow>&)>& condition) {
   std::ostringstream yaml;
   yaml << "marker: {apriltag: {id: " << o.tag_id << ", size_mm: " << o.tag_size_mm << "}}\n";
   sim::Scene scene = sim::parseScene(yaml.str(), "accuracy sweep", ".");
@@ -97,12 +105,19 @@ std::vector<AccuracyRow> runAccuracySweep(
   AprilTagEstimator tag(scene.rig, scene.marker, to);
 
   std::vector<AccuracyRow> rows;
-  const int total = static_cast<int>(o.ftu.size() * o.lux.size() * o.leds.size());
-  int done = 0;
-  uint64_t frame_counter = 0;
+  const int total = conditions ? static_cast<int>(conditions->size()) : accuracyConditionCount(o);
+  int done = 0, c = -1;
+  size_t next = 0;  // in `conditions`
   for (double ftu : o.ftu)
     for (double lux : o.lux)
       for (bool leds : o.leds) {
+        ++c;
+        if (conditions && (next >= conditions->size() || (*conditions)[next] != c)) continue;
+        ++next;
+        const size_t first_row = rows.size();
+        // The frames before this condition's: every condition renders poses x (tracking+1).
+        uint64_t frame_counter =
+            static_cast<uint64_t>(c) * poses.size() * static_cast<uint64_t>(o.tracking_frames + 1);
         renderer.setWater(sim::Water{ftu});
         sim::Light light = scene.light;
         light.ambient_lux = lux;
@@ -150,8 +165,77 @@ std::vector<AccuracyRow> runAccuracySweep(
                << det["apriltag"];
           progress(done, total, line.str());
         }
+        if (condition)
+          condition(
+              c, std::vector<AccuracyRow>(rows.begin() + static_cast<long>(first_row), rows.end()));
       }
   return rows;
+}
+
+namespace {
+nlohmann::json isometryJson(const Eigen::Isometry3d& T) {
+  nlohmann::json m = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r)
+    for (int k = 0; k < 4; ++k) m.push_back(rowNumber(T.matrix()(r, k)));
+  return m;
+}
+Eigen::Isometry3d isometryFromJson(const nlohmann::json& j) {
+  if (!j.is_array() || j.size() != 16) throw InputError("accuracy row", "T", "16 numbers expected");
+  Eigen::Isometry3d T;
+  for (int r = 0; r < 4; ++r)
+    for (int k = 0; k < 4; ++k) T.matrix()(r, k) = rowDouble(j[static_cast<size_t>(4 * r + k)]);
+  return T;
+}
+}  // namespace
+
+nlohmann::json accuracyRowJson(const AccuracyRow& r) {
+  return {{"method", r.method},
+          {"lighting", r.lighting},
+          {"set", r.set},
+          {"frame_id", r.frame_id},
+          {"ftu", rowNumber(r.ftu)},
+          {"lux", rowNumber(r.lux)},
+          {"leds", r.leds},
+          {"pose_index", r.pose_index},
+          {"T_left_marker_truth", isometryJson(r.T_left_marker_truth)},
+          {"T_left_marker_estimate", isometryJson(r.T_left_marker_estimate)},
+          {"reported", r.reported},
+          {"position_error_mm", rowNumber(r.position_error_mm)},
+          {"rotation_error_deg", rowNumber(r.rotation_error_deg)},
+          {"detected", r.detected},
+          {"fitness", rowNumber(r.fitness)},
+          {"time_ms", rowNumber(r.time_ms)},
+          {"reason", r.reason},
+          {"position_sigma_mm", rowNumber(r.position_sigma_mm)},
+          {"rotation_sigma_deg", rowNumber(r.rotation_sigma_deg)}};
+}
+
+AccuracyRow accuracyRowFromJson(const nlohmann::json& j) {
+  AccuracyRow r;
+  try {
+    r.method = j.at("method").get<std::string>();
+    r.lighting = j.at("lighting").get<std::string>();
+    r.set = j.at("set").get<std::string>();
+    r.frame_id = j.at("frame_id").get<std::string>();
+    r.ftu = rowDouble(j.at("ftu"));
+    r.lux = rowDouble(j.at("lux"));
+    r.leds = j.at("leds").get<bool>();
+    r.pose_index = j.at("pose_index").get<int>();
+    r.T_left_marker_truth = isometryFromJson(j.at("T_left_marker_truth"));
+    r.T_left_marker_estimate = isometryFromJson(j.at("T_left_marker_estimate"));
+    r.reported = j.at("reported").get<bool>();
+    r.position_error_mm = rowDouble(j.at("position_error_mm"));
+    r.rotation_error_deg = rowDouble(j.at("rotation_error_deg"));
+    r.detected = j.at("detected").get<bool>();
+    r.fitness = rowDouble(j.at("fitness"));
+    r.time_ms = rowDouble(j.at("time_ms"));
+    r.reason = j.at("reason").get<std::string>();
+    r.position_sigma_mm = rowDouble(j.at("position_sigma_mm"));
+    r.rotation_sigma_deg = rowDouble(j.at("rotation_sigma_deg"));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError("accuracy row", "", e.what());
+  }
+  return r;
 }
 
 std::vector<AccuracySummaryRow> summarise(const std::vector<AccuracyRow>& rows,

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
 
 #include "estimate/pose_estimate.h"
 
@@ -96,10 +97,24 @@ void scoreEstimate(const PoseEstimate& e, const Eigen::Isometry3d& T_truth,
 // The seeded poses of the sweep (T_left_marker).
 std::vector<Eigen::Isometry3d> sweepPoses(const AccuracySweepOptions& o);
 
-// Runs the sweep; progress(done, total, line) after each condition.
+// The sweep's trials are its conditions, c = (ftu index * lux count + lux index) * leds
+// count + leds index; every frame's noise seed and the estimators' reset depend on c and
+// the pose only, so any subset of conditions gives the rows the whole sweep gives them.
+int accuracyConditionCount(const AccuracySweepOptions& o);
+
+// Runs the sweep (or only `conditions`, ascending, when given); progress(done, total, line)
+// and then condition(c, its rows) (optional) after each condition. Returns all rows in
+// condition order.
 std::vector<AccuracyRow> runAccuracySweep(
     const AccuracySweepOptions& o,
-    const std::function<void(int, int, const std::string&)>& progress = {});
+    const std::function<void(int, int, const std::string&)>& progress = {},
+    const std::vector<int>* conditions = nullptr,
+    const std::function<void(int, const std::vector<AccuracyRow>&)>& condition = {});
+
+// A row as JSON (every field; numbers exact, NaN as "nan": experiment/shard.h) and back
+// (throws InputError naming the field).
+nlohmann::json accuracyRowJson(const AccuracyRow& row);
+AccuracyRow accuracyRowFromJson(const nlohmann::json& j);
 
 // Groups by method, ftu, lighting and LEDs; `filter` (optional) keeps rows.
 std::vector<AccuracySummaryRow> summarise(

@@ -8,10 +8,12 @@
 #include <random>
 #include <sstream>
 
+#include "core/error.h"
 #include "core/json_file.h"
 #include "experiment/docking_plots.h"
 #include "experiment/gnuplot_plot.h"
 #include "experiment/rendered_stereo_perception.h"
+#include "experiment/shard.h"
 
 namespace vdock {
 
@@ -264,6 +266,65 @@ std::vector<DockingScenario> dockingSweepRuns(const DockingSweepOptions& o) {
   return runs;
 }
 
+void writeDockingLightingTrialFolder(const std::filesystem::path& out,
+                                     const DockingTrialOutcome& t) {
+  if (t.log.empty()) return;
+  char name[64];
+  std::snprintf(name, sizeof name, "trial_%02d_%.0flx", t.index + 1, t.scenario.illuminanceAt(0));
+  const std::filesystem::path dir = out / name;
+  std::filesystem::create_directories(dir);
+  writeDockingLogCsv(dir / "log.csv", t.log);
+  writeDockingPlots(dir, t.scenario, t.log);
+  writeJsonFile(dir / "scenario.json", dockingScenarioToJson(t.scenario));
+}
+
+nlohmann::json dockingTrialRow(const DockingTrialOutcome& t) {
+  using experiment::rowNumber;
+  return {{"index", t.index},
+          {"docked", t.docked},
+          {"docked_by_estimate", t.docked_by_estimate},
+          {"dock_time_s", rowNumber(t.dock_time_s)},
+          {"final_state", t.final_state},
+          {"simulated_s", rowNumber(t.simulated_s)},
+          {"wall_s", rowNumber(t.wall_s)},
+          {"cpu_s", rowNumber(t.cpu_s)},
+          {"detected_fraction", rowNumber(t.detected_fraction)},
+          {"render_ms_per_frame", rowNumber(t.render_ms_per_frame)},
+          {"estimate_ms_per_frame", rowNumber(t.estimate_ms_per_frame)},
+          {"failure", t.failure},
+          {"final_x_mm", rowNumber(t.final_x_mm)},
+          {"final_y_error_mm", rowNumber(t.final_y_error_mm)},
+          {"final_z_error_mm", rowNumber(t.final_z_error_mm)},
+          {"final_yaw_error_deg", rowNumber(t.final_yaw_error_deg)}};
+}
+
+DockingTrialOutcome dockingTrialFromRow(const nlohmann::json& row, const DockingScenario& s) {
+  using experiment::rowDouble;
+  DockingTrialOutcome t;
+  try {
+    t.index = row.at("index").get<int>();
+    t.scenario = s;
+    t.docked = row.at("docked").get<bool>();
+    t.docked_by_estimate = row.at("docked_by_estimate").get<bool>();
+    t.dock_time_s = rowDouble(row.at("dock_time_s"));
+    t.final_state = row.at("final_state").get<std::string>();
+    t.simulated_s = rowDouble(row.at("simulated_s"));
+    t.wall_s = rowDouble(row.at("wall_s"));
+    t.cpu_s = rowDouble(row.at("cpu_s"));
+    t.detected_fraction = rowDouble(row.at("detected_fraction"));
+    t.render_ms_per_frame = rowDouble(row.at("render_ms_per_frame"));
+    t.estimate_ms_per_frame = rowDouble(row.at("estimate_ms_per_frame"));
+    t.failure = row.at("failure").get<std::string>();
+    t.final_x_mm = rowDouble(row.at("final_x_mm"));
+    t.final_y_error_mm = rowDouble(row.at("final_y_error_mm"));
+    t.final_z_error_mm = rowDouble(row.at("final_z_error_mm"));
+    t.final_yaw_error_deg = rowDouble(row.at("final_yaw_error_deg"));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError("docking trial row", "", e.what());
+  }
+  return t;
+}
+
 nlohmann::json writeDockingLighting(const std::filesystem::path& out,
                                     const DockingLightingOptions& o,
                                     const std::vector<DockingTrialOutcome>& trials) {
@@ -306,17 +367,8 @@ nlohmann::json writeDockingLighting(const std::filesystem::path& out,
   writeTextFile(out / "docking_lighting.gp", gp.str());
   runGnuplotScript(out / "docking_lighting.gp");
   // The first (day) and last (night) trial in the style of Figs. 11 and 12.
-  for (const DockingTrialOutcome* t : {&trials.front(), &trials.back()}) {
-    if (t->log.empty()) continue;
-    char name[64];
-    std::snprintf(name, sizeof name, "trial_%02d_%.0flx", t->index + 1,
-                  t->scenario.illuminanceAt(0));
-    const std::filesystem::path dir = out / name;
-    std::filesystem::create_directories(dir);
-    writeDockingLogCsv(dir / "log.csv", t->log);
-    writeDockingPlots(dir, t->scenario, t->log);
-    writeJsonFile(dir / "scenario.json", dockingScenarioToJson(t->scenario));
-  }
+  for (const DockingTrialOutcome* t : {&trials.front(), &trials.back()})
+    writeDockingLightingTrialFolder(out, *t);
   nlohmann::json j;
   j["experiment"] = "docking-lighting";
   j["base_scenario"] = o.base_scenario.string();

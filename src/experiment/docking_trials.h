@@ -82,6 +82,12 @@ void addDockingVerdicts(const DockingVerdictCounts& counts, nlohmann::json* summ
 
 DockingTrialOutcome runDockingTrial(int index, const DockingScenario& scenario, bool keep_log);
 
+// One trial as a row of a sharded run (experiment/shard.h): every field of the outcome but
+// the scenario (the experiment rebuilds it from its options) and the log, numbers exact.
+nlohmann::json dockingTrialRow(const DockingTrialOutcome& trial);
+// The outcome back from its row and its scenario; throws InputError naming the field.
+DockingTrialOutcome dockingTrialFromRow(const nlohmann::json& row, const DockingScenario& scenario);
+
 // --- docking-lighting ---
 struct DockingLightingOptions {
   std::filesystem::path base_scenario = "data/scenarios/pool_40ftu_1280lx.json";
@@ -95,10 +101,16 @@ std::vector<DockingScenario> dockingLightingTrials(const DockingLightingOptions&
 // trials.csv, summary.json ({"trials", "docked", "docked_by_estimate", "disagreements",
 // "dock_time_s": [...], ...}), figures
 // docking_lighting.png (Fig. 10: illuminance per trial, and dock time per trial), and for
-// the first and the last trial a folder with log.csv and the Fig. 11/12-style plots.
+// the first and the last trial, when their log was kept, their folder
+// (writeDockingLightingTrialFolder).
 nlohmann::json writeDockingLighting(const std::filesystem::path& out,
                                     const DockingLightingOptions& options,
                                     const std::vector<DockingTrialOutcome>& trials);
+
+// OUT/trial_NN_Llx/: log.csv, the Fig. 11/12-style plots and scenario.json of a trial whose
+// log was kept (nothing without a log).
+void writeDockingLightingTrialFolder(const std::filesystem::path& out,
+                                     const DockingTrialOutcome& trial);
 
 // --- docking-sweep ---
 struct DockingSweepOptions {

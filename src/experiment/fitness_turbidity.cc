@@ -1,5 +1,6 @@
 #include "experiment/fitness_turbidity.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -21,14 +22,24 @@ const FitnessTurbidityRow* find(const std::vector<FitnessTurbidityRow>& rows, do
 
 }  // namespace
 
+int fitnessTurbidityConditionCount(const FitnessTurbidityOptions& o) {
+  return static_cast<int>(o.ftu.size()) * 2;
+}
+
 std::vector<FitnessTurbidityRow> runFitnessTurbidity(
     const FitnessTurbidityOptions& o,
-    const std::function<void(const FitnessTurbidityRow&, int, int)>& progress) {
+    const std::function<void(const FitnessTurbidityRow&, int, int)>& progress,
+    const std::vector<int>* conditions) {
   MarkerRecognitionProbe probe;
   std::vector<FitnessTurbidityRow> rows;
-  const int total = static_cast<int>(o.ftu.size()) * 2;
+  const int total =
+      conditions ? static_cast<int>(conditions->size()) : fitnessTurbidityConditionCount(o);
+  int index = -1;
   for (double ftu : o.ftu)
     for (int night = 0; night < 2; ++night) {
+      ++index;
+      if (conditions && !std::binary_search(conditions->begin(), conditions->end(), index))
+        continue;
       RecognitionCondition c;
       c.ftu = ftu;
       c.lux = night ? o.night_lux : o.day_lux;

@@ -44,9 +44,15 @@ struct FitnessTurbidityRow {
 inline constexpr double kSeed000DayF0 = 1.3, kSeed000NightF0 = 0.6, kSeed000F50 = 0.1,
                         kSeed000MaxFtu = 50.2, kSeed000MeetFtu = 30.0;
 
+// The conditions (the trials of a sharded run) are c = 2 * ftu index + (night ? 1 : 0), each
+// measured afresh (its own estimator and frame numbers), so any subset gives the rows the
+// whole run gives them. `conditions` (ascending, optional) runs only those; progress(row,
+// done, total) after each; rows in condition order.
+int fitnessTurbidityConditionCount(const FitnessTurbidityOptions& options);
 std::vector<FitnessTurbidityRow> runFitnessTurbidity(
     const FitnessTurbidityOptions& options,
-    const std::function<void(const FitnessTurbidityRow&, int done, int total)>& progress = {});
+    const std::function<void(const FitnessTurbidityRow&, int done, int total)>& progress = {},
+    const std::vector<int>* conditions = nullptr);
 
 // results.csv, the figures and summary.json; returns the summary.
 nlohmann::json writeFitnessTurbidity(const std::filesystem::path& out,

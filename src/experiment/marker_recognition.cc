@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/error.h"
 #include "estimate/rmga/rmga_estimator.h"
+#include "experiment/shard.h"
 #include "sim/scene.h"
 #include "sim/seed_fitness.h"
 #include "sim/stereo_renderer.h"
@@ -23,6 +25,57 @@ MarkerRecognitionProbe::MarkerRecognitionProbe()
       renderer_(std::make_unique<sim::StereoRenderer>(*scene_)) {}
 
 MarkerRecognitionProbe::~MarkerRecognitionProbe() = default;
+
+namespace {
+nlohmann::json relativePoseRow(const RelativePose& p) {
+  using experiment::rowNumber;
+  return {rowNumber(p.x),   rowNumber(p.y),    rowNumber(p.z),
+          rowNumber(p.yaw), rowNumber(p.eps3), rowNumber(p.tilt)};
+}
+RelativePose relativePoseFromRow(const nlohmann::json& j) {
+  using experiment::rowDouble;
+  if (!j.is_array() || j.size() != 6)
+    throw InputError("recognition row", "pose", "6 numbers (x, y, z, yaw, eps3, tilt) expected");
+  return {rowDouble(j[0]), rowDouble(j[1]), rowDouble(j[2]),
+          rowDouble(j[3]), rowDouble(j[4]), rowDouble(j[5])};
+}
+}  // namespace
+
+nlohmann::json recognitionResultJson(const RecognitionResult& r) {
+  using experiment::rowNumber;
+  return {{"frames", r.frames},
+          {"seed_fitness", rowNumber(r.seed_fitness)},
+          {"seed_fitness_hue", rowNumber(r.seed_fitness_hue)},
+          {"seed_fitness_bd", rowNumber(r.seed_fitness_bd)},
+          {"fitness", rowNumber(r.fitness)},
+          {"fitness_hue", rowNumber(r.fitness_hue)},
+          {"fitness_bd", rowNumber(r.fitness_bd)},
+          {"detection_rate", rowNumber(r.detection_rate)},
+          {"position_error_mm", rowNumber(r.position_error_mm)},
+          {"mean_estimate", relativePoseRow(r.mean_estimate)},
+          {"truth", relativePoseRow(r.truth)}};
+}
+
+RecognitionResult recognitionResultFromJson(const nlohmann::json& j) {
+  using experiment::rowDouble;
+  RecognitionResult r;
+  try {
+    r.frames = j.at("frames").get<int>();
+    r.seed_fitness = rowDouble(j.at("seed_fitness"));
+    r.seed_fitness_hue = rowDouble(j.at("seed_fitness_hue"));
+    r.seed_fitness_bd = rowDouble(j.at("seed_fitness_bd"));
+    r.fitness = rowDouble(j.at("fitness"));
+    r.fitness_hue = rowDouble(j.at("fitness_hue"));
+    r.fitness_bd = rowDouble(j.at("fitness_bd"));
+    r.detection_rate = rowDouble(j.at("detection_rate"));
+    r.position_error_mm = rowDouble(j.at("position_error_mm"));
+    r.mean_estimate = relativePoseFromRow(j.at("mean_estimate"));
+    r.truth = relativePoseFromRow(j.at("truth"));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError("recognition row", "", e.what());
+  }
+  return r;
+}
 
 RecognitionResult MarkerRecognitionProbe::measure(const RecognitionCondition& c,
                                                   const RecognitionOptions& o) {

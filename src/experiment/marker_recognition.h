@@ -18,6 +18,7 @@
 #include <vector>
 
 #include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
 #include "control/relative_pose.h"
@@ -73,6 +74,11 @@ struct RecognitionResult {
 
 // Holds one renderer and one RM-GA estimator (both built once: the renderer's ray tables
 // take ~0.5 s), so many conditions can be measured cheaply.
+// A result as a row of a sharded run (experiment/shard.h), every field but the kept frame
+// (images and estimate), numbers exact; and back (throws InputError naming the field).
+nlohmann::json recognitionResultJson(const RecognitionResult& r);
+RecognitionResult recognitionResultFromJson(const nlohmann::json& j);
+
 class MarkerRecognitionProbe {
  public:
   MarkerRecognitionProbe();

@@ -1,0 +1,116 @@
+#pragma once
+// Sharded experiments: a trial-based experiment is a list of independent trials, numbered
+// 0..total-1 and each seeded by its number alone, so that any subset of them can run in
+// any process and the rows merge into what one process would have written.
+//
+// Assignment: trial t belongs to shard t % N (interleaved, so that trials whose cost grows
+// along the list, e.g. turbidity, spread over the shards).
+//
+// A shard folder holds
+//   shard.json          the manifest (ShardManifest): written at the start with
+//                       "completed": false, rewritten last with the trial ids and
+//                       "completed": true (each write atomic);
+//   rows.jsonl.partial  one line {"trial": t, "row": {...}} per finished trial, appended
+//                       and flushed as the trials end (a killed shard keeps its finished
+//                       trials: re-running the shard into the same folder runs only the rest);
+//   rows.jsonl          the same lines, renamed from the partial file when the shard ends;
+//   files/              per-trial files an experiment writes beside its rows (logs, plots),
+//                       copied into the merged output.
+// A folder without a completed manifest never counts as done.
+//
+// The rows are the experiment's own JSON of a trial (full precision: JSON numbers
+// round-trip doubles exactly), which its summary writer reads back at the merge.
+
+#include <cstdint>
+#include <filesystem>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace vdock::experiment {
+
+struct ShardSpec {
+  int index = 0;  // 0 <= index < count
+  int count = 1;  // >= 1
+  bool owns(int trial) const { return trial % count == index; }
+  std::string str() const { return std::to_string(index) + "/" + std::to_string(count); }
+};
+
+// Parses "I/N" (0 <= I < N, N >= 1); throws InputError naming `option` otherwise.
+ShardSpec parseShardSpec(const std::string& text, const std::string& option = "--shard");
+
+// The trials of 0..total-1 that `shard` owns, ascending.
+std::vector<int> shardTrials(const ShardSpec& shard, int total);
+
+// The identity of this build: the git commit the build was configured at (informational,
+// "unknown" outside a git checkout) and a hash of the running executable (the check).
+std::string buildCommit();
+std::string buildId();
+
+struct ShardManifest {
+  std::string experiment;         // "docking-sweep"
+  nlohmann::json options;         // canonical: {"--runs": ["4"], ...}, only the options given
+  std::vector<std::string> args;  // the same as a command line (after `vdock experiment X`)
+  nlohmann::json seed;            // the experiment's --seed when it has one, else null
+  std::string commit, build;      // buildCommit(), buildId()
+  ShardSpec shard;
+  int total_trials = 0;
+  std::vector<int> trials;  // the trials written (in the completed manifest)
+  bool completed = false;
+};
+
+nlohmann::json shardManifestJson(const ShardManifest& m);
+// Reads DIR/shard.json; throws InputError naming the file and field.
+ShardManifest readShardManifest(const std::filesystem::path& dir);
+
+// The command that runs shard `shard` of the manifest's experiment into `dir`:
+// "vdock experiment NAME ARGS... --shard I/N --out DIR" (arguments shell-quoted as needed).
+std::string shardCommand(const ShardManifest& m, const ShardSpec& shard,
+                         const std::filesystem::path& dir);
+// A shell word: as is when it is safe, else in single quotes.
+std::string shellQuote(const std::string& word);
+
+// Writes one shard's rows into `dir`. The constructor writes the incomplete manifest; when
+// the folder holds an earlier run of the same shard (same experiment, options, build and
+// shard), its finished rows are kept and done() names them; otherwise the folder's rows
+// are discarded. Throws IoError when the folder cannot be written.
+class ShardWriter {
+ public:
+  ShardWriter(std::filesystem::path dir, ShardManifest manifest);
+  const std::set<int>& done() const { return done_; }
+  void add(int trial, const nlohmann::json& row);  // appends and flushes one line
+  void finish();  // renames the rows, writes the completed manifest last
+  std::filesystem::path filesDir() const { return dir_ / "files"; }
+
+ private:
+  std::filesystem::path dir_;
+  ShardManifest manifest_;
+  std::set<int> done_;
+};
+
+// Completed shards read back, rows in trial order (rows[t] is trial t's).
+struct MergedShards {
+  ShardManifest manifest;  // the first folder's (trials and shard index aside)
+  std::vector<nlohmann::json> rows;
+  std::vector<std::filesystem::path> dirs;
+};
+
+// Reads the shard folders and checks that they belong together: the same experiment,
+// options, seed, build, shard count and trial count (an InputError names the first folder
+// that differs, the field and both values); no trial twice (names the trial and both
+// folders); no trial missing (names the missing trials, the shards they belong to, and
+// the command that re-runs each such shard). A folder whose manifest is not completed
+// counts as holding none of its trials.
+MergedShards readShards(const std::vector<std::filesystem::path>& dirs);
+
+// Row numbers that survive JSON exactly: a finite double as a number (printed to
+// round-trip), NaN and the infinities as "nan", "inf", "-inf"; and back.
+nlohmann::json rowNumber(double v);
+double rowDouble(const nlohmann::json& j);
+
+// Copies each shard's files/ into `out` (the merged output), keeping relative paths.
+void copyShardFiles(const MergedShards& merged, const std::filesystem::path& out);
+
+}  // namespace vdock::experiment
