@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/vdock/command.h"
+#include "apps/vdock/sharded_run.h"
 #include "core/error.h"
 #include "core/json_file.h"
 #include "estimate/pose_json.h"
@@ -53,6 +54,7 @@ struct ArmExperimentArgs {
   bool quick = false;
   uint64_t seed = 1;
   double start_distance_mm = 300.0;
+  ShardOptions shard;
 };
 
 std::string defaultTable(ArmExperimentKind kind) {
@@ -83,7 +85,7 @@ std::string progressLine(const ArmTrialRow& row) {
   return o.str();
 }
 
-void runArmExperiment(ArmExperimentKind kind, const ArmExperimentArgs& a) {
+void runArmExperiment(ArmExperimentKind kind, const ArmExperimentArgs& a, const CLI::App& cmd) {
   const std::filesystem::path out(a.out);
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
@@ -154,73 +156,91 @@ void runArmExperiment(ArmExperimentKind kind, const ArmExperimentArgs& a) {
               << rig.hand_eye.position_error_mm << " mm, " << rig.hand_eye.rotation_error_deg
               << " deg\n"
               << std::defaultfloat << std::flush;
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto rows = runArmTrials(
-      rig, specs, detectors, a.seed,
-      [&](const ArmTrialRow& row, int done, int total) {
-        const double s =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        std::cout << "[" << done << "/" << total << ", " << std::fixed << std::setprecision(0) << s
-                  << " s] " << std::defaultfloat << progressLine(row) << "\n"
-                  << std::flush;
-      },
-      a.frames);
-  writeTextFile(out / "results.csv",
-                armResultsCsv(rows, rig.knowledge.connector.slotSymmetryDeg()));
+  TrialExperiment e;
+  e.name = name;
+  e.trials = static_cast<int>(specs.size());  // a trial is a platform pose, every detector
+  e.run = [&](const std::vector<int>& ids, const std::filesystem::path&, const EmitRow& emit) {
+    const auto t0 = std::chrono::steady_clock::now();
+    nlohmann::json pending = nlohmann::json::array();
+    size_t next = 0;
+    runArmTrials(
+        rig, specs, detectors, a.seed,
+        [&](const ArmTrialRow& row, int done, int total) {
+          const double s =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          std::cout << "[" << done << "/" << total << ", " << std::fixed << std::setprecision(0)
+                    << s << " s] " << std::defaultfloat << progressLine(row) << "\n"
+                    << std::flush;
+          pending.push_back(armTrialRowJson(row));
+          if (pending.size() == detectors.size()) {  // the pose's last detector
+            emit(ids[next++], pending);
+            pending = nlohmann::json::array();
+          }
+        },
+        a.frames, &ids);
+  };
+  e.summarise = [&](const std::filesystem::path& out, const std::vector<nlohmann::json>& trials) {
+    std::vector<ArmTrialRow> rows;
+    for (size_t i = 0; i < trials.size(); ++i)
+      for (const auto& r : trials[i]) rows.push_back(armTrialRowFromJson(r, specs[i]));
+    writeTextFile(out / "results.csv",
+                  armResultsCsv(rows, rig.knowledge.connector.slotSymmetryDeg()));
 
-  nlohmann::json summary = armDetectorSummary(rows, detectors);
-  if (kind != ArmExperimentKind::kRange)
-    summary["seed_003"] = seedTableSummary(table_rows);
-  else
-    summary["range"] = armRangeSummary(rows, detectors);
-  const DockingTolerances tol = dockingTolerancesFor(rig.knowledge.connector);
-  const Eigen::Vector3d p_nominal = rig.T_base_connector_nominal.translation();
-  summary["setup"] = {
-      {"experiment", name},
-      {"table", kind == ArmExperimentKind::kRange ? "" : table},
-      {"origin_table", a.origin_table},
-      {"arm", a.arm},
-      {"seed", a.seed},
-      {"quick", a.quick},
-      {"start_joints_rad", std::vector<double>(rig.q_start.data(), rig.q_start.data() + 6)},
-      {"start_distance_mm", a.start_distance_mm},
-      {"nominal_position_mm", {p_nominal.x(), p_nominal.y(), p_nominal.z()}},
-      {"hand_eye",
-       rig.hand_eye.ok
-           ? nlohmann::json{{"method", "park-martin on simulated stations"},
-                            {"motions_used", rig.hand_eye.motions_used},
-                            {"mount_position_error_mm", rig.hand_eye.position_error_mm},
-                            {"mount_rotation_error_deg", rig.hand_eye.rotation_error_deg}}
-           : nlohmann::json{{"method", "given"}, {"file", a.hand_eye}}},
-      {"tolerances",
-       {{"lateral_mm", tol.lateral_mm},
-        {"tilt_deg", tol.tilt_deg},
-        {"slot_angle_deg", tol.slot_angle_deg},
-        {"axial_mm", tol.axial_mm}}},
-      {"standoff_mm", rig.knowledge.planner.standoff_mm},
-      {"insertion_depth_mm", rig.knowledge.planner.insertion_depth_mm},
-      {"approach_tool_speed_mm_s", rig.knowledge.approach_tool_speed_mm_s},
-      {"insertion_tool_speed_mm_s", rig.knowledge.insertion_tool_speed_mm_s},
-      {"light_level", rig.world.lighting.level},
-      {"camera", "D435i colour 640x480, fx = fy = 613.8, depth aligned"},
-      {"errors",
-       "final estimate (re-detected at the stand-off) against the platform pose; "
-       "attitude up to the slot symmetry; means over trials with an estimate"},
-      {"dock_time",
-       "approach + insertion trajectory time + perception time; mean over docked "
-       "trials"}};
-  writeJsonFile(out / "summary.json", summary);
-  writeArmFigures(out, figures, rows, detectors,
-                  kind == ArmExperimentKind::kRange ? std::vector<SeedDockingRow>{} : table_rows);
-  std::cout << "wrote " << (out / "results.csv").string() << ", summary.json and figures\n";
-  for (const auto& d : detectors) {
-    const auto& s = summary[d];
-    std::cout << d << ": docked " << s["docked"] << "/" << s["trials"] << ", position error mean "
-              << s["position_error_mm_mean"] << " mm, attitude error mean "
-              << s["attitude_error_deg_mean"] << " deg, dock time mean " << s["dock_time_s_mean"]
-              << " s, perception per frame " << s["perception_ms_per_frame_mean"] << " ms (CPU "
-              << s["perception_cpu_ms_per_frame_mean"] << " ms)\n";
-  }
+    nlohmann::json summary = armDetectorSummary(rows, detectors);
+    if (kind != ArmExperimentKind::kRange)
+      summary["seed_003"] = seedTableSummary(table_rows);
+    else
+      summary["range"] = armRangeSummary(rows, detectors);
+    const DockingTolerances tol = dockingTolerancesFor(rig.knowledge.connector);
+    const Eigen::Vector3d p_nominal = rig.T_base_connector_nominal.translation();
+    summary["setup"] = {
+        {"experiment", name},
+        {"table", kind == ArmExperimentKind::kRange ? "" : table},
+        {"origin_table", a.origin_table},
+        {"arm", a.arm},
+        {"seed", a.seed},
+        {"quick", a.quick},
+        {"start_joints_rad", std::vector<double>(rig.q_start.data(), rig.q_start.data() + 6)},
+        {"start_distance_mm", a.start_distance_mm},
+        {"nominal_position_mm", {p_nominal.x(), p_nominal.y(), p_nominal.z()}},
+        {"hand_eye",
+         rig.hand_eye.ok
+             ? nlohmann::json{{"method", "park-martin on simulated stations"},
+                              {"motions_used", rig.hand_eye.motions_used},
+                              {"mount_position_error_mm", rig.hand_eye.position_error_mm},
+                              {"mount_rotation_error_deg", rig.hand_eye.rotation_error_deg}}
+             : nlohmann::json{{"method", "given"}, {"file", a.hand_eye}}},
+        {"tolerances",
+         {{"lateral_mm", tol.lateral_mm},
+          {"tilt_deg", tol.tilt_deg},
+          {"slot_angle_deg", tol.slot_angle_deg},
+          {"axial_mm", tol.axial_mm}}},
+        {"standoff_mm", rig.knowledge.planner.standoff_mm},
+        {"insertion_depth_mm", rig.knowledge.planner.insertion_depth_mm},
+        {"approach_tool_speed_mm_s", rig.knowledge.approach_tool_speed_mm_s},
+        {"insertion_tool_speed_mm_s", rig.knowledge.insertion_tool_speed_mm_s},
+        {"light_level", rig.world.lighting.level},
+        {"camera", "D435i colour 640x480, fx = fy = 613.8, depth aligned"},
+        {"errors",
+         "final estimate (re-detected at the stand-off) against the platform pose; "
+         "attitude up to the slot symmetry; means over trials with an estimate"},
+        {"dock_time",
+         "approach + insertion trajectory time + perception time; mean over docked "
+         "trials"}};
+    writeJsonFile(out / "summary.json", summary);
+    writeArmFigures(out, figures, rows, detectors,
+                    kind == ArmExperimentKind::kRange ? std::vector<SeedDockingRow>{} : table_rows);
+    std::cout << "wrote " << (out / "results.csv").string() << ", summary.json and figures\n";
+    for (const auto& d : detectors) {
+      const auto& s = summary[d];
+      std::cout << d << ": docked " << s["docked"] << "/" << s["trials"] << ", position error mean "
+                << s["position_error_mm_mean"] << " mm, attitude error mean "
+                << s["attitude_error_deg_mean"] << " deg, dock time mean " << s["dock_time_s_mean"]
+                << " s, perception per frame " << s["perception_ms_per_frame_mean"] << " ms (CPU "
+                << s["perception_cpu_ms_per_frame_mean"] << " ms)\n";
+    }
+  };
+  runTrialExperiment(cmd, a.shard, a.out, e);
 }
 
 void addArmExperiment(CLI::App& experiment, const std::string& name, const std::string& help,
@@ -250,7 +270,8 @@ void addArmExperiment(CLI::App& experiment, const std::string& name, const std::
   cmd->add_option("--save-frames", a->frames,
                   "write every trial's rendered frames and detection overlays to this folder");
   cmd->add_option("--seed", a->seed, "seed of the hand-eye session, render noise and textures");
-  cmd->callback([a, kind] { runArmExperiment(kind, *a); });
+  addShardOptions(cmd, &a->shard);
+  cmd->callback([a, kind, cmd] { runArmExperiment(kind, *a, *cmd); });
 }
 
 const ExperimentRegistration kArmPosition("arm-position", [](CLI::App& e) {

@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "core/json_file.h"
 #include "experiment/gnuplot_plot.h"
+#include "experiment/shard.h"
 #include "geometry/se3.h"
 
 namespace vdock::experiment {
@@ -152,13 +153,16 @@ std::vector<ArmTrialSpec> rangeTrials(const Eigen::Isometry3d& T_nominal, double
 std::vector<ArmTrialRow> runArmTrials(const ArmRig& rig, const std::vector<ArmTrialSpec>& specs,
                                       const std::vector<std::string>& detectors, uint64_t seed,
                                       const ArmTrialProgress& progress,
-                                      const std::filesystem::path& frames_dir) {
+                                      const std::filesystem::path& frames_dir,
+                                      const std::vector<int>* trials) {
   if (!frames_dir.empty()) std::filesystem::create_directories(frames_dir);
   std::vector<ConnectorDetectorFn> fns;
   for (const auto& d : detectors) fns.push_back(makeConnectorDetector(d, rig.knowledge.connector));
   std::vector<ArmTrialRow> rows;
-  const int total = static_cast<int>(specs.size() * detectors.size());
+  const int total = static_cast<int>((trials ? trials->size() : specs.size()) * detectors.size());
   for (size_t i = 0; i < specs.size(); ++i) {
+    if (trials && !std::binary_search(trials->begin(), trials->end(), static_cast<int>(i)))
+      continue;
     ArmDockingWorld world = rig.world;
     world.T_base_connector = specs[i].T_base_connector;
     world.scene.texture_seed = trialSeed(seed, 1000 + i);
@@ -175,6 +179,105 @@ std::vector<ArmTrialRow> runArmTrials(const ArmRig& rig, const std::vector<ArmTr
     }
   }
   return rows;
+}
+
+namespace {
+nlohmann::json armPoseRow(const Eigen::Isometry3d& T) {
+  nlohmann::json m = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r)
+    for (int k = 0; k < 4; ++k) m.push_back(rowNumber(T.matrix()(r, k)));
+  return m;
+}
+Eigen::Isometry3d armPoseFromRow(const nlohmann::json& j) {
+  if (!j.is_array() || j.size() != 16) throw InputError("arm trial row", "pose", "16 numbers");
+  Eigen::Isometry3d T;
+  for (int r = 0; r < 4; ++r)
+    for (int k = 0; k < 4; ++k) T.matrix()(r, k) = rowDouble(j[static_cast<size_t>(4 * r + k)]);
+  return T;
+}
+nlohmann::json armJointsRow(const JointVector& q) {
+  nlohmann::json a = nlohmann::json::array();
+  for (int i = 0; i < q.size(); ++i) a.push_back(rowNumber(q[i]));
+  return a;
+}
+JointVector armJointsFromRow(const nlohmann::json& j) {
+  JointVector q = JointVector::Zero();
+  if (!j.is_array() || j.size() != static_cast<size_t>(q.size()))
+    throw InputError("arm trial row", "joints", "6 numbers");
+  for (int i = 0; i < q.size(); ++i) q[i] = rowDouble(j[static_cast<size_t>(i)]);
+  return q;
+}
+}  // namespace
+
+nlohmann::json armTrialRowJson(const ArmTrialRow& row) {
+  const ArmDockingResult& r = row.result;
+  return {{"detector", row.detector},
+          {"outcome", static_cast<int>(r.outcome)},
+          {"failure", r.failure},
+          {"arm_moved", r.arm_moved},
+          {"redetected", r.redetected},
+          {"T_base_connector_truth", armPoseRow(r.T_base_connector_truth)},
+          {"T_base_connector_first", armPoseRow(r.T_base_connector_first)},
+          {"T_base_connector_final", armPoseRow(r.T_base_connector_final)},
+          {"estimated", r.estimated},
+          {"first_position_error_mm", rowNumber(r.first_position_error_mm)},
+          {"first_attitude_error_deg", rowNumber(r.first_attitude_error_deg)},
+          {"position_error_mm", rowNumber(r.position_error_mm)},
+          {"attitude_error_deg", rowNumber(r.attitude_error_deg)},
+          {"lateral_mm", rowNumber(r.lateral_mm)},
+          {"tilt_deg", rowNumber(r.tilt_deg)},
+          {"slot_angle_deg", rowNumber(r.slot_angle_deg)},
+          {"axial_mm", rowNumber(r.axial_mm)},
+          {"approach_s", rowNumber(r.approach_s)},
+          {"insertion_s", rowNumber(r.insertion_s)},
+          {"perception_ms", rowNumber(r.perception_ms)},
+          {"first_perception_ms", rowNumber(r.first_perception_ms)},
+          {"standoff_perception_ms", rowNumber(r.standoff_perception_ms)},
+          {"first_perception_cpu_ms", rowNumber(r.first_perception_cpu_ms)},
+          {"standoff_perception_cpu_ms", rowNumber(r.standoff_perception_cpu_ms)},
+          {"dock_time_s", rowNumber(r.dock_time_s)},
+          {"max_speed_ratio", rowNumber(r.max_speed_ratio)},
+          {"q_start", armJointsRow(r.q_start)},
+          {"q_final", armJointsRow(r.q_final)}};
+}
+
+ArmTrialRow armTrialRowFromJson(const nlohmann::json& j, const ArmTrialSpec& spec) {
+  ArmTrialRow row;
+  row.spec = spec;
+  ArmDockingResult& r = row.result;
+  try {
+    row.detector = j.at("detector").get<std::string>();
+    r.outcome = static_cast<DockingOutcome>(j.at("outcome").get<int>());
+    r.failure = j.at("failure").get<std::string>();
+    r.arm_moved = j.at("arm_moved").get<bool>();
+    r.redetected = j.at("redetected").get<bool>();
+    r.T_base_connector_truth = armPoseFromRow(j.at("T_base_connector_truth"));
+    r.T_base_connector_first = armPoseFromRow(j.at("T_base_connector_first"));
+    r.T_base_connector_final = armPoseFromRow(j.at("T_base_connector_final"));
+    r.estimated = j.at("estimated").get<bool>();
+    r.first_position_error_mm = rowDouble(j.at("first_position_error_mm"));
+    r.first_attitude_error_deg = rowDouble(j.at("first_attitude_error_deg"));
+    r.position_error_mm = rowDouble(j.at("position_error_mm"));
+    r.attitude_error_deg = rowDouble(j.at("attitude_error_deg"));
+    r.lateral_mm = rowDouble(j.at("lateral_mm"));
+    r.tilt_deg = rowDouble(j.at("tilt_deg"));
+    r.slot_angle_deg = rowDouble(j.at("slot_angle_deg"));
+    r.axial_mm = rowDouble(j.at("axial_mm"));
+    r.approach_s = rowDouble(j.at("approach_s"));
+    r.insertion_s = rowDouble(j.at("insertion_s"));
+    r.perception_ms = rowDouble(j.at("perception_ms"));
+    r.first_perception_ms = rowDouble(j.at("first_perception_ms"));
+    r.standoff_perception_ms = rowDouble(j.at("standoff_perception_ms"));
+    r.first_perception_cpu_ms = rowDouble(j.at("first_perception_cpu_ms"));
+    r.standoff_perception_cpu_ms = rowDouble(j.at("standoff_perception_cpu_ms"));
+    r.dock_time_s = rowDouble(j.at("dock_time_s"));
+    r.max_speed_ratio = rowDouble(j.at("max_speed_ratio"));
+    r.q_start = armJointsFromRow(j.at("q_start"));
+    r.q_final = armJointsFromRow(j.at("q_final"));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError("arm trial row", "", e.what());
+  }
+  return row;
 }
 
 std::string armResultsCsv(const std::vector<ArmTrialRow>& rows, double symmetry_deg) {

@@ -83,10 +83,19 @@ std::vector<ArmTrialSpec> rangeTrials(const Eigen::Isometry3d& T_base_connector_
 using ArmTrialProgress = std::function<void(const ArmTrialRow& row, int done, int total)>;
 
 // frames_dir, when not empty: each trial's frames as <label>_<detector>_start_colour.png ...
+// The trials of a sharded run are the specs: spec i renders and moves with seeds of
+// (seed, i) alone, so `trials` (indices into specs, ascending; optional) runs only those and
+// gives them the rows the whole run gives them.
 std::vector<ArmTrialRow> runArmTrials(const ArmRig& rig, const std::vector<ArmTrialSpec>& specs,
                                       const std::vector<std::string>& detectors, uint64_t seed,
                                       const ArmTrialProgress& progress = {},
-                                      const std::filesystem::path& frames_dir = {});
+                                      const std::filesystem::path& frames_dir = {},
+                                      const std::vector<int>* trials = nullptr);
+
+// A row's detector and result as JSON (numbers exact: experiment/shard.h), and back with
+// its spec; throws InputError naming the field.
+nlohmann::json armTrialRowJson(const ArmTrialRow& row);
+ArmTrialRow armTrialRowFromJson(const nlohmann::json& j, const ArmTrialSpec& spec);
 
 // results.csv: a row per trial and detector. The estimate's RPY columns show its
 // slot-symmetric equivalent nearest the truth (symmetry_deg: the connector's).
