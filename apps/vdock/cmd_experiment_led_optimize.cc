@@ -10,6 +10,7 @@
 #include <opencv2/core.hpp>
 
 #include "apps/vdock/command.h"
+#include "apps/vdock/sharded_run.h"
 #include "core/error.h"
 #include "experiment/gnuplot_plot.h"
 #include "experiment/led_optimize.h"
@@ -22,9 +23,10 @@ struct LedOptimizeArgs {
   bool quick = false;
   double ftu = -1, lux = -1;
   uint64_t seed = 1;
+  ShardOptions shard;
 };
 
-void runLedOptimize(const LedOptimizeArgs& a) {
+void runLedOptimize(const LedOptimizeArgs& a, const CLI::App& cmd) {
   if (!gnuplotAvailable())
     throw DeviceError("gnuplot not found on PATH: install gnuplot-nox (scripts/setup.sh)");
   cv::setNumThreads(1);  // one core: the speed figures are per core
@@ -47,15 +49,29 @@ void runLedOptimize(const LedOptimizeArgs& a) {
     o.evaluation_poses = 2;
     o.evaluation.frames = 1;
   }
-  const auto start = std::chrono::steady_clock::now();
-  const auto results = runLedOptimize(o, [&](const std::string& line) {
-    std::printf("%s  (%.1f s)\n", line.c_str(),
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-    std::fflush(stdout);
-  });
-  writeLedOptimize(a.out, o, results);
-  std::cout << "wrote " << a.out
-            << "/{search.csv, evaluation.csv, summary.json, led_optimize.png}\n";
+  TrialExperiment e;
+  e.name = "led-optimize";
+  e.trials = static_cast<int>(o.waters.size());  // a trial is a water (search + evaluation)
+  e.run = [&](const std::vector<int>& ids, const std::filesystem::path&, const EmitRow& emit) {
+    const auto start = std::chrono::steady_clock::now();
+    runLedOptimize(
+        o,
+        [&](const std::string& line) {
+          std::printf(
+              "%s  (%.1f s)\n", line.c_str(),
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+          std::fflush(stdout);
+        },
+        &ids, [&](int w, const LedOptimizeWaterResult& r) { emit(w, ledOptimizeWaterJson(r)); });
+  };
+  e.summarise = [&](const std::filesystem::path& out, const std::vector<nlohmann::json>& rows) {
+    std::vector<LedOptimizeWaterResult> results;
+    for (const auto& r : rows) results.push_back(ledOptimizeWaterFromJson(r));
+    writeLedOptimize(out, o, results);
+    std::cout << "wrote " << out.string()
+              << "/{search.csv, evaluation.csv, summary.json, led_optimize.png}\n";
+  };
+  runTrialExperiment(cmd, a.shard, a.out, e);
 }
 
 const ExperimentRegistration kLedOptimizeReg("led-optimize", [](CLI::App& experiment) {
@@ -70,7 +86,8 @@ const ExperimentRegistration kLedOptimizeReg("led-optimize", [](CLI::App& experi
   cmd->add_option("--lux", a->lux, "ambient illuminance (with --ftu)")
       ->check(CLI::Range(0.0, 5000.0));
   cmd->add_option("--seed", a->seed, "camera noise and RM-GA seed");
-  cmd->callback([a] { runLedOptimize(*a); });
+  addShardOptions(cmd, &a->shard);
+  cmd->callback([a, cmd] { runLedOptimize(*a, *cmd); });
 });
 
 }  // namespace

@@ -6,9 +6,11 @@
 #include <random>
 #include <sstream>
 
+#include "core/error.h"
 #include "core/json_file.h"
 #include "experiment/gnuplot_plot.h"
 #include "experiment/led_current.h"
+#include "experiment/shard.h"
 
 namespace vdock {
 
@@ -90,7 +92,9 @@ LedScore scoreLedCurrents(MarkerRecognitionProbe& probe, const LedWater& water,
 }
 
 std::vector<LedOptimizeWaterResult> runLedOptimize(
-    const LedOptimizeOptions& o, const std::function<void(const std::string&)>& progress) {
+    const LedOptimizeOptions& o, const std::function<void(const std::string&)>& progress,
+    const std::vector<int>* waters,
+    const std::function<void(int, const LedOptimizeWaterResult&)>& water) {
   MarkerRecognitionProbe probe;
   std::vector<Eigen::Isometry3d> search_poses = ledSearchPoses();
   search_poses.resize(std::min<size_t>(search_poses.size(), std::max(1, o.search_poses)));
@@ -101,7 +105,10 @@ std::vector<LedOptimizeWaterResult> runLedOptimize(
   evaluation.seed = o.seed + 1000003;  // noise the search never saw
   char line[256];
   std::vector<LedOptimizeWaterResult> results;
-  for (const LedWater& w : o.waters) {
+  for (size_t wi = 0; wi < o.waters.size(); ++wi) {
+    if (waters && !std::binary_search(waters->begin(), waters->end(), static_cast<int>(wi)))
+      continue;
+    const LedWater& w = o.waters[wi];
     LedOptimizeWaterResult res;
     res.water = w;
     std::array<double, 3> best = o.start_ma;
@@ -146,9 +153,69 @@ std::vector<LedOptimizeWaterResult> runLedOptimize(
                     100 * res.start_eval.detection_rate, res.start_eval.fitness);
       progress(line);
     }
+    if (water) water(static_cast<int>(wi), res);
     results.push_back(std::move(res));
   }
   return results;
+}
+
+namespace {
+nlohmann::json ledTripleRow(const std::array<double, 3>& a) {
+  return {experiment::rowNumber(a[0]), experiment::rowNumber(a[1]), experiment::rowNumber(a[2])};
+}
+std::array<double, 3> ledTripleFromRow(const nlohmann::json& j) {
+  if (!j.is_array() || j.size() != 3)
+    throw InputError("led-optimize row", "current_ma", "3 numbers");
+  return {experiment::rowDouble(j[0]), experiment::rowDouble(j[1]), experiment::rowDouble(j[2])};
+}
+nlohmann::json ledScoreRow(const LedScore& s) {
+  using experiment::rowNumber;
+  return {{"current_ma", ledTripleRow(s.current_ma)},
+          {"score", rowNumber(s.score)},
+          {"detection_rate", rowNumber(s.detection_rate)},
+          {"fitness", rowNumber(s.fitness)},
+          {"seed_fitness", rowNumber(s.seed_fitness)},
+          {"position_error_mm", rowNumber(s.position_error_mm)}};
+}
+LedScore ledScoreFromRow(const nlohmann::json& j) {
+  using experiment::rowDouble;
+  LedScore s;
+  s.current_ma = ledTripleFromRow(j.at("current_ma"));
+  s.score = rowDouble(j.at("score"));
+  s.detection_rate = rowDouble(j.at("detection_rate"));
+  s.fitness = rowDouble(j.at("fitness"));
+  s.seed_fitness = rowDouble(j.at("seed_fitness"));
+  s.position_error_mm = rowDouble(j.at("position_error_mm"));
+  return s;
+}
+}  // namespace
+
+nlohmann::json ledOptimizeWaterJson(const LedOptimizeWaterResult& r) {
+  nlohmann::json searched = nlohmann::json::array();
+  for (const auto& s : r.searched) searched.push_back(ledScoreRow(s));
+  return {{"ftu", experiment::rowNumber(r.water.ftu)},
+          {"lux", experiment::rowNumber(r.water.lux)},
+          {"searched", searched},
+          {"chosen_ma", ledTripleRow(r.chosen_ma)},
+          {"chosen_eval", ledScoreRow(r.chosen_eval)},
+          {"seed_choice_eval", ledScoreRow(r.seed_choice_eval)},
+          {"start_eval", ledScoreRow(r.start_eval)}};
+}
+
+LedOptimizeWaterResult ledOptimizeWaterFromJson(const nlohmann::json& j) {
+  LedOptimizeWaterResult r;
+  try {
+    r.water.ftu = experiment::rowDouble(j.at("ftu"));
+    r.water.lux = experiment::rowDouble(j.at("lux"));
+    for (const auto& s : j.at("searched")) r.searched.push_back(ledScoreFromRow(s));
+    r.chosen_ma = ledTripleFromRow(j.at("chosen_ma"));
+    r.chosen_eval = ledScoreFromRow(j.at("chosen_eval"));
+    r.seed_choice_eval = ledScoreFromRow(j.at("seed_choice_eval"));
+    r.start_eval = ledScoreFromRow(j.at("start_eval"));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError("led-optimize row", "", e.what());
+  }
+  return r;
 }
 
 nlohmann::json writeLedOptimize(const std::filesystem::path& out, const LedOptimizeOptions& o,

@@ -75,9 +75,19 @@ LedScore scoreLedCurrents(MarkerRecognitionProbe& probe, const LedWater& water,
                           const std::vector<Eigen::Isometry3d>& poses,
                           const RecognitionOptions& options);
 
+// The trials of a sharded run are the waters: each is searched and evaluated with seeds of
+// the options alone, so `waters` (indices into options.waters, ascending; optional) runs
+// only those and gives them the results the whole run gives them. water(i, result)
+// (optional) after each.
 std::vector<LedOptimizeWaterResult> runLedOptimize(
-    const LedOptimizeOptions& options,
-    const std::function<void(const std::string&)>& progress = {});
+    const LedOptimizeOptions& options, const std::function<void(const std::string&)>& progress = {},
+    const std::vector<int>* waters = nullptr,
+    const std::function<void(int, const LedOptimizeWaterResult&)>& water = {});
+
+// A water's result as JSON (numbers exact: experiment/shard.h), and back (throws InputError
+// naming the field).
+nlohmann::json ledOptimizeWaterJson(const LedOptimizeWaterResult& result);
+LedOptimizeWaterResult ledOptimizeWaterFromJson(const nlohmann::json& j);
 
 nlohmann::json writeLedOptimize(const std::filesystem::path& out, const LedOptimizeOptions& options,
                                 const std::vector<LedOptimizeWaterResult>& results);
