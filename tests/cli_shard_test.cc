@@ -145,7 +145,8 @@ TEST_F(CliShard, DockingSweepOnTwoLocalJobsMergesToTheUnshardedResult) {
   fs::remove(dir_ / "jobs/shards/1/shard.json");
   fs::remove(dir_ / "jobs/shards/1/rows.jsonl");
   const CliRun lost = run("experiment merge " + (dir_ / "lost").string() + " " + shards);
-  expectOneLineError(lost, "1 of 3 trials missing: shard 1/2 (trials 1;");
+  expectOneLineError(lost, "1 of 3 trials missing: shard 1/2 (trials 1; never started in " +
+                               (dir_ / "jobs/shards/1").string());
   const std::string cmd =
       "vdock experiment docking-sweep --runs 3 --seed 5 --timeout 3 "
       "--shard 1/2 --out " +

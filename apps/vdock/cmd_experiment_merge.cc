@@ -52,8 +52,8 @@ void givenOptions(const CLI::App& cmd, nlohmann::json* options, std::vector<std:
   *options = nlohmann::json::object();
   args->clear();
   for (const CLI::Option* o : cmd.get_options()) {
-    const std::string name = o->get_name();
-    if (o->count() == 0 || name == "--help" ||
+    const std::string name = o->get_name();  // empty for a hidden option (--merge-shards)
+    if (o->count() == 0 || name.empty() || name == "--help" ||
         std::find(kShardOptionNames.begin(), kShardOptionNames.end(), name) !=
             kShardOptionNames.end())
       continue;
@@ -119,7 +119,7 @@ void mergeInto(const std::vector<std::filesystem::path>& dirs, const ShardManife
                const std::filesystem::path& out, const TrialExperiment& e) {
   const experiment::MergedShards merged = experiment::readShards(dirs);
   const ShardManifest& m = merged.manifest;
-  const std::string src = (dirs.front() / "shard.json").string();
+  const std::string src = (merged.dirs.front() / "shard.json").string();
   if (m.experiment != here.experiment)
     throw InputError(src, "experiment", "'" + m.experiment + "', not '" + here.experiment + "'");
   if (m.options != here.options)

@@ -171,9 +171,18 @@ std::string shellQuote(const std::string& w) {
 
 std::string shardCommand(const ShardManifest& m, const ShardSpec& shard,
                          const std::filesystem::path& dir) {
-  std::string c = "vdock experiment " + m.experiment;
-  for (const auto& a : m.args) c += " " + shellQuote(a);
-  return c + " --shard " + shard.str() + " --out " + shellQuote(dir.string());
+  // Appended piece by piece (GCC 12 warns, wrongly, on "literal" + std::string&& here).
+  std::string c = "vdock experiment ";
+  c += m.experiment;
+  for (const auto& a : m.args) {
+    c += ' ';
+    c += shellQuote(a);
+  }
+  c += " --shard ";
+  c += shard.str();
+  c += " --out ";
+  c += shellQuote(dir.string());
+  return c;
 }
 
 ShardWriter::ShardWriter(std::filesystem::path dir, ShardManifest manifest)
@@ -232,17 +241,28 @@ void ShardWriter::finish() {
 MergedShards readShards(const std::vector<std::filesystem::path>& dirs) {
   if (dirs.empty()) throw InputError("merge", "", "no shard folders given");
   MergedShards merged;
-  merged.dirs = dirs;
+  // A folder without a manifest (a shard that never started) holds none of its trials.
   std::vector<ShardManifest> manifests;
-  for (const auto& d : dirs) manifests.push_back(readShardManifest(d));
+  std::vector<std::filesystem::path> with_manifest, without;
+  for (const auto& d : dirs) {
+    if (!std::filesystem::exists(d / kShardManifestName)) {
+      without.push_back(d);
+      continue;
+    }
+    manifests.push_back(readShardManifest(d));
+    with_manifest.push_back(d);
+  }
+  if (manifests.empty()) readShardManifest(dirs.front());  // throws, naming the file
+  merged.dirs = with_manifest;
   const ShardManifest& first = manifests.front();
   const auto want = shardIdentity(first);
   for (size_t i = 1; i < manifests.size(); ++i) {
     const auto have = shardIdentity(manifests[i]);
     for (size_t f = 0; f < want.size(); ++f)
       if (have[f].second != want[f].second)
-        throw InputError((dirs[i] / kShardManifestName).string(), want[f].first,
-                         "does not belong with " + (dirs[0] / kShardManifestName).string() + ": " +
+        throw InputError((with_manifest[i] / kShardManifestName).string(), want[f].first,
+                         "does not belong with " +
+                             (with_manifest[0] / kShardManifestName).string() + ": " +
                              have[f].second.dump() + " here, " + want[f].second.dump() + " there");
   }
   merged.manifest = first;
@@ -253,12 +273,12 @@ MergedShards readShards(const std::vector<std::filesystem::path>& dirs) {
   for (size_t i = 0; i < manifests.size(); ++i) {
     const ShardManifest& m = manifests[i];
     if (!m.completed) {
-      incomplete[m.shard.index] = dirs[i].string();
+      incomplete[m.shard.index] = with_manifest[i].string();
       continue;
     }
-    const auto rows = readShardRows(dirs[i] / kShardRowsName, false);
+    const auto rows = readShardRows(with_manifest[i] / kShardRowsName, false);
     for (const auto& [t, row] : rows) {
-      const std::string src = (dirs[i] / kShardRowsName).string();
+      const std::string src = (with_manifest[i] / kShardRowsName).string();
       if (t < 0 || t >= total)
         throw InputError(src, "trial",
                          std::to_string(t) + " outside 0.." + std::to_string(total - 1));
@@ -268,7 +288,7 @@ MergedShards readShards(const std::vector<std::filesystem::path>& dirs) {
       if (from[t] >= 0)
         throw InputError(src, "trial",
                          "trial " + std::to_string(t) + " twice: here and in " +
-                             dirs[static_cast<size_t>(from[t])].string());
+                             with_manifest[static_cast<size_t>(from[t])].string());
       from[t] = static_cast<int>(i);
       merged.rows[t] = row;
     }
@@ -284,14 +304,20 @@ MergedShards readShards(const std::vector<std::filesystem::path>& dirs) {
     std::string commands;
     for (const auto& [s, t] : missing) {
       const ShardSpec spec{s, first.shard.count};
-      // Re-run into the folder that held it, else beside the first folder.
-      const std::filesystem::path dir = incomplete.count(s)
-                                            ? std::filesystem::path(incomplete[s])
-                                            : dirs[0].parent_path() / std::to_string(s);
-      msg << " shard " << spec.str() << " (trials " << shardTrialList(t) << "; "
-          << (incomplete.count(s) ? "not completed in " + incomplete[s] : "no folder given")
-          << ");";
+      // Re-run into the folder that held it (a folder named I without a manifest: one that
+      // never started), else beside the first folder.
+      std::string where = "no folder given";
+      std::filesystem::path dir = with_manifest[0].parent_path() / std::to_string(s);
+      for (const auto& d : without)
+        if (d.filename() == std::to_string(s)) dir = d, where = "never started in " + d.string();
+      if (incomplete.count(s)) dir = incomplete[s], where = "not completed in " + incomplete[s];
+      msg << " shard " << spec.str() << " (trials " << shardTrialList(t) << "; " << where << ");";
       commands += (commands.empty() ? "" : " && ") + shardCommand(first, spec, dir);
+    }
+    if (!without.empty()) {
+      msg << " (no manifest in";
+      for (const auto& d : without) msg << " " << d.string();
+      msg << ")";
     }
     msg << " re-run: " << commands;
     throw InputError("merge", "", msg.str());

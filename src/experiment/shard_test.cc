@@ -183,6 +183,17 @@ TEST(ShardMerge, ATrialTwiceIsNamedWithBothFolders) {
   EXPECT_NE(e.find((dir / "0").string()), std::string::npos) << e;
 }
 
+TEST(ShardMerge, AShardThatNeverStartedIsMissingAndRerunsIntoItsFolder) {
+  const auto dir = testing::scratchDir();
+  writeShard(dir / "0", manifestFor(2, 4), 0);
+  std::filesystem::create_directories(dir / "1");  // created, never started
+  const std::string e = errorOf([&] { readShards({dir / "0", dir / "1"}); });
+  EXPECT_NE(e.find("shard 1/2 (trials 1, 3; never started in " + (dir / "1").string()),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("--shard 1/2 --out " + (dir / "1").string()), std::string::npos) << e;
+}
+
 TEST(ShardMerge, AFolderWithoutAManifestIsNamed) {
   const auto dir = testing::scratchDir();
   const std::string e = errorOf([&] { readShards({dir / "nothing"}); });
