@@ -340,16 +340,23 @@ void addShardOptions(CLI::App* cmd, ShardOptions* o) {
       ->group("");
 }
 
+std::string ShardOptions::validate() const {
+  const int modes = !shard.empty() + (jobs >= 0) + slurm + !merge_from.empty();
+  if (modes > 1)
+    return std::string(!shard.empty() ? "--shard" : "--jobs") +
+           " --shard, --jobs, --slurm and --merge-shards exclude each other";
+  if (submit && !slurm) return "--submit needs --slurm";
+  if (slurm && shards < 1) return "--slurm needs --shards N";
+  if (shards > 0 && jobs < 0 && !slurm)
+    return "--shards needs --jobs or --slurm (or use --shard I/N)";
+  return "";
+}
+
 void runTrialExperiment(const CLI::App& cmd, const ShardOptions& o,
                         const std::filesystem::path& out, const TrialExperiment& e) {
   const ShardManifest manifest = thisManifest(cmd, e.name, e.trials);
-  const int modes = !o.shard.empty() + (o.jobs >= 0) + o.slurm + !o.merge_from.empty();
-  if (modes > 1)
-    throw InputError(!o.shard.empty() ? "--shard" : "--jobs", "",
-                     "--shard, --jobs, --slurm and --merge-shards exclude each other");
-  if (o.submit && !o.slurm) throw InputError("--submit", "", "needs --slurm");
-  if (o.shards > 0 && o.jobs < 0 && !o.slurm)
-    throw InputError("--shards", "", "needs --jobs or --slurm (or use --shard I/N)");
+  if (const std::string why = o.validate(); !why.empty())
+    throw InputError(why.substr(0, why.find(' ')), "", why.substr(why.find(' ') + 1));
   if (!o.merge_from.empty()) {
     mergeInto({o.merge_from.begin(), o.merge_from.end()}, manifest, out, e);
     return;
@@ -359,7 +366,6 @@ void runTrialExperiment(const CLI::App& cmd, const ShardOptions& o,
     return;
   }
   if (o.slurm) {
-    if (o.shards < 1) throw InputError("--slurm", "", "needs --shards N");
     writeSlurmScripts(o, o.shards, manifest, out, e);
     return;
   }

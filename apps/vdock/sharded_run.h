@@ -37,6 +37,11 @@ struct ShardOptions {
   std::string partition;                      // empty: the cluster's default
   std::string time = "02:00:00", mem = "2G";  // per shard (array task)
   std::vector<std::string> merge_from;
+
+  // Empty when the combination is valid, else the offending option (first word) and why:
+  // --shard, --jobs, --slurm and --merge-shards exclude each other; --submit needs
+  // --slurm; --slurm needs --shards; --shards needs --jobs or --slurm.
+  std::string validate() const;
 };
 
 // Adds the options above to an experiment's subcommand.

@@ -75,7 +75,7 @@ std::string shellQuote(const std::string& word);
 // Writes one shard's rows into `dir`. The constructor writes the incomplete manifest; when
 // the folder holds an earlier run of the same shard (same experiment, options, build and
 // shard), its finished rows are kept and done() names them; otherwise the folder's rows
-// are discarded. Throws IoError when the folder cannot be written.
+// are discarded. Throws InputError naming the folder when it cannot be written.
 class ShardWriter {
  public:
   ShardWriter(std::filesystem::path dir, ShardManifest manifest);
