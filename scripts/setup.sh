@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package that vdock's build, tests, benchmarks and plots need.
+# Installs every Debian 12 package that vdock's build, tests, benchmarks and plots need
+# (slurm-wlm and munge: the one-host cluster of scripts/slurm-local.sh for the Slurm test).
 # Idempotent: re-running it installs nothing new. Run as root (or with sudo available).
 set -euo pipefail
 
@@ -21,6 +22,8 @@ packages=(
   gstreamer1.0-plugins-base gstreamer1.0-plugins-good gstreamer1.0-plugins-bad
   gstreamer1.0-plugins-ugly gstreamer1.0-libav gstreamer1.0-tools
   # (sim-vehicle --video-udp streams its cameras through the same GStreamer plugins)
+  # a one-host Slurm cluster for the sharded-sweep test (scripts/slurm-local.sh)
+  slurm-wlm munge
 )
 
 missing=()

@@ -20,10 +20,25 @@ set(VDOCK_ARM_TESTS arm_docking_trial_test.cc connector_image_set_test.cc)
 
 # The report of vdock calibrate-stereo (issue 17).
 set(VDOCK_CALIBRATION_REPORT_SOURCES stereo_calibration_report.cc)
+# Sharded experiments (shard.h): the manifest names the commit this build was configured at.
+execute_process(COMMAND git rev-parse HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  OUTPUT_VARIABLE VDOCK_BUILD_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT VDOCK_BUILD_COMMIT)
+  set(VDOCK_BUILD_COMMIT unknown)
+endif()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/build_commit.h.in
+  "#pragma once\n#define VDOCK_BUILD_COMMIT \"@VDOCK_BUILD_COMMIT@\"\n")
+configure_file(${CMAKE_CURRENT_BINARY_DIR}/build_commit.h.in
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/experiment/build_commit.h @ONLY)
+set(VDOCK_SHARD_SOURCES shard.cc)
+set(VDOCK_SHARD_TESTS shard_test.cc)
+
 vdock_add_library(vdock_experiment SOURCES ${VDOCK_DOCKING_SOURCES} ${VDOCK_ACCURACY_SOURCES}
   ${VDOCK_ARM_SOURCES} ${VDOCK_RECOGNITION_SOURCES} ${VDOCK_CALIBRATION_REPORT_SOURCES}
+  ${VDOCK_SHARD_SOURCES}
   DEPS vdock_calibration vdock_control vdock_vehicle vdock_sim vdock_estimate vdock_vision vdock_io vdock_geometry
        vdock_core opencv_core opencv_videoio opencv_imgcodecs)
-vdock_add_test(experiment_test SOURCES ${VDOCK_DOCKING_TESTS} ${VDOCK_ACCURACY_TESTS}
+target_include_directories(vdock_experiment PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+vdock_add_test(experiment_test SOURCES ${VDOCK_DOCKING_TESTS} ${VDOCK_ACCURACY_TESTS} ${VDOCK_SHARD_TESTS}
   DEPS vdock_experiment)
 vdock_add_test(experiment_arm_test SOURCES ${VDOCK_ARM_TESTS} DEPS vdock_experiment)
