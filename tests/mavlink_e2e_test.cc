@@ -1,8 +1,9 @@
 // vdock sim-vehicle and vdock dock in two processes over real UDP sockets on localhost
 // (ports chosen at run time): the simulated ROV as an ArduSub stand-in is docked by the
 // MAVLink loop; and ArduPilot's node-mavlink decodes the traffic vdock sent
-// (tests/mavlink/check_capture.js). Cameras: --render-from-vehicle-pose (the dock process
-// renders the stereo pair from the pose sim-vehicle reports; see cmd_dock.cc).
+// (tests/mavlink/check_capture.js). Cameras: sim-vehicle's GStreamer stream read as gst:
+// inputs (DockProcessDocksOnTheCamerasSimVehicleStreams), elsewhere --render-from-vehicle-pose
+// (the dock process renders the stereo pair from the pose sim-vehicle reports).
 
 #include <netinet/in.h>
 #include <signal.h>
@@ -280,6 +281,38 @@ TEST(MavlinkEndToEnd, SimVehicleStreamsItsRenderedCamerasOverGstreamerUdp) {
   ASSERT_FALSE(first.empty());
   EXPECT_EQ(first.cols, 640);  // the builtin rig
   EXPECT_EQ(first.rows, 480);
+}
+
+// The issue's end-to-end form: sim-vehicle streams its rendered cameras over GStreamer UDP
+// (RTP/JPEG, left on P, right on P + 1) and the dock process reads them as gst: inputs,
+// paired by arrival time, while it drives the stand-in over MAVLink.
+TEST(MavlinkEndToEnd, DockProcessDocksOnTheCamerasSimVehicleStreams) {
+  const auto dir = vdock::testing::scratchDir();
+  const int port = freeUdpPort();
+  const int video_port = freeUdpPort();
+  const auto gst = [](int p) {
+    return "'gst:udpsrc port=" + std::to_string(p) +
+           " caps=\"application/x-rtp,media=video,clock-rate=90000,encoding-name=JPEG,"
+           "payload=26\" ! rtpjpegdepay ! jpegdec ! videoconvert ! video/x-raw,format=BGR ! "
+           "appsink drop=true max-buffers=2 sync=false'";
+  };
+  Background sim(
+      simVehicle(port, dir / "sim", 45, "--video-udp 127.0.0.1:" + std::to_string(video_port)));
+  const CliRun dock = vdock("dock --scenario " + kScenario +
+                                " --vehicle mavlink:udpout:127.0.0.1:" + std::to_string(port) +
+                                " --left " + gst(video_port) + " --right " + gst(video_port + 1) +
+                                " --arm --fps 15 --duration 35 --out " + (dir / "dock").string(),
+                            dir);
+  const int sim_exit = sim.wait(15);
+  ASSERT_EQ(dock.exit_code, 0) << dock.err << dock.out;
+  ASSERT_EQ(sim_exit, 0) << slurp(dir / "sim.txt");
+  const auto d = nlohmann::json::parse(slurp(dir / "dock" / "summary.json"));
+  const auto s = nlohmann::json::parse(slurp(dir / "sim" / "summary.json"));
+  EXPECT_EQ(d["end"], "docked") << dock.out;
+  // Judged by the simulator's truth.
+  EXPECT_TRUE(s["docked"].get<bool>()) << s.dump() << dock.out;
+  EXPECT_FALSE(s["armed_at_end"].get<bool>());
+  EXPECT_EQ(s["manual_control_ignored"], 0);
 }
 
 TEST(MavlinkEndToEnd, BadVehicleUrlIsOneLineNamingTheOption) {

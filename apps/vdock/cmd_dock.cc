@@ -129,11 +129,9 @@ void runLiveDock(const DockArgs& args) {
   const MarkerModel marker = scenario.render.marker_model == "seed"
                                  ? seedMarker()
                                  : readMarkerModel(scenario.render.marker_model);
-  std::unique_ptr<ImageSource> left, right;
-  if (!args.render_from_vehicle_pose) {
-    left = openImageSource(args.left, "--left");
-    right = openImageSource(args.right, "--right");
-  }
+  // Live inputs (camera:N, gst:PIPELINE) are paired by arrival time, files by order.
+  std::unique_ptr<StereoSource> cameras;
+  if (!args.render_from_vehicle_pose) cameras = openStereoSource(args.left, args.right, {});
   const std::filesystem::path out(args.out);
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
@@ -176,8 +174,8 @@ void runLiveDock(const DockArgs& args) {
         },
         recorder.get());
   } else {
-    source = std::make_unique<StereoImageObservations>(std::move(left), std::move(right), rig,
-                                                       marker, liveRmgaOptions(scenario),
+    source = std::make_unique<StereoImageObservations>(std::move(cameras), rig, marker,
+                                                       liveRmgaOptions(scenario),
                                                        scenario.render.calibration, recorder.get());
   }
 

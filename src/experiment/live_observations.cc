@@ -58,23 +58,23 @@ void SessionRecorder::record(int frame, double time_s, const cv::Mat& left, cons
   ++frames_;
 }
 
-StereoImageObservations::StereoImageObservations(std::unique_ptr<ImageSource> left,
-                                                 std::unique_ptr<ImageSource> right,
+StereoImageObservations::StereoImageObservations(std::unique_ptr<StereoSource> cameras,
                                                  const StereoRig& rig, const MarkerModel& marker,
                                                  const RmgaOptions& options,
                                                  std::string calibration_name,
                                                  SessionRecorder* recorder)
-    : left_(std::move(left)),
-      right_(std::move(right)),
+    : cameras_(std::move(cameras)),
       rig_(rig),
       estimator_(rig, marker, options),
       calibration_name_(std::move(calibration_name)),
       recorder_(recorder) {}
 
 bool StereoImageObservations::next(double time_s, MarkerObservation* o) {
-  SourceFrame fl, fr;
-  if (!left_->next(&fl) || !right_->next(&fr)) return false;
-  const bool missing = fl.missing || fr.missing;
+  StereoFrame pair;
+  if (!cameras_->next(&pair)) return false;
+  const SourceFrame& fl = pair.left;
+  const SourceFrame& fr = pair.right;
+  const bool missing = pair.missing || fl.missing || fr.missing;
   if (missing) {
     last_ = estimator_.missingFrame();
     ++missing_;

@@ -2,12 +2,13 @@
 // Observation sources for the live docking loop (control/live_docking_loop.h), and the
 // session recorder that makes a field run replayable.
 //
-// StereoImageObservations: two ImageSources (files, sequences, videos, cameras; io/
-// image_source.h) and the scenario's RM-GA (liveRmgaOptions: the estimator settings the
-// simulated runs use, no wall-time budget). A missing frame (a gap in a sequence, a camera
-// that skipped) is an undetected observation (the estimator's missingFrame). The end of
-// either source ends the input. A frame whose size differs from the calibration throws
-// InputError naming the image and the calibration.
+// StereoImageObservations: a StereoSource (files, sequences, videos paired by order;
+// cameras and GStreamer pipelines paired by arrival time; io/stereo_source.h) and the
+// scenario's RM-GA (liveRmgaOptions: the estimator settings the
+// simulated runs use, no wall-time budget). A missing pair (a gap in a sequence, a late or
+// dead stream, a pair too far apart in time) is an undetected observation (the
+// estimator's missingFrame). The end of either source ends the input. A frame whose size differs
+// from the calibration throws InputError naming the image and the calibration.
 //
 // RenderedReportedPoseObservations: the simulator renders the stereo pair from the pose the
 // vehicle itself reports (LOCAL_POSITION_NED + heading: what vdock sim-vehicle sends), then
@@ -33,7 +34,7 @@
 #include "control/live_docking_loop.h"
 #include "estimate/pose_estimate.h"
 #include "estimate/rmga/rmga_estimator.h"
-#include "io/image_source.h"
+#include "io/stereo_source.h"
 #include "target/marker_model.h"
 
 namespace vdock {
@@ -60,17 +61,16 @@ class SessionRecorder {
 
 class StereoImageObservations : public ObservationSource {
  public:
-  StereoImageObservations(std::unique_ptr<ImageSource> left, std::unique_ptr<ImageSource> right,
-                          const StereoRig& rig, const MarkerModel& marker,
-                          const RmgaOptions& options, std::string calibration_name,
-                          SessionRecorder* recorder = nullptr);
+  StereoImageObservations(std::unique_ptr<StereoSource> cameras, const StereoRig& rig,
+                          const MarkerModel& marker, const RmgaOptions& options,
+                          std::string calibration_name, SessionRecorder* recorder = nullptr);
   bool next(double time_s, MarkerObservation* observation) override;
   const PoseEstimate& lastEstimate() const { return last_; }
   int frames() const { return frames_; }
   int missingFrames() const { return missing_; }
 
  private:
-  std::unique_ptr<ImageSource> left_, right_;
+  std::unique_ptr<StereoSource> cameras_;
   StereoRig rig_;
   RmgaEstimator estimator_;
   std::string calibration_name_;
