@@ -4,6 +4,7 @@
 // summary_600mm.json (the same over poses 500..700 mm), protocol.json, the gnuplot
 // script and detection.png / position_error.png against turbidity.
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -103,11 +104,16 @@ void writePlots(const std::filesystem::path& out, const std::vector<AccuracySumm
       for (const bool leds : {true, false}) {
         std::ostringstream d;
         d << "# ftu detection_rate position_error_mm_median rotation_error_deg_median\n";
+        // In order of turbidity (an image set lists its conditions in frame order).
+        std::vector<const AccuracySummaryRow*> rows;
         for (const auto& r : s)
-          if (r.method == m && r.lighting == light && r.leds == leds)
-            d << r.ftu << " " << r.detection_rate << " "
-              << (std::isfinite(r.position_error_mm_median) ? r.position_error_mm_median : NAN)
-              << " " << r.rotation_error_deg_median << "\n";
+          if (r.method == m && r.lighting == light && r.leds == leds) rows.push_back(&r);
+        std::stable_sort(rows.begin(), rows.end(),
+                         [](const auto* a, const auto* b) { return a->ftu < b->ftu; });
+        for (const auto* r : rows)
+          d << r->ftu << " " << r->detection_rate << " "
+            << (std::isfinite(r->position_error_mm_median) ? r->position_error_mm_median : NAN)
+            << " " << r->rotation_error_deg_median << "\n";
         const std::string name = m + "_" + light + (leds ? "_on" : "_off") + ".dat";
         writeTextFile(data / name, d.str());
       }
