@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <set>
@@ -87,6 +88,17 @@ std::string resultsCsv(const std::vector<AccuracyRow>& rows) {
       << ",\"" << r.reason << "\"," << r.position_sigma_mm << "," << r.rotation_sigma_deg << "\n";
   }
   return o.str();
+}
+
+// A progress callback printing "[done/total, elapsed s] line" from the time it is made.
+std::function<void(int, int, const std::string&)> progressPrinter() {
+  const auto t0 = std::chrono::steady_clock::now();
+  return [t0](int done, int total, const std::string& l) {
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::cout << "[" << done << "/" << total << ", " << std::fixed << std::setprecision(0) << s
+              << " s] " << std::defaultfloat << l << "\n"
+              << std::flush;
+  };
 }
 
 // One data file per (method, lighting, leds) for gnuplot: ftu rate median_mm. The
@@ -219,17 +231,9 @@ void runAccuracy(const std::string& out_dir, bool quick, int poses, uint64_t see
   e.name = "accuracy";
   e.trials = experiment::accuracyConditionCount(o);  // a trial is a condition
   e.run = [&](const std::vector<int>& ids, const std::filesystem::path&, const EmitRow& emit) {
-    const auto t0 = std::chrono::steady_clock::now();
     experiment::runAccuracySweep(
-        o,
-        [&](int done, int total, const std::string& l) {
-          const double s =
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-          std::cout << "[" << done << "/" << total << ", " << std::fixed << std::setprecision(0)
-                    << s << " s] " << std::defaultfloat << l << "\n"
-                    << std::flush;
-        },
-        &ids, [&](int c, const std::vector<AccuracyRow>& rows) { emit(c, rowsJson(rows)); });
+        o, progressPrinter(), &ids,
+        [&](int c, const std::vector<AccuracyRow>& rows) { emit(c, rowsJson(rows)); });
   };
   e.summarise = [&](const std::filesystem::path& out, const std::vector<nlohmann::json>& trials) {
     const std::vector<AccuracyRow> rows = rowsFromJson(trials);
@@ -278,17 +282,9 @@ void runAccuracyOnImageSets(const std::string& images, const std::string& out_di
   e.name = "accuracy";
   e.trials = frames;  // a trial is a frame, numbered over the sets in order
   e.run = [&](const std::vector<int>& ids, const std::filesystem::path&, const EmitRow& emit) {
-    const auto t0 = std::chrono::steady_clock::now();
     experiment::runAccuracyOnImages(
-        sets, o,
-        [&](int done, int total, const std::string& l) {
-          const double s =
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-          std::cout << "[" << done << "/" << total << ", " << std::fixed << std::setprecision(0)
-                    << s << " s] " << std::defaultfloat << l << "\n"
-                    << std::flush;
-        },
-        &ids, [&](int f, const std::vector<AccuracyRow>& rows) { emit(f, rowsJson(rows)); });
+        sets, o, progressPrinter(), &ids,
+        [&](int f, const std::vector<AccuracyRow>& rows) { emit(f, rowsJson(rows)); });
   };
   e.summarise = [&](const std::filesystem::path& out, const std::vector<nlohmann::json>& trials) {
     const std::vector<AccuracyRow> rows = rowsFromJson(trials);
