@@ -4,10 +4,12 @@
 // summary_600mm.json (the same over poses 500..700 mm), protocol.json, the gnuplot
 // script and detection.png / position_error.png against turbidity.
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <set>
@@ -88,6 +90,17 @@ std::string resultsCsv(const std::vector<AccuracyRow>& rows) {
   return o.str();
 }
 
+// A progress callback printing "[done/total, elapsed s] line" from the time it is made.
+std::function<void(int, int, const std::string&)> progressPrinter() {
+  const auto t0 = std::chrono::steady_clock::now();
+  return [t0](int done, int total, const std::string& l) {
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::cout << "[" << done << "/" << total << ", " << std::fixed << std::setprecision(0) << s
+              << " s] " << std::defaultfloat << l << "\n"
+              << std::flush;
+  };
+}
+
 // One data file per (method, lighting, leds) for gnuplot: ftu rate median_mm. The
 // script's paths are relative to `out` (run gnuplot there: `cd out && gnuplot accuracy.gp`).
 void writePlots(const std::filesystem::path& out, const std::vector<AccuracySummaryRow>& s,
@@ -103,11 +116,16 @@ void writePlots(const std::filesystem::path& out, const std::vector<AccuracySumm
       for (const bool leds : {true, false}) {
         std::ostringstream d;
         d << "# ftu detection_rate position_error_mm_median rotation_error_deg_median\n";
+        // In order of turbidity (an image set lists its conditions in frame order).
+        std::vector<const AccuracySummaryRow*> rows;
         for (const auto& r : s)
-          if (r.method == m && r.lighting == light && r.leds == leds)
-            d << r.ftu << " " << r.detection_rate << " "
-              << (std::isfinite(r.position_error_mm_median) ? r.position_error_mm_median : NAN)
-              << " " << r.rotation_error_deg_median << "\n";
+          if (r.method == m && r.lighting == light && r.leds == leds) rows.push_back(&r);
+        std::stable_sort(rows.begin(), rows.end(),
+                         [](const auto* a, const auto* b) { return a->ftu < b->ftu; });
+        for (const auto* r : rows)
+          d << r->ftu << " " << r->detection_rate << " "
+            << (std::isfinite(r->position_error_mm_median) ? r->position_error_mm_median : NAN)
+            << " " << r->rotation_error_deg_median << "\n";
         const std::string name = m + "_" + light + (leds ? "_on" : "_off") + ".dat";
         writeTextFile(data / name, d.str());
       }
@@ -213,17 +231,9 @@ void runAccuracy(const std::string& out_dir, bool quick, int poses, uint64_t see
   e.name = "accuracy";
   e.trials = experiment::accuracyConditionCount(o);  // a trial is a condition
   e.run = [&](const std::vector<int>& ids, const std::filesystem::path&, const EmitRow& emit) {
-    const auto t0 = std::chrono::steady_clock::now();
     experiment::runAccuracySweep(
-        o,
-        [&](int done, int total, const std::string& l) {
-          const double s =
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-          std::cout << "[" << done << "/" << total << ", " << std::fixed << std::setprecision(0)
-                    << s << " s] " << std::defaultfloat << l << "\n"
-                    << std::flush;
-        },
-        &ids, [&](int c, const std::vector<AccuracyRow>& rows) { emit(c, rowsJson(rows)); });
+        o, progressPrinter(), &ids,
+        [&](int c, const std::vector<AccuracyRow>& rows) { emit(c, rowsJson(rows)); });
   };
   e.summarise = [&](const std::filesystem::path& out, const std::vector<nlohmann::json>& trials) {
     const std::vector<AccuracyRow> rows = rowsFromJson(trials);
@@ -272,17 +282,9 @@ void runAccuracyOnImageSets(const std::string& images, const std::string& out_di
   e.name = "accuracy";
   e.trials = frames;  // a trial is a frame, numbered over the sets in order
   e.run = [&](const std::vector<int>& ids, const std::filesystem::path&, const EmitRow& emit) {
-    const auto t0 = std::chrono::steady_clock::now();
     experiment::runAccuracyOnImages(
-        sets, o,
-        [&](int done, int total, const std::string& l) {
-          const double s =
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-          std::cout << "[" << done << "/" << total << ", " << std::fixed << std::setprecision(0)
-                    << s << " s] " << std::defaultfloat << l << "\n"
-                    << std::flush;
-        },
-        &ids, [&](int f, const std::vector<AccuracyRow>& rows) { emit(f, rowsJson(rows)); });
+        sets, o, progressPrinter(), &ids,
+        [&](int f, const std::vector<AccuracyRow>& rows) { emit(f, rowsJson(rows)); });
   };
   e.summarise = [&](const std::filesystem::path& out, const std::vector<nlohmann::json>& trials) {
     const std::vector<AccuracyRow> rows = rowsFromJson(trials);
