@@ -125,7 +125,9 @@ TEST(CliLive, SilentStreamGivesMissingFramesThenStreamDeadNeverAHang) {
   EXPECT_EQ(s.lines, 3);
   EXPECT_EQ(s.received, 0);
   EXPECT_NE(r.out.find("\"missing_reason\":\"no frame for"), std::string::npos) << r.out;
-  EXPECT_LT(wall, 5);
+  // Not a speed test: a hang would never end; 20 s leaves room for a loaded sanitizer run
+  // (a vdock start-up alone takes seconds there).
+  EXPECT_LT(wall, 20);
 
   start = std::chrono::steady_clock::now();
   const CliRun dead = vdock(
@@ -134,7 +136,7 @@ TEST(CliLive, SilentStreamGivesMissingFramesThenStreamDeadNeverAHang) {
   EXPECT_EQ(dead.exit_code, 3);  // a device error
   EXPECT_NE(dead.err.find("stream dead"), std::string::npos) << dead.err;
   EXPECT_EQ(std::count(dead.err.begin(), dead.err.end(), '\n'), 1) << dead.err;
-  EXPECT_LT(wall, 5);
+  EXPECT_LT(wall, 20);
 }
 
 TEST(CliLive, BadLiveOptionsAreOneLine) {

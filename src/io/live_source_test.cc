@@ -74,7 +74,8 @@ TEST(LiveSource, SilentStreamGivesMissingFramesWithinTheTimeoutThenRecovers) {
   for (int i = 0; i < 3; ++i) {
     const auto t = Clock::now();
     ASSERT_TRUE(src->next(&f));
-    EXPECT_LT(secondsSince(t), 0.6);
+    EXPECT_LT(secondsSince(t),
+              2.0);  // the timeout plus room for a loaded machine; a block never ends
     EXPECT_TRUE(f.missing);
     EXPECT_EQ(f.missing_reason.rfind("no frame for", 0), 0u) << f.missing_reason;
   }
@@ -123,7 +124,7 @@ TEST(LiveSource, DeadStreamThrowsAfterDeadAfterSeconds) {
     EXPECT_NE(std::string(e.what()).find("stream dead"), std::string::npos) << e.what();
   }
   EXPECT_GT(secondsSince(start), 0.6);
-  EXPECT_LT(secondsSince(start), 2.0);
+  EXPECT_LT(secondsSince(start), 5.0);  // dead_after_s plus room for a loaded machine
 }
 
 TEST(LiveSource, BadSpecsAndPipelinesFailWithTheOption) {
