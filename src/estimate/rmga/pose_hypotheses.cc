@@ -16,7 +16,8 @@ double largestSphereShiftRadii(const MarkerModel& model, const Eigen::Isometry3d
 HypothesesVerdict verifyHypotheses(const StereoRig& rig, const MarkerModel& model,
                                    const std::vector<Eigen::Isometry3d>& candidates,
                                    const cv::Mat& left_bgr, const cv::Mat& right_bgr,
-                                   const VerificationOptions& options) {
+                                   const VerificationOptions& options,
+                                   const VerificationResult* first_result) {
   HypothesesVerdict out;
   if (candidates.empty()) {
     out.reason = "no pose to verify";
@@ -31,7 +32,9 @@ HypothesesVerdict verifyHypotheses(const StereoRig& rig, const MarkerModel& mode
     for (int k : verified)
       repeats |= largestSphereShiftRadii(model, candidates[i], candidates[k]) <= 1.0;
     if (repeats) continue;
-    results[i] = verifyMarkerPose(rig, model, candidates[i], left_bgr, right_bgr, options);
+    results[i] = i == 0 && first_result
+                     ? *first_result
+                     : verifyMarkerPose(rig, model, candidates[i], left_bgr, right_bgr, options);
     if (results[i].verified) verified.push_back(static_cast<int>(i));
   }
   out.verified_count = static_cast<int>(verified.size());

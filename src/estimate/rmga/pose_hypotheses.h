@@ -32,10 +32,12 @@ struct HypothesesVerdict {
   std::string reason;         // why not verified ("" when verified)
 };
 
+// `first`, when given, is the verification of candidates[0] already made (not repeated).
 HypothesesVerdict verifyHypotheses(const StereoRig& rig, const MarkerModel& model,
                                    const std::vector<Eigen::Isometry3d>& candidates,
                                    const cv::Mat& left_bgr, const cv::Mat& right_bgr,
-                                   const VerificationOptions& options);
+                                   const VerificationOptions& options,
+                                   const VerificationResult* first = nullptr);
 
 // The largest distance, over the spheres, between where poses A and B put a sphere's
 // centre, in units of that sphere's radius.

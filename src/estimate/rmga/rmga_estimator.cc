@@ -442,9 +442,9 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
     // The stage that decides `detected`: the pose must explain both images, and no
     // other pose may.
     std::vector<Eigen::Isometry3d> hypotheses = {T};
+    const VerificationResult first =
+        verifyMarkerPose(rig_, model_, T, *frame_left_, *frame_right_, options_.verification);
     if (options_.verify_hypotheses) {
-      const VerificationResult first =
-          verifyMarkerPose(rig_, model_, T, *frame_left_, *frame_right_, options_.verification);
       if (first.fitted) hypotheses.push_back(first.P_left_marker);
       for (const auto& c : blobs_.candidates(left, right, 4)) {
         if (c.spheres_used < static_cast<int>(model_.spheres.size())) continue;
@@ -454,7 +454,7 @@ PoseEstimate RmgaEstimator::estimateFromLabels(const LabelMap& left, const Label
       }
     }
     const HypothesesVerdict h = verifyHypotheses(rig_, model_, hypotheses, *frame_left_,
-                                                 *frame_right_, options_.verification);
+                                                 *frame_right_, options_.verification, &first);
     const VerificationResult& v = h.result;
     e.detected = h.verified;
     e.reason = h.reason;
