@@ -65,6 +65,22 @@ extern "C" void onDockSignal(int) { g_dock_interrupted = true; }
 
 // Ctrl-C and SIGTERM set the flag for the loop instead of killing the process, for as long
 // as this lives (the loop then sends neutral and disarms).
+// The operator's line: due once per simulated (or wall) second and on every state change.
+class ReportGate {
+ public:
+  bool due(double time_s, DockingState state, bool* changed) {
+    *changed = state != last_state_;
+    last_state_ = state;
+    const bool second = time_s + 1e-9 >= next_report_s_;
+    if (second) next_report_s_ = static_cast<int>(time_s) + 1;
+    return second || *changed;
+  }
+
+ private:
+  int next_report_s_ = 0;
+  DockingState last_state_ = DockingState::kSearch;
+};
+
 class DockSignalGuard {
  public:
   DockSignalGuard() {
@@ -182,16 +198,13 @@ void runLiveDock(const DockArgs& args) {
   std::cout << "docking: " << args.scenario << " at " << options.frame_rate_hz
             << " periods/s; Ctrl-C stops (neutral, then disarm if vdock armed)\n"
             << std::flush;
-  int next_report_s = 0;
-  DockingState last_state = DockingState::kSearch;
+  ReportGate gate;
   LiveDockingResult result;
   try {
     result = runLiveDocking(
         scenario, *source, vehicle, options, g_dock_interrupted, [&](const LiveDockingRow& row) {
-          const bool changed = row.state != last_state;
-          last_state = row.state;
-          if (row.time_s + 1e-9 < next_report_s && !changed) return;
-          if (row.time_s + 1e-9 >= next_report_s) next_report_s = static_cast<int>(row.time_s) + 1;
+          bool changed = false;
+          if (!gate.due(row.time_s, row.state, &changed)) return;
           char line[400];
           std::snprintf(line, sizeof line,
                         "t = %5.1f s  %-16s F = %.2f  est x %5.0f y %5.0f z %5.0f mm "
@@ -294,15 +307,12 @@ void runDock(const DockArgs& args) {
   auto wallSeconds = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
-  int next_report_s = 0;
-  DockingState last_state = DockingState::kSearch;
+  ReportGate gate;
   DockingLoop loop(scenario, perception);
   const DockingRunResult result = loop.run([&](const DockingLogRow& row) {
     if (video) video->add(perception.lastFrame(), row);
-    const bool changed = row.state != last_state;
-    last_state = row.state;
-    if (row.time_s + 1e-9 < next_report_s && !changed) return;
-    if (row.time_s + 1e-9 >= next_report_s) next_report_s = static_cast<int>(row.time_s) + 1;
+    bool changed = false;
+    if (!gate.due(row.time_s, row.state, &changed)) return;
     char line[256];
     std::snprintf(line, sizeof line,
                   "t = %5.1f s  %-16s F = %.2f  true x %5.0f y %5.0f z %5.0f mm yaw %5.1f deg"

@@ -141,13 +141,14 @@ void runShard(const ShardSpec& spec, ShardManifest manifest, const std::filesyst
               const TrialExperiment& e) {
   manifest.shard = spec;
   experiment::ShardWriter writer(out, manifest);
-  std::vector<int> todo;
+  std::vector<int> remaining;
   for (int t : experiment::shardTrials(spec, e.trials))
-    if (!writer.done().count(t)) todo.push_back(t);
+    if (!writer.done().count(t)) remaining.push_back(t);
   if (!writer.done().empty())
     std::printf("shard %s: %zu trials kept from an earlier run, %zu to run\n", spec.str().c_str(),
-                writer.done().size(), todo.size());
-  e.run(todo, writer.filesDir(), [&](int t, const nlohmann::json& row) { writer.add(t, row); });
+                writer.done().size(), remaining.size());
+  e.run(remaining, writer.filesDir(),
+        [&](int t, const nlohmann::json& row) { writer.add(t, row); });
   writer.finish();
   std::printf("shard %s: %zu trials written to %s\n", spec.str().c_str(), writer.done().size(),
               out.string().c_str());
