@@ -66,9 +66,9 @@ BENCHMARK(BM_FitnessEvaluation);
 
 RmgaOptions gaOnly() {
   RmgaOptions o;
-  o.refine = false;
-  o.smart_start = false;
-  o.seed = 3;
+  o.refinement.enabled = false;
+  o.search.smart_start = false;
+  o.search.seed = 3;
   return o;
 }
 
@@ -95,7 +95,7 @@ BENCHMARK(BM_OneGeneration_Population60)->Unit(benchmark::kMicrosecond);
 void BM_SeedWork_9Generations_Population60(benchmark::State& state) {
   const Scene& s = scene();
   RmgaOptions o = gaOnly();
-  o.smart_start = true;  // lock on quickly; later frames are tracking frames (no seeding)
+  o.search.smart_start = true;  // lock on quickly; later frames are tracking frames (no seeding)
   RmgaEstimator est(s.rig, s.model, o);
   for (int i = 0; i < 5; ++i) est.estimateFromLabels(s.left_labels, s.right_labels);
   PoseEstimate e;
@@ -125,8 +125,8 @@ BENCHMARK(BM_LabelMaps_FullPair_NoClippedCorePass)->Unit(benchmark::kMicrosecond
 void wholeFrame(benchmark::State& state, bool roi, bool clipped_core_colour = true) {
   const Scene& s = scene();
   RmgaOptions o;
-  o.seed = 3;
-  o.roi_tracking = roi;
+  o.search.seed = 3;
+  o.tracking.roi = roi;
   o.labels.clipped_core_colour = clipped_core_colour;
   RmgaEstimator est(s.rig, s.model, o);
   for (int i = 0; i < 3; ++i) est.estimate(s.left, s.right);
@@ -150,7 +150,7 @@ BENCHMARK(BM_WholeFrame_Tracking_FullImage)->Unit(benchmark::kMicrosecond);
 void BM_WholeFrame_ColdStart(benchmark::State& state) {
   const Scene& s = scene();
   RmgaOptions o;
-  o.seed = 3;
+  o.search.seed = 3;
   RmgaEstimator est(s.rig, s.model, o);
   PoseEstimate e;
   for (auto _ : state) {

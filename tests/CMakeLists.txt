@@ -5,6 +5,8 @@ target_link_libraries(vdock_test_support PUBLIC vdock_camera vdock_target opencv
 
 vdock_add_test(marker_estimation_test SOURCES marker_estimation_test.cc
   DEPS vdock_estimate vdock_test_support)
+# The RM-GA's stages in isolation and its options' validation.
+vdock_add_test(rmga_stages_test SOURCES rmga_stages_test.cc DEPS vdock_estimate vdock_test_support)
 vdock_add_test(pose_verification_test SOURCES pose_verification_test.cc pose_hypotheses_test.cc
   DEPS vdock_estimate vdock_test_support)
 # The RM-GA's refinement on rendered turbid frames (simulator + estimator).

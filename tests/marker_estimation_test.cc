@@ -66,7 +66,7 @@ TEST(RmgaEstimator, ColdStartWithRefinementIsWithinTwoMillimetresAndOneDegreeAt6
     o.seed = rng();
     const auto [left, right] = testing::synthesizeStereoPair(rig, model, truth, o);
     RmgaOptions opt;
-    opt.seed = rng();
+    opt.search.seed = rng();
     RmgaEstimator estimator(rig, model, opt);
     const PoseEstimate e = estimator.estimate(left, right);
     const Errors err = errors(truth, e);
@@ -88,9 +88,9 @@ TEST(RmgaEstimator, RefinementBeatsTheGaGridAlone) {
     o.seed = rng();
     const auto [left, right] = testing::synthesizeStereoPair(rig, model, truth, o);
     RmgaOptions opt;
-    opt.seed = 7 + trial;
+    opt.search.seed = 7 + trial;
     RmgaEstimator refined(rig, model, opt);
-    opt.refine = false;
+    opt.refinement.enabled = false;
     RmgaEstimator raw(rig, model, opt);
     // Three frames on the same images so that the GA alone has a fair chance.
     PoseEstimate er, en;
@@ -108,8 +108,8 @@ TEST(RmgaEstimator, StaysLockedOnAMovingMarkerAcrossASequence) {
   const StereoRig rig = testing::exampleRig();
   const MarkerModel model = seedMarker();
   RmgaOptions opt;
-  opt.seed = testing::seedFromTestName();
-  opt.smart_start = true;
+  opt.search.seed = testing::seedFromTestName();
+  opt.search.smart_start = true;
   RmgaEstimator estimator(rig, model, opt);
   for (int frame = 0; frame < 30; ++frame) {
     const double t = frame / 30.0;
@@ -132,7 +132,7 @@ TEST(RmgaEstimator, ReacquiresAfterTheTargetLeavesAndReturns) {
   const StereoRig rig = testing::exampleRig();
   const MarkerModel model = seedMarker();
   RmgaOptions opt;
-  opt.seed = testing::seedFromTestName();
+  opt.search.seed = testing::seedFromTestName();
   RmgaEstimator estimator(rig, model, opt);
   const Eigen::Isometry3d truth = makePose(Eigen::Quaterniond::Identity(), {0, 0, 600});
   testing::SyntheticOptions o;
@@ -154,7 +154,7 @@ TEST(RmgaEstimator, FindsAMarkerThatJumpedWhileTrackingInsteadOfKeepingTheOldPos
   const StereoRig rig = testing::exampleRig();
   const MarkerModel model = seedMarker();
   RmgaOptions opt;
-  opt.seed = testing::seedFromTestName();
+  opt.search.seed = testing::seedFromTestName();
   RmgaEstimator estimator(rig, model, opt);
   const Eigen::Isometry3d start = makePose(Eigen::Quaterniond::Identity(), {60, 0, 600});
   testing::SyntheticOptions o;
@@ -175,8 +175,8 @@ TEST(RmgaEstimator, SameSeedSameResult) {
   const Eigen::Isometry3d truth = makePose(Eigen::Quaterniond::Identity(), {30, 10, 700});
   const auto [left, right] = testing::synthesizeStereoPair(rig, model, truth, {});
   RmgaOptions opt;
-  opt.seed = 42;
-  opt.smart_start = false;  // the GA alone, from random genes
+  opt.search.seed = 42;
+  opt.search.smart_start = false;  // the GA alone, from random genes
   RmgaEstimator a(rig, model, opt), b(rig, model, opt);
   for (int i = 0; i < 3; ++i) {
     const PoseEstimate ea = a.estimate(left, right), eb = b.estimate(left, right);
@@ -193,7 +193,7 @@ TEST(RmgaEstimator, RejectsADistractorOfTheSameHue) {
   o.distractor = true;
   const auto [left, right] = testing::synthesizeStereoPair(rig, model, truth, o);
   RmgaOptions opt;
-  opt.seed = testing::seedFromTestName();
+  opt.search.seed = testing::seedFromTestName();
   RmgaEstimator estimator(rig, model, opt);
   const PoseEstimate e = estimator.estimate(left, right);
   EXPECT_TRUE(e.detected);

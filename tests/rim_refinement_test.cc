@@ -148,7 +148,7 @@ TEST(CentroidRefiner, StaysAtTheTruthAt20FtuByNightWithTheLedsOn) {
 TEST(RmgaEstimator, RenderedAt600mmAnd20FtuByDayIsWithinThreeMillimetresAndOneDegree) {
   RenderedCase rc(20.0, 1280.0);
   RmgaOptions options;
-  options.seed = testing::seedFromTestName();
+  options.search.seed = testing::seedFromTestName();
   RmgaEstimator estimator(rc.scene.rig, rc.scene.marker, options);
   uint64_t frame = 0;
   for (const auto& T : posesAt600mm()) {
@@ -356,11 +356,11 @@ TEST(SphereAxisRotation, TurnsATwoSphereFitBackOntoTheThirdSphereInView) {
   const Eigen::Isometry3d T_turned = turn * T;
   ASSERT_GT((T_turned.translation() - T.translation()).norm(), 20.0);
   const Eigen::Isometry3d back = bestRotationAboutSphereAxis(
-      fitness, rc.scene.rig, model, T_turned, red, green, RmgaOptions{}.rotation_search_min_gain);
+      fitness, rc.scene.rig, model, T_turned, red, green, RmgaOptions{}.rotation.search_min_gain);
   EXPECT_LT(rotationAngleBetween(back, T) / kDeg, 2.0);
   EXPECT_LT((back.translation() - T.translation()).norm(), 2.0);
   const Eigen::Isometry3d kept = bestRotationAboutSphereAxis(
-      fitness, rc.scene.rig, model, T, red, green, RmgaOptions{}.rotation_search_min_gain);
+      fitness, rc.scene.rig, model, T, red, green, RmgaOptions{}.rotation.search_min_gain);
   EXPECT_TRUE(kept.isApprox(T));
 }
 
@@ -375,9 +375,9 @@ TEST(RmgaEstimator, TwoSpheresOnTheirRimsConfirmAFarMarkerInTurbidDaylight) {
   const std::vector<std::pair<std::string, double>> leds{{"red", 16}, {"green", 16}, {"blue", 16}};
   RenderedCase rc(40.0, 1280.0, &leds);
   RmgaOptions with;
-  with.seed = testing::seedFromTestName();
+  with.search.seed = testing::seedFromTestName();
   RmgaOptions without = with;
-  without.rim_confirm_rms_px = 0.0;
+  without.detection.rim_confirm_rms_px = 0.0;
   RmgaEstimator confirmed(rc.scene.rig, rc.scene.marker, with);
   RmgaEstimator by_fitness(rc.scene.rig, rc.scene.marker, without);
   const double ypr_deg[3][3] = {{-10.8, 19.3, -4.8}, {12.5, 13.2, 9.7}, {-5.0, -12.0, 3.0}};
@@ -423,8 +423,8 @@ TEST(RmgaEstimator, KeepsAPoseOnGoodRimsAgainstAGlowBiasedBlobTriangulation) {
   const std::vector<std::pair<std::string, double>> leds{{"red", 7}, {"green", 11}, {"blue", 2}};
   RenderedCase rc(30.0, 80.0, &leds);
   RmgaOptions options;  // blob_consistency on (the default)
-  options.seed = 1;
-  ASSERT_TRUE(options.blob_consistency);
+  options.search.seed = 1;
+  ASSERT_TRUE(options.blob_consistency.enabled);
   RmgaEstimator estimator(rc.scene.rig, rc.scene.marker, options);
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = rotationFromYawPitchRoll(-0.284436 * kDeg, 2.53933 * kDeg, 4.57677 * kDeg);
@@ -507,9 +507,9 @@ TEST(RmgaEstimator, FindsTheFaintBlueLedByItsContrastAt35FtuByNight) {
   RenderedCase rc(35.0, 80.0, &kNightLedsMa);
   const Eigen::Isometry3d T = markerPose(kSweep35NightPose2Ypr, kSweep35NightPose2Xyz);
   RmgaOptions with;
-  with.seed = 1;
+  with.search.seed = 1;
   RmgaOptions without = with;
-  without.axis_contrast_search = false;
+  without.rotation.contrast_search = false;
   // Blob triangulation on the blobs' bright cores finds this blue LED as well (3.8 mm off
   // in the last frame, measured): off, so that the case tests the search alone.
   without.blob_cores = false;

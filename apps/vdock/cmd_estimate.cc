@@ -63,27 +63,28 @@ void applyConfig(const std::string& path, RmgaOptions* o) {
       throw InputError(path, key, "unknown field");
   }
   if (j.contains("search_box")) {
-    o->search_box.min_mm = requireVector3(j["search_box"], "min_mm", path + ": search_box");
-    o->search_box.max_mm = requireVector3(j["search_box"], "max_mm", path + ": search_box");
+    o->search.box.min_mm = requireVector3(j["search_box"], "min_mm", path + ": search_box");
+    o->search.box.max_mm = requireVector3(j["search_box"], "max_mm", path + ": search_box");
   }
   if (j.contains("population"))
-    o->ga.population = static_cast<int>(requireNumber(j, "population", path));
+    o->search.ga.population = static_cast<int>(requireNumber(j, "population", path));
   if (j.contains("generations"))
-    o->generations = static_cast<int>(requireNumber(j, "generations", path));
-  if (j.contains("threshold")) o->threshold = requireNumber(j, "threshold", path);
-  if (j.contains("elites")) o->ga.elites = static_cast<int>(requireNumber(j, "elites", path));
+    o->search.generations = static_cast<int>(requireNumber(j, "generations", path));
+  if (j.contains("threshold")) o->detection.threshold = requireNumber(j, "threshold", path);
+  if (j.contains("elites"))
+    o->search.ga.elites = static_cast<int>(requireNumber(j, "elites", path));
   if (j.contains("mutation_per_bit"))
-    o->ga.mutation_per_bit = requireNumber(j, "mutation_per_bit", path);
+    o->search.ga.mutation_per_bit = requireNumber(j, "mutation_per_bit", path);
   if (j.contains("crossover_probability"))
-    o->ga.crossover_probability = requireNumber(j, "crossover_probability", path);
+    o->search.ga.crossover_probability = requireNumber(j, "crossover_probability", path);
   if (j.contains("rim_confirm_rms_px")) {
-    o->rim_confirm_rms_px = requireNumber(j, "rim_confirm_rms_px", path);
-    if (!(o->rim_confirm_rms_px >= 0))
+    o->detection.rim_confirm_rms_px = requireNumber(j, "rim_confirm_rms_px", path);
+    if (!(o->detection.rim_confirm_rms_px >= 0))
       throw InputError(path, "rim_confirm_rms_px", "expected a number >= 0 (px; 0 turns it off)");
   }
   if (j.contains("rim_confirm_min_fitness")) {
-    o->rim_confirm_min_fitness = requireNumber(j, "rim_confirm_min_fitness", path);
-    if (!(o->rim_confirm_min_fitness >= 0 && o->rim_confirm_min_fitness <= 1))
+    o->detection.rim_confirm_min_fitness = requireNumber(j, "rim_confirm_min_fitness", path);
+    if (!(o->detection.rim_confirm_min_fitness >= 0 && o->detection.rim_confirm_min_fitness <= 1))
       throw InputError(path, "rim_confirm_min_fitness", "expected a fitness in [0, 1]");
   }
   if (j.contains("rim_confirm_min_spheres")) {
@@ -91,7 +92,7 @@ void applyConfig(const std::string& path, RmgaOptions* o) {
     if (!(n >= 2 && n <= 1000 && n == std::floor(n)))
       throw InputError(path, "rim_confirm_min_spheres",
                        "expected a whole number of spheres >= 2 (two fix a pose up to a rotation)");
-    o->rim_confirm_min_spheres = static_cast<int>(n);
+    o->detection.rim_confirm_min_spheres = static_cast<int>(n);
   }
 }
 
@@ -165,31 +166,32 @@ void run(const EstimateArgs& a) {
   RmgaOptions opt;
   if (!a.config.empty()) applyConfig(a.config, &opt);
   if (!a.search_box.empty()) {
-    opt.search_box.min_mm = {a.search_box[0], a.search_box[2], a.search_box[4]};
-    opt.search_box.max_mm = {a.search_box[1], a.search_box[3], a.search_box[5]};
+    opt.search.box.min_mm = {a.search_box[0], a.search_box[2], a.search_box[4]};
+    opt.search.box.max_mm = {a.search_box[1], a.search_box[3], a.search_box[5]};
   }
-  if (!opt.search_box.isValid())
+  if (!opt.search.box.isValid())
     throw InputError("--search-box", "",
                      "empty or non-finite search box (need min < max on x, y, z)");
-  opt.ga.population = a.population;
-  opt.generations = a.generations;
-  opt.budget_ms = a.budget_ms;
-  opt.seed = a.seed;
-  opt.threshold = a.threshold;
-  opt.refine = onOff(a.refine, "--refine");
-  opt.smart_start = onOff(a.smart_start, "--smart-start");
+  opt.search.ga.population = a.population;
+  opt.search.generations = a.generations;
+  opt.search.budget_ms = a.budget_ms;
+  opt.search.seed = a.seed;
+  opt.detection.threshold = a.threshold;
+  opt.refinement.enabled = onOff(a.refine, "--refine");
+  opt.search.smart_start = onOff(a.smart_start, "--smart-start");
   opt.verify = onOff(a.verify, "--verify");
   opt.labels.white_balance = onOff(a.white_balance, "--white-balance");
-  if (opt.ga.population < 4) throw InputError("--population", "", "must be at least 4");
-  if (opt.ga.elites >= opt.ga.population) opt.ga.elites = std::max(1, opt.ga.population / 10);
-  if (opt.generations < 1 && opt.budget_ms <= 0)
+  if (opt.search.ga.population < 4) throw InputError("--population", "", "must be at least 4");
+  if (opt.search.ga.elites >= opt.search.ga.population)
+    opt.search.ga.elites = std::max(1, opt.search.ga.population / 10);
+  if (opt.search.generations < 1 && opt.search.budget_ms <= 0)
     throw InputError("--generations", "", "must be at least 1");
 
   std::unique_ptr<MarkerPoseEstimator> estimator;
   if (a.method == "rmga")
     estimator = std::make_unique<RmgaEstimator>(rig, model, opt);
   else
-    estimator = std::make_unique<BlobEstimator>(rig, model, opt.threshold, opt.labels);
+    estimator = std::make_unique<BlobEstimator>(rig, model, opt.detection.threshold, opt.labels);
 
   StereoSourceOptions so;
   so.max_skew_s = a.max_skew_ms / 1000;

@@ -142,8 +142,8 @@ void runFitnessMap(const FitnessMapArgs& a) {
 
   auto t0 = std::chrono::steady_clock::now();
   RmgaOptions ro;
-  ro.generations = a.generations;
-  ro.seed = a.seed;
+  ro.search.generations = a.generations;
+  ro.search.seed = a.seed;
   RmgaEstimator rmga(rig, model, ro);
   const PoseEstimate e = rmga.estimate(left, right);
   const double estimate_ms = msSince(t0);

@@ -3,6 +3,8 @@ set(VDOCK_MARKER_ESTIMATE_SOURCES
   rmga/marker_fitness.cc rmga/genetic_search.cc rmga/pose_refiner.cc rmga/centroid_refiner.cc
   rmga/sphere_image_centre.cc rmga/sphere_centre_pull_in.cc rmga/sphere_axis_rotation.cc rmga/sphere_contrast.cc rmga/sphere_rim.cc
   rmga/pose_verification.cc rmga/pose_hypotheses.cc rmga/fitness_map.cc
+  rmga/rmga_search.cc rmga/rmga_refinement.cc rmga/rmga_rotation.cc
+  rmga/rmga_blob_consistency.cc rmga/rmga_detection.cc rmga/rmga_verification.cc rmga/rmga_tracking.cc
   rmga/rmga_estimator.cc blob_triangulation.cc blob_estimator.cc)
 # Pose estimation: PnP solvers, circle pose, hand-eye calibration (seed 003).
 set(VDOCK_PNP_SOURCES

@@ -17,9 +17,9 @@ std::unique_ptr<MarkerPoseEstimator> makeEstimator(const std::string& method,
                                                    const ImageAccuracyOptions& o) {
   if (method == "rmga") {
     RmgaOptions ro;
-    ro.budget_ms = o.budget_ms;
-    if (o.budget_ms <= 0) ro.generations = o.generations;
-    ro.seed = o.seed;
+    ro.search.budget_ms = o.budget_ms;
+    if (o.budget_ms <= 0) ro.search.generations = o.generations;
+    ro.search.seed = o.seed;
     ro.verify = o.verify;
     return std::make_unique<RmgaEstimator>(set.rig, set.marker, ro);
   }

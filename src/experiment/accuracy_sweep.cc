@@ -92,11 +92,11 @@ std::vector<AccuracyRow> runAccuracySweep(
 
   // The estimators see the calibration and the marker model (what vdock estimate reads).
   RmgaOptions ro;
-  ro.generations = o.generations;
-  ro.seed = o.seed;
+  ro.search.generations = o.generations;
+  ro.search.seed = o.seed;
   ro.verify = o.verify;
   RmgaOptions ro_plain = ro;
-  ro_plain.refine = false;
+  ro_plain.refinement.enabled = false;
   RmgaEstimator rmga(scene.rig, scene.marker, ro), rmga_plain(scene.rig, scene.marker, ro_plain);
   BlobEstimator blobs(scene.rig, scene.marker);
   AprilTagOptions to;

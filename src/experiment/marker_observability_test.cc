@@ -43,8 +43,8 @@ TEST(MarkerObservability, TwoSpheresAtTheImageEdgeAt900mmIn40FtuDoNotGiveFlipped
   int reported = 0;
   for (uint64_t seed : {1000u, 1002u, 1003u}) {
     RmgaOptions options;
-    options.generations = sc.generations_per_frame;
-    options.seed = seed;
+    options.search.generations = sc.generations_per_frame;
+    options.search.seed = seed;
     RmgaEstimator estimator(scene.rig, scene.marker, options);
     for (int frame = 0; frame < 8; ++frame) {
       const sim::RenderedPair pair = renderer.render(poses, 100 * seed + frame);
@@ -75,7 +75,7 @@ TEST(MarkerObservability, DimBlueSphereAt35FtuNightIsNotReportedWithAFlippedPose
   int wrong = 0;
   for (uint64_t seed : {1u, 2u, 3u}) {
     RmgaOptions options;
-    options.seed = seed;
+    options.search.seed = seed;
     RmgaEstimator estimator(scene.rig, scene.marker, options);
     for (int frame = 0; frame < 3; ++frame) {
       const sim::RenderedPair pair =
@@ -106,7 +106,7 @@ TEST(MarkerObservability, BlobTriangulationOverridesAWrongGaPoseAt40FtuNight) {
   int wrong = 0, right = 0;
   for (uint64_t seed : {1u, 2u, 3u}) {
     RmgaOptions options;
-    options.seed = seed;
+    options.search.seed = seed;
     RmgaEstimator estimator(scene.rig, scene.marker, options);
     for (int frame = 0; frame < 3; ++frame) {
       const sim::RenderedPair pair =

@@ -89,9 +89,9 @@ RecognitionResult MarkerRecognitionProbe::measure(const RecognitionCondition& c,
   renderer_->setCameraSettings(camera);
 
   RmgaOptions ro;
-  ro.generations = o.generations;
-  ro.budget_ms = 0;
-  ro.seed = o.seed * 0x9E3779B97F4A7C15ULL + 0x5EED;
+  ro.search.generations = o.generations;
+  ro.search.budget_ms = 0;
+  ro.search.seed = o.seed * 0x9E3779B97F4A7C15ULL + 0x5EED;
   RmgaEstimator rmga(scene_->rig, scene_->marker, ro);
 
   const Eigen::Isometry3d T_world_left = scene_->frames[0].T_world_left;

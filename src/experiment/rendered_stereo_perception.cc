@@ -89,15 +89,15 @@ RenderedStereoPerception::RenderedStereoPerception(const DockingScenario& scenar
   T_pool_marker_ = T_pool_world_ * scenario_.T_world_marker();
   renderer_ = std::make_unique<sim::StereoRenderer>(scene_);
   RmgaOptions options;
-  options.generations = scenario_.generations_per_frame;
-  options.budget_ms = 0;  // fixed work per frame: reproducible
-  options.threshold = scenario_.thresholds.detect_fitness;
-  options.ga.population = scenario_.render.population;
-  options.predict_motion = scenario_.render.predict_motion;
-  options.blob_consistency = scenario_.render.blob_consistency;
-  options.axis_contrast_search = scenario_.render.axis_contrast_search;
+  options.search.generations = scenario_.generations_per_frame;
+  options.search.budget_ms = 0;  // fixed work per frame: reproducible
+  options.detection.threshold = scenario_.thresholds.detect_fitness;
+  options.search.ga.population = scenario_.render.population;
+  options.tracking.predict_motion = scenario_.render.predict_motion;
+  options.blob_consistency.enabled = scenario_.render.blob_consistency;
+  options.rotation.contrast_search = scenario_.render.axis_contrast_search;
   // The estimator's random stream differs from the camera noise's and the thrusters'.
-  options.seed = scenario_.seed * 0x9E3779B97F4A7C15ULL + 0x5EED;
+  options.search.seed = scenario_.seed * 0x9E3779B97F4A7C15ULL + 0x5EED;
   estimator_ = std::make_unique<RmgaEstimator>(scene_.rig, scene_.marker, options);
 }
 
