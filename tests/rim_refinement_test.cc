@@ -398,10 +398,10 @@ TEST(RmgaEstimator, TwoSpheresOnTheirRimsConfirmAFarMarkerInTurbidDaylight) {
         beyond_20mm += error_mm >= 20.0;
       }
       if (b.detected) {
-        EXPECT_GE(b.fitness, with.threshold);
+        EXPECT_GE(b.fitness, with.detection.threshold);
       }
       if (a.detected && !b.detected) {
-        EXPECT_LT(a.fitness, with.threshold);
+        EXPECT_LT(a.fitness, with.detection.threshold);
         ++confirmed_only;
       }
     }

@@ -168,12 +168,12 @@ TEST(RmgaSearchStage, RestartsAfterTheLostFramesAndResetsTheirCount) {
 
 TEST(RmgaSearchStage, ABudgetAlreadySpentStillRunsOneGeneration) {
   SearchOptions o;
-  o.budget_ms = 5.0;
+  o.budget_ms = 50.0;
   o.generations = 50;  // ignored with a budget
   GeneticSearch ga(o.ga, 3);
   Gene target;
   int frames_lost = 0;
-  const auto started = std::chrono::steady_clock::now() - std::chrono::milliseconds(20);
+  const auto started = std::chrono::steady_clock::now() - std::chrono::milliseconds(100);
   const SearchOutcome s =
       searchFrame(o, false, 1.0, &frames_lost, &ga, toyFitness(target), {}, started);
   EXPECT_EQ(s.generations, 1);
