@@ -126,6 +126,10 @@ TEST_F(Cli, EstimatorConfigWithBadRimConfirmationIsNamed) {
   write("negative_rms.json", R"({"rim_confirm_rms_px": -1})");
   expectOneLineError(vdock(pair() + " --config " + (dir_ / "negative_rms.json").string(), dir_),
                      "rim_confirm_rms_px");
+  // A field only the estimator's options check (RmgaOptions::validate) is named too.
+  write("mutation.json", R"({"mutation_per_bit": 2})");
+  expectOneLineError(vdock(pair() + " --config " + (dir_ / "mutation.json").string(), dir_),
+                     "rmga.search.ga.mutation_per_bit");
   write("off.json", R"({"rim_confirm_rms_px": 0, "rim_confirm_min_fitness": 0.2})");
   const CliRun r = vdock(pair() + " --config " + (dir_ / "off.json").string(), dir_);
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -186,6 +186,10 @@ void run(const EstimateArgs& a) {
     opt.search.ga.elites = std::max(1, opt.search.ga.population / 10);
   if (opt.search.generations < 1 && opt.search.budget_ms <= 0)
     throw InputError("--generations", "", "must be at least 1");
+  // Everything else the config and the options set, checked once (the message names the
+  // field, e.g. rmga.search.ga.mutation_per_bit).
+  if (std::string why; !opt.isValid(&why))
+    throw InputError(a.config.empty() ? "estimator options" : a.config, "", why);
 
   std::unique_ptr<MarkerPoseEstimator> estimator;
   if (a.method == "rmga")
