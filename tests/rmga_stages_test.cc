@@ -42,9 +42,8 @@ TEST(RmgaOptionsValidation, EachBadFieldIsRefusedByName) {
     expectRefused(o, field);
   };
   bad([](RmgaOptions& o) { o.search.ga.population = 3; }, "rmga.search.ga.population");
-  bad([](RmgaOptions& o) { o.search.ga.elites = 60; }, "rmga.search.ga.elites");
-  bad([](RmgaOptions& o) { o.search.ga.mutation_per_bit = 1.5; },
-      "rmga.search.ga.mutation_per_bit");
+  bad([](RmgaOptions& o) { o.search.ga.elites = 61; }, "rmga.search.ga.elites");
+  bad([](RmgaOptions& o) { o.search.ga.mutation_per_bit = 0; }, "rmga.search.ga.mutation_per_bit");
   bad([](RmgaOptions& o) { o.search.ga.crossover_probability = -0.1; },
       "rmga.search.ga.crossover_probability");
   bad([](RmgaOptions& o) { o.search.box.max_mm.z() = o.search.box.min_mm.z(); }, "rmga.search.box");

@@ -21,10 +21,10 @@
 namespace vdock {
 
 struct GaOptions {
-  int population = 60;
-  int elites = 4;
-  double crossover_probability = 0.9;
-  double mutation_per_bit = 0.02;
+  int population = 60;                 // genes, >= 4
+  int elites = 4;                      // best genes kept unchanged per generation, [0, population]
+  double crossover_probability = 0.9;  // a child is a two-point crossover, else a copy, [0, 1]
+  double mutation_per_bit = 0.02;      // each bit of a child flips with this, (0, 1]
 };
 
 struct ScoredGene {

@@ -12,11 +12,11 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 
 std::string SearchOptions::validate() const {
   if (ga.population < 4) return "ga.population must be >= 4";
-  if (ga.elites < 0 || ga.elites >= ga.population) return "ga.elites must be in [0, population)";
+  if (ga.elites < 0 || ga.elites > ga.population) return "ga.elites must be in [0, population]";
   if (!(ga.crossover_probability >= 0 && ga.crossover_probability <= 1))
     return "ga.crossover_probability must be in [0, 1]";
-  if (!(ga.mutation_per_bit >= 0 && ga.mutation_per_bit <= 1))
-    return "ga.mutation_per_bit must be in [0, 1]";
+  if (!(ga.mutation_per_bit > 0 && ga.mutation_per_bit <= 1))
+    return "ga.mutation_per_bit must be in (0, 1]";
   if (!box.isValid()) return "box must be finite with max_mm > min_mm on every axis";
   if (!(budget_ms >= 0 && std::isfinite(budget_ms))) return "budget_ms must be >= 0";
   if (budget_ms <= 0 && generations < 1) return "generations must be >= 1 (or budget_ms > 0)";
