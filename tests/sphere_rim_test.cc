@@ -81,6 +81,49 @@ TEST(SphereRim, CircleFitFindsASphereBeforeTheBoxWhereTheContrastIsPulledOff) {
   }
 }
 
+// A sphere of colour `inside` (BGR) on water (140, 120, 70), the marker box (95, 90, 90)
+// beside it from 1.4 radii on (a clear-water night frame: no halo), and optionally a
+// glow of colour `glow` round it to 2 radii.
+cv::Mat drawClippedSphere(const cv::Vec3b& inside, const cv::Vec3b* glow) {
+  cv::Mat bgr(200, 200, CV_8UC3, cv::Scalar(140, 120, 70));
+  cv::rectangle(bgr, cv::Point(0, 0), cv::Point(100 - 21, 199), cv::Scalar(95, 90, 90), cv::FILLED);
+  if (glow)
+    cv::circle(bgr, cv::Point(100, 100), 30, cv::Scalar((*glow)[0], (*glow)[1], (*glow)[2]),
+               cv::FILLED);
+  cv::circle(bgr, cv::Point(100, 100), 15, cv::Scalar(inside[0], inside[1], inside[2]), cv::FILLED);
+  return bgr;
+}
+
+TEST(SphereContrast, ClippedInOneChannelKeepsItsHueAWhiteCoreTakesTheHalos) {
+  const MarkerModel model = seedMarker();
+  const ColorClass& red = model.colors[0];
+  const ColorClass& green = model.colors[1];
+  ASSERT_EQ(green.name, "green");
+  SphereContrast c;
+  // A green LED clipped in green only (as vdock's renderer draws one at night in clear
+  // water): its inside keeps green's hue, whatever the box beside it makes of the ring.
+  ASSERT_TRUE(
+      measureSphereContrast(drawClippedSphere({110, 255, 40}, nullptr), {100, 100}, 15, green, &c));
+  EXPECT_TRUE(c.clipped);
+  EXPECT_FALSE(c.hue_lost);
+  EXPECT_GT(c.colour, 0.5);
+  EXPECT_EQ(contrastColourMembership(red, c.evidence), 0.0);
+  // A white core has lost its hue: inside minus ring is the ring's complement, and the
+  // colour is read from its green glow.
+  const cv::Vec3b glow(60, 170, 50);
+  ASSERT_TRUE(
+      measureSphereContrast(drawClippedSphere({255, 255, 255}, &glow), {100, 100}, 15, green, &c));
+  EXPECT_TRUE(c.hue_lost);
+  ASSERT_TRUE(c.has_halo);
+  EXPECT_EQ(c.evidence, c.halo_bgr);
+  EXPECT_GT(c.colour, 0.5);
+  // Without a glow a white core has no colour of any class.
+  ASSERT_TRUE(measureSphereContrast(drawClippedSphere({255, 255, 255}, nullptr), {100, 100}, 15,
+                                    green, &c));
+  EXPECT_TRUE(c.hue_lost);
+  EXPECT_LT(c.colour, 0.25);
+}
+
 TEST(SphereRim, NoSphereNoCircle) {
   cv::Mat flat(240, 320, CV_8UC3, cv::Scalar(90, 100, 60));
   RimCircle rim;

@@ -164,11 +164,17 @@ void locateViews(const MarkerModel& model, const cv::Mat& left_bgr, const cv::Ma
     v.colour = c.colour;
     v.clipped = c.clipped;
     // Its colour: the class's own, and more its own than any other class's (identity,
-    // whatever the camera's colour rendering).
+    // whatever the camera's colour rendering), on the evidence that carries most of it.
+    // What another class claims of the light's colour, for a clipped LED's identity by
+    // place: the halo's where there is one, else inside minus ring (a white core against
+    // its ring: the ring's complement, which no class of a coloured glow claims).
+    const Eigen::Vector3d& claim = c.has_halo ? c.halo_bgr : c.difference_bgr;
     for (size_t k = 0; k < model.colors.size(); ++k)
-      if (static_cast<int>(k) != model.spheres[v.sphere].color)
+      if (static_cast<int>(k) != model.spheres[v.sphere].color) {
         v.other_colour =
-            std::max(v.other_colour, contrastColourMembership(model.colors[k], c.colourEvidence()));
+            std::max(v.other_colour, contrastColourMembership(model.colors[k], c.evidence));
+        v.other_claim = std::max(v.other_claim, contrastColourMembership(model.colors[k], claim));
+      }
     v.identified = v.colour >= o.min_colour && v.other_colour <= v.colour;
     v.located = v.significance >= o.min_significance && v.identified;
     // A sphere whose rim was followed but that is darker than its surroundings (a passive
@@ -209,7 +215,7 @@ void locateViews(const MarkerModel& model, const cv::Mat& left_bgr, const cv::Ma
     return;
   for (SphereViewEvidence& v : *views)
     if (!v.located && v.by_rim && v.clipped && v.significance >= o.min_significance &&
-        v.other_colour < o.min_colour)
+        v.other_claim < o.min_colour)
       v.located = v.identified = v.by_place = true;
 }
 

@@ -96,6 +96,7 @@ struct SphereViewEvidence {
   bool by_chromaticity = false;  // identified by its chromaticity (darker than around it)
   bool clipped = false;          // half its inside clipped (sphere_contrast.h)
   double other_colour = 0.0;     // the largest other class's membership of its colour
+  double other_claim = 0.0;      // the same of the halo, or else inside minus ring
   bool by_place = false;         // a clipped LED identified by its place (see above)
   double rim_sigma_px = 0.0;     // that fit's standard error
   double rim_radius_px = 0.0;    // and radius

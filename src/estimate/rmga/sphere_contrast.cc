@@ -89,7 +89,7 @@ bool measureSphereContrast(const cv::Mat& bgr, const Eigen::Vector2d& uv, double
     return false;
   Eigen::Vector3d sum_in = Eigen::Vector3d::Zero(), sum_ring = Eigen::Vector3d::Zero(),
                   sq_ring = Eigen::Vector3d::Zero();
-  int n_in = 0, n_ring = 0, n_ring_all = 0, n_clipped = 0;
+  int n_in = 0, n_ring = 0, n_ring_all = 0, n_clipped = 0, n_hue_lost = 0;
   const int reach = static_cast<int>(std::ceil(r1));
   const int cx = static_cast<int>(std::lround(uv.x())), cy = static_cast<int>(std::lround(uv.y()));
   const double r_in2 = r_in * r_in, r02 = r0 * r0, r12 = r1 * r1;
@@ -108,7 +108,10 @@ bool measureSphereContrast(const cv::Mat& bgr, const Eigen::Vector2d& uv, double
       if (inside) {
         sum_in += c;
         ++n_in;
-        n_clipped += std::max({p[0], p[1], p[2]}) >= kClipLevel;
+        const int clipped_channels =
+            (p[0] >= kClipLevel) + (p[1] >= kClipLevel) + (p[2] >= kClipLevel);
+        n_clipped += clipped_channels >= 1;
+        n_hue_lost += clipped_channels >= 2;
       } else {
         sum_ring += c;
         sq_ring += c.cwiseProduct(c);
@@ -125,7 +128,6 @@ bool measureSphereContrast(const cv::Mat& bgr, const Eigen::Vector2d& uv, double
   c.difference_bgr = sum_in / n_in - mean_ring;
   c.signal = c.difference_bgr.dot(u);
   c.noise = std::sqrt(u.cwiseProduct(u).dot(var_ring) * (1.0 / n_in + 1.0 / n_ring));
-  c.colour = contrastColourMembership(cls, c.difference_bgr);
   const Eigen::Vector3d mean_in = sum_in / n_in;
   const double in_total = mean_in.sum(), ring_total = mean_ring.sum();
   if (in_total > 1e-6 && ring_total > 1e-6) {
@@ -133,9 +135,10 @@ bool measureSphereContrast(const cv::Mat& bgr, const Eigen::Vector2d& uv, double
     c.chroma_signal = c.chromaticity_bgr.dot(u);
     c.chroma_noise = c.noise / ring_total;
   }
-  // A clipped inside has lost its hue; its light's colour is the halo's: the ring over
-  // the background beyond it.
+  // A clipped inside may have lost its hue; its light's colour is then the halo's: the
+  // ring over the background beyond it.
   c.clipped = 2 * n_clipped >= n_in;
+  c.hue_lost = 2 * n_hue_lost >= n_in;
   Eigen::Vector3d outer;
   int n_outer = 0;
   if (c.clipped &&
@@ -148,8 +151,13 @@ bool measureSphereContrast(const cv::Mat& bgr, const Eigen::Vector2d& uv, double
     if (peak > kHaloSigmas * std::sqrt(var_ring[k] * (1.0 / n_ring + 1.0 / n_outer))) {
       c.has_halo = true;
       c.halo_bgr = halo;
-      c.colour = contrastColourMembership(cls, c.halo_bgr);
     }
+  }
+  c.colour = 0.0;
+  c.evidence = c.difference_bgr;
+  for (const Eigen::Vector3d& e : c.colourEvidences()) {
+    const double m = contrastColourMembership(cls, e);
+    if (m > c.colour) c.colour = m, c.evidence = e;
   }
   c.inside_samples = n_in;
   c.ring_samples = n_ring;

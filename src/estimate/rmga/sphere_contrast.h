@@ -12,6 +12,8 @@
 // means has the sphere's colour (contrastColourMembership) because an additive veil, or a
 // glow spread evenly over both, cancels in it.
 
+#include <vector>
+
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
@@ -36,15 +38,28 @@ struct SphereContrast {
   Eigen::Vector3d difference_bgr = Eigen::Vector3d::Zero();  // inside minus ring, linear light
   double signal = 0.0;   // the difference along classColourDirection
   double noise = 0.0;    // standard deviation of `signal` (the ring's pixel spread)
-  double colour = 0.0;   // contrastColourMembership of colourEvidence()
+  double colour = 0.0;   // contrastColourMembership of `evidence`
   bool clipped = false;  // half the inside clipped (a channel >= 250): its own colour is
                          // lost; the light's hue survives in the halo, the ring over a
                          // background ring 2.2-2.8 radii out
+  // Half the inside has two or more channels clipped: its hue is lost (a white or
+  // two-primary core), and inside minus ring carries the ring's complement, not the
+  // sphere's colour. With one channel clipped the inside keeps its primary's hue.
+  bool hue_lost = false;
   bool has_halo = false;
   Eigen::Vector3d halo_bgr = Eigen::Vector3d::Zero();  // ring minus that background, linear
-  // The colour difference that carries the sphere's hue: the halo's when clipped and the
-  // halo stands 5 noise sigmas out of the background, else inside minus ring.
-  const Eigen::Vector3d& colourEvidence() const { return has_halo ? halo_bgr : difference_bgr; }
+  // The colour evidences a sphere's identity may be read from: inside minus ring unless
+  // the hue is lost, and the halo when clipped and it stands 5 noise sigmas out of the
+  // background (in clear water the "halo" may be only the marker box against the
+  // water). `evidence` is the one that carries most of the class's colour, `colour`
+  // the class's membership of it.
+  std::vector<Eigen::Vector3d> colourEvidences() const {
+    std::vector<Eigen::Vector3d> e;
+    if (!hue_lost) e.push_back(difference_bgr);
+    if (has_halo) e.push_back(halo_bgr);
+    return e;
+  }
+  Eigen::Vector3d evidence = Eigen::Vector3d::Zero();
   // Chromaticity: the inside's colour over its channel sum minus the ring's, which keeps
   // the sphere's hue when the sphere is darker than its surroundings (a passive sphere
   // before the daylit marker box), where the difference of the means has none; its
