@@ -149,6 +149,19 @@ const CommandRegistration kEstimate("estimate-connector", [](CLI::App& root) {
       cv::Mat overlay = color.channels() == 3 ? color.clone() : cv::Mat();
       if (overlay.empty()) cv::cvtColor(color, overlay, cv::COLOR_GRAY2BGR);
       drawConnectorDetection(&overlay, det);
+      if (pose.valid) {
+        // The pose's rim and bore (red): what the estimate says, whatever the detection drew.
+        for (const double r : {model.outerRadiusMm(), model.boreRadiusMm()}) {
+          std::vector<cv::Point> ring;
+          for (int k = 0; k < 72; ++k) {
+            const double t = 2 * std::numbers::pi * k / 72;
+            const Eigen::Vector2d uv = cam.project(
+                pose.T_camera_connector * Eigen::Vector3d(r * std::cos(t), r * std::sin(t), 0));
+            ring.emplace_back(cvRound(uv.x()), cvRound(uv.y()));
+          }
+          cv::polylines(overlay, ring, true, cv::Scalar(0, 0, 255), 1, cv::LINE_AA);
+        }
+      }
       if (!cv::imwrite(a->overlay, overlay)) throw InputError(a->overlay, "", "cannot write");
     }
     const bool detected = det.detected && pose.detected;
@@ -172,6 +185,7 @@ const CommandRegistration kEstimate("estimate-connector", [](CLI::App& root) {
       out["slot_reason"] = pose.slot_reason;
       out["slot_significance"] = pose.slot_significance;
       out["slot_ambiguity"] = pose.slot_ambiguity;
+      out["edges"] = pose.edges;
     }
     out["time_ms"] = time_ms;  // wall clock, detection + pose (no file reading)
     out["cpu_ms"] = cpu_ms;

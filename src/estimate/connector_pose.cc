@@ -551,6 +551,210 @@ bool planePose(const ConnectorDetection& det, const cv::Mat& image, const cv::Ma
   return true;
 }
 
+// Candidate distances of the front face under a coarse detection: the valid depth
+// inside its rim ellipse, lower quartile then median (the face is the nearest surface
+// there, the bore lies behind it); the median only when it differs by 3 %. Empty with
+// fewer than min_scale_pixels depth pixels.
+std::vector<double> faceDistanceCandidates(const ConnectorDetection& det, const cv::Mat& depth,
+                                           const ConnectorPoseOptions& o) {
+  const cv::RotatedRect& rim = det.rim_ellipse;
+  std::vector<double> z;
+  const cv::Rect box = rim.boundingRect() & cv::Rect(0, 0, depth.cols, depth.rows);
+  for (int v = box.y; v < box.y + box.height; ++v) {
+    const uint16_t* row = depth.ptr<uint16_t>(v);
+    for (int u = box.x; u < box.x + box.width; ++u)
+      if (row[u] > 0 && insideEllipse(rim, 1.0, u, v)) z.push_back(row[u]);
+  }
+  if (static_cast<int>(z.size()) < o.min_scale_pixels) return {};
+  std::sort(z.begin(), z.end());
+  std::vector<double> out = {z[z.size() / 4]};
+  const double median = z[z.size() / 2];
+  if (std::fabs(median - out[0]) > 0.03 * median) out.push_back(median);
+  return out;
+}
+
+// The detection's slots are in image-angle order, a cyclic shift of the model's: the
+// shift whose slot-minus-model angles agree best gives them in model order.
+std::vector<double> slotAnglesInModelOrder(const ConnectorDetection& det,
+                                           const ConnectorModel& model) {
+  const size_t m = model.slot_angles_deg.size();
+  std::vector<double> hint;
+  double best_agreement = -1;
+  for (size_t shift = 0; shift < m && det.slot_angle_rad.size() == m; ++shift) {
+    double sx = 0, sy = 0;
+    for (size_t k = 0; k < m; ++k) {
+      const double d = det.slot_angle_rad[(k + shift) % m] - model.slot_angles_deg[k] * kPi / 180;
+      sx += std::cos(d);
+      sy += std::sin(d);
+    }
+    if (std::hypot(sx, sy) > best_agreement + 1e-9) {
+      best_agreement = std::hypot(sx, sy);
+      hint.clear();
+      for (size_t k = 0; k < m; ++k) hint.push_back(det.slot_angle_rad[(k + shift) % m]);
+    }
+  }
+  return hint;
+}
+
+// A coarse detection's colour edges re-sought at the rim size a face distance z
+// implies: the coarse ellipse scaled to the major semi-axis f R / z (a tilt shortens
+// the minor axis only) and refined by the colour edge search (vision/connector_detector.h,
+// either polarity), the detection's slots as the hint. False when the refinement fails
+// or its rim's major semi-axis differs from f R / z by more than max_radius_error.
+bool reseedCoarseAt(double z, const ConnectorDetection& det, const cv::Mat& image,
+                    const PinholeCamera& cam, const ConnectorModel& model,
+                    const ConnectorPoseOptions& o, ConnectorDetection* out) {
+  const cv::RotatedRect& rim = det.rim_ellipse;
+  const double a_rim = 0.5 * std::max(rim.size.width, rim.size.height);
+  if (!(a_rim > 2)) return false;
+  const double a_expected = cam.K()(0, 0) * model.outerRadiusMm() / z;
+  cv::RotatedRect seed = rim;
+  seed.size.width = static_cast<float>(seed.size.width * a_expected / a_rim);
+  seed.size.height = static_cast<float>(seed.size.height * a_expected / a_rim);
+  ConnectorDetection r =
+      refineConnectorDetection(image, model, seed, slotAnglesInModelOrder(det, model));
+  if (!r.detected || r.slot_px.size() != model.slot_angles_deg.size()) return false;
+  const double a = 0.5 * std::max(r.rim_ellipse.size.width, r.rim_ellipse.size.height);
+  if (std::fabs(a / a_expected - 1) > o.max_radius_error) return false;
+  *out = std::move(r);
+  return true;
+}
+
+// The rim found in the depth alone near a coarse detection, at face distance z: the
+// depth pixels within 1.4 expected rim radii of its centre and within R + 10 mm of z,
+// a RANSAC plane of them (the face); the face pixels with a neighbour off the face are
+// its boundary, cast onto the plane; split at the mean of the model's radii about the
+// coarse centre, they give one circle centre shared by the rim and the bore
+// (fitConcentricCircles, trimmed at 3 rms twice). Refused (false) when the fitted rim or
+// bore radius differs from the model's by more than max_radius_error or the rim
+// boundary covers less than half of 36 angle sectors. The detection: the model's rim
+// and bore circles about that centre on that plane, projected (edge points sampled on
+// them), the coarse slots' image angles on them, and edge_sigma_px the centre's
+// 1-sigma (the fit's covariance with edge_correlation_points, and half a depth pixel
+// for the boundary's pixel grid and edge holes, in quadrature) in pixels.
+bool depthCircleAt(double z, const ConnectorDetection& det, const cv::Mat& depth,
+                   const PinholeCamera& cam, const ConnectorModel& model,
+                   const ConnectorPoseOptions& o, ConnectorDetection* out) {
+  const double f = cam.K()(0, 0);
+  const double R = model.outerRadiusMm(), Rb = model.boreRadiusMm();
+  const double reach = 1.4 * f * R / z;
+  const Eigen::Vector2d c0 = det.center_px;
+  const int u0 = std::max(0, static_cast<int>(c0.x() - reach));
+  const int u1 = std::min(depth.cols - 1, static_cast<int>(c0.x() + reach));
+  const int v0 = std::max(0, static_cast<int>(c0.y() - reach));
+  const int v1 = std::min(depth.rows - 1, static_cast<int>(c0.y() + reach));
+  if (u1 - u0 < 4 || v1 - v0 < 4) return false;
+  // 1. Face candidates and their plane.
+  const int w = u1 - u0 + 1, h = v1 - v0 + 1;
+  std::vector<Eigen::Vector3d> pts;
+  std::vector<int> index_of(static_cast<size_t>(w * h), -1);
+  for (int v = v0; v <= v1; ++v) {
+    const uint16_t* row = depth.ptr<uint16_t>(v);
+    for (int u = u0; u <= u1; ++u) {
+      if (row[u] == 0 || std::fabs(row[u] - z) > R + 10.0 ||
+          std::hypot(u - c0.x(), v - c0.y()) > reach)
+        continue;
+      index_of[static_cast<size_t>((v - v0) * w + (u - u0))] = static_cast<int>(pts.size());
+      pts.push_back(row[u] * cam.pixelToRay(Eigen::Vector2d(u, v)));
+    }
+  }
+  std::mt19937_64 rng(o.seed);
+  Plane plane;
+  std::vector<Eigen::Vector3d> inliers;
+  if (!ransacPlane(pts, o, rng, &plane, &inliers)) return false;
+  auto onFace = [&](int u, int v) {
+    if (u < u0 || u > u1 || v < v0 || v > v1) return false;
+    const int i = index_of[static_cast<size_t>((v - v0) * w + (u - u0))];
+    return i >= 0 &&
+           std::fabs(plane.n.dot(pts[static_cast<size_t>(i)]) - plane.d) < o.plane_inlier_mm;
+  };
+  // 2. The face's boundary on the plane.
+  const Eigen::Vector3d ref =
+      std::fabs(plane.n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d e1 = (ref - ref.dot(plane.n) * plane.n).normalized();
+  const Eigen::Vector3d e2 = plane.n.cross(e1);
+  const Eigen::Vector3d origin = plane.d * plane.n;
+  auto onPlane = [&](const Eigen::Vector2d& uv) {
+    const Eigen::Vector3d r = cam.pixelToRay(uv);
+    const Eigen::Vector3d p = r * (plane.d / plane.n.dot(r)) - origin;
+    return Eigen::Vector2d(p.dot(e1), p.dot(e2));
+  };
+  std::vector<Eigen::Vector2d> boundary;
+  for (int v = v0; v <= v1; ++v)
+    for (int u = u0; u <= u1; ++u)
+      if (onFace(u, v) &&
+          (!onFace(u - 1, v) || !onFace(u + 1, v) || !onFace(u, v - 1) || !onFace(u, v + 1)))
+        boundary.push_back(onPlane(Eigen::Vector2d(u, v)));
+  // 3. Concentric circles, the points split about the current centre and trimmed.
+  Eigen::Vector2d centre = onPlane(c0);
+  double ro = R, ri = Rb, rms = 0.5 * (R - Rb);
+  Eigen::Matrix2d centre_cov = Eigen::Matrix2d::Zero();
+  std::vector<Eigen::Vector2d> outer, inner;
+  for (int round = 0; round < 3; ++round) {
+    outer.clear();
+    inner.clear();
+    const double tol = round == 0 ? 0.5 * (R - Rb) : std::max(1.0, 3 * rms);
+    for (const auto& p : boundary) {
+      const double r = (p - centre).norm();
+      if (std::fabs(r - ro) < tol)
+        outer.push_back(p);
+      else if (std::fabs(r - ri) < tol)
+        inner.push_back(p);
+    }
+    if (!fitConcentricCircles(outer, inner, &centre, &ro, &ri, &centre_cov)) return false;
+    double ss = 0;
+    for (const auto& p : outer) ss += std::pow((p - centre).norm() - ro, 2);
+    for (const auto& p : inner) ss += std::pow((p - centre).norm() - ri, 2);
+    rms = std::sqrt(ss / std::max<size_t>(1, outer.size() + inner.size()));
+  }
+  if (std::fabs(ro / R - 1) > o.max_radius_error) return false;
+  if (inner.size() >= 10 && std::fabs(ri / Rb - 1) > o.max_radius_error) return false;
+  std::vector<bool> sector(36, false);
+  for (const auto& p : outer) {
+    const double a = std::atan2(p.y() - centre.y(), p.x() - centre.x());
+    sector[std::min<size_t>(35, static_cast<size_t>((a + kPi) / (2 * kPi) * 36))] = true;
+  }
+  if (std::count(sector.begin(), sector.end(), true) < 18) return false;
+  // 4. The detection: the model's circles about that centre, projected.
+  const Eigen::Vector3d C = origin + centre.x() * e1 + centre.y() * e2;
+  auto ellipseOf = [&](double r, std::vector<Eigen::Vector2d>* samples) {
+    std::vector<cv::Point2f> ring;
+    for (int k = 0; k < 90; ++k) {
+      const double t = 2 * kPi * k / 90;
+      const Eigen::Vector2d uv = cam.project(C + r * (std::cos(t) * e1 + std::sin(t) * e2));
+      samples->push_back(uv);
+      ring.emplace_back(static_cast<float>(uv.x()), static_cast<float>(uv.y()));
+    }
+    return cv::fitEllipse(ring);
+  };
+  ConnectorDetection d;
+  d.detected = true;
+  d.rim_ellipse = ellipseOf(R, &d.rim_edge_px);
+  d.bore_ellipse = ellipseOf(Rb, &d.bore_edge_px);
+  d.center_px = cam.project(C);
+  auto rayToEllipse = [&](const cv::RotatedRect& e, double phi) {
+    const double t = e.angle * kPi / 180.0;
+    const Eigen::Vector2d ax(std::cos(t), std::sin(t)), ay(-std::sin(t), std::cos(t));
+    const Eigen::Vector2d u(std::cos(phi), std::sin(phi));
+    const double A = 0.5 * e.size.width, B = 0.5 * e.size.height;
+    const Eigen::Vector2d ec(e.center.x, e.center.y);
+    const double cu = u.dot(ax), su = u.dot(ay);
+    return Eigen::Vector2d(ec + u / std::sqrt(cu * cu / (A * A) + su * su / (B * B)));
+  };
+  for (const double phi : det.slot_angle_rad) {
+    d.slot_px.push_back(rayToEllipse(d.rim_ellipse, phi));
+    d.slot_inner_px.push_back(rayToEllipse(d.bore_ellipse, phi));
+    d.slot_angle_rad.push_back(phi);
+  }
+  d.slots_found = false;
+  d.score = det.score;
+  const double pixel_mm = z / f;
+  const double var = centre_cov.trace() * o.edge_correlation_points + std::pow(0.5 * pixel_mm, 2);
+  d.edge_sigma_px = std::sqrt(var) / pixel_mm;
+  *out = std::move(d);
+  return true;
+}
+
 // The slot turn on a colour pose's face: the pose turned about its axis, and the
 // rotation covariance about the axis replaced by the turn's variance.
 void applySlotTurn(const cv::Mat& image, const PinholeCamera& cam, const ConnectorModel& model,
@@ -595,16 +799,35 @@ std::string ConnectorPoseOptions::validate() const {
   return "";
 }
 
-ConnectorPose estimateConnectorPose(const ConnectorDetection& det, const cv::Mat& image,
+ConnectorPose estimateConnectorPose(const ConnectorDetection& detection, const cv::Mat& image,
                                     const cv::Mat& depth, const PinholeCamera& cam,
                                     const ConnectorModel& model, const ConnectorPoseOptions& o) {
   throwIfInvalid(o.validate(), "connector pose options");
   ConnectorPose out;
   const size_t n_slots = model.slot_angles_deg.size();
-  if (!det.detected || det.slot_px.size() != n_slots) {
+  if (!detection.detected || detection.slot_px.size() != n_slots) {
     out.reason = "no connector detected";
     return out;
   }
+  // A coarse detection: its colour edges re-sought at the size the depth implies, else
+  // its rim found in the depth alone.
+  ConnectorDetection redone;
+  if (o.use_depth && o.reseed_coarse_with_depth && !depth.empty() && detection.edge_sigma_px > 0) {
+    const std::vector<double> zs = faceDistanceCandidates(detection, depth, o);
+    for (const double z : zs)
+      if (reseedCoarseAt(z, detection, image, cam, model, o, &redone)) {
+        out.edges = "reseeded";
+        break;
+      }
+    if (out.edges.empty())
+      for (const double z : zs)
+        if (depthCircleAt(z, detection, depth, cam, model, o, &redone)) {
+          out.edges = "depth";
+          break;
+        }
+  }
+  const ConnectorDetection& det = out.edges.empty() ? detection : redone;
+  if (out.edges.empty()) out.edges = detection.edge_sigma_px > 0 ? "coarse" : "detector";
   const PnpSolution pnp = solveSlotPnp(det, cam, model, o);
   if (!pnp.ok) {
     out.reason = "no pose facing the camera fits the slot points";
@@ -655,7 +878,7 @@ ConnectorPose estimateConnectorPose(const ConnectorDetection& det, const cv::Mat
     Matrix6d fused_cov;
     if (planePose(det, image, depth, cam, model, o, &fused, &fused_cov, &why)) {
       fused.depth_used = true;
-      fused.depth_mode = "plane";
+      fused.depth_mode = out.edges == "depth" ? "circle" : "plane";
       out = fused;
       return report(fused_cov);
     }

@@ -87,6 +87,8 @@ namespace vdock {
 
 struct ConnectorPoseOptions {
   bool use_depth = true;
+  // A coarse detection (edge_sigma_px > 0) re-sought at the rim size its depth implies.
+  bool reseed_coarse_with_depth = true;
   int plane_ransac_iterations = 80;  // >= 1
   double plane_inlier_mm = 2.0;      // > 0
   int min_plane_inliers = 150;       // >= 3
@@ -134,6 +136,11 @@ struct ConnectorPose {
   int scale_pixels = 0;            // rim depth pixels of the scale check
   double depth_minus_pose_mm = 0;  // their median residual, measured minus predicted
   double bore_depth_mm = std::numeric_limits<double>::quiet_NaN();  // see "A bore is a hole"
+  // Where the rim and bore edges of the pose came from: "detector" (its measured
+  // edges), "coarse" (a coarse detection's ellipse), "reseeded" (a coarse detection's
+  // colour edges re-sought at the depth's rim size) or "depth" (the rim found in the
+  // depth alone); see "A coarse detection" above.
+  std::string edges;
 };
 
 // `image` is the colour (BGR) or grey image the detection came from; `depth` is

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
 #include "core/testing.h"
@@ -113,6 +114,8 @@ struct DepthDrawing {
   double bore_depth_mm = 40.0;
   double depth_scale = 1.0;
   int rim_depth_every = 1;
+  double plate_behind_mm = 0.0;  // the plate round the rim this much behind the face
+  bool uniform_grey = false;     // every pixel the same grey: no colour edge at all
 };
 
 void drawPlanarConnector(const PinholeCamera& cam, const ConnectorModel& m,
@@ -138,13 +141,16 @@ void drawPlanarConnector(const PinholeCamera& cam, const ConnectorModel& m,
         }
         sum += rr < m.boreRadiusMm() ? 20 : rr < m.outerRadiusMm() ? (slot ? 35 : 210) : 90;
       }
-      gray->at<uint8_t>(v, u) = static_cast<uint8_t>(sum / (s * s));
+      gray->at<uint8_t>(v, u) = static_cast<uint8_t>(how.uniform_grey ? 120 : sum / (s * s));
       const Eigen::Vector3d r = cam.pixelToRay(Eigen::Vector2d(u, v));
       const Eigen::Vector3d n = T.linear().col(2);
       const double z = n.dot(T.translation()) / n.dot(r);
       const Eigen::Vector3d p = Ti * (z * r);
       const double rr = std::hypot(p.x(), p.y());
-      double d = (z + (rr < m.boreRadiusMm() ? how.bore_depth_mm : 0.0)) * how.depth_scale;
+      double d = (z + (rr < m.boreRadiusMm()     ? how.bore_depth_mm
+                       : rr >= m.outerRadiusMm() ? how.plate_behind_mm
+                                                 : 0.0)) *
+                 how.depth_scale;
       const bool on_rim = rr >= m.boreRadiusMm() && rr < m.outerRadiusMm();
       if (on_rim && (u + v * cam.width()) % how.rim_depth_every != 0) d = 0;
       depth->at<uint16_t>(v, u) = static_cast<uint16_t>(std::lround(d));
@@ -241,6 +247,98 @@ TEST(ConnectorPose, SparseRimDepthThatAgreesSetsTheColourPosesDistance) {
   EXPECT_LT(err, 3 * p.position_sigma_mm);
   EXPECT_LT(err, 2.0);
   EXPECT_LT(rotationAngleBetween(p.T_camera_connector, truth), 3 * p.rotation_sigma_deg * kDeg);
+}
+
+// A coarse detection (a learned detector's own ellipse) whose size is 25 % off: the
+// colour-only pose's scale disagrees with the depth.
+ConnectorDetection coarseDetection(const PinholeCamera& cam, const ConnectorModel& m,
+                                   const Eigen::Isometry3d& T, double size_factor) {
+  ConnectorDetection d = exactDetection(cam, m, T);
+  std::vector<cv::Point2f> ring;
+  for (int k = 0; k < 72; ++k) {
+    const double t = 2 * M_PI * k / 72;
+    const Eigen::Vector2d uv = cam.project(
+        T * Eigen::Vector3d(m.outerRadiusMm() * std::cos(t), m.outerRadiusMm() * std::sin(t), 0));
+    ring.emplace_back(static_cast<float>(uv.x()), static_cast<float>(uv.y()));
+  }
+  d.rim_ellipse = cv::fitEllipse(ring);
+  d.rim_ellipse.size.width *= static_cast<float>(size_factor);
+  d.rim_ellipse.size.height *= static_cast<float>(size_factor);
+  d.bore_ellipse = d.rim_ellipse;
+  const float ratio = static_cast<float>(m.boreRadiusMm() / m.outerRadiusMm());
+  d.bore_ellipse.size.width *= ratio;
+  d.bore_ellipse.size.height *= ratio;
+  d.center_px = Eigen::Vector2d(d.rim_ellipse.center.x, d.rim_ellipse.center.y);
+  // The slot points on the scaled ellipses (the scale error the colour-only pose takes).
+  for (size_t k = 0; k < d.slot_px.size(); ++k) {
+    d.slot_px[k] = d.center_px + size_factor * (d.slot_px[k] - d.center_px);
+    d.slot_inner_px[k] = d.center_px + size_factor * (d.slot_inner_px[k] - d.center_px);
+  }
+  for (int k = 0; k < 90; ++k) {
+    const double phi = 2 * M_PI * k / 90;
+    const double a = 0.5 * d.rim_ellipse.size.width;
+    d.rim_edge_px.push_back(d.center_px + a * Eigen::Vector2d(std::cos(phi), std::sin(phi)));
+    d.bore_edge_px.push_back(d.center_px +
+                             ratio * a * Eigen::Vector2d(std::cos(phi), std::sin(phi)));
+  }
+  d.edge_sigma_px = 3.0;
+  return d;
+}
+
+TEST(ConnectorPose, ACoarseDetectionOfTheWrongSizeIsReseededAtTheDepthsRimSize) {
+  const PinholeCamera cam = d435iColour();
+  const ConnectorModel m = seedConnector();
+  const Eigen::Isometry3d T = pose(25, 3, -4, Eigen::Vector3d(30, -15, 420));
+  cv::Mat gray, depth;
+  DepthDrawing how;
+  how.plate_behind_mm = 30;
+  drawPlanarConnector(cam, m, T, &gray, &depth, how);
+  const ConnectorDetection coarse = coarseDetection(cam, m, T, 1.25);
+  ConnectorPoseOptions off;
+  off.reseed_coarse_with_depth = false;
+  const ConnectorPose before = estimateConnectorPose(coarse, gray, depth, cam, m, off);
+  EXPECT_FALSE(before.detected);  // the coarse ellipse's scale: refused by the depth
+  EXPECT_EQ(before.edges, "coarse");
+  const ConnectorPose p = estimateConnectorPose(coarse, gray, depth, cam, m);
+  ASSERT_TRUE(p.detected) << p.reason;
+  EXPECT_EQ(p.edges, "reseeded");
+  EXPECT_EQ(p.depth_mode, "plane");
+  const Eigen::Isometry3d truth = canonicalConnectorPose(T, m);
+  const double err = (p.T_camera_connector.translation() - truth.translation()).norm();
+  EXPECT_LT(err, 0.3);
+  EXPECT_LT(err, 3 * p.position_sigma_mm);
+  EXPECT_LT(rotationAngleBetween(p.T_camera_connector, truth) / kDeg, 0.5);
+}
+
+TEST(ConnectorPose, WithoutColourEdgesTheRimIsFoundInTheDepthAlone) {
+  const PinholeCamera cam = d435iColour();
+  const ConnectorModel m = seedConnector();
+  const Eigen::Isometry3d T = pose(-40, -4, 3, Eigen::Vector3d(-25, 20, 380));
+  cv::Mat gray, depth;
+  DepthDrawing how;
+  how.plate_behind_mm = 30;
+  how.uniform_grey = true;
+  drawPlanarConnector(cam, m, T, &gray, &depth, how);
+  const ConnectorDetection coarse = coarseDetection(cam, m, T, 0.8);
+  const ConnectorPose p = estimateConnectorPose(coarse, gray, depth, cam, m);
+  ASSERT_TRUE(p.detected) << p.reason;
+  EXPECT_EQ(p.edges, "depth");
+  EXPECT_EQ(p.depth_mode, "circle");
+  const Eigen::Isometry3d truth = canonicalConnectorPose(T, m);
+  const double err = (p.T_camera_connector.translation() - truth.translation()).norm();
+  // Whole-pixel depth boundaries at 380 mm (0.62 mm a pixel): about half a pixel.
+  EXPECT_LT(err, 0.6);
+  EXPECT_LT(err, 3 * p.position_sigma_mm);
+  EXPECT_LT(p.position_sigma_mm, 1.0);
+  EXPECT_LT(std::acos(std::clamp(p.T_camera_connector.linear().col(2).dot(truth.linear().col(2)),
+                                 -1.0, 1.0)) /
+                kDeg,
+            1.0);
+  // No slots in a uniform grey image: the turn is reported unknown within the symmetry.
+  EXPECT_GT(p.rotation_sigma_deg, 30.0);
+  // Depth that shows no ring (a plain plate) gives no rim.
+  cv::Mat flat(depth.size(), CV_16UC1, cv::Scalar(400));
+  EXPECT_FALSE(estimateConnectorPose(coarse, gray, flat, cam, m).detected);
 }
 
 TEST(ConnectorPose, RejectsOptionsOutOfRangeNamingTheField) {
