@@ -573,6 +573,28 @@ std::vector<double> faceDistanceCandidates(const ConnectorDetection& det, const 
   return out;
 }
 
+// The nearest surface under a coarse detection: the 3rd percentile of the valid depth
+// (mm) within 1.2 of its rim ellipse (the connector's face stands in front of the tank;
+// the percentile skips flying pixels). NaN with fewer than min_scale_pixels.
+double nearestDepthUnder(const ConnectorDetection& det, const cv::Mat& depth,
+                         const ConnectorPoseOptions& o) {
+  const cv::RotatedRect& rim = det.rim_ellipse;
+  cv::RotatedRect grown = rim;
+  grown.size.width *= 1.2f;
+  grown.size.height *= 1.2f;
+  std::vector<double> z;
+  const cv::Rect box = grown.boundingRect() & cv::Rect(0, 0, depth.cols, depth.rows);
+  for (int v = box.y; v < box.y + box.height; ++v) {
+    const uint16_t* row = depth.ptr<uint16_t>(v);
+    for (int u = box.x; u < box.x + box.width; ++u)
+      if (row[u] > 0 && insideEllipse(rim, 1.2, u, v)) z.push_back(row[u]);
+  }
+  if (static_cast<int>(z.size()) < o.min_scale_pixels)
+    return std::numeric_limits<double>::quiet_NaN();
+  std::nth_element(z.begin(), z.begin() + z.size() * 3 / 100, z.end());
+  return z[z.size() * 3 / 100];
+}
+
 // The detection's slots are in image-angle order, a cyclic shift of the model's: the
 // shift whose slot-minus-model angles agree best gives them in model order.
 std::vector<double> slotAnglesInModelOrder(const ConnectorDetection& det,
@@ -651,7 +673,7 @@ bool depthCircleAt(double z, const ConnectorDetection& det, const cv::Mat& depth
   for (int v = v0; v <= v1; ++v) {
     const uint16_t* row = depth.ptr<uint16_t>(v);
     for (int u = u0; u <= u1; ++u) {
-      if (row[u] == 0 || std::fabs(row[u] - z) > R + 10.0 ||
+      if (row[u] == 0 || row[u] < z - 3.0 || row[u] > z + R + 3.0 ||
           std::hypot(u - c0.x(), v - c0.y()) > reach)
         continue;
       index_of[static_cast<size_t>((v - v0) * w + (u - u0))] = static_cast<int>(pts.size());
@@ -661,7 +683,21 @@ bool depthCircleAt(double z, const ConnectorDetection& det, const cv::Mat& depth
   std::mt19937_64 rng(o.seed);
   Plane plane;
   std::vector<Eigen::Vector3d> inliers;
-  if (!ransacPlane(pts, o, rng, &plane, &inliers)) return false;
+  // The face is the nearest plane: one that leaves the nearest points off (the tank
+  // behind) gives way to the plane of the points it leaves.
+  std::vector<Eigen::Vector3d> rest = pts;
+  for (int round = 0; round < 2; ++round) {
+    if (!ransacPlane(rest, o, rng, &plane, &inliers)) return false;
+    std::vector<double> iz;
+    for (const auto& p : inliers) iz.push_back(p.z());
+    std::nth_element(iz.begin(), iz.begin() + iz.size() / 20, iz.end());
+    if (iz[iz.size() / 20] <= z + 5.0) break;
+    if (round == 1) return false;
+    std::vector<Eigen::Vector3d> left;
+    for (const auto& p : rest)
+      if (std::fabs(plane.n.dot(p) - plane.d) >= o.plane_inlier_mm) left.push_back(p);
+    rest.swap(left);
+  }
   auto onFace = [&](int u, int v) {
     if (u < u0 || u > u1 || v < v0 || v > v1) return false;
     const int i = index_of[static_cast<size_t>((v - v0) * w + (u - u0))];
@@ -685,15 +721,47 @@ bool depthCircleAt(double z, const ConnectorDetection& det, const cv::Mat& depth
       if (onFace(u, v) &&
           (!onFace(u - 1, v) || !onFace(u + 1, v) || !onFace(u, v - 1) || !onFace(u, v + 1)))
         boundary.push_back(onPlane(Eigen::Vector2d(u, v)));
-  // 3. Concentric circles, the points split about the current centre and trimmed.
+  // 3. The centre: RANSAC over three-point circles of about the rim's or the bore's
+  // radius, scored by the boundary points on either circle about their centre; then
+  // concentric circles, the points split about the current centre and trimmed.
+  if (boundary.size() < 20) return false;
   Eigen::Vector2d centre = onPlane(c0);
+  {
+    const double tol = std::max(1.0, 1.5 * z / f);
+    std::uniform_int_distribution<size_t> pick(0, boundary.size() - 1);
+    size_t best = 0;
+    for (int it = 0; it < 300; ++it) {
+      const Eigen::Vector2d &a = boundary[pick(rng)], &b = boundary[pick(rng)],
+                            &c = boundary[pick(rng)];
+      const double den =
+          2 * (a.x() * (b.y() - c.y()) + b.x() * (c.y() - a.y()) + c.x() * (a.y() - b.y()));
+      if (std::fabs(den) < 1e-9) continue;
+      const Eigen::Vector2d q(
+          (a.squaredNorm() * (b.y() - c.y()) + b.squaredNorm() * (c.y() - a.y()) +
+           c.squaredNorm() * (a.y() - b.y())) /
+              den,
+          (a.squaredNorm() * (c.x() - b.x()) + b.squaredNorm() * (a.x() - c.x()) +
+           c.squaredNorm() * (b.x() - a.x())) /
+              den);
+      const double r = (a - q).norm();
+      if (std::fabs(r / R - 1) > 0.12 && std::fabs(r / Rb - 1) > 0.12) continue;
+      if ((q - onPlane(c0)).norm() > 0.5 * R) continue;
+      size_t n = 0;
+      for (const auto& p : boundary) {
+        const double d = (p - q).norm();
+        n += std::fabs(d - R) < tol || std::fabs(d - Rb) < tol;
+      }
+      if (n > best) best = n, centre = q;
+    }
+    if (best < 20) return false;
+  }
   double ro = R, ri = Rb, rms = 0.5 * (R - Rb);
   Eigen::Matrix2d centre_cov = Eigen::Matrix2d::Zero();
   std::vector<Eigen::Vector2d> outer, inner;
   for (int round = 0; round < 3; ++round) {
     outer.clear();
     inner.clear();
-    const double tol = round == 0 ? 0.5 * (R - Rb) : std::max(1.0, 3 * rms);
+    const double tol = round == 0 ? std::max(1.0, 1.5 * z / f) : std::max(1.0, 3 * rms);
     for (const auto& p : boundary) {
       const double r = (p - centre).norm();
       if (std::fabs(r - ro) < tol)
@@ -809,22 +877,36 @@ ConnectorPose estimateConnectorPose(const ConnectorDetection& detection, const c
     out.reason = "no connector detected";
     return out;
   }
-  // A coarse detection: its colour edges re-sought at the size the depth implies, else
-  // its rim found in the depth alone.
+  // A coarse detection: its rim found in the depth, then its colour edges re-sought at
+  // that size; the colour edges when they agree, else the depth's rim.
   ConnectorDetection redone;
   if (o.use_depth && o.reseed_coarse_with_depth && !depth.empty() && detection.edge_sigma_px > 0) {
-    const std::vector<double> zs = faceDistanceCandidates(detection, depth, o);
-    for (const double z : zs)
-      if (reseedCoarseAt(z, detection, image, cam, model, o, &redone)) {
-        out.edges = "reseeded";
-        break;
-      }
-    if (out.edges.empty())
-      for (const double z : zs)
-        if (depthCircleAt(z, detection, depth, cam, model, o, &redone)) {
-          out.edges = "depth";
-          break;
-        }
+    ConnectorDetection from_depth;
+    const double z_near = nearestDepthUnder(detection, depth, o);
+    const bool circle = std::isfinite(z_near) &&
+                        depthCircleAt(z_near, detection, depth, cam, model, o, &from_depth);
+    std::vector<double> zs;
+    if (circle) {
+      zs.push_back(
+          cam.K()(0, 0) * model.outerRadiusMm() /
+          (0.5 * std::max(from_depth.rim_ellipse.size.width, from_depth.rim_ellipse.size.height)));
+    } else {
+      zs = faceDistanceCandidates(detection, depth, o);
+    }
+    for (const double z : zs) {
+      const ConnectorDetection& seed = circle ? from_depth : detection;
+      if (!reseedCoarseAt(z, seed, image, cam, model, o, &redone)) continue;
+      // With a depth rim, the colour rim's centre must agree with it.
+      if (circle && (redone.center_px - from_depth.center_px).norm() >
+                        std::max(2.0, 3 * from_depth.edge_sigma_px))
+        continue;
+      out.edges = "reseeded";
+      break;
+    }
+    if (out.edges.empty() && circle) {
+      redone = std::move(from_depth);
+      out.edges = "depth";
+    }
   }
   const ConnectorDetection& det = out.edges.empty() ? detection : redone;
   if (out.edges.empty()) out.edges = detection.edge_sigma_px > 0 ? "coarse" : "detector";

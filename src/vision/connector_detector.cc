@@ -593,18 +593,33 @@ ConnectorDetection refineConnectorDetection(const cv::Mat& image, const Connecto
                                             const cv::RotatedRect& rim_seed,
                                             const std::vector<double>& slot_angle_hint_rad,
                                             const ConnectorDetectorOptions& o) {
-  cv::Mat gray8;
-  if (image.channels() == 3)
-    cv::cvtColor(image, gray8, cv::COLOR_BGR2GRAY);
-  else
-    gray8 = image;
-  cv::Mat blur8, gray;
-  cv::GaussianBlur(gray8, blur8, cv::Size(5, 5), 1.0);
-  blur8.convertTo(gray, CV_32F);
   const double ratio = model.boreRadiusMm() / model.outerRadiusMm();
   std::mt19937_64 rng(o.seed);
-  const Ellipse rim = Ellipse::from(rim_seed);
-  if (!std::isfinite(rim.a) || !std::isfinite(rim.b) || rim.a <= 0 || rim.b <= 0) return {};
+  const Ellipse full_rim = Ellipse::from(rim_seed);
+  if (!std::isfinite(full_rim.a) || !std::isfinite(full_rim.b) || full_rim.a <= 0 ||
+      full_rim.b <= 0 || !full_rim.c.allFinite())
+    return {};
+  // Only the part of the image the searches can reach (2.5 seed radii and a margin round
+  // the seed's centre) is converted and blurred, with 4 more pixels so that the blur
+  // inside it is the whole image's; the search runs in its coordinates.
+  const cv::Rect frame(0, 0, image.cols, image.rows);
+  const double reach = 2.5 * full_rim.majorRadius() + 10;
+  const cv::Rect roi = cv::Rect(cvFloor(full_rim.c.x() - reach), cvFloor(full_rim.c.y() - reach),
+                                cvCeil(2 * reach), cvCeil(2 * reach)) &
+                       frame;
+  if (roi.width < 8 || roi.height < 8) return {};
+  const cv::Rect padded = cv::Rect(roi.x - 4, roi.y - 4, roi.width + 8, roi.height + 8) & frame;
+  cv::Mat gray8;
+  if (image.channels() == 3)
+    cv::cvtColor(image(padded), gray8, cv::COLOR_BGR2GRAY);
+  else
+    gray8 = image(padded);
+  cv::Mat blur8, gray;
+  cv::GaussianBlur(gray8, blur8, cv::Size(5, 5), 1.0);
+  blur8(roi - padded.tl()).convertTo(gray, CV_32F);
+  const Eigen::Vector2d shift(roi.x, roi.y);
+  Ellipse rim = full_rim;
+  rim.c -= shift;
   Candidate outer, inner;
   double best_cov = 0;
   // The seed as the rim's outer edge, then (a seed that caught the bore) as the bore's.
@@ -626,8 +641,16 @@ ConnectorDetection refineConnectorDetection(const cv::Mat& image, const Connecto
     if (in.coverage > 0.8 && out.coverage > 0.8) break;
   }
   if (best_cov == 0) return {};
-  return slotsBetween(gray, outer, inner, model, o,
-                      slot_angle_hint_rad.empty() ? nullptr : &slot_angle_hint_rad);
+  ConnectorDetection d = slotsBetween(gray, outer, inner, model, o,
+                                      slot_angle_hint_rad.empty() ? nullptr : &slot_angle_hint_rad);
+  // Back to the image's coordinates (image angles are unchanged by the shift).
+  const cv::Point2f s2(static_cast<float>(shift.x()), static_cast<float>(shift.y()));
+  d.rim_ellipse.center += s2;
+  d.bore_ellipse.center += s2;
+  d.center_px += shift;
+  for (auto* pts : {&d.slot_px, &d.slot_inner_px, &d.rim_edge_px, &d.bore_edge_px})
+    for (auto& p : *pts) p += shift;
+  return d;
 }
 
 void drawConnectorDetection(cv::Mat* bgr, const ConnectorDetection& d) {
