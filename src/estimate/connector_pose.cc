@@ -66,8 +66,9 @@ Plane fitPlaneLeastSquares(const std::vector<Eigen::Vector3d>& pts) {
 }
 
 // Bilinear grey level; NaN off the image (unknown to the notch search).
-double gray(const cv::Mat& img, double x, double y) {
-  if (x < 1 || y < 1 || x > img.cols - 2 || y > img.rows - 2)
+// checked = false: the caller has checked that (x, y) and (x + 1, y + 1) are inside.
+double gray(const cv::Mat& img, double x, double y, bool checked = true) {
+  if (checked && (x < 1 || y < 1 || x > img.cols - 2 || y > img.rows - 2))
     return std::numeric_limits<double>::quiet_NaN();
   const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
   const double fx = x - x0, fy = y - y0;
@@ -363,23 +364,48 @@ char* fmt(char* buf, size_t size, const char* f, double a, double b = 0, double 
 double slotTurn(const cv::Mat& image, const PinholeCamera& cam, const ConnectorModel& model,
                 const Eigen::Isometry3d& T, double fallback, double* sigma, ConnectorPose* pose) {
   std::string* reason = &pose->slot_reason;
-  cv::Mat gray8;
-  if (image.channels() == 3)
-    cv::cvtColor(image, gray8, cv::COLOR_BGR2GRAY);
-  else
-    gray8 = image;
   const Eigen::Vector3d e1 = T.linear().col(0), e2 = T.linear().col(1);
   const int n = 720;
-  std::vector<double> profile(n);
   const double r0 = model.boreRadiusMm(), r1 = model.outerRadiusMm();
+  // The sample points first; only the image region they fall in is converted to grey.
+  std::vector<Eigen::Vector2d> uvs;
+  uvs.reserve(3 * n);
+  double x_lo = 1e9, y_lo = 1e9, x_hi = -1e9, y_hi = -1e9;
   for (int k = 0; k < n; ++k) {
     const double psi = 2 * kPi * k / n;
     const Eigen::Vector3d dir = std::cos(psi) * e1 + std::sin(psi) * e2;
-    double s = 0;
     for (double f : {0.3, 0.5, 0.7}) {
-      const Eigen::Vector2d uv = cam.project(T.translation() + (r0 + f * (r1 - r0)) * dir);
-      s += gray(gray8, uv.x(), uv.y());
+      uvs.push_back(cam.project(T.translation() + (r0 + f * (r1 - r0)) * dir));
+      if (!uvs.back().allFinite()) continue;
+      x_lo = std::min(x_lo, uvs.back().x()), x_hi = std::max(x_hi, uvs.back().x());
+      y_lo = std::min(y_lo, uvs.back().y()), y_hi = std::max(y_hi, uvs.back().y());
     }
+  }
+  const cv::Rect frame(0, 0, image.cols, image.rows);
+  const cv::Rect box =
+      x_hi < x_lo ? cv::Rect()
+                  : cv::Rect(cv::Point(static_cast<int>(std::floor(std::max(-1.0, x_lo))),
+                                       static_cast<int>(std::floor(std::max(-1.0, y_lo)))),
+                             cv::Point(static_cast<int>(std::min<double>(image.cols, x_hi)) + 2,
+                                       static_cast<int>(std::min<double>(image.rows, y_hi)) + 2)) &
+                        frame;
+  cv::Mat gray8;
+  if (box.area() > 0) {
+    if (image.channels() == 3)
+      cv::cvtColor(image(box), gray8, cv::COLOR_BGR2GRAY);
+    else
+      gray8 = image(box);
+  }
+  auto sample = [&](const Eigen::Vector2d& uv) {
+    // Off the image (as the whole image's bounds say): unknown.
+    if (!(uv.x() >= 1 && uv.y() >= 1 && uv.x() <= image.cols - 2 && uv.y() <= image.rows - 2))
+      return std::numeric_limits<double>::quiet_NaN();
+    return gray(gray8, uv.x() - box.x, uv.y() - box.y, /*checked=*/false);
+  };
+  std::vector<double> profile(n);
+  for (int k = 0; k < n; ++k) {
+    double s = 0;
+    for (int j = 0; j < 3; ++j) s += sample(uvs[3 * k + j]);
     profile[k] = s / 3;
   }
   const double r_mid = 0.5 * (r0 + r1);
