@@ -9,6 +9,31 @@
 // slots make the correspondences unique, which removes the two-fold ambiguity of a
 // circle's pose.
 //
+// A coarse detection (edge_sigma_px > 0: a learned detector's own ellipse, whose size
+// can be 10-40 % off on images unlike its training) with depth is first redone
+// (ConnectorPose::edges says which):
+//  a. the rim in the depth alone: the nearest surface under it (3rd percentile of the
+//     depth within 1.2 of its rim ellipse), the RANSAC plane of the depth pixels from
+//     3 mm before it to R + 3 mm behind it within 1.4 expected rim radii f R / z of its
+//     centre (a plane that leaves the nearest points off, the tank behind, gives way to
+//     the plane of the rest); that face's boundary pixels on the plane; the centre by
+//     RANSAC over three-point circles within 12 % of the rim's or the bore's radius,
+//     scored by the boundary points on either circle; then one centre for both circles
+//     (as step 2 below), trimmed at 3 rms. Refused when the fitted rim or bore radius is
+//     more than max_radius_error off the model's or the rim boundary covers fewer than
+//     18 of 36 angle sectors. The detection: the model's circles about that centre on
+//     that plane, projected, the coarse slots on them, edge_sigma_px the centre's
+//     1 sigma (the fit's covariance times edge_correlation_points and half a depth
+//     pixel, in quadrature) in pixels (edges "depth", depth_mode "circle");
+//  b. the colour edges re-sought (refineConnectorDetection, either polarity) from that
+//     rim, or without one from the coarse ellipse scaled to f R / z for the lower
+//     quartile and the median of the depth inside it; taken (edges "reseeded") when the
+//     refined rim's major semi-axis is within max_radius_error of f R / z and, with a
+//     depth rim, its centre within max(2 px, 3 edge sigmas) of that rim's;
+//  c. else the depth's rim (a) when there is one, else the coarse detection ("coarse").
+// The pose then follows from the redone detection as below. The depth fixes the
+// position; the slot turn stays the colour image's (step 3).
+//
 // With depth, the plane (depth_mode "plane", the result when it succeeds):
 //  1. RANSAC plane fit (then least squares on the inliers) of the depth pixels on the
 //     rim's front face, between the detected rim and bore ellipses: the face plane
@@ -70,7 +95,8 @@
 // to the symmetry. vdock reports the equivalent pose whose connector x axis makes
 // the smallest angle with the camera's x axis (canonicalConnectorPose).
 //
-// Cost: about 1-2 ms (plane fits over some thousand pixels, a few PnP calls).
+// Cost: about 1-2 ms (plane fits over some thousand pixels, a few PnP calls); a coarse
+// detection redone with the depth about 2 ms more.
 
 #include <cstdint>
 #include <limits>
@@ -87,7 +113,8 @@ namespace vdock {
 
 struct ConnectorPoseOptions {
   bool use_depth = true;
-  // A coarse detection (edge_sigma_px > 0) re-sought at the rim size its depth implies.
+  // A coarse detection (edge_sigma_px > 0) redone with the depth ("A coarse detection"
+  // above); false: taken as it is.
   bool reseed_coarse_with_depth = true;
   int plane_ransac_iterations = 80;  // >= 1
   double plane_inlier_mm = 2.0;      // > 0
