@@ -843,7 +843,12 @@ bool depthCircleAt(double z, const ConnectorDetection& det, const cv::Mat& depth
   d.slots_found = false;
   d.score = det.score;
   const double pixel_mm = z / f;
-  const double var = centre_cov.trace() * o.edge_correlation_points + std::pow(0.5 * pixel_mm, 2);
+  // A boundary that is not quite a circle (holes in the face's depth along it) moves
+  // the centre by about its residual rms, more the less of the circle it covers.
+  const double sectors = static_cast<double>(std::count(sector.begin(), sector.end(), true));
+  const double shape_mm = rms * 36.0 / sectors;
+  const double var = centre_cov.trace() * o.edge_correlation_points + std::pow(0.5 * pixel_mm, 2) +
+                     shape_mm * shape_mm;
   d.edge_sigma_px = std::sqrt(var) / pixel_mm;
   *out = std::move(d);
   return true;

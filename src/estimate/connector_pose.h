@@ -23,8 +23,9 @@
 //     more than max_radius_error off the model's or the rim boundary covers fewer than
 //     18 of 36 angle sectors. The detection: the model's circles about that centre on
 //     that plane, projected, the coarse slots on them, edge_sigma_px the centre's
-//     1 sigma (the fit's covariance times edge_correlation_points and half a depth
-//     pixel, in quadrature) in pixels (edges "depth", depth_mode "circle");
+//     1 sigma (the fit's covariance times edge_correlation_points, half a depth
+//     pixel, and the fit's residual rms times 36 / covered sectors for a boundary that
+//     is not quite a circle, in quadrature) in pixels (edges "depth", depth_mode "circle");
 //  b. the colour edges re-sought (refineConnectorDetection, either polarity) from that
 //     rim, or without one from the coarse ellipse scaled to f R / z for the lower
 //     quartile and the median of the depth inside it; taken (edges "reseeded") when the
