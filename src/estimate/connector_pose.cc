@@ -66,8 +66,9 @@ Plane fitPlaneLeastSquares(const std::vector<Eigen::Vector3d>& pts) {
 }
 
 // Bilinear grey level; NaN off the image (unknown to the notch search).
-double gray(const cv::Mat& img, double x, double y) {
-  if (x < 1 || y < 1 || x > img.cols - 2 || y > img.rows - 2)
+// checked = false: the caller has checked that (x, y) and (x + 1, y + 1) are inside.
+double gray(const cv::Mat& img, double x, double y, bool checked = true) {
+  if (checked && (x < 1 || y < 1 || x > img.cols - 2 || y > img.rows - 2))
     return std::numeric_limits<double>::quiet_NaN();
   const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
   const double fx = x - x0, fy = y - y0;
@@ -363,23 +364,48 @@ char* fmt(char* buf, size_t size, const char* f, double a, double b = 0, double 
 double slotTurn(const cv::Mat& image, const PinholeCamera& cam, const ConnectorModel& model,
                 const Eigen::Isometry3d& T, double fallback, double* sigma, ConnectorPose* pose) {
   std::string* reason = &pose->slot_reason;
-  cv::Mat gray8;
-  if (image.channels() == 3)
-    cv::cvtColor(image, gray8, cv::COLOR_BGR2GRAY);
-  else
-    gray8 = image;
   const Eigen::Vector3d e1 = T.linear().col(0), e2 = T.linear().col(1);
   const int n = 720;
-  std::vector<double> profile(n);
   const double r0 = model.boreRadiusMm(), r1 = model.outerRadiusMm();
+  // The sample points first; only the image region they fall in is converted to grey.
+  std::vector<Eigen::Vector2d> uvs;
+  uvs.reserve(3 * n);
+  double x_lo = 1e9, y_lo = 1e9, x_hi = -1e9, y_hi = -1e9;
   for (int k = 0; k < n; ++k) {
     const double psi = 2 * kPi * k / n;
     const Eigen::Vector3d dir = std::cos(psi) * e1 + std::sin(psi) * e2;
-    double s = 0;
     for (double f : {0.3, 0.5, 0.7}) {
-      const Eigen::Vector2d uv = cam.project(T.translation() + (r0 + f * (r1 - r0)) * dir);
-      s += gray(gray8, uv.x(), uv.y());
+      uvs.push_back(cam.project(T.translation() + (r0 + f * (r1 - r0)) * dir));
+      if (!uvs.back().allFinite()) continue;
+      x_lo = std::min(x_lo, uvs.back().x()), x_hi = std::max(x_hi, uvs.back().x());
+      y_lo = std::min(y_lo, uvs.back().y()), y_hi = std::max(y_hi, uvs.back().y());
     }
+  }
+  const cv::Rect frame(0, 0, image.cols, image.rows);
+  const cv::Rect box =
+      x_hi < x_lo ? cv::Rect()
+                  : cv::Rect(cv::Point(static_cast<int>(std::floor(std::max(-1.0, x_lo))),
+                                       static_cast<int>(std::floor(std::max(-1.0, y_lo)))),
+                             cv::Point(static_cast<int>(std::min<double>(image.cols, x_hi)) + 2,
+                                       static_cast<int>(std::min<double>(image.rows, y_hi)) + 2)) &
+                        frame;
+  cv::Mat gray8;
+  if (box.area() > 0) {
+    if (image.channels() == 3)
+      cv::cvtColor(image(box), gray8, cv::COLOR_BGR2GRAY);
+    else
+      gray8 = image(box);
+  }
+  auto sample = [&](const Eigen::Vector2d& uv) {
+    // Off the image (as the whole image's bounds say): unknown.
+    if (!(uv.x() >= 1 && uv.y() >= 1 && uv.x() <= image.cols - 2 && uv.y() <= image.rows - 2))
+      return std::numeric_limits<double>::quiet_NaN();
+    return gray(gray8, uv.x() - box.x, uv.y() - box.y, /*checked=*/false);
+  };
+  std::vector<double> profile(n);
+  for (int k = 0; k < n; ++k) {
+    double s = 0;
+    for (int j = 0; j < 3; ++j) s += sample(uvs[3 * k + j]);
     profile[k] = s / 3;
   }
   const double r_mid = 0.5 * (r0 + r1);
@@ -551,6 +577,283 @@ bool planePose(const ConnectorDetection& det, const cv::Mat& image, const cv::Ma
   return true;
 }
 
+// Candidate distances of the front face under a coarse detection: the valid depth
+// inside its rim ellipse, lower quartile then median (the face is the nearest surface
+// there, the bore lies behind it); the median only when it differs by 3 %. Empty with
+// fewer than min_scale_pixels depth pixels.
+std::vector<double> faceDistanceCandidates(const ConnectorDetection& det, const cv::Mat& depth,
+                                           const ConnectorPoseOptions& o) {
+  const cv::RotatedRect& rim = det.rim_ellipse;
+  std::vector<double> z;
+  const cv::Rect box = rim.boundingRect() & cv::Rect(0, 0, depth.cols, depth.rows);
+  for (int v = box.y; v < box.y + box.height; ++v) {
+    const uint16_t* row = depth.ptr<uint16_t>(v);
+    for (int u = box.x; u < box.x + box.width; ++u)
+      if (row[u] > 0 && insideEllipse(rim, 1.0, u, v)) z.push_back(row[u]);
+  }
+  if (static_cast<int>(z.size()) < o.min_scale_pixels) return {};
+  std::sort(z.begin(), z.end());
+  std::vector<double> out = {z[z.size() / 4]};
+  const double median = z[z.size() / 2];
+  if (std::fabs(median - out[0]) > 0.03 * median) out.push_back(median);
+  return out;
+}
+
+// The nearest surface under a coarse detection: the 3rd percentile of the valid depth
+// (mm) within 1.2 of its rim ellipse (the connector's face stands in front of the tank;
+// the percentile skips flying pixels). NaN with fewer than min_scale_pixels.
+double nearestDepthUnder(const ConnectorDetection& det, const cv::Mat& depth,
+                         const ConnectorPoseOptions& o) {
+  const cv::RotatedRect& rim = det.rim_ellipse;
+  cv::RotatedRect grown = rim;
+  grown.size.width *= 1.2f;
+  grown.size.height *= 1.2f;
+  std::vector<double> z;
+  const cv::Rect box = grown.boundingRect() & cv::Rect(0, 0, depth.cols, depth.rows);
+  for (int v = box.y; v < box.y + box.height; ++v) {
+    const uint16_t* row = depth.ptr<uint16_t>(v);
+    for (int u = box.x; u < box.x + box.width; ++u)
+      if (row[u] > 0 && insideEllipse(rim, 1.2, u, v)) z.push_back(row[u]);
+  }
+  if (static_cast<int>(z.size()) < o.min_scale_pixels)
+    return std::numeric_limits<double>::quiet_NaN();
+  std::nth_element(z.begin(), z.begin() + z.size() * 3 / 100, z.end());
+  return z[z.size() * 3 / 100];
+}
+
+// The detection's slots are in image-angle order, a cyclic shift of the model's: the
+// shift whose slot-minus-model angles agree best gives them in model order.
+std::vector<double> slotAnglesInModelOrder(const ConnectorDetection& det,
+                                           const ConnectorModel& model) {
+  const size_t m = model.slot_angles_deg.size();
+  std::vector<double> hint;
+  double best_agreement = -1;
+  for (size_t shift = 0; shift < m && det.slot_angle_rad.size() == m; ++shift) {
+    double sx = 0, sy = 0;
+    for (size_t k = 0; k < m; ++k) {
+      const double d = det.slot_angle_rad[(k + shift) % m] - model.slot_angles_deg[k] * kPi / 180;
+      sx += std::cos(d);
+      sy += std::sin(d);
+    }
+    if (std::hypot(sx, sy) > best_agreement + 1e-9) {
+      best_agreement = std::hypot(sx, sy);
+      hint.clear();
+      for (size_t k = 0; k < m; ++k) hint.push_back(det.slot_angle_rad[(k + shift) % m]);
+    }
+  }
+  return hint;
+}
+
+// A coarse detection's colour edges re-sought at the rim size a face distance z
+// implies: the coarse ellipse scaled to the major semi-axis f R / z (a tilt shortens
+// the minor axis only) and refined by the colour edge search (vision/connector_detector.h,
+// either polarity), the detection's slots as the hint. False when the refinement fails
+// or its rim's major semi-axis differs from f R / z by more than max_radius_error.
+bool reseedCoarseAt(double z, const ConnectorDetection& det, const cv::Mat& image,
+                    const PinholeCamera& cam, const ConnectorModel& model,
+                    const ConnectorPoseOptions& o, ConnectorDetection* out) {
+  const cv::RotatedRect& rim = det.rim_ellipse;
+  const double a_rim = 0.5 * std::max(rim.size.width, rim.size.height);
+  if (!(a_rim > 2)) return false;
+  const double a_expected = cam.K()(0, 0) * model.outerRadiusMm() / z;
+  cv::RotatedRect seed = rim;
+  seed.size.width = static_cast<float>(seed.size.width * a_expected / a_rim);
+  seed.size.height = static_cast<float>(seed.size.height * a_expected / a_rim);
+  ConnectorDetection r =
+      refineConnectorDetection(image, model, seed, slotAnglesInModelOrder(det, model));
+  if (!r.detected || r.slot_px.size() != model.slot_angles_deg.size()) return false;
+  const double a = 0.5 * std::max(r.rim_ellipse.size.width, r.rim_ellipse.size.height);
+  if (std::fabs(a / a_expected - 1) > o.max_radius_error) return false;
+  *out = std::move(r);
+  return true;
+}
+
+// The rim found in the depth alone near a coarse detection, at face distance z: the
+// depth pixels within 1.4 expected rim radii of its centre and within R + 10 mm of z,
+// a RANSAC plane of them (the face); the face pixels with a neighbour off the face are
+// its boundary, cast onto the plane; split at the mean of the model's radii about the
+// coarse centre, they give one circle centre shared by the rim and the bore
+// (fitConcentricCircles, trimmed at 3 rms twice). Refused (false) when the fitted rim or
+// bore radius differs from the model's by more than max_radius_error or the rim
+// boundary covers less than half of 36 angle sectors. The detection: the model's rim
+// and bore circles about that centre on that plane, projected (edge points sampled on
+// them), the coarse slots' image angles on them, and edge_sigma_px the centre's
+// 1-sigma (the fit's covariance with edge_correlation_points, and half a depth pixel
+// for the boundary's pixel grid and edge holes, in quadrature) in pixels.
+bool depthCircleAt(double z, const ConnectorDetection& det, const cv::Mat& depth,
+                   const PinholeCamera& cam, const ConnectorModel& model,
+                   const ConnectorPoseOptions& o, ConnectorDetection* out) {
+  const double f = cam.K()(0, 0);
+  const double R = model.outerRadiusMm(), Rb = model.boreRadiusMm();
+  const double reach = 1.4 * f * R / z;
+  const Eigen::Vector2d c0 = det.center_px;
+  const int u0 = std::max(0, static_cast<int>(c0.x() - reach));
+  const int u1 = std::min(depth.cols - 1, static_cast<int>(c0.x() + reach));
+  const int v0 = std::max(0, static_cast<int>(c0.y() - reach));
+  const int v1 = std::min(depth.rows - 1, static_cast<int>(c0.y() + reach));
+  if (u1 - u0 < 4 || v1 - v0 < 4) return false;
+  // 1. Face candidates and their plane.
+  const int w = u1 - u0 + 1, h = v1 - v0 + 1;
+  std::vector<Eigen::Vector3d> pts;
+  std::vector<int> index_of(static_cast<size_t>(w * h), -1);
+  for (int v = v0; v <= v1; ++v) {
+    const uint16_t* row = depth.ptr<uint16_t>(v);
+    for (int u = u0; u <= u1; ++u) {
+      if (row[u] == 0 || row[u] < z - 3.0 || row[u] > z + R + 3.0 ||
+          std::hypot(u - c0.x(), v - c0.y()) > reach)
+        continue;
+      index_of[static_cast<size_t>((v - v0) * w + (u - u0))] = static_cast<int>(pts.size());
+      pts.push_back(row[u] * cam.pixelToRay(Eigen::Vector2d(u, v)));
+    }
+  }
+  std::mt19937_64 rng(o.seed);
+  Plane plane;
+  std::vector<Eigen::Vector3d> inliers;
+  // The face is the nearest plane: one that leaves the nearest points off (the tank
+  // behind) gives way to the plane of the points it leaves.
+  std::vector<Eigen::Vector3d> rest = pts;
+  for (int round = 0; round < 2; ++round) {
+    if (!ransacPlane(rest, o, rng, &plane, &inliers)) return false;
+    std::vector<double> iz;
+    for (const auto& p : inliers) iz.push_back(p.z());
+    std::nth_element(iz.begin(), iz.begin() + iz.size() / 20, iz.end());
+    if (iz[iz.size() / 20] <= z + 5.0) break;
+    if (round == 1) return false;
+    std::vector<Eigen::Vector3d> left;
+    for (const auto& p : rest)
+      if (std::fabs(plane.n.dot(p) - plane.d) >= o.plane_inlier_mm) left.push_back(p);
+    rest.swap(left);
+  }
+  auto onFace = [&](int u, int v) {
+    if (u < u0 || u > u1 || v < v0 || v > v1) return false;
+    const int i = index_of[static_cast<size_t>((v - v0) * w + (u - u0))];
+    return i >= 0 &&
+           std::fabs(plane.n.dot(pts[static_cast<size_t>(i)]) - plane.d) < o.plane_inlier_mm;
+  };
+  // 2. The face's boundary on the plane.
+  const Eigen::Vector3d ref =
+      std::fabs(plane.n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d e1 = (ref - ref.dot(plane.n) * plane.n).normalized();
+  const Eigen::Vector3d e2 = plane.n.cross(e1);
+  const Eigen::Vector3d origin = plane.d * plane.n;
+  auto onPlane = [&](const Eigen::Vector2d& uv) {
+    const Eigen::Vector3d r = cam.pixelToRay(uv);
+    const Eigen::Vector3d p = r * (plane.d / plane.n.dot(r)) - origin;
+    return Eigen::Vector2d(p.dot(e1), p.dot(e2));
+  };
+  std::vector<Eigen::Vector2d> boundary;
+  for (int v = v0; v <= v1; ++v)
+    for (int u = u0; u <= u1; ++u)
+      if (onFace(u, v) &&
+          (!onFace(u - 1, v) || !onFace(u + 1, v) || !onFace(u, v - 1) || !onFace(u, v + 1)))
+        boundary.push_back(onPlane(Eigen::Vector2d(u, v)));
+  // 3. The centre: RANSAC over three-point circles of about the rim's or the bore's
+  // radius, scored by the boundary points on either circle about their centre; then
+  // concentric circles, the points split about the current centre and trimmed.
+  if (boundary.size() < 20) return false;
+  Eigen::Vector2d centre = onPlane(c0);
+  {
+    const double tol = std::max(1.0, 1.5 * z / f);
+    std::uniform_int_distribution<size_t> pick(0, boundary.size() - 1);
+    size_t best = 0;
+    for (int it = 0; it < 300; ++it) {
+      const Eigen::Vector2d &a = boundary[pick(rng)], &b = boundary[pick(rng)],
+                            &c = boundary[pick(rng)];
+      const double den =
+          2 * (a.x() * (b.y() - c.y()) + b.x() * (c.y() - a.y()) + c.x() * (a.y() - b.y()));
+      if (std::fabs(den) < 1e-9) continue;
+      const Eigen::Vector2d q(
+          (a.squaredNorm() * (b.y() - c.y()) + b.squaredNorm() * (c.y() - a.y()) +
+           c.squaredNorm() * (a.y() - b.y())) /
+              den,
+          (a.squaredNorm() * (c.x() - b.x()) + b.squaredNorm() * (a.x() - c.x()) +
+           c.squaredNorm() * (b.x() - a.x())) /
+              den);
+      const double r = (a - q).norm();
+      if (std::fabs(r / R - 1) > 0.12 && std::fabs(r / Rb - 1) > 0.12) continue;
+      if ((q - onPlane(c0)).norm() > 0.5 * R) continue;
+      size_t n = 0;
+      for (const auto& p : boundary) {
+        const double d = (p - q).norm();
+        n += std::fabs(d - R) < tol || std::fabs(d - Rb) < tol;
+      }
+      if (n > best) best = n, centre = q;
+    }
+    if (best < 20) return false;
+  }
+  double ro = R, ri = Rb, rms = 0.5 * (R - Rb);
+  Eigen::Matrix2d centre_cov = Eigen::Matrix2d::Zero();
+  std::vector<Eigen::Vector2d> outer, inner;
+  for (int round = 0; round < 3; ++round) {
+    outer.clear();
+    inner.clear();
+    const double tol = round == 0 ? std::max(1.0, 1.5 * z / f) : std::max(1.0, 3 * rms);
+    for (const auto& p : boundary) {
+      const double r = (p - centre).norm();
+      if (std::fabs(r - ro) < tol)
+        outer.push_back(p);
+      else if (std::fabs(r - ri) < tol)
+        inner.push_back(p);
+    }
+    if (!fitConcentricCircles(outer, inner, &centre, &ro, &ri, &centre_cov)) return false;
+    double ss = 0;
+    for (const auto& p : outer) ss += std::pow((p - centre).norm() - ro, 2);
+    for (const auto& p : inner) ss += std::pow((p - centre).norm() - ri, 2);
+    rms = std::sqrt(ss / std::max<size_t>(1, outer.size() + inner.size()));
+  }
+  if (std::fabs(ro / R - 1) > o.max_radius_error) return false;
+  if (inner.size() >= 10 && std::fabs(ri / Rb - 1) > o.max_radius_error) return false;
+  std::vector<bool> sector(36, false);
+  for (const auto& p : outer) {
+    const double a = std::atan2(p.y() - centre.y(), p.x() - centre.x());
+    sector[std::min<size_t>(35, static_cast<size_t>((a + kPi) / (2 * kPi) * 36))] = true;
+  }
+  if (std::count(sector.begin(), sector.end(), true) < 18) return false;
+  // 4. The detection: the model's circles about that centre, projected.
+  const Eigen::Vector3d C = origin + centre.x() * e1 + centre.y() * e2;
+  auto ellipseOf = [&](double r, std::vector<Eigen::Vector2d>* samples) {
+    std::vector<cv::Point2f> ring;
+    for (int k = 0; k < 90; ++k) {
+      const double t = 2 * kPi * k / 90;
+      const Eigen::Vector2d uv = cam.project(C + r * (std::cos(t) * e1 + std::sin(t) * e2));
+      samples->push_back(uv);
+      ring.emplace_back(static_cast<float>(uv.x()), static_cast<float>(uv.y()));
+    }
+    return cv::fitEllipse(ring);
+  };
+  ConnectorDetection d;
+  d.detected = true;
+  d.rim_ellipse = ellipseOf(R, &d.rim_edge_px);
+  d.bore_ellipse = ellipseOf(Rb, &d.bore_edge_px);
+  d.center_px = cam.project(C);
+  auto rayToEllipse = [&](const cv::RotatedRect& e, double phi) {
+    const double t = e.angle * kPi / 180.0;
+    const Eigen::Vector2d ax(std::cos(t), std::sin(t)), ay(-std::sin(t), std::cos(t));
+    const Eigen::Vector2d u(std::cos(phi), std::sin(phi));
+    const double A = 0.5 * e.size.width, B = 0.5 * e.size.height;
+    const Eigen::Vector2d ec(e.center.x, e.center.y);
+    const double cu = u.dot(ax), su = u.dot(ay);
+    return Eigen::Vector2d(ec + u / std::sqrt(cu * cu / (A * A) + su * su / (B * B)));
+  };
+  for (const double phi : det.slot_angle_rad) {
+    d.slot_px.push_back(rayToEllipse(d.rim_ellipse, phi));
+    d.slot_inner_px.push_back(rayToEllipse(d.bore_ellipse, phi));
+    d.slot_angle_rad.push_back(phi);
+  }
+  d.slots_found = false;
+  d.score = det.score;
+  const double pixel_mm = z / f;
+  // A boundary that is not quite a circle (holes in the face's depth along it) moves
+  // the centre by about its residual rms, more the less of the circle it covers.
+  const double sectors = static_cast<double>(std::count(sector.begin(), sector.end(), true));
+  const double shape_mm = rms * 36.0 / sectors;
+  const double var = centre_cov.trace() * o.edge_correlation_points + std::pow(0.5 * pixel_mm, 2) +
+                     shape_mm * shape_mm;
+  d.edge_sigma_px = std::sqrt(var) / pixel_mm;
+  *out = std::move(d);
+  return true;
+}
+
 // The slot turn on a colour pose's face: the pose turned about its axis, and the
 // rotation covariance about the axis replaced by the turn's variance.
 void applySlotTurn(const cv::Mat& image, const PinholeCamera& cam, const ConnectorModel& model,
@@ -595,16 +898,49 @@ std::string ConnectorPoseOptions::validate() const {
   return "";
 }
 
-ConnectorPose estimateConnectorPose(const ConnectorDetection& det, const cv::Mat& image,
+ConnectorPose estimateConnectorPose(const ConnectorDetection& detection, const cv::Mat& image,
                                     const cv::Mat& depth, const PinholeCamera& cam,
                                     const ConnectorModel& model, const ConnectorPoseOptions& o) {
   throwIfInvalid(o.validate(), "connector pose options");
   ConnectorPose out;
   const size_t n_slots = model.slot_angles_deg.size();
-  if (!det.detected || det.slot_px.size() != n_slots) {
+  if (!detection.detected || detection.slot_px.size() != n_slots) {
     out.reason = "no connector detected";
     return out;
   }
+  // A coarse detection: its rim found in the depth, then its colour edges re-sought at
+  // that size; the colour edges when they agree, else the depth's rim.
+  ConnectorDetection redone;
+  if (o.use_depth && o.reseed_coarse_with_depth && !depth.empty() && detection.edge_sigma_px > 0) {
+    ConnectorDetection from_depth;
+    const double z_near = nearestDepthUnder(detection, depth, o);
+    const bool circle = std::isfinite(z_near) &&
+                        depthCircleAt(z_near, detection, depth, cam, model, o, &from_depth);
+    std::vector<double> zs;
+    if (circle) {
+      zs.push_back(
+          cam.K()(0, 0) * model.outerRadiusMm() /
+          (0.5 * std::max(from_depth.rim_ellipse.size.width, from_depth.rim_ellipse.size.height)));
+    } else {
+      zs = faceDistanceCandidates(detection, depth, o);
+    }
+    for (const double z : zs) {
+      const ConnectorDetection& seed = circle ? from_depth : detection;
+      if (!reseedCoarseAt(z, seed, image, cam, model, o, &redone)) continue;
+      // With a depth rim, the colour rim's centre must agree with it.
+      if (circle && (redone.center_px - from_depth.center_px).norm() >
+                        std::max(2.0, 3 * from_depth.edge_sigma_px))
+        continue;
+      out.edges = "reseeded";
+      break;
+    }
+    if (out.edges.empty() && circle) {
+      redone = std::move(from_depth);
+      out.edges = "depth";
+    }
+  }
+  const ConnectorDetection& det = out.edges.empty() ? detection : redone;
+  if (out.edges.empty()) out.edges = detection.edge_sigma_px > 0 ? "coarse" : "detector";
   const PnpSolution pnp = solveSlotPnp(det, cam, model, o);
   if (!pnp.ok) {
     out.reason = "no pose facing the camera fits the slot points";
@@ -655,7 +991,7 @@ ConnectorPose estimateConnectorPose(const ConnectorDetection& det, const cv::Mat
     Matrix6d fused_cov;
     if (planePose(det, image, depth, cam, model, o, &fused, &fused_cov, &why)) {
       fused.depth_used = true;
-      fused.depth_mode = "plane";
+      fused.depth_mode = out.edges == "depth" ? "circle" : "plane";
       out = fused;
       return report(fused_cov);
     }
