@@ -191,7 +191,7 @@ void runLiveDock(const DockArgs& args) {
         recorder.get());
   } else {
     source = std::make_unique<StereoImageObservations>(std::move(cameras), rig, marker,
-                                                       liveRmgaOptions(scenario),
+                                                       scenarioRmgaOptions(scenario),
                                                        scenario.render.calibration, recorder.get());
   }
 

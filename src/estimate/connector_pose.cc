@@ -51,6 +51,25 @@ struct Plane {
   double d = 0;  // n . p = d, n pointing away from the camera (d > 0)
 };
 
+// Axes in a plane: e1, e2 orthonormal in it, origin its point nearest the camera; a
+// pixel's ray meets the plane at onPlane (those axes' coordinates, mm).
+struct PlaneAxes {
+  explicit PlaneAxes(const Plane& plane) : plane(plane) {
+    const Eigen::Vector3d ref =
+        std::fabs(plane.n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+    e1 = (ref - ref.dot(plane.n) * plane.n).normalized();
+    e2 = plane.n.cross(e1);
+    origin = plane.d * plane.n;
+  }
+  Eigen::Vector2d onPlane(const PinholeCamera& cam, const Eigen::Vector2d& uv) const {
+    const Eigen::Vector3d r = cam.pixelToRay(uv);
+    const Eigen::Vector3d p = r * (plane.d / plane.n.dot(r)) - origin;
+    return Eigen::Vector2d(p.dot(e1), p.dot(e2));
+  }
+  Plane plane;
+  Eigen::Vector3d e1, e2, origin;
+};
+
 Plane fitPlaneLeastSquares(const std::vector<Eigen::Vector3d>& pts) {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const auto& p : pts) mean += p;
@@ -508,16 +527,9 @@ bool planePose(const ConnectorDetection& det, const cv::Mat& image, const cv::Ma
   out->plane_rms_mm = std::sqrt(ss / inliers.size());
 
   // 2. Rim and bore edges on the plane; their common centre.
-  const Eigen::Vector3d ref =
-      std::fabs(plane.n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-  const Eigen::Vector3d e1 = (ref - ref.dot(plane.n) * plane.n).normalized();
-  const Eigen::Vector3d e2 = plane.n.cross(e1);
-  const Eigen::Vector3d origin = plane.d * plane.n;
-  auto onPlane = [&](const Eigen::Vector2d& uv) {
-    const Eigen::Vector3d r = cam.pixelToRay(uv);
-    const Eigen::Vector3d p = r * (plane.d / plane.n.dot(r)) - origin;
-    return Eigen::Vector2d(p.dot(e1), p.dot(e2));
-  };
+  const PlaneAxes axes(plane);
+  const Eigen::Vector3d &e1 = axes.e1, &e2 = axes.e2, &origin = axes.origin;
+  auto onPlane = [&](const Eigen::Vector2d& uv) { return axes.onPlane(cam, uv); };
   std::vector<Eigen::Vector2d> outer, inner;
   for (const auto& uv : det.rim_edge_px) outer.push_back(onPlane(uv));
   for (const auto& uv : det.bore_edge_px) inner.push_back(onPlane(uv));
@@ -731,16 +743,9 @@ bool depthCircleAt(double z, const ConnectorDetection& det, const cv::Mat& depth
            std::fabs(plane.n.dot(pts[static_cast<size_t>(i)]) - plane.d) < o.plane_inlier_mm;
   };
   // 2. The face's boundary on the plane.
-  const Eigen::Vector3d ref =
-      std::fabs(plane.n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-  const Eigen::Vector3d e1 = (ref - ref.dot(plane.n) * plane.n).normalized();
-  const Eigen::Vector3d e2 = plane.n.cross(e1);
-  const Eigen::Vector3d origin = plane.d * plane.n;
-  auto onPlane = [&](const Eigen::Vector2d& uv) {
-    const Eigen::Vector3d r = cam.pixelToRay(uv);
-    const Eigen::Vector3d p = r * (plane.d / plane.n.dot(r)) - origin;
-    return Eigen::Vector2d(p.dot(e1), p.dot(e2));
-  };
+  const PlaneAxes axes(plane);
+  const Eigen::Vector3d &e1 = axes.e1, &e2 = axes.e2, &origin = axes.origin;
+  auto onPlane = [&](const Eigen::Vector2d& uv) { return axes.onPlane(cam, uv); };
   std::vector<Eigen::Vector2d> boundary;
   for (int v = v0; v <= v1; ++v)
     for (int u = u0; u <= u1; ++u)

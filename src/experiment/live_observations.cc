@@ -8,19 +8,6 @@
 
 namespace vdock {
 
-RmgaOptions liveRmgaOptions(const DockingScenario& scenario) {
-  RmgaOptions options;  // as RenderedStereoPerception sets them
-  options.search.generations = scenario.generations_per_frame;
-  options.search.budget_ms = 0;
-  options.detection.threshold = scenario.thresholds.detect_fitness;
-  options.search.ga.population = scenario.render.population;
-  options.tracking.predict_motion = scenario.render.predict_motion;
-  options.blob_consistency.enabled = scenario.render.blob_consistency;
-  options.rotation.contrast_search = scenario.render.axis_contrast_search;
-  options.search.seed = scenario.seed * 0x9E3779B97F4A7C15ULL + 0x5EED;
-  return options;
-}
-
 SessionRecorder::SessionRecorder(const std::filesystem::path& dir) : dir_(dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir_ / "frames", ec);

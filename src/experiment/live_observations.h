@@ -4,11 +4,11 @@
 //
 // StereoImageObservations: a StereoSource (files, sequences, videos paired by order;
 // cameras and GStreamer pipelines paired by arrival time; io/stereo_source.h) and the
-// scenario's RM-GA (liveRmgaOptions: the estimator settings the
-// simulated runs use, no wall-time budget). A missing pair (a gap in a sequence, a late or
-// dead stream, a pair too far apart in time) is an undetected observation (the
-// estimator's missingFrame). The end of either source ends the input. A frame whose size differs
-// from the calibration throws InputError naming the image and the calibration.
+// scenario's RM-GA (scenarioRmgaOptions, rendered_stereo_perception.h: the estimator
+// settings the simulated runs use, no wall-time budget). A missing pair (a gap in a sequence, a
+// late or dead stream, a pair too far apart in time) is an undetected observation (the estimator's
+// missingFrame). The end of either source ends the input. A frame whose size differs from the
+// calibration throws InputError naming the image and the calibration.
 //
 // RenderedReportedPoseObservations: the simulator renders the stereo pair from the pose the
 // vehicle itself reports (LOCAL_POSITION_NED + heading: what vdock sim-vehicle sends), then
@@ -40,9 +40,6 @@
 namespace vdock {
 
 class RenderedStereoPerception;
-
-// The RM-GA settings a docking scenario gives (estimator.*, docking.detect_fitness, seed).
-RmgaOptions liveRmgaOptions(const DockingScenario& scenario);
 
 class SessionRecorder {
  public:

@@ -83,22 +83,27 @@ sim::Scene dockingScene(const DockingScenario& scenario) {
   return scene;
 }
 
+RmgaOptions scenarioRmgaOptions(const DockingScenario& scenario) {
+  RmgaOptions options;
+  options.search.generations = scenario.generations_per_frame;
+  options.search.budget_ms = 0;  // fixed work per frame: reproducible
+  options.detection.threshold = scenario.thresholds.detect_fitness;
+  options.search.ga.population = scenario.render.population;
+  options.tracking.predict_motion = scenario.render.predict_motion;
+  options.blob_consistency.enabled = scenario.render.blob_consistency;
+  options.rotation.contrast_search = scenario.render.axis_contrast_search;
+  // The estimator's random stream differs from the camera noise's and the thrusters'.
+  options.search.seed = scenario.seed * 0x9E3779B97F4A7C15ULL + 0x5EED;
+  return options;
+}
+
 RenderedStereoPerception::RenderedStereoPerception(const DockingScenario& scenario)
     : scenario_(scenario), scene_(dockingScene(scenario)) {
   T_pool_world_ = scenario_.rovWorldInPool();
   T_pool_marker_ = T_pool_world_ * scenario_.T_world_marker();
   renderer_ = std::make_unique<sim::StereoRenderer>(scene_);
-  RmgaOptions options;
-  options.search.generations = scenario_.generations_per_frame;
-  options.search.budget_ms = 0;  // fixed work per frame: reproducible
-  options.detection.threshold = scenario_.thresholds.detect_fitness;
-  options.search.ga.population = scenario_.render.population;
-  options.tracking.predict_motion = scenario_.render.predict_motion;
-  options.blob_consistency.enabled = scenario_.render.blob_consistency;
-  options.rotation.contrast_search = scenario_.render.axis_contrast_search;
-  // The estimator's random stream differs from the camera noise's and the thrusters'.
-  options.search.seed = scenario_.seed * 0x9E3779B97F4A7C15ULL + 0x5EED;
-  estimator_ = std::make_unique<RmgaEstimator>(scene_.rig, scene_.marker, options);
+  estimator_ =
+      std::make_unique<RmgaEstimator>(scene_.rig, scene_.marker, scenarioRmgaOptions(scenario_));
 }
 
 RenderedStereoPerception::~RenderedStereoPerception() = default;

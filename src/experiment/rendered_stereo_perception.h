@@ -54,6 +54,11 @@ struct PerceivedFrame {
 // have, and a vehicle start or marker outside the pool.
 sim::Scene dockingScene(const DockingScenario& scenario);
 
+// The scenario's RM-GA settings (generations, threshold, population, prediction, blob
+// consistency, contrast search; a fixed work per frame, seeded from the scenario's seed
+// on a stream of its own), shared by the rendered and the live perception.
+RmgaOptions scenarioRmgaOptions(const DockingScenario& scenario);
+
 class RenderedStereoPerception : public Perception {
  public:
   explicit RenderedStereoPerception(const DockingScenario& scenario);

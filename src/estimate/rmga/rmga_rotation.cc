@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "estimate/rmga/pose_hypotheses.h"
 #include "geometry/se3.h"
 
 namespace vdock {
@@ -84,17 +85,6 @@ Eigen::Isometry3d rotationByPrior(const MarkerModel& model, const Eigen::Isometr
   return best;
 }
 
-namespace {
-// The largest move of a sphere's centre between poses A and B, in that sphere's radii.
-double largestSphereMoveRadii(const MarkerModel& model, const Eigen::Isometry3d& A,
-                              const Eigen::Isometry3d& B) {
-  double moved = 0.0;
-  for (const auto& s : model.spheres)
-    moved = std::max(moved, (A * s.center_mm - B * s.center_mm).norm() / s.radius_mm);
-  return moved;
-}
-}  // namespace
-
 void resolveUnobservableRotation(const StageFrame& frame, const RotationOptions& o,
                                  const Eigen::Isometry3d* last_fully_seen, PoseState* pose) {
   if (!o.resolve) return;
@@ -130,7 +120,7 @@ void resolveUnobservableRotation(const StageFrame& frame, const RotationOptions&
       pose->located_rms_px = c.fit_rms_px;
       // Where the fitness saw every sphere already, taken only when it moves one off the
       // place the fitness saw it at.
-      if (!pose->fully_seen || largestSphereMoveRadii(frame.model, c.T_left_marker, pose->T) >
+      if (!pose->fully_seen || largestSphereShiftRadii(frame.model, c.T_left_marker, pose->T) >
                                    o.contrast_min_move_radii) {
         pose->on_located_centres = true;
         pose->adopt(c.T_left_marker, frame.fitness);
