@@ -19,7 +19,7 @@
 #include "apps/vdock/sharded_run.h"
 #include "core/error.h"
 #include "core/json_file.h"
-#include "estimate/pose_json.h"
+#include "core/pose_json.h"
 #include "experiment/arm_experiment.h"
 #include "experiment/connector_detectors.h"
 #include "geometry/se3.h"

@@ -25,7 +25,7 @@
 #include "camera/stereo_rig.h"
 #include "core/error.h"
 #include "core/json_file.h"
-#include "estimate/pose_json.h"
+#include "core/pose_json.h"
 #include "estimate/rmga/fitness_map.h"
 #include "estimate/rmga/rmga_estimator.h"
 #include "experiment/fitness_map_figure.h"

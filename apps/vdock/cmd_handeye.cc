@@ -8,12 +8,12 @@
 
 #include "apps/vdock/command.h"
 #include "core/error.h"
+#include "core/pose_json.h"
 #include "estimate/hand_eye_motions.h"
 #include "estimate/hand_eye_park_martin.h"
 #include "estimate/hand_eye_pose_list.h"
 #include "estimate/hand_eye_tcp_touch.h"
 #include "estimate/hand_eye_tsai.h"
-#include "estimate/pose_json.h"
 
 namespace vdock::app {
 namespace {

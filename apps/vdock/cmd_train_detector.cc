@@ -28,7 +28,7 @@
 #include "camera/stereo_rig.h"
 #include "core/error.h"
 #include "core/json_file.h"
-#include "estimate/pose_json.h"
+#include "core/pose_json.h"
 #include "learn/connector_detector_training.h"
 #include "learn/learned_connector_detector.h"
 #include "sim/connector_trials.h"

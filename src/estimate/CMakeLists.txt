@@ -12,7 +12,6 @@ set(VDOCK_PNP_SOURCES
   camera_pose_from_points.cc
   circle_pose_from_ellipse.cc)
 set(VDOCK_HANDEYE_SOURCES
-  pose_json.cc
   hand_eye_tcp_touch.cc
   hand_eye_motions.cc
   hand_eye_park_martin.cc

@@ -2,7 +2,7 @@
 
 #include "core/error.h"
 #include "core/json_file.h"
-#include "estimate/pose_json.h"
+#include "core/pose_json.h"
 
 namespace vdock {
 

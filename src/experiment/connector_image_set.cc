@@ -12,8 +12,8 @@
 #include "camera/stereo_rig.h"
 #include "core/error.h"
 #include "core/json_file.h"
+#include "core/pose_json.h"
 #include "estimate/connector_pose.h"
-#include "estimate/pose_json.h"
 #include "experiment/shard.h"
 #include "sim/connector_trials.h"
 

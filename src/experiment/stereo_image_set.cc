@@ -5,7 +5,7 @@
 
 #include "core/error.h"
 #include "core/json_file.h"
-#include "estimate/pose_json.h"
+#include "core/pose_json.h"
 #include "experiment/accuracy_sweep.h"
 #include "io/image_source.h"
 

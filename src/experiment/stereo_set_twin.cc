@@ -9,7 +9,7 @@
 #include "camera/stereo_rig.h"
 #include "core/error.h"
 #include "core/json_file.h"
-#include "estimate/pose_json.h"
+#include "core/pose_json.h"
 #include "experiment/accuracy_sweep.h"
 #include "sim/scene.h"
 #include "sim/stereo_renderer.h"

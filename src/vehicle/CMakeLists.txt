@@ -13,7 +13,7 @@ set(VDOCK_ARM_TESTS
   aubo_i10_inverse_kinematics_test.cc)
 
 vdock_add_library(vdock_vehicle SOURCES ${VDOCK_ROV_SOURCES} ${VDOCK_ARM_SOURCES}
-  DEPS vdock_estimate vdock_mavlink vdock_geometry vdock_core Threads::Threads)
+  DEPS vdock_mavlink vdock_geometry vdock_core Threads::Threads)
 vdock_add_test(vehicle_test SOURCES ${VDOCK_ROV_TESTS} DEPS vdock_vehicle)
 # The MAVLink vehicle and the ArduSub stand-in (real UDP sockets on localhost).
 vdock_add_test(vehicle_mavlink_test SOURCES mavlink_vehicle_test.cc DEPS vdock_vehicle)

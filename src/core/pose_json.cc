@@ -1,9 +1,8 @@
-#include "estimate/pose_json.h"
+#include "core/pose_json.h"
 
 #include <cmath>
 
 #include "core/error.h"
-#include "geometry/se3.h"
 
 namespace vdock {
 
@@ -29,7 +28,11 @@ Eigen::Isometry3d requirePose(const nlohmann::json& object, const std::string& f
   const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
   if (n < 1e-9)
     throw InputError(source, path + field + ".quaternion_wxyz", "expected a non-zero quaternion");
-  return makePose(Eigen::Quaterniond(q[0], q[1], q[2], q[3]), Eigen::Vector3d(t[0], t[1], t[2]));
+  // As geometry's makePose (core comes before geometry in the layer order).
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+  T.translation() = Eigen::Vector3d(t[0], t[1], t[2]);
+  return T;
 }
 
 nlohmann::json poseToJson(const Eigen::Isometry3d& T) {
