@@ -50,12 +50,15 @@ endif()
 
 include(cmake/vdock.cmake)
 
-# Layers, in dependency order: a layer depends only on the layers listed before it.
-foreach(layer core geometry camera target io vision learn estimate sim vehicle control experiment)
+# Layers, in dependency order: a layer depends only on the layers listed before it
+# (checked on the libraries' links at configure time by vdock_check_layers).
+set(VDOCK_LAYERS core geometry camera target io vision learn estimate sim vehicle control experiment)
+foreach(layer ${VDOCK_LAYERS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${layer}/CMakeLists.txt)
     add_subdirectory(src/${layer})
   endif()
 endforeach()
+vdock_check_layers(${VDOCK_LAYERS})
 add_subdirectory(apps/vdock)
 if(VDOCK_BUILD_TESTS)
   add_subdirectory(tests)

@@ -16,12 +16,31 @@ vdock_add_test(fitness_map_test SOURCES fitness_map_test.cc DEPS vdock_estimate 
 add_executable(make_example_pair support/make_example_pair.cc)
 target_link_libraries(make_example_pair PRIVATE vdock_test_support vdock_core opencv_imgcodecs)
 
-# cli_experiment_test.cc: the experiment and learned-detector commands in their quick forms.
-vdock_add_test(cli_test SOURCES cli_test.cc cli_experiment_test.cc DEPS vdock_core)
+vdock_add_test(cli_test SOURCES cli_test.cc DEPS vdock_core)
 target_compile_definitions(cli_test PRIVATE VDOCK_BINARY="$<TARGET_FILE:vdock>"
   VDOCK_MAKE_EXAMPLE="$<TARGET_FILE:make_example_pair>" VDOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_test vdock make_example_pair)
 target_include_directories(cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# The experiment and learned-detector commands in their quick forms (cli_experiment_test.cc).
+# Labelled no_sanitizer (and cost): whole quick sweeps through the CLI, 10-60 s each under
+# the sanitizers (200 s of the stage's CPU), so test.sh runs them in the Release stage only.
+# The code they drive runs under ASan + UBSan through other tests: runDockingTrial and the
+# docking-lighting/-sweep writers (experiment_test RunDockingTrial.*, DockingTrials.*,
+# Cli.DockWritesLogSummaryAndPlotsAndEndsAtItsTimeout), runLedCurrent (RunLedCurrent.*),
+# the arm-range trials (experiment_arm_test ArmRangeTrials.*), train-detector through the
+# CLI (CliArm.TrainDetectorPacksACyclesSetAndTrainsOnItAndRefusesAForeignConnector, learn_test
+# ConnectorDetectorTraining.*), evaluate-connector through the CLI (CliArm.EvaluateConnector*).
+if(VDOCK_BUILD_TESTS)
+  include(GoogleTest)
+  add_executable(cli_experiment_test cli_experiment_test.cc)
+  target_link_libraries(cli_experiment_test PRIVATE vdock_core GTest::gtest GTest::gtest_main)
+  target_compile_definitions(cli_experiment_test PRIVATE VDOCK_BINARY="$<TARGET_FILE:vdock>"
+    VDOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(cli_experiment_test vdock)
+  target_include_directories(cli_experiment_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  gtest_discover_tests(cli_experiment_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
+    LABELS "no_sanitizer;cost")
+endif()
 
 # The connector, hand-eye and arm-experiment commands (issue 5).
 vdock_add_test(cli_arm_test SOURCES cli_arm_test.cc DEPS vdock_core opencv_imgcodecs)
