@@ -1,21 +1,11 @@
 #pragma once
-// The docking station's mechanical tolerance, and the verdict "docked" judged from the
-// vehicle's TRUE pose against it.
-//
-// The seat is the pose the seed's approach ends at, in the seed's relative axes
-// (relative_pose.h): depth x = approach_end_x_mm, and the servo set-point's y, z and yaw.
-// A vehicle is docked when its true relative pose p is inside the box
-//   |p.x - x_seat| <= x_mm,  |p.y - y_seat| <= y_mm,  |p.z - z_seat| <= z_mm,
-//   |p.yaw - yaw_seat| <= yaw   (wrapped to +-pi)
-// i.e. where the station's funnel takes the vehicle in and its latch engages. The box is a
-// property of the station, not of the vehicle's estimator or controller: only reporting code
-// (the docking loop's result, the experiments) may call withinDockTolerance with a true
-// pose; the estimator and the state machine never see it.
-//
-// Scenario key (docking_scenario.h): "docking": {"tolerance": {"x_mm": 50, "y_mm": 50,
-// "z_mm": 50, "yaw_deg": 10}}; each value must be > 0 (yaw below 180 deg). The defaults are a
-// funnel's capture for this vehicle and marker, chosen in docs/docking.md (the section
-// "docking judged from outside").
+// The docking station's mechanical tolerance and the verdict "docked" judged from the
+// vehicle's TRUE pose: docked when the true relative pose (relative_pose.h axes) is within
+// x_mm, y_mm, z_mm and yaw (wrapped to +-pi) of the seat (x = approach_end_x_mm and the
+// servo set-point's y, z, yaw). Only reporting code (the loop's result, the experiments) may
+// call withinDockTolerance with a true pose; the estimator and the state machine never see
+// it. Scenario key docking.tolerance (docs/file_formats.md); each value > 0, yaw < 180 deg.
+// Why these defaults (50, 50, 50 mm, 10 deg): docs/history/docking_sessions.md, "Session 9".
 
 #include <cmath>
 

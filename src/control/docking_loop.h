@@ -1,25 +1,12 @@
 #pragma once
-// The closed docking loop: ROV physics at physics_rate_hz (RK4, fixed step), perception
-// and the DockingStateMachine at frame_rate_hz, thruster voltages held between control
-// periods (zero-order hold). Runs on simulated time until the machine is Docked or
-// Aborted (its timeout), so a run always ends.
-//
-// Control period k happens at t_k = k / frame_rate_hz (t_0 = 0), on the first physics
-// step at or after t_k; the observation is taken of the state at that step and its
-// command reaches the thrusters control_latency_s later (the scenario's
-// timing.control_latency_s: the time to grab, estimate and send; 0 applies it at once).
-//
-// The loop knows the marker's world pose from the scenario for two uses only: logging the
-// true relative pose beside the estimate, and judging the run's outcome once it is over.
-// It never passes either to control.
-//
-// The outcome is judged from outside (dock_tolerance.h): a run is docked when the vehicle's
-// TRUE relative pose at the run's last control period (the one that entered Docked or
-// Aborted) is within the scenario's dock_tolerance about dockSeat(thresholds). The state
-// machine's own verdict (it entered Docked on its estimates) is reported beside it as
-// docked_by_estimate; the two disagree when the estimate was wrong at the seat (docked by
-// estimate only) or when the vehicle sat in the seat while the machine never judged it
-// docked before the timeout (docked by truth only).
+// The closed docking loop on simulated time: ROV physics at physics_rate_hz (RK4, fixed
+// step), perception and the DockingStateMachine at frame_rate_hz, thruster voltages held
+// between periods and applied control_latency_s after the frame. Runs until Docked or
+// Aborted (the timeout), so a run always ends. The marker's true pose is used only to log
+// the truth beside the estimate and to judge the outcome afterwards: docked when the
+// vehicle's TRUE relative pose at the last period is inside the scenario's dock_tolerance
+// (dock_tolerance.h), with the machine's own verdict reported beside it
+// (docked_by_estimate). Control never receives the truth. Details: docs/docking.md.
 
 #include <filesystem>
 #include <functional>

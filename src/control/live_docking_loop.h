@@ -1,23 +1,13 @@
 #pragma once
-// The docking loop on the wall clock against a DockingVehicle (vehicle/docking_vehicle.h):
-// a real autopilot over MAVLink, with the cameras from any input. The simulated-time loop
-// is docking_loop.h; both drive the same DockingStateMachine.
-//
-// Per control period k (at k / frame_rate_hz after the start when pacing, else as fast as
-// the source gives frames; a late period is not made up, so a slow estimator lowers the
-// rate instead of bursting):
-//   1. stop when interrupted (kInterrupted), when the vehicle is not alive (kVehicleLost),
-//      after max_duration_s (kDurationReached);
-//   2. the next observation from the source (false: kEndOfInput), stamped with the wall
-//      time since the start;
-//   3. the vehicle's navigation (heading, depth) into the state machine with it;
-//   4. the command to the vehicle: the machine's voltages, except NEUTRAL whenever the
-//      machine has no target to act on (Search, LostTarget) or is finished (Docked,
-//      Aborted). So on a real vehicle the search aids' thrusts (creep, sweep, depth hold:
-//      ArduSub's ALT_HOLD holds depth at neutral) are never sent: target loss means neutral.
-//   5. the period's row to on_period, then stop on Docked (kDocked) or Aborted (kAborted).
-// Whatever ends the loop, the last command sent is neutral. Disarming is the vehicle's
-// business (MavlinkVehicle::shutdown), done by the caller after this returns.
+// The docking loop on the wall clock against a DockingVehicle (vehicle/docking_vehicle.h): a
+// real autopilot over MAVLink, cameras from any input; the same DockingStateMachine as the
+// simulated loop (docking_loop.h). Per control period: stop when interrupted, when the
+// vehicle is not alive or after max_duration_s; take the next observation (end of input
+// stops); feed the vehicle's heading and depth with it; send the machine's voltages, but
+// NEUTRAL whenever it has no target (Search, LostTarget) or is finished, so the search aids'
+// thrusts are never sent to a real vehicle; report the period; stop on Docked or Aborted.
+// A late period is not made up. Whatever ends the loop, the last command sent is neutral;
+// disarming is the caller's (MavlinkVehicle::shutdown).
 
 #include <atomic>
 #include <functional>

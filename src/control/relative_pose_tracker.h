@@ -1,44 +1,13 @@
 #pragma once
-// A track of the relative pose (x, y, z, yaw) between the estimator and the docking
-// controller (ours; the seeds feed the raw estimate to the P controller).
-//
-// Why: at 650-900 mm in turbid water the RM-GA's estimate is noisy and on some frames
-// wrong by far more than its noise (yaw flipped by 120-360 deg, x off by 100 mm); a P
-// controller turns each such frame into a full-scale command. The tracker
-//   - filters each axis with a constant-velocity Kalman filter [Kalman1960] (white acceleration
-//     process noise; measurement noise growing with range, the stereo depth error
-//     as x^2 and the lateral and yaw errors as x, from the figures at reference_range_mm),
-//     which also gives the controller a rate for its derivative term;
-//   - gates every measurement on its innovation: the squared Mahalanobis distance of the
-//     4-D innovation must be <= gate_chi2 (default 18.5, the 99.9 % point of chi-square
-//     with 4 degrees of freedom); a rejected measurement is reported as such and the
-//     track coasts on its prediction;
-//   - confirms a new track only after confirm_updates consecutive consistent
-//     measurements (a tentative track is not usable), so a single wrong detection while
-//     searching cannot start the servoing;
-//   - replaces a confirmed track by a rival when reinit_after_rejects consecutive
-//     measurements were rejected by the track but agree with each other (the track, not
-//     the measurements, was wrong: e.g. it was confirmed on a stale pose);
-//   - with a heading sensor (the vehicle's AHRS yaw and gyro rate), filters in
-//     heading-stabilised axes: the measurement is moved to the vehicle origin (the camera's
-//     lever arm camera_x_mm, camera_y_mm) and turned by the heading, so that a turn of the
-//     vehicle, which sweeps the marker across the image at range times the turn rate, is no
-//     longer motion the filter has to follow; only the vehicle's translation and the
-//     heading's drift are. The output is turned back with the latest heading, and the rate
-//     the controller sees is the translation rate in vehicle axes and, for yaw, the stabilised
-//     yaw's rate minus the gyro's yaw rate. (The measurement covariance is rotated per axis,
-//     its cross term neglected: fine for the +-30 deg headings of an approach.)
-//   - optionally rejects any measurement whose tilt (the angle between the dock's
-//     vertical axis and the vehicle's) exceeds max_tilt: for a vehicle that is passively
-//     stable in roll and pitch looking at an upright marker, a large tilt is a wrong pose.
-//     With tilted_position_only a confirmed track still takes such a measurement's position
-//     (x, y, z; standard deviations times tilted_sigma_scale, gated on their 3-D innovation
-//     against position_gate_chi2, 16.3 = 99.9 % for 3 dof) but not its yaw: in the sweep's
-//     clear-water logs at 400-480 mm the RM-GA's pose is tilted 60-70 deg for a second or
-//     more (one sphere misplaced) while its position is within 10-25 mm, and a rejected
-//     second loses the target. The yaw coasts on the filter, which with a heading sensor is
-//     the marker's still, heading-stabilised yaw.
-// It sees only the estimator's relative poses and their times, never ground truth.
+// A track of the relative pose (x, y, z in mm, yaw in rad; relative_pose.h axes) between the
+// estimator and the docking controller (ours; the seeds feed the raw estimate to the P
+// controller). Input: the estimator's relative poses with their times, optionally the
+// vehicle's heading and yaw rate; output: the filtered pose and rate, and per measurement
+// whether it was taken, rejected or started a new track. Method: a constant-velocity Kalman
+// filter [Kalman1960] with range-dependent measurement noise, a chi-square innovation gate,
+// confirmation after confirm_updates consistent measurements, a rival track after
+// reinit_after_rejects, heading-stabilised axes with a heading sensor, an optional tilt test.
+// It never sees ground truth. Details: docs/docking.md, "relative_pose_tracker.h".
 
 #include <Eigen/Core>
 
@@ -70,7 +39,7 @@ struct RelativePoseTrackerConfig {
   int confirm_updates = 3;
   int reinit_after_rejects = 4;
   double max_tilt = 0;                // rad; 0 = no tilt test
-  bool tilted_position_only = false;  // take a tilted measurement's position (see above)
+  bool tilted_position_only = false;  // take a tilted measurement's position, not its yaw
   double tilted_sigma_scale = 2.0;
   double position_gate_chi2 = 16.3;
 };

@@ -1,28 +1,13 @@
 #pragma once
-// The seed's per-axis proportional controller (seed 000, §2.4, eq. 1-4):
-//
-//   v1 = kp1 (x_d - x) + 2.5        depth direction (surge channel)
-//   v2 = kp2 (eps3_d - eps3) + 2.5  rotation about the vertical axis (yaw channel)
-//   v3 = kp3 (z_d - z) + 2.5        vertical direction (heave channel)
-//   v4 = kp4 (y_d - y) + 2.5        horizontal direction (sway channel)
-//
-// each clamped to [min_v, max_v]. Voltages come out in the vehicle's channel order
-// (vehicle/rov_dynamics.h: surge, yaw, heave, sway). x, y, z, eps3 are the relative pose
-// of relative_pose.h.
-//
-// Signs: the seed gives no signs. In vdock a voltage above neutral pushes the vehicle
-// along its + axis, and (x, y, z) is the marker seen from the vehicle, which shrinks as the
-// vehicle moves toward it. So every axis needs a negative gain to close the loop (too far:
-// x > x_d, x_d - x < 0, forward thrust needs v1 > 2.5). The same holds for yaw: a dock turned
-// to the right (eps3 > 0) needs a right turn (v2 > 2.5). The defaults are negative.
-//
-// Beyond the seed, optional and off by default: a derivative term per axis on the same
-// error, v_i += kd_i * d/dt(desired_i - estimate_i), with the estimate's rate taken from
-// consecutive estimates by the caller (DockingStateMachine: a first-order filtered
-// difference). kd has the same sign as kp. The seed's P controller is kd = 0.
-//
-// With YawMeasure::kEps3 (the seed's choice) the yaw error is sin(yaw_d / 2) - eps3 and
-// kp2 is in volts per unit eps3; with kYawAngle it is yaw_d - yaw in radians.
+// The seed's per-axis proportional controller (seed 000 §2.4, eq. 1-4, [Seed000]):
+// v_i = kp_i (desired_i - measured_i) + 2.5 V for depth x (surge), eps3 (yaw), z (heave) and
+// y (sway), each clamped to [min_v, max_v] and to command_limit_v off neutral. Input: the
+// relative pose of relative_pose.h (mm; eps3 or yaw in rad) and the set-point; output: the
+// voltages in the vehicle's channel order (surge, yaw, heave, sway; rov_dynamics.h). Beyond
+// the seed, off by default: a derivative term on the caller's estimate rate. The gains are
+// negative (a voltage above neutral pushes along the vehicle's + axis; the marker's x
+// shrinks as the vehicle closes in); why, and the yaw measures: docs/docking.md,
+// "seed_p_controller.h".
 
 #include <array>
 
@@ -56,7 +41,7 @@ struct DerivativeGains {
 
 // Integral gains (ours, all zero = off; V per (mm s), same sign as kp). The seed's P control
 // leaves a steady offset against a constant disturbance: a 0.1 m/s cross current holds the
-// vehicle 25-90 mm off the servo y in the sweep's logs, beyond the 40 mm align tolerance. The
+// vehicle off the servo y, beyond the 40 mm align tolerance (docs/docking.md). The
 // integral is kept by DockingStateMachine (docking_state_machine.h), not by seedPControl.
 struct IntegralGains {
   double x_v_per_mm_s = 0;

@@ -1,33 +1,13 @@
 #pragma once
 // Series of closed-loop docking runs on rendered images (RenderedStereoPerception +
-// DockingLoop), for `vdock experiment docking-lighting` and `docking-sweep`.
-//
-// docking-lighting (seed 000 §3.2, Figs. 10-12): 17 consecutive dockings at 40 FTU while
-// the illuminance steps down from 1280 lx (day) to 80 lx (night). Seed 000 gives the two
-// ends of its Fig. 10 (1280 and 80 lx), not the steps in between; ours are geometric,
-// lux_i = 1280 (80 / 1280)^(i / 16), i = 0..16. Every trial starts from the base
-// scenario's start pose (the seed's pool runs restarted from the same place) with its own
-// noise seed (base seed + i). Seed 000's figures: 17 of 17 docked; about 20 s at 1280 lx
-// (Fig. 11) and 25 s at 80 lx (Fig. 12).
-//
-// docking-sweep (beyond the seed): N seeded runs; per run the start pose is the base
-// start moved by uniform offsets in +-start_offset_mm on each axis and +-start_yaw_deg in
-// yaw, a water current of current_mps in a uniform random horizontal direction,
-// turbidity uniform in [0, max_ftu] and illuminance log-uniform in [80, 1280] lx.
-// Seeding (kept so that committed results reproduce): run i of seed s draws its start,
-// current and water from a generator seeded by s + i, so run i + 1 of seed s and run i
-// of seed s + 1 share start, current and water; their noise seeds (s * 1000 + i) differ.
-//
-// The search heading (docking.search_heading_deg, when the base scenario has one) is not the
-// dock's true facing: a survey gave it, with an error uniform in +-survey_error_deg, drawn by
-// the same generator after the water (so the draws above are those of a sweep without it,
-// and run i + 1 of seed s and run i of seed s + 1 share the survey error too).
-//
-// Every trial is judged from outside (control/dock_tolerance.h, docking_loop.h): docked when
-// the vehicle's true final pose is within the scenario's docking.tolerance about the seat;
-// the state machine's verdict is kept beside it (docked_by_estimate) and the two are
-// compared (DockingVerdictCounts). Each run's failure is classified from its log
-// (dockingFailureReason).
+// DockingLoop) for `vdock experiment docking-lighting` (seed 000 §3.2, Figs. 10-12: 17
+// dockings at 40 FTU, illuminance geometric from 1280 to 80 lx, each from the base start
+// with its own noise seed) and `docking-sweep` (N seeded runs from random starts, currents,
+// turbidity and light, the search heading surveyed with a seeded error). Run i of seed s
+// draws start, current and water from seed s + i (committed results reproduce). Every run
+// is judged from the true final pose (control/dock_tolerance.h) with the state machine's
+// verdict beside it, and its failure classified from its log. Ranges and seeding in full:
+// docs/docking.md, "experiment/docking_trials.h".
 
 #include <cstdint>
 #include <filesystem>

@@ -1,34 +1,13 @@
 #pragma once
-// RGB-D simulation of the refuelling connector on a tank face, as an eye-in-hand
-// RealSense D435i sees it: an 8-bit BGR colour image and a 16-bit depth image in mm
-// aligned to it (0 = no data), both by exact ray casting of the scene.
-//
-// Scene (connector frame, see target/connector_model.h): the connector's front face
-// at z = 0 with its rim (the annulus between bore and outside), the bore down to a
-// valve face at z = bore_floor_mm, the slots cut through the wall, the outer
-// cylinder from z = 0 back to the tank face at z = tank_face_offset_mm, and the
-// tank face, a textured painted plate of half size tank_face_half_size_mm.
-//
-// Sensor: the colour camera's intrinsics (D435i colour 640x480 fx = fy = 613.8,
-// cx 317.1, cy 248.8, or 1280x720 fx = fy = 920.7) for both images. Depth is the
-// camera-frame Z of the surface seen, with
-//   - noise of RMS Z^2 * subpixel / (depth_focal_px * baseline_mm) (Intel's model),
-//   - 1 mm quantisation, no data below min_range_mm or beyond max_range_mm,
-//   - holes where the right imager (at x = +baseline) cannot see the point
-//     (occlusion shadows beside foreground edges), on dark surfaces (IR albedo
-//     below dark_albedo), and on some depth-edge pixels; the other depth-edge
-//     pixels are flying pixels with a depth between foreground and background,
-//   - the invalid band at the left edge of the depth imager, mapped into the
-//     colour image.
-// The depth imager is assumed coincident with the colour camera (ideal alignment).
-//
-// Light: ambient plus one point light near the camera with cast shadows; level
-// scales it from dim (0.15) to bright (2). Colour noise is shot plus read noise.
-// Every random draw comes from the seed: same inputs and seed, same images.
-//
-// Cost: one primary ray per pixel plus a light and a stereo-occlusion ray, and four
-// extra samples on pixels at surface boundaries (anti-aliasing): about 20-40 ms per
-// 640x480 frame on one core.
+// RGB-D simulation of the refuelling connector on a tank face as an eye-in-hand RealSense
+// D435i sees it: an 8-bit BGR colour image and a 16-bit depth image in mm aligned to it
+// (0 = no data), both by exact ray casting of the scene (connector frame:
+// target/connector_model.h; camera: OpenCV frame, the colour intrinsics for both). Depth
+// carries Intel's RMS noise model (Z^2 subpixel / (f b)), 1 mm quantisation, range limits,
+// occlusion and dark-surface holes, flying pixels and the left invalid band; light is
+// ambient plus a point light with cast shadows. Every random draw comes from the seed: same
+// inputs and seed, same images. Scene, sensor and cost in full: docs/simulator.md,
+// "sim/rgbd_renderer.h".
 
 #include <cstdint>
 #include <vector>

@@ -1,34 +1,12 @@
 #pragma once
-// Inherent optical properties of the pool water per colour channel, from its
-// turbidity, and the transmission of the image along a line of sight.
-//
-// Image formation ([Akkaynak2018]; Jaffe-McGlamery forward scatter [Jaffe1990], [McGlamery1980]):
-//   I_c(z) = J_c T0_c(z) + blur_n(J_c Tn_c(z)) + blur_w(J_c Tw_c(z)) + B_c(z)
-// with absorption a_c, scattering b_c, c_c = a_c + b_c and the scattering split by
-// angle into a narrow forward lobe (fraction eta_n, Gaussian of width sigma_n), a
-// wide forward lobe (eta_w, sigma_w) and the rest, lost from the image (eta_l):
-//   T0 = exp(-c z)                                   unscattered
-//   Tn = exp(-(a + (1 - eta_n) b) z) - T0            scattered only by narrow angles
-//   Tw = exp(-(a + eta_l b) z) - exp(-(a + (1 - eta_n) b) z)
-// so that a flat field is attenuated by exp(-beta_D z), beta_D = a + eta_l b. The veil
-// (backscatter of the ambient light field L_amb) follows Akkaynak & Treibitz with its
-// own coefficient: B = B_inf (1 - exp(-beta_B z)), beta_B = c, B_inf = (b / c) L_amb.
-// (A variant that keeps the forward lobes in the path radiance too, beta_B = beta_D
-// and B_inf = eta_l b / (a + eta_l b) L_amb, was tried: with it the passive marker
-// stays visible by day far beyond seed 000's 50 FTU, so it was not kept.)
-// The blur widths grow with the number n = eta b z of scattering events in the lobe
-// at the marker's range: sigma_eff = sigma sqrt(1 + n / 3) (small-angle multiple
-// scattering, events spread along the path).
-//
-// Turbidity: b_mud = k_ftu * FTU * shape_c, a_mud = mud_absorption_ratio * b_mud *
-// absorption shape. The veil's strength: B_inf = (b / c) * v * (E_d + E_u) / (2 pi),
-// v the horizontal radiance of the ambient light field relative to an isotropic field
-// of the same irradiance (light comes mostly from above, so v < 1).
-// The water model has TWO calibration constants, k_ftu and v, fitted together by
-// `vdock calibrate-water` to seed 000 Fig. 9 (see docs/simulator.md): k_ftu sets how
-// fast the marker fades with turbidity, v how much daylight's veil drowns it compared
-// with the night. k_ftu's rule-of-thumb value (0.5-2 /m per NTU, reference.md) makes
-// the seeds' marker invisible.
+// Inherent optical properties of the pool water per colour channel (absorption a, scattering
+// b, forward-scatter lobes; 1/mm) from its turbidity (FTU), and the transmission of the
+// image along a line of sight: unscattered, narrow- and wide-lobe forward-scattered parts
+// and the veil of the ambient light, after [Akkaynak2018] with Jaffe-McGlamery forward
+// scatter [Jaffe1990], [McGlamery1980]. Two calibration constants, k_ftu (fade with
+// turbidity) and v (the daylight veil's strength), are fitted together to seed 000 Fig. 9
+// by `vdock calibrate-water`. The equations, and the variant tried and not kept:
+// docs/simulator.md, "sim/water_optics.h".
 
 #include <Eigen/Core>
 

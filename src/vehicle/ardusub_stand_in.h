@@ -1,30 +1,13 @@
 #pragma once
 // vdock's simulated ROV as an ArduSub stand-in on MAVLink v2: the protocol side of
-// `vdock sim-vehicle`, free of sockets and clocks (the caller passes time and the
-// vehicle's state), so that its rules can be tested frame by frame. What it follows
-// (ArduPilot's ArduSub, GCS_MAVLink.cpp, joystick.cpp, failsafe.cpp):
-//
-// - HEARTBEAT every heartbeat_period_s: type SUBMARINE, autopilot ARDUPILOTMEGA, base mode
-//   CUSTOM_MODE_ENABLED (| SAFETY_ARMED when armed), custom mode = the ArduSub mode number.
-// - Telemetry: ATTITUDE (roll = pitch = 0, yaw wrapped to [-pi, pi], yaw rate) every
-//   attitude_period_s; SCALED_PRESSURE2 (the depth sensor: press_abs = surface_pressure_hpa +
-//   rho g depth / 100) and VFR_HUD (alt = -depth m, heading deg 0..359, groundspeed) every
-//   pressure_period_s; LOCAL_POSITION_NED (the simulator's world position, m, and
-//   velocity) every local_position_period_s when send_local_position.
-// - COMMAND_LONG to this system (or to 0): COMPONENT_ARM_DISARM (param1 1 arm, 0 disarm)
-//   and DO_SET_MODE (param2 = custom mode), answered by COMMAND_ACK (ACCEPTED, or FAILED for
-//   a mode it does not fly; UNSUPPORTED for any other command). SET_MODE likewise, without
-//   an ACK. Modes flown: MANUAL 19, STABILIZE 0, ACRO 1, ALT_HOLD 2.
-// - MANUAL_CONTROL is accepted only from gcs_system_id (SYSID_MYGCS, 255), as ArduSub does,
-//   and only when its target is this system (stricter than ArduSub, which does not check the
-//   target; ArduPilot's Plane and Rover do): others are ignored (counted).
-// - Thrust: none (neutral) while disarmed. Armed: voltagesFromManualControl of the last
-//   accepted MANUAL_CONTROL (manual_control_mapping.h); in ALT_HOLD, while z is within
-//   +-alt_hold_deadband of 500, the heave channel holds the depth at which z entered the
-//   band (P control, depth_hold_v_per_mm per mm of depth error).
-// - Pilot-input failsafe (FS_PILOT_TIMEOUT): armed and no accepted MANUAL_CONTROL for
-//   pilot_input_timeout_s (3 s) -> neutral controls (ALT_HOLD keeps holding depth) until
-//   MANUAL_CONTROL returns; pilotInputFailsafe() reports it.
+// `vdock sim-vehicle`, free of sockets and clocks (the caller passes time and the vehicle's
+// state), so its rules can be tested frame by frame. It follows ArduSub (GCS_MAVLink.cpp,
+// joystick.cpp, failsafe.cpp): heartbeat and telemetry (attitude, pressure depth, VFR_HUD),
+// arm/disarm and mode commands with COMMAND_ACK, MANUAL_CONTROL only from system 255 and to
+// this system, neutral thrust while disarmed, ALT_HOLD depth hold, the pilot-input failsafe.
+// Input: received frames, time (s), the vehicle state; output: frames to send and the
+// thruster voltages. Every rule with its message fields: docs/hardware_mavlink.md,
+// "vehicle/ardusub_stand_in.h".
 
 #include <cstdint>
 #include <string>

@@ -1,32 +1,13 @@
 #pragma once
-// A real autopilot (ArduSub) as the DockingVehicle, over MAVLink v2 (io/mavlink/).
-//
-// vdock speaks as a GCS-class companion: system 255 (ArduSub's SYSID_MYGCS default: ArduSub
-// accepts MANUAL_CONTROL from that system only), component 190 (MAV_COMP_ID_MISSIONPLANNER).
-// A background thread owns the link: it sends HEARTBEAT (type GCS, autopilot INVALID,
-// state ACTIVE) every heartbeat_period_s, and MANUAL_CONTROL every manual_control_period_s
-// (20 Hz by default; >= 10 Hz is required) once connect() succeeded, with the last command
-// (manual_control_mapping.h; neutral x = y = r = 0, z = 500 until the first command);
-// it reads HEARTBEAT (mode, armed), COMMAND_ACK, ATTITUDE (heading, yaw rate), VFR_HUD
-// (alt = minus the depth) and SCALED_PRESSURE2 / SCALED_PRESSURE (depth from press_abs when
-// there is no VFR_HUD: (p - surface_pressure_hpa) * 100 / (water_density * 9.80665)),
-// LOCAL_POSITION_NED (kept, never used for control).
-//
-// connect(): waits up to connect_timeout_s for the vehicle's heartbeat (the first system
-// heard whose HEARTBEAT is not a GCS, or target_system when set) and throws DeviceError
-// when none comes; then, when set_mode, asks for `mode` (COMMAND_LONG DO_SET_MODE with
-// base mode CUSTOM_MODE_ENABLED, ArduSub ALT_HOLD = custom mode 2) and waits until the
-// heartbeat shows it or an ACCEPTED COMMAND_ACK confirms it (ArduSub acknowledges after
-// acting); then, only when `arm`, arms (COMMAND_LONG COMPONENT_ARM_DISARM 1) and waits
-// likewise for the heartbeat's SAFETY_ARMED flag or the ACCEPTED acknowledgement. Each
-// request is repeated every second until command_timeout_s; a refusal or timeout throws
-// DeviceError naming the step and the MAV_RESULT.
-// alive(): false once no vehicle heartbeat came for vehicle_timeout_s (3 s by default); the
-// stream then goes on sending neutral MANUAL_CONTROL (harmless, and right if it returns).
-// shutdown(): sends neutral at once and for shutdown_neutral_s, then, only if vdock armed
-// the vehicle, disarms (repeated until the heartbeat or an ACCEPTED acknowledgement shows
-// it disarmed, or command_timeout_s),
-// then stops the thread. The destructor calls it; it is safe to call twice.
+// A real autopilot (ArduSub) as the DockingVehicle over MAVLink v2 (io/mavlink/), vdock
+// speaking as a GCS-class companion (system 255, component 190). A background thread sends
+// HEARTBEAT and MANUAL_CONTROL (20 Hz, the last command; manual_control_mapping.h) and reads
+// the mode, armed state, heading, yaw rate and depth. connect() waits for the vehicle's
+// heartbeat, optionally sets the mode and arms, each confirmed by heartbeat or COMMAND_ACK;
+// a refusal or timeout throws DeviceError naming the step and the MAV_RESULT. alive() is
+// false after vehicle_timeout_s without a heartbeat. shutdown() (also the destructor) sends
+// neutral, disarms only what vdock armed, stops the thread. Messages and timings in full:
+// docs/hardware_mavlink.md, "vehicle/mavlink_vehicle.h".
 
 #include <atomic>
 #include <condition_variable>

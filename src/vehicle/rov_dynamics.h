@@ -1,34 +1,12 @@
 #pragma once
-// 4-DOF ROV dynamics (surge, sway, heave, yaw) driven by four thruster command
-// voltages, integrated with fixed-step RK4. Model and constants: rov_parameters.h;
-// voltage to thrust: thruster_curve.h.
-//
-// Frames: world x, y horizontal, z down (NED-like); vehicle x forward, y right, z down.
-// Roll and pitch are passively stable and held at zero, so the world pose is
-// (x, y, z, yaw). Internally SI (m, m/s, rad/s, N); T_world_vehicle() gives mm, as the
-// rest of vdock.
-//
-// Thrust allocation: four command channels in the seed's order (seed 000, eq. 1-4):
-//   channel 0 = v1 (depth direction, surge), 1 = v2 (yaw), 2 = v3 (vertical, heave),
-//   3 = v4 (horizontal, sway).
-// Channel i drives one thruster whose thrust T_i (N) enters the generalized force
-// tau = allocation * T, tau = (tau_u N, tau_v N, tau_w N, tau_r N m). The default
-// allocation is one thruster per axis, the yaw channel acting as a couple with a
-// 0.2 m moment arm (estimate: half the BlueROV2 Heavy's horizontal thruster spacing).
-//
-// Water current: a constant world-frame velocity. Damping and Coriolis act on the
-// velocity relative to the water, nu_r = nu - R^T v_current ([Fossen2011]'s relative-velocity
-// model with the rigid and added mass lumped, exact for zero current), so a vehicle with
-// no thrust drifts with the current.
-//
-// Pool limits (optional, RovConfig::limits): the vehicle origin is kept inside an
-// axis-aligned world box (the pool's water volume shrunk by the vehicle's half extent:
-// floor, surface and walls). A step that ends outside is clamped back onto the box and the
-// velocity component pointing out of it (in the world) is zeroed: an inelastic contact,
-// no friction, no bounce. Cheap and enough to stop a run from flying out of the pool.
-//
-// Thruster noise: each thrust is multiplied by (1 + thrust_noise_fraction * n), n ~ N(0,1)
-// drawn per thruster per physics step from a generator seeded by `seed`.
+// 4-DOF ROV dynamics (surge, sway, heave, yaw; roll and pitch held at zero) driven by four
+// thruster voltages in the seed's channel order (surge, yaw, heave, sway; seed 000 eq. 1-4),
+// integrated with fixed-step RK4; the model of [Fossen2011] with damping on the velocity
+// relative to a constant water current. Frames: world x, y horizontal, z down; vehicle x
+// forward, y right, z down. Internally SI (m, m/s, rad/s, N); T_world_vehicle() in mm.
+// Options: pool limits (the origin clamped into a box, outward velocity zeroed) and thrust
+// noise (seeded). Constants: rov_parameters.h; voltage to thrust: thruster_curve.h.
+// Allocation, current and limits in full: docs/docking.md, "vehicle/rov_dynamics.h".
 
 #include <array>
 #include <cstdint>
