@@ -1,37 +1,14 @@
 #pragma once
-// Stereo calibration from views of a planar board (chessboard or ChArUco), after Zhang,
-// "A flexible new technique for camera calibration", IEEE TPAMI 22(11), 2000, as OpenCV's
-// calib3d implements it [Zhang2000]; ChArUco boards through OpenCV aruco [GarridoJurado2014].
-//
-// Input: image pairs (8-bit grey or BGR, every left image the same size, every right
-// image the same size) of one board whose geometry is given in mm. Output: a StereoRig in
-// vdock's convention (x_right = R x_left + T, T in mm, left camera frame = rig frame), the
-// reprojection errors in pixels, a verdict per view and warnings.
-//
-// Method, in named steps:
-//  1. detect the board in each image: cv::findChessboardCorners (adaptive threshold,
-//     normalised, fast check), then cv::cornerSubPix
-//     (11x11 window, as OpenCV's stereo sample), or for ChArUco cv::aruco::detectMarkers
-//     + cv::aruco::interpolateCornersCharuco (OpenCV 4.6 contrib API);
-//  2. reject a view when the board is missing in either image ("board not found in the
-//     left image"), or when it is blurred: the variance of the Laplacian of the grey
-//     image inside the board's corner hull is below `min_sharpness` or below
-//     `min_relative_sharpness` x the median over the views, in either image;
-//  3. calibrate each camera alone (cv::calibrateCamera, k1 k2 p1 p2 k3), then reject as
-//     an outlier every view whose per-view RMS in either camera exceeds
-//     `outlier_factor` x the median per-view RMS of that camera and `outlier_floor_px`,
-//     and calibrate again without them (one round);
-//  4. stereo extrinsics with the intrinsics fixed (cv::stereoCalibrate,
-//     CALIB_FIX_INTRINSIC), then, when `joint_refinement`, every parameter refined
-//     together from there (CALIB_USE_INTRINSIC_GUESS); the joint result is kept only when
-//     it lowers the stereo RMS;
-//  5. coverage: the fraction of a grid of image cells that the kept views' corners touch,
-//     per camera; a warning when the stereo RMS exceeds `warn_rms_px` or a camera's
-//     coverage is below `warn_coverage`.
-// Failure: StereoCalibrationOptions::validate() and CalibrationBoard::validate() name the
-// bad field; calibrateStereo throws InputError (naming the view) for images of
-// inconsistent size, and InputError("calibration", ...) when fewer than `min_views` views
-// survive the rejections.
+// Stereo calibration from views of a planar board (chessboard or ChArUco) after
+// [Zhang2000], as OpenCV's calib3d implements it; ChArUco through OpenCV aruco
+// [GarridoJurado2014]. Input: image pairs (8-bit grey or BGR, each side one size) of one
+// board given in mm. Output: a StereoRig in vdock's convention (x_right = R x_left + T, T in
+// mm, the left camera frame is the rig frame), reprojection errors in px, a verdict per view
+// and warnings. Steps: detect, reject missing or blurred views, calibrate each camera and
+// drop outlier views, stereo extrinsics (then optional joint refinement), coverage. Failure:
+// validate() names the bad option; InputError naming the view for inconsistent sizes, and
+// when fewer than min_views views survive. The steps in full: docs/hardware.md,
+// "camera/stereo_calibration.h".
 
 #include <string>
 #include <vector>

@@ -1,26 +1,12 @@
 #pragma once
-// `vdock experiment led-current`: seed 002's LED-current study (§III, Figs. 9-11, Table III)
-// on rendered images of the still marker (marker_recognition.h).
-//
-// Part 1 (Figs. 9-11): each LED swept 0..16 mA in 1 mA steps with the other two at the
-// seed's initial currents (red 6, green 6, blue 1 mA; seed 002 Table I), 8.6 FTU, 0 lx,
-// 600 mm; F, F_hue and F_Bd, seed-faithful at the true pose and from the RM-GA.
-// Part 2 (Table III): the nine combinations red 7, green 9..11, blue 2..4 mA at 8.9 FTU
-// (Table III's caption), 0 lx, 600 mm; fitness and estimated x (depth) and y (lateral).
-// The seed's own results beside ours: the currents it judged suitable (red 7, green
-// 9-11, blue 2-4 mA, from its Figs. 9-11; the figures' curves are not in the text) and
-// Table III's fitness and peak positions (shared/seed-tables/002_table_III.csv).
-//
-// Fig. 13 (II), per Table III combination: the fitness map (estimate/rmga/fitness_map.h)
-// of the last scored frame over the seed's x-y plane (x depth = the left camera's z, y
-// lateral = its x) around the setup pose (600 mm ahead, facing the camera; the other
-// four coordinates held there), +-150 mm in depth and +-100 mm laterally on a 101 x 101
-// grid; its peak F and position beside the RM-GA's and the seed's.
-//
-// Writes results_sweep.csv, results_table3.csv, led_current_{red,green,blue}.png (F, F_hue,
-// F_Bd against current), led_table3.png, fig13_<A..I>_{surface,heat}.png with
-// fig13_<A..I>_map.csv, fig13_heat_all.png (the nine heat maps), their data and scripts,
-// and summary.json.
+// `vdock experiment led-current`: seed 002's LED-current study (§III, Figs. 9-11, 13, Table
+// III, [Seed002]) on rendered images of the still marker (marker_recognition.h) at 600 mm,
+// 0 lx. Part 1: each LED swept 0..16 mA with the others at the seed's initial 6/6/1 mA
+// (8.6 FTU); part 2: Table III's nine combinations (8.9 FTU), each with its Fig. 13 fitness
+// map over the seed's x-y plane (101 x 101). F, F_hue, F_Bd seed-faithful at the true pose
+// and from the RM-GA, the seed's own figures beside ours. Writes results CSVs, figures with
+// their data and scripts, summary.json. Outputs and grids in full: docs/experiments.md,
+// "experiment/led_current.h".
 
 #include <array>
 #include <filesystem>

@@ -1,25 +1,11 @@
 #pragma once
-// `vdock experiment led-optimize` (beyond the seeds): choose the three LED currents for a
-// given water and light automatically, as seed 002 did by hand, and show what it buys.
-//
-// Score of a current triple (the objective): over a few rendered poses of the still marker
-// (search_poses: 600 mm straight ahead, 450 mm, 900 mm, and 600 mm off to the side and
-// turned), the mean of detection_rate x RM-GA fitness (marker_recognition.h), i.e. the
-// estimator's own fitness where it found the marker within 20 mm of the truth and 0
-// where it did not: a margin over the detection threshold that a failed frame cannot
-// earn. The truth enters only this offline scoring, as the seeds' pool did (a known
-// distance), never the estimator.
-//
-// Search: coordinate ascent on the integer grid 0..16 mA from seed 002's initial currents
-// (6/6/1): each round sweeps one LED at a time over the grid with the other two fixed and
-// keeps the best, until a round changes nothing or `rounds` rounds have run.
-//
-// Evaluation: the chosen currents, seed 002's hand-picked 7/11/2 mA and its initial 6/6/1
-// mA on evaluation poses and noise the search never saw (another seed, more frames):
-// detection rate, RM-GA fitness, seed-faithful fitness and median position error.
-//
-// Writes search.csv (every triple scored), evaluation.csv, led_optimize.png and
-// summary.json.
+// `vdock experiment led-optimize` (beyond the seeds): chooses the three LED currents (mA,
+// integers 0..16) for a given water and light by coordinate ascent from seed 002's initial
+// 6/6/1 mA, scoring a triple by the mean over a few rendered poses of detection_rate x RM-GA
+// fitness (detected = within 20 mm of the truth; the truth enters only this offline score,
+// never the estimator). Then evaluates the choice, seed 002's 7/11/2 and the initial 6/6/1 on
+// poses and noise the search never saw. Writes search.csv, evaluation.csv,
+// led_optimize.png, summary.json. In full: docs/experiments.md, "experiment/led_optimize.h".
 
 #include <array>
 #include <filesystem>

@@ -1,25 +1,13 @@
 #pragma once
-// Observation sources for the live docking loop (control/live_docking_loop.h), and the
-// session recorder that makes a field run replayable.
-//
-// StereoImageObservations: a StereoSource (files, sequences, videos paired by order;
-// cameras and GStreamer pipelines paired by arrival time; io/stereo_source.h) and the
-// scenario's RM-GA (liveRmgaOptions: the estimator settings the
-// simulated runs use, no wall-time budget). A missing pair (a gap in a sequence, a late or
-// dead stream, a pair too far apart in time) is an undetected observation (the
-// estimator's missingFrame). The end of either source ends the input. A frame whose size differs
-// from the calibration throws InputError naming the image and the calibration.
-//
-// RenderedReportedPoseObservations: the simulator renders the stereo pair from the pose the
-// vehicle itself reports (LOCAL_POSITION_NED + heading: what vdock sim-vehicle sends), then
-// the same RM-GA. A stand-in for the cameras when sim-vehicle's frames are not streamed;
-// the reported pose enters the renderer only, never control. No report yet: a missing frame.
-//
-// SessionRecorder (optional for both): DIR/frames/L_000000.png, R_000000.png ... (the
-// images as the estimator got them) and DIR/estimates.jsonl (one line per frame: frame,
-// time_s, detected, fitness, position_mm, quaternion_wxyz, missing), so that
-//   vdock estimate --left DIR/frames/L_%06d.png --right DIR/frames/R_%06d.png ...
-// replays the estimates, and vdock dock --left/--right on the same frames replays the loop.
+// Observation sources for the live docking loop (control/live_docking_loop.h) and the
+// session recorder. StereoImageObservations: a StereoSource (io/stereo_source.h) and the
+// scenario's RM-GA; a missing pair is an undetected observation, the end of either source
+// ends the input, a frame of another size than the calibration throws InputError naming
+// both. RenderedReportedPoseObservations: renders the pair from the pose the vehicle itself
+// reports (a stand-in for cameras; the pose enters the renderer only, never control).
+// SessionRecorder: the frames and estimates.jsonl, so `vdock estimate` and `vdock dock`
+// replay a field run. Files and replay commands: docs/hardware.md,
+// "experiment/live_observations.h".
 
 #include <cstdio>
 #include <filesystem>

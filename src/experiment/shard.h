@@ -1,25 +1,12 @@
 #pragma once
-// Sharded experiments: a trial-based experiment is a list of independent trials, numbered
-// 0..total-1 and each seeded by its number alone, so that any subset of them can run in
-// any process and the rows merge into what one process would have written.
-//
-// Assignment: trial t belongs to shard t % N (interleaved, so that trials whose cost grows
-// along the list, e.g. turbidity, spread over the shards).
-//
-// A shard folder holds
-//   shard.json          the manifest (ShardManifest): written at the start with
-//                       "completed": false, rewritten last with the trial ids and
-//                       "completed": true (each write atomic);
-//   rows.jsonl.partial  one line {"trial": t, "row": {...}} per finished trial, appended
-//                       and flushed as the trials end (a killed shard keeps its finished
-//                       trials: re-running the shard into the same folder runs only the rest);
-//   rows.jsonl          the same lines, renamed from the partial file when the shard ends;
-//   files/              per-trial files an experiment writes beside its rows (logs, plots),
-//                       copied into the merged output.
-// A folder without a completed manifest never counts as done.
-//
-// The rows are the experiment's own JSON of a trial (full precision: JSON numbers
-// round-trip doubles exactly), which its summary writer reads back at the merge.
+// Sharded experiments: a trial-based experiment is a list of independent trials numbered
+// 0..total-1, each seeded by its number alone, so any subset runs in any process and the
+// rows merge into what one process writes. Trial t belongs to shard t % N. A shard folder
+// holds shard.json (the manifest; "completed" true only when written last),
+// rows.jsonl.partial (a line per finished trial, flushed: a killed shard keeps them and a
+// re-run does only the rest), rows.jsonl and files/. A folder without a completed manifest
+// never counts as done. Failure: InputError naming the file and field of a malformed
+// manifest, or the first folder that disagrees at the merge. In full: docs/scale.md.
 
 #include <cstdint>
 #include <filesystem>

@@ -195,12 +195,20 @@ TEST(RgbdRandomization, SameGeneratorSameLookAndEffectsOtherSeedOtherLook) {
 TEST(RgbdRandomization, LooksVaryTheRimAgainstTheTankFace) {
   // Over 60 draws the rim is sometimes brighter and sometimes darker than the tank face
   // round it (no fixed contrast polarity), and the geometry (surface map) never changes.
+  // Under the sanitizers (each render ~8x slower) the first 20 draws of the same seeded
+  // sequence, with the same share required (a sixth of each kind): a renderer with a fixed
+  // polarity gives 0 of one kind and fails in both builds.
+#if defined(__SANITIZE_ADDRESS__)
+  constexpr int kDraws = 20;
+#else
+  constexpr int kDraws = 60;
+#endif
   const RgbdRenderer renderer(d435iSensor());
   const ConnectorScene base = tiltedScene();
   const RgbdFrame ref = renderer.render(base, Lighting{}, 9);
   std::mt19937_64 rng(testing::seedFromTestName());
   int brighter = 0, darker = 0;
-  for (int k = 0; k < 60; ++k) {
+  for (int k = 0; k < kDraws; ++k) {
     ConnectorScene scene = base;
     scene.appearance = randomConnectorAppearance(rng, scene.connector);
     const RgbdFrame f =
@@ -212,9 +220,10 @@ TEST(RgbdRandomization, LooksVaryTheRimAgainstTheTankFace) {
     const double tank = cv::mean(grey, f.surface == uint8_t(ConnectorSurface::kTankFace))[0];
     brighter += rim > tank + 10;
     darker += rim < tank - 10;
+    if (std::getenv("VDOCK_PRINT_COUNTS")) std::printf("draw %d brighter %d darker %d\n", k + 1, brighter, darker);
   }
-  EXPECT_GE(brighter, 10);
-  EXPECT_GE(darker, 10);
+  EXPECT_GE(brighter, kDraws / 6);
+  EXPECT_GE(darker, kDraws / 6);
 }
 
 TEST(RgbdRenderer, DimLightGivesADarkerImageThanBrightLight) {
