@@ -25,16 +25,23 @@ stage "Release build"
 (cd build && ctest --output-on-failure -j"$(nproc)")
 stage "Release tests"
 if [[ "${1:-}" != "--no-sanitize" ]]; then
-  # -g1: line tables only (what the sanitizers' stack traces need), for a faster build.
-  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVDOCK_SANITIZE=ON \
-    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" -DVDOCK_BUILD_BENCHMARKS=OFF >/dev/null
+  # -O1 -g1: line tables only (what the sanitizers' stack traces need) and -O1 (the
+  # sanitizers' usual level): the build is the stage's larger part, and -O1 compiles the
+  # heaviest translation units ~30 % faster than -O2 (docs/testing.md). Ninja on a fresh
+  # folder (it schedules across targets; a folder configured before keeps its generator).
+  asan_generator=()
+  [[ -f build-asan/CMakeCache.txt ]] || asan_generator=(-G Ninja)
+  cmake -S . -B build-asan "${asan_generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DVDOCK_SANITIZE=ON -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
+    -DVDOCK_BUILD_BENCHMARKS=OFF >/dev/null
   cmake --build build-asan -j"$(nproc)"
   stage "sanitizer build"
   # Every test but those labelled no_sanitizer (tests/CMakeLists.txt says why for each:
-  # wall-clock docking the sanitizer build cannot keep up with, whole sweeps run several
-  # times); they ran in the Release stage above. The list is printed.
+  # wall-clock docking the sanitizer build cannot keep up with, whole sweeps and quick
+  # experiment runs whose code other tests run under the sanitizers); they ran in the
+  # Release stage above, and the sanitizer build does not build them. The list is printed.
   echo "test.sh: left out of the sanitizer stage (label no_sanitizer, run in Release):"
-  (cd build-asan && ctest -N -L no_sanitizer | sed -n 's/^ *Test *#[0-9]*: /  /p')
+  (cd build && ctest -N -L no_sanitizer | sed -n 's/^ *Test *#[0-9]*: /  /p')
   # GLib/GStreamer's process-lifetime allocations (the gst: inputs) are suppressed.
   lsan_supp="$PWD/scripts/lsan.supp"
   (cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \

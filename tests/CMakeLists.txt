@@ -1,4 +1,7 @@
 # Cross-layer tests and the fixtures they share. Unit tests live beside their code.
+# The three executables whose tests are all labelled no_sanitizer (cli_experiment_test,
+# mavlink_e2e_test, cli_shard_test) are not built in the sanitizer build (VDOCK_SANITIZE):
+# scripts/test.sh runs them in the Release stage only.
 add_library(vdock_test_support STATIC support/synthetic_stereo.cc)
 target_include_directories(vdock_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vdock_test_support PUBLIC vdock_camera vdock_target opencv_imgproc)
@@ -30,7 +33,7 @@ target_include_directories(cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # the arm-range trials (experiment_arm_test ArmRangeTrials.*), train-detector through the
 # CLI (CliArm.TrainDetectorPacksACyclesSetAndTrainsOnItAndRefusesAForeignConnector, learn_test
 # ConnectorDetectorTraining.*), evaluate-connector through the CLI (CliArm.EvaluateConnector*).
-if(VDOCK_BUILD_TESTS)
+if(VDOCK_BUILD_TESTS AND NOT VDOCK_SANITIZE)
   include(GoogleTest)
   add_executable(cli_experiment_test cli_experiment_test.cc)
   target_link_libraries(cli_experiment_test PRIVATE vdock_core GTest::gtest GTest::gtest_main)
@@ -65,7 +68,7 @@ target_include_directories(cli_live_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # the camera's frame rate, which the sanitizer build (rendering and estimating 5-10x slower)
 # cannot keep, so test.sh runs it in the Release stage only (the codec, link, vehicle and
 # live-loop unit tests with real sockets do run in the sanitizer stage).
-if(VDOCK_BUILD_TESTS)
+if(VDOCK_BUILD_TESTS AND NOT VDOCK_SANITIZE)
   include(GoogleTest)
   add_executable(mavlink_e2e_test mavlink_e2e_test.cc)
   target_link_libraries(mavlink_e2e_test PRIVATE vdock_core opencv_imgcodecs GTest::gtest
@@ -83,7 +86,7 @@ endif()
 # ~5x that under the sanitizers), so test.sh runs them in the Release stage only; the code
 # they drive runs in both stages through its own tests (experiment_test's ShardMerge.* and
 # the runner tests, cli_test's quick docking-sweep).
-if(VDOCK_BUILD_TESTS)
+if(VDOCK_BUILD_TESTS AND NOT VDOCK_SANITIZE)
   include(GoogleTest)
   add_executable(cli_shard_test cli_shard_test.cc)
   target_link_libraries(cli_shard_test PRIVATE vdock_core GTest::gtest GTest::gtest_main)
