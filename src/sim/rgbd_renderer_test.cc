@@ -197,7 +197,8 @@ TEST(RgbdRandomization, LooksVaryTheRimAgainstTheTankFace) {
   // round it (no fixed contrast polarity), and the geometry (surface map) never changes.
   // Under the sanitizers (each render ~8x slower) the first 20 draws of the same seeded
   // sequence, with the same share required (a sixth of each kind): a renderer with a fixed
-  // polarity gives 0 of one kind and fails in both builds.
+  // polarity gives 0 of one kind and fails in both builds. (Release, this seed: 10 brighter
+  // and 8 darker in the first 20 draws, 31 and 23 in 60.)
 #if defined(__SANITIZE_ADDRESS__)
   constexpr int kDraws = 20;
 #else
@@ -220,7 +221,6 @@ TEST(RgbdRandomization, LooksVaryTheRimAgainstTheTankFace) {
     const double tank = cv::mean(grey, f.surface == uint8_t(ConnectorSurface::kTankFace))[0];
     brighter += rim > tank + 10;
     darker += rim < tank - 10;
-    if (std::getenv("VDOCK_PRINT_COUNTS")) std::printf("draw %d brighter %d darker %d\n", k + 1, brighter, darker);
   }
   EXPECT_GE(brighter, kDraws / 6);
   EXPECT_GE(darker, kDraws / 6);
