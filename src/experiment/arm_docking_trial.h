@@ -1,31 +1,13 @@
 #pragma once
-// One closed-loop docking of the Aubo-i10 onto the refuelling connector (seed 003), in
-// simulation: an eye-in-hand RGB-D camera finds the connector, the arm moves to a
-// stand-off on the connector's axis, looks again, and inserts its docking tool.
-//
-// The procedure (seed 003, secs. 2-3, with the re-detection of issue 5):
-//  1. At the start joint set, render the colour and depth frames from the camera's
-//     true pose; detect (any ConnectorDetectorFn) and estimate T_camera_connector
-//     (estimate/connector_pose.h), carried into the base frame with the joint reading
-//     and the calibrated mount: T_base_connector = FK(q) T_flange_camera T_camera_connector.
-//  2. Plan the joint-space move to the stand-off (control/arm_planner.h); a target the
-//     planner refuses ends the trial before the arm moves.
-//  3. Move: the planned joint trajectory is checked against the joint limits and
-//     speeds; the arm stops at its end within its repeatability.
-//  4. Render and estimate again at the stand-off (closer, so more accurate). If the
-//     connector is not found there, the first estimate is kept (redetected = false).
-//  5. Plan and run the straight insertion to the docked pose of the latest estimate.
-//  6. Judge the docking from the true tool and connector poses against the
-//     tolerances below.
-//
-// Truth: only the simulator (rendering, the arm's true mounts, the judge) reads the
-// world's T_base_connector and the true T_flange_camera; perception and planning see
-// only ArmDockingKnowledge, the frames and the joint readings (sightConnector, the
-// planner calls).
-//
-// Dock time = the trajectory times (approach + insertion) + the measured perception
-// time (detection and pose, wall clock) of both sightings. Peak tool speeds bound the
-// approach and the insertion (collaborative speeds, our choice; see docs/arm_docking.md).
+// One closed-loop docking of the Aubo-i10 onto the refuelling connector in simulation (seed
+// 003, [Seed003]): at the start joints render RGB-D, detect (any ConnectorDetectorFn) and
+// estimate T_camera_connector, carry it to the base with FK(q) and the calibrated
+// T_flange_camera; plan and run the joint move to a stand-off on the connector axis
+// (control/arm_planner.h; a refused target ends the trial before the arm moves); look again
+// (the first estimate kept if not found); insert along the axis; judge from the TRUE tool
+// and connector poses against DockingTolerances. Only the simulator and the judge read the
+// truth; perception and planning see ArmDockingKnowledge, frames and joint readings. Dock
+// time = trajectory times + measured perception time. In full: docs/arm_design_notes.md.
 
 #include <cmath>
 #include <cstdint>

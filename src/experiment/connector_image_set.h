@@ -1,29 +1,12 @@
 #pragma once
-// A folder of RGB-D views of the refuelling connector with their ground truth, and the
-// scores of a connector detector on them (`vdock evaluate-connector --images DIR`).
-//
-// Folder (tools/cycles/rgbd/README.md):
-//   camera.yaml     the colour camera (readCamera: image_width, image_height, K, D);
-//                   depth is aligned to it
-//   connector.json  the connector model (target/connector_model.h)
-//   truth.json      {"<view id>": {"color": "<file>", "depth": "<file>",
-//                    "T_camera_connector": {"position_mm": [x, y, z],
-//                                           "quaternion_wxyz": [w, x, y, z]},
-//                    "in_seed_range": true|false, "conditions": {...}}, ...}
-//                   file names relative to the folder; "conditions" is optional and
-//                   free-form (its string fields "finish" and "bore" are copied into
-//                   the results)
-//   the images      colour: 8-bit BGR or grey (JPEG, PNG); depth: 16-bit PNG, mm,
-//                   0 = no data, the colour image's size.
-//
-// Scoring (one view, cold: nothing carried over from other views): the detector on the
-// colour image, then estimateConnectorPose with the depth. A view is `detected` when
-// the detector finds the connector and estimateConnectorPose reports it detected (not
-// refused by the depth; `reason` says why otherwise); `within_10mm` when detected and
-// the position error is below 10 mm; a `false_detection` when detected but 10 mm or
-// more off.
-// Attitude error is the full rotation error up to the slots' symmetry
-// (connectorAttitudeError).
+// A folder of RGB-D views of the refuelling connector with ground truth (camera.yaml,
+// connector.json, truth.json: per view the colour and depth files, T_camera_connector as a
+// pose object, in_seed_range, optional conditions; depth 16-bit PNG in mm, 0 = no data, the
+// colour image's size), and the scores of a connector detector on it (`vdock
+// evaluate-connector --images DIR`). Per view, cold: the detector, then estimateConnectorPose
+// with the depth; detected (found and not refused by the depth), within_10mm, or a
+// false_detection (detected, 10 mm or more off); attitude error up to the slots' symmetry.
+// Failure: InputError naming the file and field. In full: docs/arm_design_notes.md.
 
 #include <filesystem>
 #include <functional>

@@ -1,21 +1,12 @@
 #pragma once
-// The speed of closed-loop docking (issue 4: "a docking run of 30 s simulated time
-// finishes in <= 10 s of wall time on one core, >= 3x faster than real time, rendering
-// and estimation included"), for `vdock experiment docking-speed`.
-//
-// For each scenario two kinds of run, repeated and interleaved (repeat r runs every
-// scenario's runs before repeat r + 1, so a slow spell of a shared machine spreads over
-// all of them):
-// - "hold": hold_s of simulated time with the marker in view the whole run: the scenario
-//   with its timeout at hold_s and the docking approach out of reach (align_periods
-//   beyond the run's control periods), so the vehicle acquires the marker and servoes at
-//   the stand-off until the timeout; every frame is rendered and estimated.
-// - "dock": the scenario as it is, until it docks (or its timeout).
-// Each run is timed on its own (wall clock and the process's CPU clock around the run,
-// the scene's construction included) and reported as simulated seconds per CPU second
-// (realtime_ratio_cpu; the wall-clock ratio beside it). Groups (scenario x kind) report
-// median, minimum and maximum over the repeats, and the estimator's cost per frame as a
-// ratio to the renderer's measured in the same runs.
+// The speed of closed-loop docking, for `vdock experiment docking-speed` (the target: 30 s
+// of simulated time in <= 10 s of wall time on one core, rendering and estimation included).
+// Per scenario, repeated and interleaved: a "hold" run (hold_s with the marker in view and
+// the approach out of reach, so every frame is rendered and estimated while servoing) and
+// the "dock" run as shipped. Each run timed on the wall clock and the process's CPU clock
+// (scene construction included); reported as simulated s per CPU s (realtime_ratio_cpu),
+// median/min/max per group, with render and RM-GA ms a frame. In full: docs/docking.md,
+// "experiment/docking_speed.h".
 
 #include <filesystem>
 #include <functional>

@@ -1,23 +1,12 @@
 #pragma once
-// The docking loop's real perception: render the stereo pair the vehicle's cameras would
-// see (sim::StereoRenderer: water, light, LEDs, sensor), run the RM-GA on the two images
-// and report what it found. The true vehicle state enters ONLY the renderer (where the
-// cameras are); the estimator sees pixels, the calibration and the marker model, and
-// control sees only the returned MarkerObservation.
-//
-// Frames. The docking scenario's world is the ROV's: x forward along the pool, y right,
-// z DOWN, origin on the water surface. The simulator's pool frame has z UP and its origin
-// at the centre of the pool floor. DockingScenario::rovWorldInPool() is the map between
-// them (x_pool = x + ox, y_pool = -y + oy, z_pool = depth - z; ox, oy from
-// pool.surface_origin_mm), so per frame
-//   T_pool_left   = T_pool_world * T_world_vehicle(truth) * T_vehicle_left
-//   T_pool_marker = T_pool_world * T_world_marker (the scenario's marker)
-// and the relative pose T_left_marker the renderer draws is the one the loop logs as truth.
-//
-// Per frame the renderer gets the scenario's turbidity, LED currents and the illuminance
-// of the scenario's schedule at that time; the RM-GA runs a fixed number of generations
-// (estimator.generations_per_frame, no wall-time budget) from a seed derived from the
-// scenario seed, so the same scenario gives the same run.
+// The docking loop's perception on rendered images: renders the stereo pair the vehicle's
+// cameras see (sim::StereoRenderer with the scenario's water, LED currents and the
+// illuminance at that time), runs the RM-GA (a fixed generations_per_frame, seeded from
+// the scenario) and returns a MarkerObservation (T_left_marker in the OpenCV left camera
+// frame, mm). The true vehicle state enters ONLY the renderer; the estimator sees pixels,
+// the calibration and the marker model. Frames: the ROV world (z down) is mapped into the
+// pool frame (z up) by DockingScenario::rovWorldInPool(). Same scenario, same run. The frame
+// chain in full: docs/docking.md, "experiment/rendered_stereo_perception.h".
 
 #include <cstdint>
 #include <memory>

@@ -1,20 +1,11 @@
 #pragma once
 // A stereo image set with ground truth, as tools/cycles/stereo writes it (format
-// "vdock-stereo-set-1", docs/validation_sets.md): a folder with truth.json, the
-// calibration and marker files it names, and the image pairs of its frames.
-//
-//   truth.json: {"format": "vdock-stereo-set-1", "stereo": "stereo.yaml",
-//                "marker": "marker.json",
-//                "frames": [{"id": "0000", "left": "left/0000.jpg", "right": "right/0000.jpg",
-//                            "T_left_marker": {"position_mm": [...], "quaternion_wxyz": [...]},
-//                            "ftu": 20, "lux": 1100, "leds": "on", ...}, ...]}
-// Other fields of a frame (water, sensor, LED currents) are carried for the reader and
-// ignored here. A folder without truth.json whose subfolders hold sets is read as the
-// list of those sets (sorted by name).
-//
-// Throws InputError naming the file and the field on anything missing or malformed
-// (no truth.json anywhere, an unknown format, a frame whose image file does not exist,
-// duplicate frame ids); nothing is read lazily, so a run never fails half-way.
+// "vdock-stereo-set-1"): a folder with truth.json (the calibration and marker files, and per
+// frame its id, left and right image, T_left_marker as a pose object and its conditions),
+// or a folder of such sets (sorted by name). Throws InputError naming the file and the
+// field on anything missing or malformed (no truth.json, unknown format, a missing image,
+// duplicate ids); nothing is read lazily, so a run never fails half-way. The format in
+// full: docs/validation_sets.md and docs/file_formats.md, "experiment/stereo_image_set.h".
 
 #include <filesystem>
 #include <string>

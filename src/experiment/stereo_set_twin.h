@@ -1,21 +1,12 @@
 #pragma once
-// vdock's renderer's twin of a stereo image set (stereo_image_set.h): every frame of the
-// set rendered again by vdock's simulator with the set's own calibration, marker file,
-// true pose, turbidity, ambient light, LED currents and lamp, written in the same format
-// ("vdock-stereo-set-1"). Two image sources of the same scenes, frame for frame: what
-// an estimator does differently on them is the renderer's doing, not the geometry's
-// (docs/validation_sets.md).
-//
-// What the twin cannot carry over is vdock's own model: its pool (walls, floor, the
-// rig placed by defaultRigPoseWorld, the marker ahead of it at the set's pose), its
-// water (FTU to coefficients, docs/simulator.md), its sensor. The set's lamp (a switch
-// in its truth) becomes vdock's lamp of `lamp_flux_lm` along the left camera's axis;
-// a frame without LED currents keeps its LEDs' on/off with vdock's default currents.
-//
-// Output: OUT/<set name>/{truth.json, stereo.yaml, marker.json, left/ID.jpg,
-// right/ID.jpg} per set (a folder with one set gets it directly in OUT). Written to
-// OUT.partial and renamed when complete, so a failed run leaves no half set. Throws
-// InputError when OUT exists or cannot be written.
+// vdock's renderer's twin of a stereo image set (stereo_image_set.h): every frame rendered
+// again by vdock's simulator with the set's calibration, marker, true pose, turbidity,
+// light, LED currents and lamp, written in the same format, so that what an estimator does
+// differently on the two is the renderer's doing (docs/validation_sets.md). vdock's own
+// pool, water model and sensor cannot be carried over. Output: OUT/<set>/{truth.json,
+// stereo.yaml, marker.json, left/, right/}, written to OUT.partial and renamed when complete;
+// InputError when OUT exists or cannot be written. In full: docs/validation_sets.md,
+// "experiment/stereo_set_twin.h".
 
 #include <cstdint>
 #include <filesystem>
