@@ -21,8 +21,9 @@ struct RelativePoseTrackerConfig {
   bool enabled = false;
   double reference_range_mm = 600;
   // Measurement standard deviations at reference_range_mm (x as range^2, y, z, yaw as range).
-  // The defaults are the RM-GA's errors at 600 mm in 40 FTU (docs/accuracy.md: median
-  // 5-10 mm, 6-8 deg), generous for clearer water: the gate then only catches blunders.
+  // The defaults are the RM-GA's errors at 600 mm in 40 FTU (median 5-10 mm, 6-8 deg;
+  // docs/history/accuracy_sessions.md), generous for clearer water: the gate then only
+  // catches blunders.
   double sigma_x_mm = 10;
   double sigma_y_mm = 5;
   double sigma_z_mm = 5;
