@@ -77,15 +77,27 @@ double gray(const cv::Mat& img, double x, double y, bool checked = true) {
          (at(y0 + 1, x0) * (1 - fx) + at(y0 + 1, x0 + 1) * fx) * fy;
 }
 
-// Inside the ellipse scaled by `scale` about its centre.
-bool insideEllipse(const cv::RotatedRect& r, double scale, double u, double v) {
-  const double t = r.angle * kPi / 180.0;
-  const double dx = u - r.center.x, dy = v - r.center.y;
-  const double qx = std::cos(t) * dx + std::sin(t) * dy;
-  const double qy = -std::sin(t) * dx + std::cos(t) * dy;
-  const double a = 0.5 * r.size.width * scale, b = 0.5 * r.size.height * scale;
-  return qx * qx / (a * a) + qy * qy / (b * b) < 1.0;
-}
+// Inside the ellipse scaled by `scale` about its centre: the test of many pixels
+// against one ellipse, its angle's cosine and sine taken once.
+class InsideEllipse {
+ public:
+  InsideEllipse(const cv::RotatedRect& r, double scale)
+      : cx_(r.center.x),
+        cy_(r.center.y),
+        cs_(std::cos(r.angle * kPi / 180.0)),
+        sn_(std::sin(r.angle * kPi / 180.0)),
+        a_(0.5 * r.size.width * scale),
+        b_(0.5 * r.size.height * scale) {}
+  bool operator()(double u, double v) const {
+    const double dx = u - cx_, dy = v - cy_;
+    const double qx = cs_ * dx + sn_ * dy;
+    const double qy = -sn_ * dx + cs_ * dy;
+    return qx * qx / (a_ * a_) + qy * qy / (b_ * b_) < 1.0;
+  }
+
+ private:
+  double cx_, cy_, cs_, sn_, a_, b_;
+};
 
 // Circle fit in the plane (2D points): common centre, one radius per point set.
 // centre_cov: the centre's covariance, rms residual^2 (H^-1) of the last step.
@@ -150,10 +162,18 @@ bool fitConcentricCircles(const std::vector<Eigen::Vector2d>& outer,
 }
 
 // RANSAC [Fischler1981] over three-point planes, then least squares on the inliers (twice).
+// A plane's inliers are counted over the points' coordinates in three arrays, with
+// the arithmetic of n.dot(p) ((nx x + ny y) + nz z), in blocks; the count stops once
+// the points left could not lift it above the best plane's, which cannot then change
+// the plane chosen.
 bool ransacPlane(const std::vector<Eigen::Vector3d>& pts, const ConnectorPoseOptions& o,
                  std::mt19937_64& rng, Plane* plane, std::vector<Eigen::Vector3d>* inliers) {
   if (static_cast<int>(pts.size()) < o.min_plane_inliers) return false;
   std::uniform_int_distribution<size_t> pick(0, pts.size() - 1);
+  const size_t m = pts.size();
+  std::vector<double> xs(m), ys(m), zs(m);
+  for (size_t i = 0; i < m; ++i) xs[i] = pts[i].x(), ys[i] = pts[i].y(), zs[i] = pts[i].z();
+  const double tol = o.plane_inlier_mm;
   Plane best;
   int best_count = 0;
   for (int it = 0; it < o.plane_ransac_iterations; ++it) {
@@ -163,8 +183,15 @@ bool ransacPlane(const std::vector<Eigen::Vector3d>& pts, const ConnectorPoseOpt
     n.normalize();
     if (n.dot(p0) < 0) n = -n;
     const double d = n.dot(p0);
+    const double nx = n.x(), ny = n.y(), nz = n.z();
     int count = 0;
-    for (const auto& p : pts) count += std::fabs(n.dot(p) - d) < o.plane_inlier_mm;
+    for (size_t i = 0; i < m;) {
+      const size_t end = std::min(m, i + 128);
+      int block = 0;
+      for (; i < end; ++i) block += std::fabs(nx * xs[i] + ny * ys[i] + nz * zs[i] - d) < tol;
+      count += block;
+      if (count + static_cast<int>(m - i) <= best_count) break;
+    }
     if (count > best_count) {
       best_count = count;
       best = {n, d};
@@ -438,11 +465,11 @@ bool planePose(const ConnectorDetection& det, const cv::Mat& image, const cv::Ma
   const double shrink = std::max(0.0, 1.0 - 2.0 / a_rim), grow = 1.0 + 2.0 / a_bore;
   std::vector<Eigen::Vector3d> pts;
   const cv::Rect box = rim.boundingRect() & cv::Rect(0, 0, depth.cols, depth.rows);
+  const InsideEllipse in_rim(rim, shrink), in_bore(bore, grow);
   for (int v = box.y; v < box.y + box.height; ++v) {
     const uint16_t* row = depth.ptr<uint16_t>(v);
     for (int u = box.x; u < box.x + box.width; ++u) {
-      if (row[u] == 0 || !insideEllipse(rim, shrink, u, v) || insideEllipse(bore, grow, u, v))
-        continue;
+      if (row[u] == 0 || !in_rim(u, v) || in_bore(u, v)) continue;
       pts.push_back(row[u] * cam.pixelToRay(Eigen::Vector2d(u, v)));
     }
   }
@@ -478,11 +505,11 @@ bool planePose(const ConnectorDetection& det, const cv::Mat& image, const cv::Ma
     const cv::Rect ring_box = cv::Rect(cvRound(rim.center.x - reach), cvRound(rim.center.y - reach),
                                        cvRound(2 * reach), cvRound(2 * reach)) &
                               cv::Rect(0, 0, depth.cols, depth.rows);
+    const InsideEllipse in_inner(rim, r_in), in_outer(rim, r_out);
     for (int v = ring_box.y; v < ring_box.y + ring_box.height; v += 2) {
       const uint16_t* row = depth.ptr<uint16_t>(v);
       for (int u = ring_box.x; u < ring_box.x + ring_box.width; u += 2) {
-        if (row[u] == 0 || insideEllipse(rim, r_in, u, v) || !insideEllipse(rim, r_out, u, v))
-          continue;
+        if (row[u] == 0 || in_inner(u, v) || !in_outer(u, v)) continue;
         ring.push_back(row[u] * cam.pixelToRay(Eigen::Vector2d(u, v)));
       }
     }
@@ -586,10 +613,11 @@ std::vector<double> faceDistanceCandidates(const ConnectorDetection& det, const 
   const cv::RotatedRect& rim = det.rim_ellipse;
   std::vector<double> z;
   const cv::Rect box = rim.boundingRect() & cv::Rect(0, 0, depth.cols, depth.rows);
+  const InsideEllipse in_rim(rim, 1.0);
   for (int v = box.y; v < box.y + box.height; ++v) {
     const uint16_t* row = depth.ptr<uint16_t>(v);
     for (int u = box.x; u < box.x + box.width; ++u)
-      if (row[u] > 0 && insideEllipse(rim, 1.0, u, v)) z.push_back(row[u]);
+      if (row[u] > 0 && in_rim(u, v)) z.push_back(row[u]);
   }
   if (static_cast<int>(z.size()) < o.min_scale_pixels) return {};
   std::sort(z.begin(), z.end());
@@ -610,10 +638,11 @@ double nearestDepthUnder(const ConnectorDetection& det, const cv::Mat& depth,
   grown.size.height *= 1.2f;
   std::vector<double> z;
   const cv::Rect box = grown.boundingRect() & cv::Rect(0, 0, depth.cols, depth.rows);
+  const InsideEllipse in_grown(rim, 1.2);
   for (int v = box.y; v < box.y + box.height; ++v) {
     const uint16_t* row = depth.ptr<uint16_t>(v);
     for (int u = box.x; u < box.x + box.width; ++u)
-      if (row[u] > 0 && insideEllipse(rim, 1.2, u, v)) z.push_back(row[u]);
+      if (row[u] > 0 && in_grown(u, v)) z.push_back(row[u]);
   }
   if (static_cast<int>(z.size()) < o.min_scale_pixels)
     return std::numeric_limits<double>::quiet_NaN();
@@ -696,11 +725,20 @@ bool depthCircleAt(double z, const ConnectorDetection& det, const cv::Mat& depth
   const int w = u1 - u0 + 1, h = v1 - v0 + 1;
   std::vector<Eigen::Vector3d> pts;
   std::vector<int> index_of(static_cast<size_t>(w * h), -1);
+  // hypot(du, dv) > reach, decided from du^2 + dv^2 away from reach^2 (hypot itself
+  // where the two could disagree).
+  const double reach2_lo = reach * reach * (1 - 1e-9), reach2_hi = reach * reach * (1 + 1e-9);
+  auto beyond = [&](double du, double dv) {
+    const double r2 = du * du + dv * dv;
+    if (r2 < reach2_lo) return false;
+    if (r2 > reach2_hi) return true;
+    return std::hypot(du, dv) > reach;
+  };
   for (int v = v0; v <= v1; ++v) {
     const uint16_t* row = depth.ptr<uint16_t>(v);
     for (int u = u0; u <= u1; ++u) {
       if (row[u] == 0 || row[u] < z - 3.0 || row[u] > z + R + 3.0 ||
-          std::hypot(u - c0.x(), v - c0.y()) > reach)
+          beyond(u - c0.x(), v - c0.y()))
         continue;
       index_of[static_cast<size_t>((v - v0) * w + (u - u0))] = static_cast<int>(pts.size());
       pts.push_back(row[u] * cam.pixelToRay(Eigen::Vector2d(u, v)));
@@ -711,18 +749,18 @@ bool depthCircleAt(double z, const ConnectorDetection& det, const cv::Mat& depth
   std::vector<Eigen::Vector3d> inliers;
   // The face is the nearest plane: one that leaves the nearest points off (the tank
   // behind) gives way to the plane of the points it leaves.
-  std::vector<Eigen::Vector3d> rest = pts;
+  std::vector<Eigen::Vector3d> left;
+  const std::vector<Eigen::Vector3d>* rest = &pts;
   for (int round = 0; round < 2; ++round) {
-    if (!ransacPlane(rest, o, rng, &plane, &inliers)) return false;
+    if (!ransacPlane(*rest, o, rng, &plane, &inliers)) return false;
     std::vector<double> iz;
     for (const auto& p : inliers) iz.push_back(p.z());
     std::nth_element(iz.begin(), iz.begin() + iz.size() / 20, iz.end());
     if (iz[iz.size() / 20] <= z + 5.0) break;
     if (round == 1) return false;
-    std::vector<Eigen::Vector3d> left;
-    for (const auto& p : rest)
+    for (const auto& p : *rest)
       if (std::fabs(plane.n.dot(p) - plane.d) >= o.plane_inlier_mm) left.push_back(p);
-    rest.swap(left);
+    rest = &left;
   }
   auto onFace = [&](int u, int v) {
     if (u < u0 || u > u1 || v < v0 || v > v1) return false;
@@ -772,10 +810,15 @@ bool depthCircleAt(double z, const ConnectorDetection& det, const cv::Mat& depth
       const double r = (a - q).norm();
       if (std::fabs(r / R - 1) > 0.12 && std::fabs(r / Rb - 1) > 0.12) continue;
       if ((q - onPlane(c0)).norm() > 0.5 * R) continue;
+      // Counted in blocks; stopped once the points left could not beat the best.
       size_t n = 0;
-      for (const auto& p : boundary) {
-        const double d = (p - q).norm();
-        n += std::fabs(d - R) < tol || std::fabs(d - Rb) < tol;
+      for (size_t i = 0; i < boundary.size();) {
+        const size_t end = std::min(boundary.size(), i + 64);
+        for (; i < end; ++i) {
+          const double d = (boundary[i] - q).norm();
+          n += std::fabs(d - R) < tol || std::fabs(d - Rb) < tol;
+        }
+        if (n + (boundary.size() - i) <= best) break;
       }
       if (n > best) best = n, centre = q;
     }

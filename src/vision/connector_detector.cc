@@ -163,9 +163,13 @@ cv::RotatedRect fit(const std::vector<Eigen::Vector2d>& pts) {
 }
 
 bool refitCandidate(const cv::Mat& edges, Candidate* c, const ConnectorDetectorOptions& o) {
+  std::vector<Eigen::Vector2d> previous;
   for (int round = 0; round < 4; ++round) {
     c->support = gather(edges, c->e, round == 0 ? 2.0 : round == 1 ? 1.5 : 1.0);
     if (c->support.size() < 20) return false;
+    // The same support as the last round's: the same fit (already checked and taken).
+    if (round > 0 && c->support == previous) continue;
+    previous = c->support;
     c->rect = fit(c->support);
     if (!plausible(c->rect, o, 0.5)) return false;
     c->e = Ellipse::from(c->rect);
@@ -208,6 +212,22 @@ double meanInside(const cv::Mat& gray, const Ellipse& outer, const Ellipse* inne
   return n ? sum / n : 0;
 }
 
+// The unit directions (cos phi, sin phi) at phi = 2 pi k / rays, k = 0..rays-1; kept
+// per thread for the last `rays` asked for.
+const std::vector<Eigen::Vector2d>& rayDirections(int rays) {
+  thread_local std::vector<Eigen::Vector2d> dirs;
+  thread_local int count = -1;
+  if (count != rays) {
+    dirs.clear();
+    for (int k = 0; k < rays; ++k) {
+      const double phi = 2 * std::numbers::pi * k / rays;
+      dirs.emplace_back(std::cos(phi), std::sin(phi));
+    }
+    count = rays;
+  }
+  return dirs;
+}
+
 // Along `rays` rays from `c`, the strongest grey-level step (either sign) between
 // lo and hi times the ray's distance to `ref` scaled by `scale`; the first step of
 // at least half the strongest is taken, so a rim edge wins over a silhouette
@@ -218,9 +238,9 @@ std::vector<Eigen::Vector2d> radialEdges(const cv::Mat& gray, const Eigen::Vecto
   std::vector<Eigen::Vector2d> pts;
   std::vector<double> strength;
   std::vector<double> I, D;
+  const std::vector<Eigen::Vector2d>& dirs = rayDirections(rays);
   for (int k = 0; k < rays; ++k) {
-    const double phi = 2 * std::numbers::pi * k / rays;
-    const Eigen::Vector2d u(std::cos(phi), std::sin(phi));
+    const Eigen::Vector2d& u = dirs[static_cast<size_t>(k)];
     const double r = ref.rayHit(c, u) * scale;
     const double r0 = lo * r - 1.5, r1 = hi * r + 1.5, step = 0.5;
     const int m = static_cast<int>((r1 - r0) / step) + 1;
@@ -273,8 +293,13 @@ bool fitRobustEllipse(const std::vector<Eigen::Vector2d>& pts, const ConnectorDe
     for (int k = 0; k < 5; ++k) sample[k] = pts[pick(rng)];
     Ellipse e;
     if (!Ellipse::throughFive(sample, &e) || !plausible(e, o, 0.3)) continue;
+    // Counted in blocks; stopped once the points left could not beat the best.
     size_t n = 0;
-    for (const auto& p : pts) n += e.within(p, 1.0);
+    for (size_t i = 0; i < pts.size();) {
+      const size_t end = std::min(pts.size(), i + 64);
+      for (; i < end; ++i) n += e.within(pts[i], 1.0);
+      if (n + (pts.size() - i) <= best_n) break;
+    }
     if (n > best_n) {
       best_n = n;
       best = e;
@@ -283,15 +308,18 @@ bool fitRobustEllipse(const std::vector<Eigen::Vector2d>& pts, const ConnectorDe
   }
   if (best_n < 10) return false;
   Ellipse e = best;
-  std::vector<Eigen::Vector2d> support;
+  std::vector<Eigen::Vector2d> support, previous;
   for (double tol : {1.0, 0.7, 0.7}) {
     support.clear();
     for (const auto& p : pts)
       if (e.distance(p) < tol) support.push_back(p);
     if (support.size() < 10) return false;
+    // The same support as the last round's: the same fit (already checked and taken).
+    if (support == previous) continue;
     out->rect = fit(support);
     if (!plausible(out->rect, o, 0.3)) return false;
     e = Ellipse::from(out->rect);
+    previous = support;
   }
   out->e = e;
   out->support = support;
