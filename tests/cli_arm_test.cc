@@ -79,6 +79,19 @@ TEST_F(CliArm, EstimateConnectorFindsTheRenderedConnector) {
                 truth["T_camera_connector"]["position_mm"][i].get<double>(), 2.0);
 }
 
+TEST_F(CliArm, EstimateConnectorReportsStartUpAndPerFrameCostsSeparately) {
+  const auto frame = render("frame");
+  const CliRun r = vdock(estimate(frame, (frame / "depth.png").string()) + " --repeat 3", dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["repeat"].get<int>(), 3);
+  // Start-up (libraries, files) before the first frame; the first and the last frame.
+  EXPECT_GT(j["startup_cpu_ms"].get<double>(), 0.0);
+  EXPECT_GT(j["first_frame_cpu_ms"].get<double>(), 0.0);
+  EXPECT_GT(j["cpu_ms"].get<double>(), 0.0);
+  EXPECT_GT(j["time_ms"].get<double>(), 0.0);
+}
+
 TEST_F(CliArm, EstimateConnectorRefusesAnUnreadableDepthImage) {
   const auto frame = render("frame");
   write("depth_garbage.png", "not a png at all");

@@ -102,7 +102,9 @@ const CommandRegistration kEstimate("estimate-connector", [](CLI::App& root) {
   cmd->add_option("--overlay", a->overlay, "write the detection drawn on the colour image here");
   cmd->add_option("--repeat", a->repeat,
                   "process the frame this many times; time_ms and cpu_ms are the last run's "
-                  "(the first run in a process also pays one-time start-up costs)")
+                  "(warm from the second run on), first_frame_cpu_ms the first run's (with "
+                  "one-time costs inside detection and pose), startup_cpu_ms the process's "
+                  "CPU before it (start, libraries, model, files)")
       ->check(CLI::Range(1, 1000));
   cmd->callback([a] {
     const PinholeCamera cam = readCamera(a->rgbd);
@@ -131,7 +133,10 @@ const CommandRegistration kEstimate("estimate-connector", [](CLI::App& root) {
     }
     ConnectorDetection det;
     ConnectorPose pose;
-    double time_ms = 0, cpu_ms = 0;
+    double time_ms = 0, cpu_ms = 0, first_cpu_ms = 0;
+    auto ms = [](const timespec& t) { return t.tv_sec * 1e3 + t.tv_nsec * 1e-6; };
+    timespec start{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &start);  // the process's CPU so far
     for (int run = 0; run < a->repeat; ++run) {
       timespec c0{}, c1{};
       clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
@@ -143,7 +148,8 @@ const CommandRegistration kEstimate("estimate-connector", [](CLI::App& root) {
       time_ms =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1);
-      cpu_ms = (c1.tv_sec - c0.tv_sec) * 1e3 + (c1.tv_nsec - c0.tv_nsec) * 1e-6;
+      cpu_ms = ms(c1) - ms(c0);
+      if (run == 0) first_cpu_ms = cpu_ms;
     }
     if (!a->overlay.empty()) {
       cv::Mat overlay = color.channels() == 3 ? color.clone() : cv::Mat();
@@ -187,8 +193,12 @@ const CommandRegistration kEstimate("estimate-connector", [](CLI::App& root) {
       out["slot_ambiguity"] = pose.slot_ambiguity;
       out["edges"] = pose.edges;
     }
-    out["time_ms"] = time_ms;  // wall clock, detection + pose (no file reading)
-    out["cpu_ms"] = cpu_ms;
+    // Costs (process CPU over all threads): start-up, the first frame, the last frame.
+    out["time_ms"] = time_ms;  // wall clock, detection + pose (no file reading), last run
+    out["cpu_ms"] = cpu_ms;    // last run: warm with --repeat 2 or more
+    out["first_frame_cpu_ms"] = first_cpu_ms;
+    out["startup_cpu_ms"] = ms(start);  // before the first frame: start, libraries, model, files
+    out["repeat"] = a->repeat;
     std::cout << out.dump() << "\n";
   });
 });

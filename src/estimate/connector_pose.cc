@@ -184,13 +184,16 @@ bool ransacPlane(const std::vector<Eigen::Vector3d>& pts, const ConnectorPoseOpt
     if (n.dot(p0) < 0) n = -n;
     const double d = n.dot(p0);
     const double nx = n.x(), ny = n.y(), nz = n.z();
+    const double *x = xs.data(), *y = ys.data(), *z = zs.data();
     int count = 0;
-    for (size_t i = 0; i < m;) {
-      const size_t end = std::min(m, i + 128);
-      int block = 0;
-      for (; i < end; ++i) block += std::fabs(nx * xs[i] + ny * ys[i] + nz * zs[i] - d) < tol;
-      count += block;
-      if (count + static_cast<int>(m - i) <= best_count) break;
+    for (size_t i0 = 0; i0 < m; i0 += 128) {
+      const size_t end = std::min(m, i0 + 128);
+      // A sum of ones and zeros (exact in doubles), which the compiler vectorises.
+      double block = 0;
+      for (size_t i = i0; i < end; ++i)
+        block += std::fabs(nx * x[i] + ny * y[i] + nz * z[i] - d) < tol ? 1.0 : 0.0;
+      count += static_cast<int>(block);
+      if (count + static_cast<int>(m - end) <= best_count) break;
     }
     if (count > best_count) {
       best_count = count;
@@ -737,8 +740,7 @@ bool depthCircleAt(double z, const ConnectorDetection& det, const cv::Mat& depth
   for (int v = v0; v <= v1; ++v) {
     const uint16_t* row = depth.ptr<uint16_t>(v);
     for (int u = u0; u <= u1; ++u) {
-      if (row[u] == 0 || row[u] < z - 3.0 || row[u] > z + R + 3.0 ||
-          beyond(u - c0.x(), v - c0.y()))
+      if (row[u] == 0 || row[u] < z - 3.0 || row[u] > z + R + 3.0 || beyond(u - c0.x(), v - c0.y()))
         continue;
       index_of[static_cast<size_t>((v - v0) * w + (u - u0))] = static_cast<int>(pts.size());
       pts.push_back(row[u] * cam.pixelToRay(Eigen::Vector2d(u, v)));
