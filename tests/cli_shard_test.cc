@@ -339,7 +339,11 @@ TEST_F(CliShard, DockingSweepThroughSlurmEqualsTheUnshardedRun) {
   if (std::system("command -v slurmctld >/dev/null && command -v sbatch >/dev/null && command "
                   "-v munged >/dev/null") != 0)
     GTEST_SKIP() << "slurm-wlm / munge not installed (scripts/setup.sh installs them)";
-  const fs::path cluster = dir_ / "cluster";
+  // The cluster's folder is short: munged's socket path must stay under 108 bytes, which
+  // the scratch folder's long name would exceed.
+  std::string cluster_template = (fs::temp_directory_path() / "vdslurm.XXXXXX").string();
+  ASSERT_NE(::mkdtemp(cluster_template.data()), nullptr);
+  const fs::path cluster = cluster_template;
   const std::string env = "VDOCK_SLURM_DIR=" + cluster.string() +
                           " VDOCK_SLURM_PORT=" + std::to_string(7817 + ::getpid() % 500 * 2);
   const std::string script = VDOCK_SOURCE_DIR "/scripts/slurm-local.sh";
@@ -350,8 +354,13 @@ TEST_F(CliShard, DockingSweepThroughSlurmEqualsTheUnshardedRun) {
       << slurp(dir_ / "start.txt");
   struct Stop {
     std::string cmd;
-    ~Stop() { (void)std::system(cmd.c_str()); }
-  } stop{env + " bash " + script + " stop"};
+    fs::path cluster;
+    ~Stop() {
+      (void)std::system(cmd.c_str());
+      std::error_code ec;
+      fs::remove_all(cluster, ec);
+    }
+  } stop{env + " bash " + script + " stop", cluster};
   const std::string slurm_env = "SLURM_CONF=" + (cluster / "slurm.conf").string();
   const std::string sweep = "experiment docking-sweep --runs 4 --timeout 3 --seed 7";
   const CliRun sub = run(sweep + " --shards 4 --slurm --submit --time 00:05:00 --mem 500M --out " +
