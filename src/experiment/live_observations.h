@@ -1,12 +1,12 @@
 #pragma once
 // Observation sources for the live docking loop (control/live_docking_loop.h) and the
 // session recorder. StereoImageObservations: a StereoSource (io/stereo_source.h) and the
-// scenario's RM-GA (scenarioRmgaOptions, rendered_stereo_perception.h); a missing pair is an undetected observation, the end of either source
-// ends the input, a frame of another size than the calibration throws InputError naming
-// both. RenderedReportedPoseObservations: renders the pair from the pose the vehicle itself
-// reports (a stand-in for cameras; the pose enters the renderer only, never control).
-// SessionRecorder: the frames and estimates.jsonl, so `vdock estimate` and `vdock dock`
-// replay a field run. Files and replay commands: docs/hardware.md,
+// scenario's RM-GA (scenarioRmgaOptions, rendered_stereo_perception.h); a missing pair is an
+// undetected observation, the end of either source ends the input, a frame of another size than the
+// calibration throws InputError naming both. RenderedReportedPoseObservations: renders the pair
+// from the pose the vehicle itself reports (a stand-in for cameras; the pose enters the renderer
+// only, never control). SessionRecorder: the frames and estimates.jsonl, so `vdock estimate` and
+// `vdock dock` replay a field run. Files and replay commands: docs/hardware.md,
 // "experiment/live_observations.h".
 
 #include <cstdio>
