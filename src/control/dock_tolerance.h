@@ -5,7 +5,7 @@
 // servo set-point's y, z, yaw). Only reporting code (the loop's result, the experiments) may
 // call withinDockTolerance with a true pose; the estimator and the state machine never see
 // it. Scenario key docking.tolerance (docs/file_formats.md); each value > 0, yaw < 180 deg.
-// Why these defaults (50, 50, 50 mm, 10 deg): docs/history/docking_sessions.md, "Session 9".
+// Why these defaults: docs/docking.md, "Docked is judged from outside the loop".
 
 #include <cmath>
 

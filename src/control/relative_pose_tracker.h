@@ -20,10 +20,9 @@ namespace vdock {
 struct RelativePoseTrackerConfig {
   bool enabled = false;
   double reference_range_mm = 600;
-  // Measurement standard deviations at reference_range_mm (x as range^2, y, z, yaw as range).
-  // The defaults are the RM-GA's errors at 600 mm in 40 FTU (median 5-10 mm, 6-8 deg;
-  // docs/history/accuracy_sessions.md), generous for clearer water: the gate then only
-  // catches blunders.
+  // Measurement standard deviations at reference_range_mm (x as range^2, y, z, yaw as range;
+  // mm, rad), > 0. Why these defaults: docs/docking.md,
+  // "control/relative_pose_tracker.h".
   double sigma_x_mm = 10;
   double sigma_y_mm = 5;
   double sigma_z_mm = 5;
