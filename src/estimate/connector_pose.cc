@@ -619,21 +619,30 @@ bool planePose(const ConnectorDetection& det, const cv::Mat& image, const cv::Ma
   return true;
 }
 
+// The valid depth values (mm) inside the detection's rim ellipse grown by `scale`.
+std::vector<double> validDepthInsideRim(const ConnectorDetection& det, const cv::Mat& depth,
+                                        double scale) {
+  cv::RotatedRect grown = det.rim_ellipse;
+  grown.size.width *= static_cast<float>(scale);
+  grown.size.height *= static_cast<float>(scale);
+  std::vector<double> z;
+  const cv::Rect box = grown.boundingRect() & cv::Rect(0, 0, depth.cols, depth.rows);
+  const InsideEllipse inside(det.rim_ellipse, scale);
+  for (int v = box.y; v < box.y + box.height; ++v) {
+    const uint16_t* row = depth.ptr<uint16_t>(v);
+    for (int u = box.x; u < box.x + box.width; ++u)
+      if (row[u] > 0 && inside(u, v)) z.push_back(row[u]);
+  }
+  return z;
+}
+
 // Candidate distances of the front face under a coarse detection: the valid depth
 // inside its rim ellipse, lower quartile then median (the face is the nearest surface
 // there, the bore lies behind it); the median only when it differs by 3 %. Empty with
 // fewer than min_scale_pixels depth pixels.
 std::vector<double> faceDistanceCandidates(const ConnectorDetection& det, const cv::Mat& depth,
                                            const ConnectorPoseOptions& o) {
-  const cv::RotatedRect& rim = det.rim_ellipse;
-  std::vector<double> z;
-  const cv::Rect box = rim.boundingRect() & cv::Rect(0, 0, depth.cols, depth.rows);
-  const InsideEllipse in_rim(rim, 1.0);
-  for (int v = box.y; v < box.y + box.height; ++v) {
-    const uint16_t* row = depth.ptr<uint16_t>(v);
-    for (int u = box.x; u < box.x + box.width; ++u)
-      if (row[u] > 0 && in_rim(u, v)) z.push_back(row[u]);
-  }
+  std::vector<double> z = validDepthInsideRim(det, depth, 1.0);
   if (static_cast<int>(z.size()) < o.min_scale_pixels) return {};
   std::sort(z.begin(), z.end());
   std::vector<double> out = {z[z.size() / 4]};
@@ -647,18 +656,7 @@ std::vector<double> faceDistanceCandidates(const ConnectorDetection& det, const 
 // the percentile skips flying pixels). NaN with fewer than min_scale_pixels.
 double nearestDepthUnder(const ConnectorDetection& det, const cv::Mat& depth,
                          const ConnectorPoseOptions& o) {
-  const cv::RotatedRect& rim = det.rim_ellipse;
-  cv::RotatedRect grown = rim;
-  grown.size.width *= 1.2f;
-  grown.size.height *= 1.2f;
-  std::vector<double> z;
-  const cv::Rect box = grown.boundingRect() & cv::Rect(0, 0, depth.cols, depth.rows);
-  const InsideEllipse in_grown(rim, 1.2);
-  for (int v = box.y; v < box.y + box.height; ++v) {
-    const uint16_t* row = depth.ptr<uint16_t>(v);
-    for (int u = box.x; u < box.x + box.width; ++u)
-      if (row[u] > 0 && in_grown(u, v)) z.push_back(row[u]);
-  }
+  std::vector<double> z = validDepthInsideRim(det, depth, 1.2);
   if (static_cast<int>(z.size()) < o.min_scale_pixels)
     return std::numeric_limits<double>::quiet_NaN();
   std::nth_element(z.begin(), z.begin() + z.size() * 3 / 100, z.end());

@@ -153,11 +153,11 @@ bool measureSphereContrast(const cv::Mat& bgr, const Eigen::Vector2d& uv, double
       c.halo_bgr = halo;
     }
   }
-  c.colour = 0.0;
   c.evidence = c.difference_bgr;
-  for (const Eigen::Vector3d& e : c.colourEvidences()) {
-    const double m = contrastColourMembership(cls, e);
-    if (m > c.colour) c.colour = m, c.evidence = e;
+  c.colour = c.hue_lost ? 0.0 : contrastColourMembership(cls, c.difference_bgr);
+  if (c.has_halo) {
+    const double from_halo = contrastColourMembership(cls, c.halo_bgr);
+    if (from_halo > c.colour) c.colour = from_halo, c.evidence = c.halo_bgr;
   }
   c.inside_samples = n_in;
   c.ring_samples = n_ring;

@@ -12,8 +12,6 @@
 // means has the sphere's colour (contrastColourMembership) because an additive veil, or a
 // glow spread evenly over both, cancels in it.
 
-#include <vector>
-
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
@@ -48,17 +46,10 @@ struct SphereContrast {
   bool hue_lost = false;
   bool has_halo = false;
   Eigen::Vector3d halo_bgr = Eigen::Vector3d::Zero();  // ring minus that background, linear
-  // The colour evidences a sphere's identity may be read from: inside minus ring unless
-  // the hue is lost, and the halo when clipped and it stands 5 noise sigmas out of the
-  // background (in clear water the "halo" may be only the marker box against the
-  // water). `evidence` is the one that carries most of the class's colour, `colour`
-  // the class's membership of it.
-  std::vector<Eigen::Vector3d> colourEvidences() const {
-    std::vector<Eigen::Vector3d> e;
-    if (!hue_lost) e.push_back(difference_bgr);
-    if (has_halo) e.push_back(halo_bgr);
-    return e;
-  }
+  // The colour evidence a sphere's identity is read from: of inside minus ring (unless the
+  // hue is lost) and the halo (when clipped and it stands 5 noise sigmas out of the
+  // background; in clear water the "halo" may be only the marker box against the water),
+  // the one that carries most of the class's colour; `colour` is its membership.
   Eigen::Vector3d evidence = Eigen::Vector3d::Zero();
   // Chromaticity: the inside's colour over its channel sum minus the ring's, which keeps
   // the sphere's hue when the sphere is darker than its surroundings (a passive sphere
